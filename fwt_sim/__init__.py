@@ -1,0 +1,8 @@
+"""fwt_sim: the floating wind turbine plant (reduced nonlinear model of Sandner et al., OMAE 2014).
+
+Modules: schema (validated YAML), aero (rotor tables, eq. 11-12), tower (equivalent tower),
+turbine, hydrostatics (eq. 1-2, design space), platform (hulls, added mass, Morison strips),
+derive (symbolic EOM, eq. 4-7) and _eom4 (generated code), model (forces and RK4),
+plant (stepping object), oppoint (steady state), scenario, simulate, plots, cli.
+"""
+__version__ = '0.1.0'

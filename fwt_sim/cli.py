@@ -1,0 +1,220 @@
+"""The ``fwt`` command line.
+
+Every subcommand has ``--help``.  User errors (bad YAML, bad values, missing
+files) print one line naming the file, key and accepted range, and exit with
+status 2; no traceback.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+
+from .schema import ConfigError
+
+
+def _positive_float(lo: float, hi: float, unit: str):
+    def parse(text: str) -> float:
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f'{text!r} is not a number; expected [{lo:g}, {hi:g}] {unit}')
+        if not (lo <= v <= hi) or not math.isfinite(v):
+            raise argparse.ArgumentTypeError(f'{v:g} is out of range; expected [{lo:g}, {hi:g}] {unit}')
+        return v
+    return parse
+
+
+def _turbine_platform(args):
+    from .platform import load_platform
+    from .turbine import load_turbine
+    turbine = load_turbine(args.turbine)
+    return turbine, load_platform(args.platform, turbine)
+
+
+def cmd_design_space(args) -> int:
+    from .hydrostatics import design_space, load_design_space
+    from .plots import plot_design_space
+    from .platform import load_platform
+    from .turbine import load_turbine
+    cfg = load_design_space(args.config)
+    turbine = load_turbine(cfg['turbine'])
+    if args.rmin is not None:
+        cfg['radius']['min'] = args.rmin
+    if args.rmax is not None:
+        cfg['radius']['max'] = args.rmax
+    if cfg['radius']['max'] < cfg['radius']['min']:
+        raise ConfigError(f"--rmax {cfg['radius']['max']:g} is below --rmin {cfg['radius']['min']:g} m")
+    designs = design_space(cfg, turbine, target_c55=args.c55)
+    c55 = args.c55 or cfg['target_C55']
+    rows = [dict(radius=d.radius, draft=d.draft, system_mass=d.system_mass,
+                 system_cm_z=d.system_cm_z, C55=d.C55, I22=d.I22, I22a=d.I22a, T55=d.T55,
+                 ballast_height=d.ballast_height) for d in designs]
+    marks = []
+    for name in ('spar1', 'spar2', 'spar3'):
+        p = load_platform(name, turbine)
+        marks.append((name, p.sections[0][2] / 2, p.draft, p.mass + sum(
+            x.mass for x in __import__('fwt_sim.hydrostatics', fromlist=['x']).turbine_parts(turbine))))
+    png = plot_design_space(designs, args.plot, marks, c55)
+    if args.json:
+        print(json.dumps({'C55': c55, 'designs': rows, 'plot': png}, indent=2))
+        return 0
+    print(f'Spar design space at C55 = {c55:.4g} N m/rad (eq. 1), hull mass model of {cfg["source"]}')
+    print(f'{"R [m]":>7} {"draft [m]":>10} {"mass [t]":>10} {"z_CM [m]":>9} {"I22 [kg m2]":>12} '
+          f'{"I22a [kg m2]":>12} {"T55 [s]":>8} {"ballast [m]":>11}')
+    for d in designs:
+        print(f'{d.radius:7.2f} {d.draft:10.2f} {d.system_mass / 1e3:10.1f} {d.system_cm_z:9.2f} '
+              f'{d.I22:12.4g} {d.I22a:12.4g} {d.T55:8.2f} {d.ballast_height:11.2f}')
+    print(f'plot: {png}')
+    return 0
+
+
+def _controller_for(args):
+    from fwt_controller.baseline import BaselineController, load_controller_params
+    from .schema import resolve_named
+    path = resolve_named(args.controller, 'controller', 'controller')
+    return BaselineController(load_controller_params(path))
+
+
+def cmd_oppoint(args) -> int:
+    from .model import build_model
+    from .oppoint import operating_point
+    turbine, platform = _turbine_platform(args)
+    model = build_model(turbine, platform)
+    op = operating_point(model, _controller_for(args), args.wind)
+    if args.json:
+        print(json.dumps(op.as_dict(), indent=2))
+        return 0
+    rpm = 30 / math.pi
+    print(f'Steady state of {platform.name} at {args.wind:g} m/s ({op.region})')
+    rows = [
+        ('blade pitch', math.degrees(op.blade_pitch), 'deg'),
+        ('rotor speed', op.rotor_speed * rpm, 'rpm'),
+        ('generator speed', op.gen_speed * rpm, 'rpm'),
+        ('generator torque', op.gen_torque / 1e3, 'kN m'),
+        ('thrust', op.thrust / 1e3, 'kN'),
+        ('aerodynamic power', op.aero_power / 1e6, 'MW'),
+        ('electrical power', op.gen_power / 1e6, 'MW'),
+        ('tip-speed ratio', op.tsr, '-'),
+        ('platform surge', op.surge, 'm'),
+        ('platform pitch', math.degrees(op.platform_pitch), 'deg'),
+        ('tower-top deflection', op.tower_top, 'm'),
+        ('tower-base moment', op.tower_base_moment / 1e6, 'MN m'),
+    ]
+    for label, v, unit in rows:
+        print(f'  {label:22s} {v:12.4f} {unit}')
+    return 0
+
+
+def _scenario_overrides(args) -> dict:
+    o = {}
+    if getattr(args, 'platform', None):
+        o['platform'] = args.platform
+    if getattr(args, 'duration', None):
+        o['duration'] = args.duration
+    if getattr(args, 'wind', None) is not None:
+        o['wind'] = {'type': 'constant', 'speed': args.wind}
+    if getattr(args, 'output', None):
+        o['output'] = args.output
+    return o
+
+
+def cmd_simulate(args) -> int:
+    from .plots import plot_time_series
+    from .scenario import load_scenario
+    from .simulate import read_result, run, summary, write_result
+    scn = load_scenario(args.scenario, _scenario_overrides(args))
+    result = run(scn, progress=not args.quiet)
+    path = write_result(result, scn.output)
+    print(f'{scn.name}: {scn.duration:g} s simulated in {result.wall_time:.2f} s '
+          f'({scn.duration / max(result.wall_time, 1e-9):.0f}x real time), platform '
+          f'{scn.data["platform"]}')
+    if result.stopped_early:
+        print(f'stopped early: {result.stopped_early}')
+    print(f'{"channel":24s} {"unit":>6} {"mean":>11} {"std":>10} {"min":>11} {"max":>11}')
+    for label, unit, mean, std, lo, hi in summary(result):
+        print(f'{label:24s} {unit:>6} {mean:11.4f} {std:10.4f} {lo:11.4f} {hi:11.4f}')
+    print(f'output: {path}')
+    if not args.no_plot:
+        png = os.path.splitext(path)[0] + '.png'
+        plot_time_series(read_result(path), png, f'{scn.name} ({scn.data["platform"]})')
+        print(f'plot: {png}')
+    return 1 if result.stopped_early else 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog='fwt', description='Floating wind turbine simulator and design toolkit '
+        '(Sandner et al., OMAE 2014). SI units; degrees and rpm only in printed tables.')
+    sub = p.add_subparsers(dest='command', metavar='COMMAND')
+
+    s = sub.add_parser('design-space', help='spar hulls of equal hydrostatic stiffness (Fig. 1, eq. 1-2)',
+                       description='Draft, mass, pitch inertia and eigenperiod of straight spars with '
+                       'a given hydrostatic stiffness C55 over a range of radii; prints the table '
+                       'and writes the Fig. 1 plot.')
+    s.add_argument('--config', default='design_space', help='design-space YAML (default: shipped)')
+    s.add_argument('--c55', type=_positive_float(1e7, 1e12, 'N m/rad'), help='target C55 in N m/rad')
+    s.add_argument('--rmin', type=_positive_float(0.5, 50, 'm'), help='smallest radius, m')
+    s.add_argument('--rmax', type=_positive_float(0.5, 50, 'm'), help='largest radius, m')
+    s.add_argument('--plot', default='out/design_space.png', help='PNG path (default %(default)s)')
+    s.add_argument('--json', action='store_true', help='print JSON instead of a table')
+    s.set_defaults(func=cmd_design_space)
+
+    s = sub.add_parser('oppoint', help='steady state at constant wind',
+                       description='Steady operating point at constant wind: blade pitch, rotor and '
+                       'generator speed, thrust, power, platform offsets, tower deflection.')
+    s.add_argument('--platform', default='spar1', help='platform name or YAML (default %(default)s)')
+    s.add_argument('--turbine', default='nrel5mw', help='turbine name or YAML (default %(default)s)')
+    s.add_argument('--controller', default='nrel5mw_oc3', help='controller name or YAML')
+    s.add_argument('--wind', type=_positive_float(3.0, 25.0, 'm/s (cut-in to cut-out)'),
+                   required=True, help='wind speed in m/s, cut-in 3 to cut-out 25')
+    s.add_argument('--json', action='store_true', help='print JSON (SI units)')
+    s.set_defaults(func=cmd_oppoint)
+
+    s = sub.add_parser('simulate', help='in-process time simulation of a scenario',
+                       description='Run a scenario in one process (fixed-step RK4, controller at its '
+                       'sample time). Writes every channel to CSV (or .npz) and a PNG plot.')
+    s.add_argument('scenario', nargs='?', default='default',
+                   help='scenario YAML or shipped name (default %(default)s)')
+    s.add_argument('--platform', help='override the platform')
+    s.add_argument('--wind', type=_positive_float(0.5, 70, 'm/s'), help='override: constant wind, m/s')
+    s.add_argument('--duration', type=_positive_float(0.05, 1e6, 's'), help='override the duration, s')
+    s.add_argument('--output', help='override the output path (.csv or .npz)')
+    s.add_argument('--no-plot', action='store_true', help='do not write the PNG plot')
+    s.add_argument('--quiet', action='store_true', help='no progress line')
+    s.set_defaults(func=cmd_simulate)
+
+    # Subcommands of the other areas register themselves here (node graph, bags, linear
+    # analysis, optimization); each module owns its parser and handler.
+    import importlib
+    for mod in ('fwt_ros.cli_ros', 'fwt_sim.cli_linear', 'fwt_sim.cli_optimize'):
+        try:
+            m = importlib.import_module(mod)
+        except ModuleNotFoundError as exc:
+            if not (exc.name and mod.startswith(exc.name)):
+                raise
+            continue
+        m.register(sub)
+    return p
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, 'func', None):
+        parser.print_help()
+        return 2
+    try:
+        return args.func(args)
+    except ConfigError as exc:
+        print(f'fwt {args.command}: error: {exc}', file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f'fwt {args.command}: interrupted', file=sys.stderr)
+        return 130
+
+
+if __name__ == '__main__':
+    sys.exit(main())

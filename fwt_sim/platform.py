@@ -1,0 +1,246 @@
+"""Floating platforms: hull geometry, mass properties, added mass, Morison strips, mooring.
+
+A platform file (config/platforms/*.yaml) describes a vertical axisymmetric hull by
+either a straight cylinder (``radius``, ``draft``, ``top_z``) or a list of conical
+``sections`` [z_bottom, z_top, d_bottom, d_top] (m, z up from MSL), and its mass
+properties either explicitly (``mass_model: {mass, cm_z, pitch_inertia}``) or by the
+hull mass model of config/design_space.yaml (``mass_model: hull``, ballast sized so that
+buoyancy equals weight).
+
+Added mass (surge/pitch, body axes) is either given (``added_mass: {A11, A15, A55,
+about}``, ``about`` = msl, platform_cm or a height in m) or computed by strip theory
+with the added-mass coefficient C_M (``added_mass: strip_theory``):
+A11 = ∫ρπr²C_M dz, A15 = ∫ρπr²C_M z dz, A55 = ∫ρπr²C_M z² dz over the submerged hull,
+about MSL.  Given values are moved to the MSL reference point with the rigid-body
+transformation A15' = A15 + d·A11, A55' = A55 + 2d·A15 + d²·A11 (d = z_about).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .hydrostatics import MassPart, hull_parts, load_design_space, turbine_parts
+from .schema import ConfigError, Field, check_value, load_validated, resolve_named
+
+
+def _hull_spec(value, source, key, base_dir):
+    if not isinstance(value, dict):
+        raise ConfigError(f"{source}: key '{key}': expected a mapping with radius/draft/top_z "
+                          'or sections')
+    if 'sections' in value:
+        extra = set(value) - {'sections'}
+        if extra:
+            raise ConfigError(f"{source}: key '{key}.{sorted(extra)[0]}': unknown key beside "
+                              "'sections'")
+        secs = value['sections']
+        if not isinstance(secs, list) or not secs:
+            raise ConfigError(f"{source}: key '{key}.sections': expected a list of "
+                              '[z_bottom, z_top, d_bottom, d_top] in m')
+        out = []
+        for i, s in enumerate(secs):
+            s = check_value(source, f'{key}.sections[{i}]', s,
+                            Field('list_float', -5000.0, 5000.0, 'm', length=4))
+            if s[1] <= s[0] or s[2] <= 0 or s[3] <= 0:
+                raise ConfigError(f"{source}: key '{key}.sections[{i}]': need z_top > z_bottom and "
+                                  'positive diameters')
+            if out and abs(out[-1][1] - s[0]) > 1e-9:
+                raise ConfigError(f"{source}: key '{key}.sections[{i}]': must start where the "
+                                  f'previous section ends (z = {out[-1][1]:g} m)')
+            out.append(tuple(s))
+        return {'sections': out}
+    from .schema import validate
+    v = validate(value, {'radius': Field('float', 0.1, 100.0, 'm'),
+                         'draft': Field('float', 1.0, 3000.0, 'm'),
+                         'top_z': Field('float', 0.0, 200.0, 'm')}, source, key + '.', base_dir)
+    R = v['radius']
+    return {'sections': [(-v['draft'], v['top_z'], 2 * R, 2 * R)], 'radius': R}
+
+
+def _mass_spec(value, source, key, base_dir):
+    if value == 'hull':
+        return 'hull'
+    if isinstance(value, dict):
+        from .schema import validate
+        return validate(value, {'mass': Field('float', 1.0, 1e10, 'kg'),
+                                'cm_z': Field('float', -3000.0, 200.0, 'm'),
+                                'pitch_inertia': Field('float', 0.0, 1e14, 'kg m^2')},
+                        source, key + '.', base_dir)
+    raise ConfigError(f"{source}: key '{key}': expected 'hull' or a mapping "
+                      '{mass, cm_z, pitch_inertia}')
+
+
+def _added_mass_spec(value, source, key, base_dir):
+    if value == 'strip_theory':
+        return 'strip_theory'
+    if isinstance(value, dict):
+        from .schema import validate
+        v = validate(value, {'A11': Field('float', 0.0, 1e10, 'kg'),
+                             'A15': Field('float', -1e13, 1e13, 'kg m'),
+                             'A55': Field('float', 0.0, 1e15, 'kg m^2'),
+                             'about': Field('any')}, source, key + '.', base_dir)
+        if v['about'] not in ('msl', 'platform_cm'):
+            v['about'] = check_value(source, key + '.about', v['about'],
+                                     Field('float', -3000.0, 200.0, 'm'))
+        return v
+    raise ConfigError(f"{source}: key '{key}': expected 'strip_theory' or a mapping "
+                      '{A11, A15, A55, about}')
+
+
+def _attach_spec(value, source, key, base_dir):
+    if value == 'system_cm':
+        return value
+    return check_value(source, key, value, Field('float', -3000.0, 200.0, 'm'))
+
+
+PLATFORM_SPEC = {
+    'name': Field('str'),
+    'description': Field('str', default=''),
+    'hull': _hull_spec,
+    'mass_model': _mass_spec,
+    'added_mass': _added_mass_spec,
+    'hydrodynamics': {
+        'drag_coefficient': Field('float', 0.0, 5.0, '-'),
+        'added_mass_coefficient': Field('float', 0.0, 5.0, '-'),
+        'strips': Field('int', 2, 2000),
+    },
+    'mooring': {
+        'surge_stiffness': Field('float', 0.0, 1e9, 'N/m'),
+        'attachment_z': _attach_spec,
+        'vertical_pretension': Field('float', 0.0, 1e9, 'N'),
+        'fairlead_z': Field('float', -3000.0, 200.0, 'm', default=0.0),
+    },
+}
+
+
+@dataclass(frozen=True)
+class Platform:
+    """A validated platform (SI; z up from MSL along the platform axis)."""
+
+    name: str
+    source: str
+    description: str
+    sections: tuple
+    mass: float                 # platform alone incl. ballast, kg
+    cm_z: float                 # m
+    pitch_inertia: float        # about its own CM, kg m²
+    volume: float               # displaced volume, m³
+    cb_z: float                 # centre of buoyancy, m
+    waterplane_inertia: float   # m⁴
+    added_mass: tuple           # (A11 kg, A15 kg m, A55 kg m²) about MSL
+    added_mass_origin: str
+    drag_coefficient: float
+    added_mass_coefficient: float
+    strip_z: np.ndarray = field(repr=False)   # Morison strip centres, m
+    strip_d: np.ndarray = field(repr=False)   # strip diameters, m
+    strip_dz: np.ndarray = field(repr=False)  # strip lengths, m
+    mooring_stiffness: float = 0.0
+    mooring_attachment: object = 'system_cm'
+    mooring_pretension: float = 0.0
+    fairlead_z: float = 0.0
+    parts: tuple = ()
+
+    @property
+    def draft(self) -> float:
+        return -self.sections[0][0]
+
+    @property
+    def top_z(self) -> float:
+        return self.sections[-1][1]
+
+
+def _diameter_at(sections, z):
+    for zb, zt, db, dt in sections:
+        if zb - 1e-12 <= z <= zt + 1e-12:
+            return db + (z - zb) / (zt - zb) * (dt - db)
+    raise ValueError(z)
+
+
+def submerged_geometry(sections, n: int = 4000):
+    """(volume m³, centre of buoyancy m, waterplane inertia m⁴) of the hull below MSL."""
+    zb = sections[0][0]
+    z = np.linspace(zb, 0.0, n + 1)
+    d = np.array([_diameter_at(sections, zz) for zz in z])
+    a = math.pi * d**2 / 4
+    from scipy.integrate import simpson
+    vol = simpson(a, x=z)
+    cb = simpson(a * z, x=z) / vol
+    d0 = _diameter_at(sections, 0.0)
+    return vol, cb, math.pi * d0**4 / 64
+
+
+def morison_strips(sections, n: int):
+    """Strip centres, diameters and lengths over the submerged hull (equal lengths)."""
+    zb = sections[0][0]
+    edges = np.linspace(zb, 0.0, n + 1)
+    zc = 0.5 * (edges[:-1] + edges[1:])
+    d = np.array([_diameter_at(sections, z) for z in zc])
+    return zc, d, np.diff(edges)
+
+
+def strip_added_mass(zc, d, dz, rho, cm):
+    """Strip-theory added mass about MSL: (A11, A15, A55)."""
+    a = rho * math.pi * d**2 / 4 * cm * dz
+    # Exact for each strip as a uniform segment: ∫z² over the strip = zc² dz + dz³/12.
+    return float(a.sum()), float((a * zc).sum()), float((a * (zc**2 + dz**2 / 12)).sum())
+
+
+def load_platform(name_or_path: str, turbine) -> Platform:
+    """Load and validate a platform (shipped name such as 'spar1' or a YAML path)."""
+    path = resolve_named(name_or_path, 'platforms', 'platform')
+    cfg = load_validated(path, PLATFORM_SPEC)
+    env = turbine.env
+    secs = cfg['hull']['sections']
+    draft = -secs[0][0]
+    if secs[0][0] >= 0 or secs[-1][1] <= 0:
+        raise ConfigError(f"{path}: key 'hull': the hull must pierce the water surface "
+                          '(keel below and top above MSL)')
+    if draft >= env['water_depth']:
+        raise ConfigError(f"{path}: key 'hull.draft': {draft:g} m reaches the sea bed; expected a "
+                          f"draft in [1, {env['water_depth']:g}) m (water depth of {turbine.source})")
+    if abs(secs[-1][1] - turbine.tower_cfg['base_z']) > 1e-6:
+        raise ConfigError(f"{path}: key 'hull.top_z': {secs[-1][1]:g} m must equal the tower base "
+                          f"height tower.base_z = {turbine.tower_cfg['base_z']:g} m of {turbine.source}")
+    vol, cb, iwp = submerged_geometry(secs)
+    rho = env['water_density']
+    hyd = cfg['hydrodynamics']
+    mm = cfg['mass_model']
+    if mm == 'hull':
+        if len(secs) != 1 or secs[0][2] != secs[0][3]:
+            raise ConfigError(f"{path}: key 'mass_model': 'hull' needs a straight cylinder hull "
+                              '(radius/draft/top_z)')
+        ds = load_design_space()
+        payload = sum(p.mass for p in turbine_parts(turbine))
+        try:
+            parts, _ = hull_parts(secs[0][2] / 2, draft, secs[0][1], ds['hull_mass_model'],
+                                  payload, rho)
+        except ValueError as exc:
+            raise ConfigError(f"{path}: key 'hull': {exc} (hull mass model of {ds['source']})") \
+                from None
+        from .hydrostatics import combine
+        m, zc, ip = combine(parts)
+    else:
+        m, zc, ip = mm['mass'], mm['cm_z'], mm['pitch_inertia']
+        parts = [MassPart('platform', m, zc, ip)]
+    zs, ds_, dzs = morison_strips(secs, hyd['strips'])
+    am = cfg['added_mass']
+    if am == 'strip_theory':
+        added = strip_added_mass(zs, ds_, dzs, rho, hyd['added_mass_coefficient'])
+        origin = f"strip theory, C_M = {hyd['added_mass_coefficient']:g}"
+    else:
+        about = {'msl': 0.0, 'platform_cm': zc}.get(am['about'], am['about'])
+        a11, a15, a55 = am['A11'], am['A15'], am['A55']
+        added = (a11, a15 + about * a11, a55 + 2 * about * a15 + about**2 * a11)
+        origin = f"given in {path} about z = {about:.3f} m"
+    moor = cfg['mooring']
+    return Platform(name=cfg['name'], source=path, description=cfg['description'],
+                    sections=tuple(secs), mass=m, cm_z=zc, pitch_inertia=ip, volume=vol,
+                    cb_z=cb, waterplane_inertia=iwp, added_mass=added, added_mass_origin=origin,
+                    drag_coefficient=hyd['drag_coefficient'],
+                    added_mass_coefficient=hyd['added_mass_coefficient'],
+                    strip_z=zs, strip_d=ds_, strip_dz=dzs,
+                    mooring_stiffness=moor['surge_stiffness'],
+                    mooring_attachment=moor['attachment_z'],
+                    mooring_pretension=moor['vertical_pretension'], fairlead_z=moor['fairlead_z'],
+                    parts=tuple(parts))

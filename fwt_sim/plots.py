@@ -1,0 +1,78 @@
+"""PNG plots (matplotlib, Agg backend): design space (Fig. 1) and time series."""
+from __future__ import annotations
+
+import math
+import os
+
+import numpy as np
+
+
+def _plt():
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def plot_design_space(designs, path: str, marks=(), c55: float | None = None) -> str:
+    """Fig. 1: draft, system mass, pitch inertia and eigenperiod over the spar radius."""
+    plt = _plt()
+    R = np.array([d.radius for d in designs])
+    fig, axes = plt.subplots(2, 2, figsize=(9, 6.5), sharex=True)
+    series = [
+        (axes[0, 0], [d.draft for d in designs], 'draft $l_{spar}$ [m]'),
+        (axes[0, 1], [d.system_mass / 1e6 for d in designs], 'system mass $m_{FWT}$ [1000 t]'),
+        (axes[1, 0], [(d.I22 + d.I22a) / 1e10 for d in designs],
+         r'$I_{22}+I_{22a}$ about system CM [$10^{10}$ kg m$^2$]'),
+        (axes[1, 1], [d.T55 for d in designs], 'pitch eigenperiod $T_{eig,55}$ [s]'),
+    ]
+    for ax, y, label in series:
+        ax.plot(R, y, 'k-')
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.3)
+    for name, r, draft, mass in marks:
+        axes[0, 0].plot(r, draft, 'o', label=name)
+        axes[0, 1].plot(r, mass / 1e6, 'o')
+    if marks:
+        axes[0, 0].legend(title='Table 1', fontsize=8)
+    for ax in axes[1]:
+        ax.set_xlabel('spar radius $R_{spar}$ [m]')
+    title = 'Spar design space'
+    if c55:
+        title += f' at $C_{{55}}$ = {c55:.3g} N m/rad (paper Fig. 1)'
+    fig.suptitle(title)
+    fig.tight_layout()
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_time_series(series: dict, path: str, title: str = '') -> str:
+    """Main channels over time; ``series`` maps channel name -> array (needs 'time')."""
+    plt = _plt()
+    t = series['time']
+    panels = [
+        ('wind', 1.0, 'wind [m/s]'),
+        ('rotor_speed', 30 / math.pi, 'rotor speed [rpm]'),
+        ('blade_pitch', 180 / math.pi, 'blade pitch [deg]'),
+        ('gen_power', 1e-6, 'power [MW]'),
+        ('pitch', 180 / math.pi, 'platform pitch [deg]'),
+        ('tower_top', 1.0, 'tower top $x_t$ [m]'),
+        ('surge', 1.0, 'surge [m]'),
+        ('tower_base_moment', 1e-6, 'tower-base moment [MN m]'),
+    ]
+    panels = [p for p in panels if p[0] in series]
+    fig, axes = plt.subplots(len(panels), 1, figsize=(9, 1.6 * len(panels) + 0.8), sharex=True)
+    for ax, (name, f, label) in zip(np.atleast_1d(axes), panels):
+        ax.plot(t, series[name] * f, lw=0.8)
+        ax.set_ylabel(label, fontsize=8)
+        ax.grid(True, alpha=0.3)
+    np.atleast_1d(axes)[-1].set_xlabel('time [s]')
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path

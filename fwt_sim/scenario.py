@@ -1,0 +1,138 @@
+"""Scenarios: what to simulate (config/scenarios/*.yaml).
+
+A scenario names the turbine, the platform, the controller (file, kind, gains,
+sample time), the wind and waves, the duration, the integration step and the
+output file.  Loading validates every key; :func:`build` turns a scenario into
+the model, the controller and the input objects shared by the in-process run and
+the ROS 2 nodes.
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+
+from .schema import ConfigError, Field, load_validated, resolve_named, validate
+
+
+def _any_mapping(value, source, key, base_dir):
+    if value is None:
+        return None
+    if not isinstance(value, dict):
+        raise ConfigError(f"{source}: key '{key}': expected a mapping")
+    return {'_raw': value, '_source': source, '_key': key, '_base_dir': base_dir}
+
+
+SCENARIO_SPEC = {
+    'name': Field('str', default='scenario'),
+    'description': Field('str', default=''),
+    'turbine': Field('str', default='nrel5mw'),
+    'platform': Field('str'),
+    'controller': {
+        'file': Field('str', default='nrel5mw_oc3'),
+        'kind': Field('choice', choices=('baseline', 'nacelle_feedback'), default='baseline'),
+        'gains': _any_mapping,
+        'dt': Field('float', 0.001, 1.0, 's', default=0.05),
+        'k_nv': Field('float', -10.0, 10.0, 'rad/(m/s)', default=None),
+    },
+    'wind': _any_mapping,
+    'waves': _any_mapping,
+    'duration': Field('float', 0.0, 1e6, 's', lo_open=True),
+    'substeps': Field('int', 1, 1000, default=2),
+    'initial': Field('choice', choices=('steady', 'rest'), default='steady'),
+    'initial_wind': Field('float', 0.5, 70.0, 'm/s', default=None),
+    'output': Field('str', default='out/{name}.csv'),
+}
+
+
+@dataclass
+class Scenario:
+    """A validated scenario (see SCENARIO_SPEC); ``source`` is the file it came from."""
+
+    data: dict
+    source: str
+    base_dir: str
+
+    @property
+    def name(self) -> str:
+        return self.data['name']
+
+    @property
+    def duration(self) -> float:
+        return self.data['duration']
+
+    @property
+    def dt(self) -> float:
+        return self.data['controller']['dt']
+
+    @property
+    def output(self) -> str:
+        out = self.data['output'].format(name=self.name)
+        return out if os.path.isabs(out) else os.path.join(os.getcwd(), out)
+
+
+def load_scenario(path_or_name: str, overrides: dict | None = None) -> Scenario:
+    """Load a scenario file (or a shipped name such as 'default').
+
+    overrides: nested dict merged into the file's content before validation (the
+    CLI uses it for --platform, --wind, --duration, ...).
+    """
+    path = resolve_named(path_or_name, 'scenarios', 'scenario')
+    from .schema import load_yaml
+    raw = load_yaml(path)
+    if raw is None:
+        raw = {}
+    if not isinstance(raw, dict):
+        raise ConfigError(f'{path}: expected a mapping at the top level')
+    for k, v in (overrides or {}).items():
+        if isinstance(v, dict) and isinstance(raw.get(k), dict):
+            raw[k] = {**raw[k], **v}
+        else:
+            raw[k] = v
+    base = os.path.dirname(os.path.abspath(path))
+    data = validate(raw, SCENARIO_SPEC, path, base_dir=base)
+    if data['wind'] is None:
+        raise ConfigError(f"{path}: key 'wind': missing; expected a mapping such as "
+                          '{type: constant, speed: 16.0}')
+    dt = data['controller']['dt']
+    n = data['duration'] / dt
+    if abs(n - round(n)) > 1e-9 * max(1.0, n):
+        raise ConfigError(f"{path}: key 'duration': {data['duration']:g} s is not a whole number "
+                          f'of controller steps dt = {dt:g} s')
+    return Scenario(data=data, source=path, base_dir=base)
+
+
+def build_wind(scn: Scenario):
+    from fwt_env.wind import wind_from_config
+    w = scn.data['wind']
+    return wind_from_config(w['_raw'], w['_source'], w['_key'], w['_base_dir'])
+
+
+def build_waves(scn: Scenario):
+    w = scn.data['waves']
+    if w is None:
+        return None
+    from fwt_env.waves import waves_from_config
+    return waves_from_config(w['_raw'], w['_source'], w['_key'], w['_base_dir'])
+
+
+def build_controller(scn: Scenario):
+    """The controller object of a scenario (baseline or nacelle feedback)."""
+    from fwt_controller.baseline import BaselineController, load_controller_params
+    c = scn.data['controller']
+    path = resolve_named(c['file'], 'controller', 'controller')
+    gains = c['gains']['_raw'] if c['gains'] else None
+    overrides = {'dt': c['dt'], **(gains or {})}
+    params = load_controller_params(path, overrides)
+    if c['kind'] == 'nacelle_feedback':
+        from fwt_controller.floating_feedback import NacelleFeedbackController
+        return NacelleFeedbackController(params, k_nv=c['k_nv'])
+    return BaselineController(params)
+
+
+def build_model_for(scn: Scenario):
+    from .model import build_model
+    from .platform import load_platform
+    from .turbine import load_turbine
+    turbine = load_turbine(scn.data['turbine'])
+    platform = load_platform(scn.data['platform'], turbine)
+    return build_model(turbine, platform)

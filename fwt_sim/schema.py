@@ -1,0 +1,219 @@
+"""Validated loading of fwt's YAML parameter files.
+
+Every parameter file is checked against a *spec*: a nested dict whose leaves are
+:class:`Field` objects.  A missing or unknown key, a wrong type or a value out of
+its physical range raises :class:`ConfigError`, whose message names the file,
+the dotted key path and the accepted range, e.g.::
+
+    config/platforms/spar1.yaml: key 'hull.draft': 9000.0 is out of range;
+    expected a number in [1, 3000] m
+
+The command line catches :class:`ConfigError` and prints it without a traceback.
+This module knows nothing of physics; the modules that own the parameters own
+their specs.
+"""
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass, field
+from typing import Any, Callable, Mapping
+
+import yaml
+
+
+class ConfigError(ValueError):
+    """A user error in a parameter file, scenario or command-line value."""
+
+
+@dataclass(frozen=True)
+class Field:
+    """One leaf of a spec.
+
+    kind: 'float', 'int', 'bool', 'str', 'path', 'list_float', 'choice', 'any'.
+    lo/hi: inclusive numeric range (None = open).  unit: shown in messages.
+    choices: accepted strings for kind 'choice'.  default: value when the key is
+    absent; a Field without a default is required.
+    """
+
+    kind: str = 'float'
+    lo: float | None = None
+    hi: float | None = None
+    unit: str = ''
+    doc: str = ''
+    default: Any = ...
+    choices: tuple = ()
+    lo_open: bool = False
+    length: int | None = None
+
+    @property
+    def required(self) -> bool:
+        return self.default is ...
+
+    def describe(self) -> str:
+        unit = f' {self.unit}' if self.unit else ''
+        if self.kind == 'choice':
+            return 'one of ' + ', '.join(repr(c) for c in self.choices)
+        if self.kind in ('float', 'int', 'list_float'):
+            what = {'float': 'a number', 'int': 'an integer',
+                    'list_float': 'a list of numbers'}[self.kind]
+            if self.kind == 'list_float' and self.length:
+                what = f'a list of {self.length} numbers'
+            lo = '-inf' if self.lo is None else f'{self.lo:g}'
+            hi = 'inf' if self.hi is None else f'{self.hi:g}'
+            lb = '(' if (self.lo_open or self.lo is None) else '['
+            return f'{what} in {lb}{lo}, {hi}]{unit}'
+        return {'bool': 'true or false', 'str': 'a string', 'path': 'a file path',
+                'any': 'any value'}.get(self.kind, self.kind)
+
+
+def _fail(source: str, key: str, msg: str, spec: Field | None = None) -> None:
+    tail = f'; expected {spec.describe()}' if spec is not None else ''
+    raise ConfigError(f"{source}: key '{key}': {msg}{tail}")
+
+
+def _check_number(source, key, value, spec: Field) -> float:
+    if isinstance(value, str):
+        # PyYAML (YAML 1.1) reads 4.3784e7 as a string: it wants 4.3784e+7.
+        try:
+            value = float(value)
+        except ValueError:
+            pass
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        _fail(source, key, f'{value!r} is not a number', spec)
+    value = float(value)
+    if not math.isfinite(value):
+        _fail(source, key, f'{value!r} is not finite', spec)
+    if spec.lo is not None and (value < spec.lo or (spec.lo_open and value == spec.lo)):
+        _fail(source, key, f'{value:g} is out of range', spec)
+    if spec.hi is not None and value > spec.hi:
+        _fail(source, key, f'{value:g} is out of range', spec)
+    return value
+
+
+def check_value(source: str, key: str, value: Any, spec: Field, base_dir: str = '.') -> Any:
+    """Check one value against its Field and return it normalised."""
+    k = spec.kind
+    if k == 'any':
+        return value
+    if k == 'float':
+        return _check_number(source, key, value, spec)
+    if k == 'int':
+        if isinstance(value, bool) or not isinstance(value, int):
+            _fail(source, key, f'{value!r} is not an integer', spec)
+        _check_number(source, key, value, spec)
+        return int(value)
+    if k == 'bool':
+        if not isinstance(value, bool):
+            _fail(source, key, f'{value!r} is not true/false', spec)
+        return value
+    if k == 'str':
+        if not isinstance(value, str) or not value:
+            _fail(source, key, f'{value!r} is not a non-empty string', spec)
+        return value
+    if k == 'choice':
+        if value not in spec.choices:
+            _fail(source, key, f'{value!r} is not accepted', spec)
+        return value
+    if k == 'path':
+        if not isinstance(value, str) or not value:
+            _fail(source, key, f'{value!r} is not a path', spec)
+        path = value if os.path.isabs(value) else os.path.normpath(os.path.join(base_dir, value))
+        return path
+    if k == 'list_float':
+        if not isinstance(value, (list, tuple)) or not value:
+            _fail(source, key, f'{value!r} is not a list', spec)
+        if spec.length is not None and len(value) != spec.length:
+            _fail(source, key, f'has {len(value)} entries', spec)
+        return [_check_number(source, f'{key}[{i}]', v, spec) for i, v in enumerate(value)]
+    raise AssertionError(f'unknown field kind {k}')
+
+
+def validate(data: Any, spec: Mapping, source: str, prefix: str = '',
+             base_dir: str = '.') -> dict:
+    """Validate ``data`` against ``spec`` and return a new dict with defaults filled.
+
+    ``spec`` values are Field (leaf), dict (nested section) or a callable
+    ``f(value, source, key, base_dir)`` for sections with their own logic.
+    """
+    where = prefix.rstrip('.') or '<top level>'
+    if data is None:
+        data = {}
+    if not isinstance(data, Mapping):
+        raise ConfigError(f"{source}: key '{where}': expected a mapping, got {type(data).__name__}")
+    unknown = sorted(set(data) - set(spec))
+    if unknown:
+        accepted = ', '.join(sorted(spec))
+        raise ConfigError(f"{source}: key '{prefix}{unknown[0]}': unknown key; accepted keys here: {accepted}")
+    out = {}
+    for name, sub in spec.items():
+        key = f'{prefix}{name}'
+        if isinstance(sub, Field):
+            if name not in data or data[name] is None and sub.default is not None:
+                if sub.required:
+                    raise ConfigError(f"{source}: key '{key}': missing; expected {sub.describe()}")
+                out[name] = sub.default
+            else:
+                out[name] = check_value(source, key, data[name], sub, base_dir)
+        elif isinstance(sub, Mapping):
+            out[name] = validate(data.get(name), sub, source, key + '.', base_dir)
+        elif callable(sub):
+            out[name] = sub(data.get(name), source, key, base_dir)
+        else:  # pragma: no cover - programming error
+            raise TypeError(f'bad spec entry {key}')
+    return out
+
+
+def load_yaml(path: str) -> Any:
+    """Read a YAML file; any I/O or syntax problem becomes a ConfigError naming the file."""
+    try:
+        with open(path, encoding='utf-8') as fh:
+            return yaml.safe_load(fh)
+    except FileNotFoundError:
+        raise ConfigError(f'{path}: file not found') from None
+    except IsADirectoryError:
+        raise ConfigError(f'{path}: is a directory, expected a YAML file') from None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, 'problem_mark', None)
+        where = f' (line {mark.line + 1}, column {mark.column + 1})' if mark else ''
+        raise ConfigError(f'{path}: not valid YAML{where}: {getattr(exc, "problem", exc)}') from None
+    except UnicodeDecodeError:
+        raise ConfigError(f'{path}: not a UTF-8 text file') from None
+
+
+def load_validated(path: str, spec: Mapping) -> dict:
+    """Load ``path`` and validate it against ``spec``; relative paths resolve beside the file."""
+    return validate(load_yaml(path), spec, path, base_dir=os.path.dirname(os.path.abspath(path)))
+
+
+CONFIG_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), 'config')
+
+
+def config_path(*parts: str) -> str:
+    """Path of a file in the package's ``config/`` directory.
+
+    Looks beside the source tree first (editable install, colcon --symlink-install),
+    then in the ament share directory of an installed package.
+    """
+    candidates = [CONFIG_DIR]
+    prefix = os.environ.get('AMENT_PREFIX_PATH', '')
+    for p in prefix.split(os.pathsep):
+        if p:
+            candidates.append(os.path.join(p, 'share', 'fwt', 'config'))
+    for c in candidates:
+        path = os.path.join(c, *parts)
+        if os.path.exists(path):
+            return path
+    return os.path.join(CONFIG_DIR, *parts)
+
+
+def resolve_named(name_or_path: str, subdir: str, kind: str) -> str:
+    """Accept either a path to a YAML file or a short name of a shipped one."""
+    if name_or_path.endswith(('.yaml', '.yml')) or os.sep in name_or_path:
+        return name_or_path
+    path = config_path(subdir, name_or_path + '.yaml')
+    if not os.path.exists(path):
+        shipped = sorted(f[:-5] for f in os.listdir(config_path(subdir)) if f.endswith('.yaml'))
+        raise ConfigError(f"unknown {kind} '{name_or_path}'; shipped {kind}s: {', '.join(shipped)} "
+                          f'(or give a path to a YAML file)')
+    return path

@@ -1,0 +1,180 @@
+"""In-process time simulation of a scenario (``fwt simulate``).
+
+Fixed-step RK4 for the plant, the controller called at its own sample time with a
+zero-order hold on its output: the run is deterministic and repeats bit for bit.
+The loop is the one of :mod:`fwt_sim.plant`; the ROS 2 node graph runs the same
+steps over topics.
+"""
+from __future__ import annotations
+
+import math
+import os
+import sys
+import tempfile
+import time as _time
+from dataclasses import dataclass
+
+import numpy as np
+
+from .model import CHANNEL_INDEX, CHANNELS
+from .oppoint import operating_point
+from .plant import Plant
+from .scenario import Scenario, build_controller, build_model_for, build_wind
+
+
+@dataclass
+class Result:
+    """Time series of every channel: data[k, i] is channel CHANNELS[i] at step k."""
+
+    data: np.ndarray
+    scenario: Scenario | None = None
+    wall_time: float = 0.0
+    stopped_early: str = ''
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.data[:, CHANNEL_INDEX[name]]
+
+    @property
+    def names(self):
+        return [c[0] for c in CHANNELS]
+
+
+def initial_state(model, controller, wind0: float, mode: str):
+    """(x0, pitch0, torque0): steady state at wind0, or at rest with the rotor at rated speed."""
+    if mode == 'steady':
+        op = operating_point(model, controller, wind0)
+        return np.array(op.state), op.blade_pitch, op.gen_torque
+    x0 = np.zeros(8)
+    x0[7] = controller.params.rated_gen_speed / model.gearbox_ratio
+    return x0, 0.0, 0.0
+
+
+def make_plant(scn: Scenario, model=None, controller=None, wind=None):
+    """Model, controller, wind and a Plant at t = 0 for a scenario; the controller is reset."""
+    model = model or build_model_for(scn)
+    controller = controller or build_controller(scn)
+    wind = wind or build_wind(scn)
+    v0 = scn.data['initial_wind'] or float(wind.speed(np.array([0.0]))[0])
+    x0, p0, t0 = initial_state(model, controller, v0, scn.data['initial'])
+    controller.reset(gen_speed=x0[7] * model.gearbox_ratio, pitch=p0, gen_torque=t0)
+    plant = Plant(model, scn.dt, scn.data['substeps'], x0, p0, t0)
+    return model, controller, wind, plant
+
+
+class Progress:
+    """Prints simulated time and real-time factor to stderr about every ``every`` seconds of wall time."""
+
+    def __init__(self, total: float, label: str = '', every: float = 1.0, stream=None):
+        self.total, self.label, self.every = total, label, every
+        self.stream = stream or sys.stderr
+        self.t_start = _time.perf_counter()
+        self.t_last = self.t_start
+
+    def update(self, sim_time: float, force: bool = False) -> None:
+        now = _time.perf_counter()
+        if not force and now - self.t_last < self.every:
+            return
+        self.t_last = now
+        wall = now - self.t_start
+        rtf = sim_time / wall if wall > 0 else math.inf
+        pct = 100.0 * sim_time / self.total if self.total else 100.0
+        self.stream.write(f'\r{self.label}t = {sim_time:8.1f} / {self.total:.0f} s ({pct:5.1f} %), '
+                          f'{rtf:7.0f}x real time')
+        if force:
+            self.stream.write('\n')
+        self.stream.flush()
+
+
+def run(scn: Scenario, progress: bool = False, model=None, controller=None, wind=None) -> Result:
+    """Simulate a scenario in one process and return every channel at every control step."""
+    from fwt_controller.baseline import Measurement
+    model, controller, wind, plant = make_plant(scn, model, controller, wind)
+    n = int(round(scn.duration / scn.dt))
+    times = plant.t0 + np.arange(n + 1) * scn.dt
+    v = np.asarray(wind.speed(times), dtype=float)
+    data = np.empty((n + 1, len(CHANNELS)))
+    prog = Progress(scn.duration, f'{scn.name}: ') if progress else None
+    t_wall = _time.perf_counter()
+    stopped = ''
+    k = 0
+    try:
+        for k in range(n + 1):
+            m = plant.measure()
+            cmd = controller.step(Measurement(m['time'], m['gen_speed'], m['pitch'],
+                                              m['nacelle_velocity']))
+            data[k] = plant.record(v[k], cmd.pitch, cmd.gen_torque)
+            if k == n:
+                break
+            plant.step(v[k], v[k + 1], cmd.pitch, cmd.gen_torque)
+            if prog is not None and k % 200 == 0:
+                prog.update(plant.time)
+    except KeyboardInterrupt:
+        stopped = f'interrupted at t = {plant.time:.2f} s'
+        data = data[:k]
+    except RuntimeError as exc:  # PlantError and friends: keep what was computed
+        stopped = str(exc)
+        data = data[:k + 1]
+    if prog is not None:
+        prog.update(plant.time, force=True)
+    return Result(data=data, scenario=scn, wall_time=_time.perf_counter() - t_wall,
+                  stopped_early=stopped)
+
+
+def write_result(result: Result, path: str) -> str:
+    """Write all channels to ``path``: CSV (header ``name[unit]``) or .npz; atomic (temp file + rename).
+
+    Values are written with 17 significant digits so that the file round-trips
+    bit for bit.
+    """
+    path = os.path.abspath(path)
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix='.tmp-', suffix=os.path.splitext(path)[1] or '.csv',
+                               dir=os.path.dirname(path))
+    os.close(fd)
+    try:
+        if path.endswith('.npz'):
+            np.savez(tmp, **{name: result.data[:, i] for i, (name, _, _) in enumerate(CHANNELS)})
+            if not tmp.endswith('.npz'):
+                tmp += '.npz'
+        else:
+            header = ','.join(f'{name}[{unit}]' for name, unit, _ in CHANNELS)
+            np.savetxt(tmp, result.data, delimiter=',', header=header, comments='', fmt='%.17g')
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    return path
+
+
+def read_result(path: str) -> dict:
+    """Read a result file back as {channel name: array}."""
+    if path.endswith('.npz'):
+        with np.load(path) as z:
+            return {k: z[k] for k in z.files}
+    with open(path, encoding='utf-8') as fh:
+        header = fh.readline().strip().split(',')
+    data = np.loadtxt(path, delimiter=',', skiprows=1, ndmin=2)
+    return {h.split('[')[0]: data[:, i] for i, h in enumerate(header)}
+
+
+def summary(result: Result) -> list[tuple[str, str, float, float, float, float]]:
+    """Rows (label, unit, mean, std, min, max) of the main channels, degrees and rpm at the edge."""
+    conv = {
+        'wind': ('wind speed', 'm/s', 1.0),
+        'rotor_speed': ('rotor speed', 'rpm', 30 / math.pi),
+        'gen_speed': ('generator speed', 'rpm', 30 / math.pi),
+        'blade_pitch': ('blade pitch', 'deg', 180 / math.pi),
+        'gen_power': ('electrical power', 'MW', 1e-6),
+        'thrust': ('thrust', 'kN', 1e-3),
+        'surge': ('platform surge', 'm', 1.0),
+        'pitch': ('platform pitch', 'deg', 180 / math.pi),
+        'tower_top': ('tower-top displacement', 'm', 1.0),
+        'tower_base_moment': ('tower-base moment', 'MN m', 1e-6),
+    }
+    rows = []
+    for key, (label, unit, f) in conv.items():
+        x = result[key] * f
+        rows.append((label, unit, float(np.mean(x)), float(np.std(x)), float(np.min(x)),
+                     float(np.max(x))))
+    return rows

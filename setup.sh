@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Create .venv (Python 3.11), install the pinned dependencies and fwt itself (editable).
+# Idempotent: a second run only checks that everything is installed.
+set -euo pipefail
+cd "$(dirname "$0")"
+PY=${PYTHON:-python3.11}
+command -v "$PY" >/dev/null 2>&1 || PY=python3
+if [ ! -x .venv/bin/python ]; then
+  "$PY" -m venv .venv
+fi
+stamp=.venv/.fwt-installed
+if [ ! -f "$stamp" ] || [ requirements.txt -nt "$stamp" ] || [ setup.py -nt "$stamp" ]; then
+  # The machine's pip configuration warns about absent local indexes; keep the log readable.
+  .venv/bin/python -m pip install --disable-pip-version-check -q -r requirements.txt 2>&1 \
+    | { grep -v '^WARNING: Location' || true; }
+  .venv/bin/python -m pip install --disable-pip-version-check -q --no-deps -e . 2>&1 \
+    | { grep -v '^WARNING: Location' || true; }
+  .venv/bin/python -c 'import fwt_sim, rclpy, rosbags, numba' # fails loudly if an install failed
+  touch "$stamp"
+fi

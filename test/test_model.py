@@ -1,0 +1,145 @@
+"""The 4-DOF nonlinear model: derivation, energy, tower, aerodynamics, free decay."""
+import math
+
+import numpy as np
+import pytest
+
+from fwt_sim.aero import interp2, read_rotor_table, rotor_loads
+from fwt_sim.model import build_model
+from fwt_sim.platform import load_platform
+from fwt_sim.schema import config_path
+
+
+def test_generated_equations_are_up_to_date():
+    """fwt_sim/_eom4.py is exactly what the symbolic derivation produces today."""
+    from fwt_sim import derive
+    with open(derive.GENERATED_PATH, encoding='utf-8') as fh:
+        assert fh.read() == derive.generate()
+
+
+def test_energy_is_conserved_without_damping_and_external_forces(turbine):
+    """With aerodynamics, Morison drag and tower damping off, T + V stays constant.
+
+    RK4 at 25 ms over 300 s of a motion with periods of 2-120 s: the truncation error
+    of the energy is of order (ωh)^4 per period; 1e-6 of the mechanical energy is
+    far above that and far below any modelling error (a missing Coriolis term would
+    show up at the 1e-2 level).
+    """
+    m = build_model(turbine, load_platform('spar1', turbine),
+                    {'drag_coefficient': 0.0, 'tower_damping': 0.0, 'air_density': 0.0})
+    x = np.zeros(8)
+    x[:4] = [3.0, 0.06, 0.4, 0.0]
+    x[4:] = [0.2, 0.01, 0.3, 1.2]
+    ground = sum(m.energy(np.zeros(8)))  # static equilibrium is within mm of q = 0
+    e0 = sum(m.energy(x)) - ground
+    energies = []
+    for _ in range(6000):
+        x = m.advance(x, 0.05, 2, 0.0, 0.0, 0.0, 0.0)
+        energies.append(sum(m.energy(x)) - ground)
+    drift = max(abs(e - e0) for e in energies)
+    assert e0 > 1e7
+    assert drift / e0 < 1e-6
+
+
+def test_mass_matrix_symmetric_positive_definite(models):
+    for m in models.values():
+        for q in ([0, 0, 0, 0], [5.0, 0.1, 0.5, 1.0], [-3.0, -0.2, -1.0, 4.0]):
+            M = m.mass_matrix(q)
+            assert np.allclose(M, M.T, rtol=0, atol=1e-6 * abs(M).max())
+            assert np.all(np.linalg.eigvalsh(M) > 0)
+
+
+def test_tower_equivalent_properties(turbine):
+    """Section integrals against model_data.md §2.2 and the onshore frequency of the paper."""
+    tw = turbine.tower
+    # [ED-sum] tower mass 249,718 kg; our integral of the RAFT geometry, 0.1 %.
+    assert tw.mass == pytest.approx(249718.0, rel=1e-3)
+    # model_data §2.2: CM 43.35 m above SWL (derived), 0.1 %.
+    assert tw.base_z + tw.cm_from_base == pytest.approx(43.35, rel=1e-3)
+    # model_data §4: OC3 static tip stiffness 1/∫(L−z)²/EI dz = 2.414e6 N/m (from the BMI EI);
+    # our EI from the RAFT geometry matches the BMI EI to 0.5 %, hence 1 % here.
+    assert tw.tip_stiffness == pytest.approx(2.414e6, rel=0.01)
+
+
+def test_tower_fixed_base_frequency_near_paper(models):
+    """Paper: ω_tower,onshore ≈ 2.3 rad/s. The equivalent model (rigid-body tower mass,
+    RNA, gravity) gives its fixed-base frequency; 5 % covers the paper's two digits and the
+    modal-mass approximation."""
+    assert models['spar1'].tower_fixed_base_omega == pytest.approx(2.3, rel=0.05)
+
+
+def test_rotor_table_and_loads():
+    tab = read_rotor_table(config_path('rotor', 'Cp_Ct_Cq.NREL5MW.txt'))
+    assert tab.cp.shape == (26, 36) and tab.ct.shape == (26, 36)
+    # model_data §3: Cp_max = 0.4659 at λ = 7.5, θ = 0 in [ROSCO-Cp22] (the file has 6 digits).
+    cp, lam, th = tab.cp_max()
+    assert cp == pytest.approx(0.4659, abs=1e-4) and lam == 7.5 and th == 0.0
+    # Grid points are reproduced exactly; a mid-cell value is the bilinear average.
+    i, j = 11, 5  # λ = 7.5, θ = 0
+    assert interp2(tab.tsr, tab.pitch, tab.cp, tab.tsr[i], tab.pitch[j]) == tab.cp[i, j]
+    mid = interp2(tab.tsr, tab.pitch, tab.cp, 0.5 * (tab.tsr[i] + tab.tsr[i + 1]),
+                  0.5 * (tab.pitch[j] + tab.pitch[j + 1]))
+    assert mid == pytest.approx(tab.cp[i:i + 2, j:j + 2].mean(), rel=1e-14)
+    # Eq. 11-12 by hand at v = 11.4 m/s, Ω = 12.1 rpm, θ = 0.
+    v, om, R, rho = 11.4, 12.1 * math.pi / 30, 63.0, 1.225
+    F, M, P, lam, cp, ct = rotor_loads(v, om, 0.0, R, rho, tab.tsr, tab.pitch, tab.cp, tab.ct)
+    cp_h, ct_h = tab.coefficients(om * R / v, 0.0)
+    area = math.pi * R**2
+    assert F == pytest.approx(0.5 * rho * area * v**2 * ct_h, rel=1e-14)
+    assert M == pytest.approx(0.5 * rho * area * v**3 * cp_h / om, rel=1e-14)
+
+
+def _decay_period(model, idx, amplitude, duration):
+    """Period of the free decay of coordinate idx from its still-water equilibrium, s."""
+    x = np.zeros(8)
+    for _ in range(4000):  # 200 s of settling into the still-water equilibrium
+        x = model.advance(x, 0.05, 2, 0.0, 0.0, 0.0, 0.0)
+    x_eq = x.copy()
+    x[idx] += amplitude
+    ys = []
+    for _ in range(int(duration / 0.05)):
+        x = model.advance(x, 0.05, 2, 0.0, 0.0, 0.0, 0.0)
+        ys.append(x[idx] - x_eq[idx])
+    ys = np.array(ys)
+    t = 0.05 * np.arange(1, len(ys) + 1)
+    s = np.sign(ys)
+    k = np.nonzero(s[1:] != s[:-1])[0]
+    # Linear interpolation of the zero crossings.
+    zc = t[k] - ys[k] * (t[k + 1] - t[k]) / (ys[k + 1] - ys[k])
+    return 2.0 * float(np.mean(np.diff(zc[:7])))
+
+
+@pytest.mark.parametrize('name', ['spar1', 'spar2', 'spar3', 'oc3_hywind'])
+def test_free_decay_periods_match_hydrostatic_and_mooring_estimates(turbine, name, capsys):
+    """Surge: T = 2π√((m + A11)/c11). Pitch: T = 2π√((I + A55)/C55) about the point the
+    mooring leaves free (the system CM for the paper's spars, where c11 acts), with C55 of
+    eq. 1 plus the mooring moment about that point.
+
+    The one-DOF estimates ignore the surge-pitch inertia coupling and the tower; 4 %
+    is the size of those couplings here (the coupled eigenvalues differ from the
+    estimates by 0.5-3 %). Morison drag damps the motion but shifts the period by
+    less than 0.1 % at these amplitudes.
+    """
+    from fwt_sim.hydrostatics import combine, restoring_c55, turbine_parts
+    p = load_platform(name, turbine)
+    m = build_model(turbine, p, {'air_density': 0.0})
+    parts = list(p.parts) + turbine_parts(turbine)
+    mass, zg, i_cm = combine(parts)
+    env = turbine.env
+    c55 = restoring_c55(p.volume, p.cb_z, p.waterplane_inertia, parts, env['gravity'],
+                        env['water_density'])
+    c55 += p.mooring_pretension * (-p.fairlead_z)  # downward pretension below MSL restores
+    a11, a15, a55 = p.added_mass
+    zm = m.param('z_m')
+    # Pitch about the mooring point zm: inertia and mooring leverage moved there.
+    i_zm = i_cm + mass * (zg - zm)**2 + a55 - 2 * zm * a15 + zm**2 * a11
+    c_zm = c55 + mass * env['gravity'] * 0.0  # the couple is point-independent (B = W + F_v)
+    T_surge = 2 * math.pi * math.sqrt((mass + a11) / p.mooring_stiffness)
+    T_pitch = 2 * math.pi * math.sqrt(i_zm / c_zm)
+    ts = _decay_period(m, 0, 4.0, 900.0)
+    tp = _decay_period(m, 1, 0.04, 300.0)
+    with capsys.disabled():
+        print(f'\n  {name}: surge decay {ts:.1f} s (estimate {T_surge:.1f} s), '
+              f'pitch decay {tp:.2f} s (estimate {T_pitch:.2f} s)')
+    assert ts == pytest.approx(T_surge, rel=0.04)
+    assert tp == pytest.approx(T_pitch, rel=0.04)

@@ -1,0 +1,95 @@
+"""In-process simulation: steady state, step response, reproducibility, output files."""
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from fwt_sim.scenario import load_scenario
+from fwt_sim.simulate import read_result, run, write_result
+
+RATED_ROTOR = 122.9096 / 97.0  # rad/s, PC_RefSpd / N
+
+
+def _scenario(tmp_path, body, name='s.yaml'):
+    p = tmp_path / name
+    p.write_text(body)
+    return load_scenario(str(p))
+
+
+def test_steady_state_is_an_equilibrium_of_the_simulation(tmp_path):
+    """Started in the operating point at constant wind, nothing moves.
+
+    The steady state is solved to ~1e-10 relative; in 60 s an error that small grows to
+    at most ~1e-7 rad/s through the lightly damped modes.
+    """
+    scn = _scenario(tmp_path, 'platform: spar1\nwind: {type: constant, speed: 16.0}\n'
+                              'duration: 60.0\n')
+    r = run(scn)
+    for ch, tol in (('rotor_speed', 1e-7), ('pitch', 1e-8), ('surge', 1e-6), ('tower_top', 1e-7),
+                    ('blade_pitch', 1e-8)):
+        assert np.ptp(r[ch]) < tol, ch
+    assert r['gen_power'][-1] == pytest.approx(5e6, rel=1e-4)
+
+
+def test_small_wind_step_settles_back_to_rated_speed(tmp_path):
+    """A +1 m/s step at 20 s: the PI integrator brings the rotor back to rated speed.
+
+    The lightly damped platform mode (paper: negative-damping problem) keeps a decaying
+    oscillation; after 900 s its amplitude in rotor speed is below 0.5 % of rated and the
+    mean over the last 100 s equals rated to 0.1 % (integral action: zero steady error).
+    """
+    scn = _scenario(tmp_path, 'platform: spar1\nwind: {type: step, speed: 16.0, step: 1.0, '
+                              'time: 20.0}\nduration: 900.0\n')
+    r = run(scn)
+    w = r['rotor_speed']
+    t = r['time']
+    late = t > 800.0
+    assert np.max(w) > 1.02 * RATED_ROTOR                      # the step did excite the rotor
+    assert np.mean(w[late]) == pytest.approx(RATED_ROTOR, rel=1e-3)
+    assert np.max(np.abs(w[late] - RATED_ROTOR)) < 5e-3 * RATED_ROTOR
+    assert np.max(np.abs(w[late] - RATED_ROTOR)) < 0.25 * np.max(np.abs(w - RATED_ROTOR))
+
+
+def test_runs_repeat_bit_for_bit_and_files_round_trip(tmp_path):
+    body = ('platform: spar2\nwind: {type: ramp, start_speed: 14, end_speed: 18, start_time: 5,'
+            ' end_time: 40}\nduration: 50.0\n')
+    a = run(_scenario(tmp_path, body, 'a.yaml'))
+    b = run(_scenario(tmp_path, body, 'b.yaml'))
+    assert np.array_equal(a.data, b.data)
+    csv = write_result(a, str(tmp_path / 'out' / 'a.csv'))
+    npz = write_result(a, str(tmp_path / 'out' / 'a.npz'))
+    for path in (csv, npz):
+        back = read_result(path)
+        for i, name in enumerate(a.names):
+            assert np.array_equal(back[name], a.data[:, i]), (path, name)
+    import pandas as pd
+    df = pd.read_csv(csv)
+    assert list(df.columns)[:3] == ['time[s]', 'wind[m/s]', 'surge[m]']
+    assert np.array_equal(df['rotor_speed[rad/s]'].to_numpy(), a['rotor_speed'])
+    arr = np.genfromtxt(csv, delimiter=',', names=True)
+    assert np.array_equal(arr['thrustN'], a['thrust'])
+
+
+def test_integration_step_is_converged(tmp_path):
+    """RK4 at 25 ms (2 substeps) against 6.25 ms (8 substeps): the 4th-order error is
+    (1/4)^4 smaller in the fine run, so their difference is the coarse run's error;
+    require < 1e-5 of rated rotor speed and < 1e-4 m of tower-top motion."""
+    body = 'platform: spar1\nwind: {type: step, speed: 16.0, step: 2.0, time: 5}\nduration: 60\n'
+    coarse = run(_scenario(tmp_path, body + 'substeps: 2\n', 'c.yaml'))
+    fine = run(_scenario(tmp_path, body + 'substeps: 8\n', 'f.yaml'))
+    assert np.max(np.abs(coarse['rotor_speed'] - fine['rotor_speed'])) < 1e-5 * RATED_ROTOR
+    assert np.max(np.abs(coarse['tower_top'] - fine['tower_top'])) < 1e-4
+
+
+def test_cli_simulate_default_scenario(tmp_path):
+    out = tmp_path / 'run.csv'
+    r = subprocess.run([sys.executable, '-m', 'fwt_sim.cli', 'simulate', '--duration', '30',
+                        '--output', str(out), '--quiet'], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert 'rotor speed' in r.stdout and 'real time' in r.stdout
+    assert out.exists() and (tmp_path / 'run.png').stat().st_size > 10_000
+    data = read_result(str(out))
+    assert data['time'][-1] == pytest.approx(30.0, abs=1e-9)
