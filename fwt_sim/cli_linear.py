@@ -1,0 +1,226 @@
+"""``fwt linearize`` and ``fwt stability``: the paper's linear controller-design stage."""
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+
+from .schema import ConfigError
+
+PAPER = {  # Table 2 and text of Sandner et al. 2014
+    'surge_omega': 0.045, 'tower_omega': 2.9,
+    'combi': {'spar1': (0.19, 0.108), 'spar2': (0.21, 0.094), 'spar3': (0.23, 0.087)},
+}
+
+
+def _setup(platform, wind, controller='nrel5mw_oc3'):
+    from fwt_controller.baseline import BaselineController, load_controller_params
+    from .linear import linearize
+    from .model import build_model
+    from .platform import load_platform
+    from .schema import resolve_named
+    from .turbine import load_turbine
+    turbine = load_turbine('nrel5mw')
+    model = build_model(turbine, load_platform(platform, turbine))
+    ctl = BaselineController(load_controller_params(resolve_named(controller, 'controller',
+                                                                  'controller')))
+    return model, ctl, linearize(model, ctl, wind)
+
+
+def linear_report(platform: str, wind: float) -> dict:
+    """Modes, wind→x_t,isys poles and zeros, and the RHP zero of one platform."""
+    import control
+    from .linear import name_modes
+    model, ctl, lin = _setup(platform, wind)
+    g = lin.ss(['wind'], ['tower_top_abs'])
+    zeros = control.zeros(g)
+    poles = control.poles(g)
+    # The loop the PI closes: blade pitch -> rotor speed. Its zeros are the open-loop zeros of
+    # Fig. 6; the pair in the right half plane near the combi mode is the floating-turbine problem.
+    loop_zeros = control.zeros(lin.ss(['blade_pitch'], ['rotor_speed']))
+    modes = [dict(name=m.name, eigenvalue=[m.eigenvalue.real, m.eigenvalue.imag],
+                  omega=m.omega, zeta=m.zeta) for m in name_modes(lin.A)]
+    N = lin.gearbox_ratio
+    J = model.param('J_r')
+    dP_dtheta = lin.op.rotor_speed * J * lin.B[6, 1]
+    return dict(platform=platform, wind=wind, pitch0=lin.op.blade_pitch,
+                modes=modes,
+                poles=[[p.real, p.imag] for p in poles],
+                zeros=[[z.real, z.imag] for z in zeros if abs(z) < 1e3],
+                loop_zeros=[[z.real, z.imag] for z in loop_zeros if abs(z) < 1e3],
+                rhp_zeros=[[z.real, z.imag] for z in loop_zeros if z.real > 1e-9 and abs(z) < 1e3],
+                dP_dtheta=dP_dtheta, gearbox_ratio=N,
+                A=lin.A.tolist(), B=lin.B.tolist(), C=lin.C.tolist(), D=lin.D.tolist())
+
+
+def cmd_linearize(args) -> int:
+    from .freqplot import bode_wind_to_tower_top
+    reports = [linear_report(p, args.wind) for p in args.platforms]
+    systems = []
+    for p in args.platforms:
+        _, _, lin = _setup(p, args.wind)
+        systems.append((p, lin.ss(['wind'], ['tower_top_abs'])))
+    png = bode_wind_to_tower_top(systems, args.plot)
+    if args.json:
+        print(json.dumps({'reports': reports, 'plot': png}, indent=1))
+        return 0
+    for r in reports:
+        print(f"{r['platform']} at {r['wind']:g} m/s (blade pitch {math.degrees(r['pitch0']):.2f} deg): "
+              'open-loop modes')
+        print(f"  {'mode':8s} {'omega [rad/s]':>14} {'zeta [-]':>9} {'paper omega':>12} {'paper zeta':>11}")
+        for m in r['modes']:
+            ref_w, ref_z = '', ''
+            if m['name'] == 'surge':
+                ref_w = f"{PAPER['surge_omega']:.3f}"
+            elif m['name'] == 'tower':
+                ref_w = f"{PAPER['tower_omega']:.2f}"
+            elif m['name'] == 'combi' and r['platform'] in PAPER['combi']:
+                ref_w, ref_z = (f'{v:.3f}' for v in PAPER['combi'][r['platform']])
+            print(f"  {m['name']:8s} {m['omega']:14.4f} {m['zeta']:9.4f} {ref_w:>12} {ref_z:>11}")
+        z = ', '.join(f'{a:+.4f}{b:+.4f}j' for a, b in r['zeros'])
+        print(f'  zeros of G(v -> x_t,isys): {z}')
+        z = ', '.join(f'{a:+.4f}{b:+.4f}j' for a, b in r['loop_zeros'])
+        print(f'  zeros of G(theta -> rotor speed), the loop the PI closes: {z}')
+        rhp = ', '.join(f'{a:+.4f}{b:+.4f}j' for a, b in r['rhp_zeros'])
+        print(f"  right-half-plane zeros of that loop: {rhp or 'none'} (the thrust falls as the "
+              'blades pitch to feather: with the speed held, dF_a/dv < 0 above rated)')
+        print(f"  dP/dtheta = {r['dP_dtheta'] / 1e6:.2f} MW/rad")
+    if args.schedule_table:
+        from fwt_controller.gains import pole_placement_gains
+        from .linear import implied_schedule
+        model, ctl, lin = _setup(args.platforms[0], args.wind)
+        rows, dp0, tk = implied_schedule(model, ctl)
+        J, om, N = model.param('J_r'), ctl.params.rated_gen_speed / 97.0, lin.gearbox_ratio
+        print('Gain schedule implied by the rotor table (bandwidth view, zeta = 0.7):')
+        print(f"  {'wind':>5} {'theta0 [deg]':>12} {'dP/dtheta [MW/rad]':>19} {'KP(0.6) [s]':>12} "
+              f"{'KP(0.2) [s]':>12}")
+        for v, th, dp in rows:
+            k6 = pole_placement_gains(0.6, 0.7, dp, J, om, N)[0]
+            k2 = pole_placement_gains(0.2, 0.7, dp, J, om, N)[0]
+            print(f'  {v:5.1f} {math.degrees(th):12.2f} {dp / 1e6:19.2f} {k6:12.6f} {k2:12.6f}')
+        print(f'  fit over theta0 >= 5 deg: dP/dtheta = {dp0 / 1e6:.2f} MW/rad + '
+              f'{dp0 / tk / 1e6:.2f} MW/rad^2 * theta  (DISCON basis: -25.52 MW/rad at 0, theta_K 6.30 deg)')
+        if dp0 < 0:
+            g6 = pole_placement_gains(0.6, 0.7, dp0, J, om, N)
+            print(f'  theta_K = {math.degrees(tk):.2f} deg; table-implied KP, KI at omega = 0.6 rad/s: '
+                  f'{g6[0]:.6f} s, {g6[1]:.6f} (DISCON: 0.018827, 0.008069)')
+        else:
+            print('  the line passes through ~0 at theta = 0: this table implies a schedule close to '
+                  '1/theta (theta_K -> 0), not 1/(1 + theta/6.3 deg); see docs/model.md')
+    print(f'Bode plot: {png}')
+    return 0
+
+
+def stability_report(platform: str, wind: float, Ti_values, kp_values, Ti_pz: float,
+                     schedule: str):
+    from .linear import closed_loop, combi_pole, mode, name_modes, stability_boundary
+    model, ctl, lin = _setup(platform, wind)
+    tk = ctl.params.gain_corner_pitch
+    boundary = stability_boundary(lin, Ti_values, tk, schedule=schedule)
+    pz = {}
+    for kp in kp_values:
+        A, _, _ = closed_loop(lin, kp, Ti_pz, tk, schedule)
+        pz[float(kp)] = np.linalg.eigvals(A)
+    curves = []
+    for Ti in Ti_values:
+        curves.append((Ti, [combi_pole(lin, kp, Ti, tk, schedule) for kp in kp_values]))
+    ol = mode(lin.A, 'combi')
+    return lin, boundary, pz, curves, ol, tk
+
+
+def cmd_stability(args) -> int:
+    import control
+    from .freqplot import boundary_plot, combi_poles, pole_zero_map
+    from .linear import closed_loop, name_modes
+    Ti_values = np.arange(args.ti_min, args.ti_max + 1e-9, args.ti_step)
+    kp_values = np.linspace(args.kp_min, args.kp_max, args.kp_count)
+    out = {'wind': args.wind, 'schedule': args.schedule, 'platforms': {}}
+    boundaries = []
+    plots = []
+    for p in args.platforms:
+        lin, boundary, pz, curves, ol, tk = stability_report(p, args.wind, Ti_values, kp_values,
+                                                             args.ti_pz, args.schedule)
+        zeros = control.zeros(lin.ss(['blade_pitch'], ['rotor_speed']))
+        stem = f'{args.plot_dir}/{p}'
+        plots.append(pole_zero_map(pz, zeros, f'{stem}_pzmap.png',  # zeros of the PI loop
+                                   f'{p}: closed-loop poles, $k_p$ = {kp_values[0]:g}...'
+                                   f'{kp_values[-1]:g} s, $T_i$ = {args.ti_pz:g} s (Fig. 6)'))
+        plots.append(combi_poles(curves, f'{stem}_combi.png',
+                                 f'{p}: combi pole over $k_p$ for each $T_i$ (Fig. 7)'))
+        boundaries.append((p, boundary))
+        # Table 2: closed-loop drivetrain (real or complex) poles for the chosen gains.
+        A, _, _ = closed_loop(lin, args.kp, args.ti, tk, args.schedule)
+        cl = name_modes(A)
+        out['platforms'][p] = dict(
+            open_loop_combi=dict(omega=ol.omega, zeta=ol.zeta),
+            boundary=[dict(Ti=a, kp=b) for a, b in boundary],
+            closed_loop_modes=[dict(name=m.name, omega=m.omega, zeta=m.zeta,
+                                    eigenvalue=[m.eigenvalue.real, m.eigenvalue.imag]) for m in cl])
+    plots.append(boundary_plot(boundaries, f'{args.plot_dir}/stability_boundary.png',
+                               (args.kp, args.ti)))
+    out['plots'] = plots
+    if args.json:
+        print(json.dumps(out, indent=1))
+        return 0
+    print(f'Stability boundary of the combi mode at {args.wind:g} m/s '
+          f'(gain schedule: {args.schedule}); k_p [s] on the imaginary axis:')
+    print(f"  {'Ti [s]':>7} " + ' '.join(f'{p:>11}' for p in args.platforms))
+    for i, Ti in enumerate(Ti_values):
+        row = ' '.join(f"{out['platforms'][p]['boundary'][i]['kp']:11.5f}" for p in args.platforms)
+        print(f'  {Ti:7.1f} {row}')
+    print(f'Closed loop with k_p = {args.kp:g} s, T_i = {args.ti:g} s (Table 2 view):')
+    for p in args.platforms:
+        d = out['platforms'][p]
+        ol = d['open_loop_combi']
+        cl = ', '.join(f"{m['name']} {m['omega']:.3f} rad/s zeta {m['zeta']:.3f}"
+                       for m in d['closed_loop_modes'] if m['name'] in ('combi', 'rotor', 'real'))
+        print(f"  {p}: open-loop combi {ol['omega']:.3f} rad/s zeta {ol['zeta']:.3f} | closed loop: {cl}")
+    for png in plots:
+        print(f'plot: {png}')
+    return 0
+
+
+def _float(lo, hi, unit):
+    from .cli import _positive_float
+    return _positive_float(lo, hi, unit)
+
+
+def register(sub) -> None:
+    s = sub.add_parser('linearize', help='linearized open-loop model: modes, poles/zeros, Bode (Fig. 4)',
+                       description='Linearize the nonlinear model about its steady state (eq. 8-13); '
+                       'print the named modes beside the paper\'s values, the poles and zeros of '
+                       'wind -> absolute tower-top displacement, and write the Bode plot.')
+    s.add_argument('--platforms', nargs='+', default=['spar1', 'spar2', 'spar3'],
+                   help='platform names or YAMLs (default: the three spars of Table 1)')
+    s.add_argument('--wind', type=_float(12.0, 25.0, 'm/s (above rated)'), default=16.0,
+                   help='wind speed of the operating point, m/s (default %(default)s)')
+    s.add_argument('--plot', default='out/bode_wind_tower_top.png', help='Bode PNG path')
+    s.add_argument('--json', action='store_true', help='JSON output incl. A, B, C, D (SI)')
+    s.add_argument('--schedule-table', action='store_true',
+                   help='also print the gain schedule the rotor table implies (12-25 m/s)')
+    s.set_defaults(func=cmd_linearize)
+
+    s = sub.add_parser('stability', help='PI closed loop: pole-zero maps and stability boundary (Fig. 6, 7)',
+                       description='Close the loop with the gain-scheduled PI (eq. 14); pole-zero map '
+                       'over k_p, combi-mode pole paths over k_p for several T_i, and the (k_p, T_i) '
+                       'stability boundary by root finding.')
+    s.add_argument('--platforms', nargs='+', default=['spar1', 'spar2', 'spar3'])
+    s.add_argument('--wind', type=_float(12.0, 25.0, 'm/s (above rated)'), default=16.0)
+    s.add_argument('--ti-min', type=_float(1.0, 1000.0, 's'), default=15.0, help='smallest T_i, s')
+    s.add_argument('--ti-max', type=_float(1.0, 1000.0, 's'), default=115.0, help='largest T_i, s')
+    s.add_argument('--ti-step', type=_float(0.1, 1000.0, 's'), default=10.0, help='T_i step, s')
+    s.add_argument('--kp-min', type=_float(1e-5, 1.0, 's'), default=0.004, help='smallest k_p, s')
+    s.add_argument('--kp-max', type=_float(1e-5, 1.0, 's'), default=0.05, help='largest k_p, s')
+    s.add_argument('--kp-count', type=int, default=24, help='number of k_p values')
+    s.add_argument('--ti-pz', type=_float(1.0, 1000.0, 's'), default=10.0,
+                   help='T_i of the pole-zero map, s (paper Fig. 6: 10 s)')
+    s.add_argument('--kp', type=_float(1e-5, 1.0, 's'), default=0.006275604,
+                   help='k_p for the closed-loop table, s (default: OC3)')
+    s.add_argument('--ti', type=_float(0.1, 1000.0, 's'), default=7.0,
+                   help='T_i for the closed-loop table, s (default: OC3)')
+    s.add_argument('--schedule', choices=('paper', 'discon'), default='paper',
+                   help="gain-schedule factor: eq. 14 f_gain (paper) or DISCON's effective one")
+    s.add_argument('--plot-dir', default='out', help='directory of the PNG plots')
+    s.add_argument('--json', action='store_true')
+    s.set_defaults(func=cmd_stability)

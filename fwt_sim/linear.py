@@ -1,0 +1,290 @@
+"""Linearized model and closed-loop analysis (paper eq. 8-14, Fig. 4, 6, 7, Table 2).
+
+The nonlinear model is linearized about its steady state at wind v0 (eq. 8-9):
+x = x0 + Δx, u = u0 + Δu with inputs u = [v, θ, T_g] (wind, blade pitch, generator
+torque).  The rotor azimuth φ is cyclic (nothing depends on it), so the linear state
+is the 7-vector of eq. 13,
+
+    Δx = [Δx_p, Δβ_p, Δx_t, Δẋ_p, Δβ̇_p, Δẋ_t, Δφ̇],
+
+and Δẋ = A Δx + B Δu (eq. 10), Δy = C Δx + D Δu with outputs
+y = [x_t,isys (absolute tower-top displacement, eq. 13), φ̇, β_p, M_yT (tower-base moment)].
+
+A, B, C and D are central differences of the nonlinear right-hand side and outputs
+(the full nonlinear model: structure, Morison drag, mooring and the aerodynamics
+through the bilinear Cp/Ct interpolant).  Because the interpolant is piecewise
+bilinear, a central difference with a step inside one table cell *is* the exact
+derivative of the interpolant; the aerodynamic partials ∂c/∂λ and ∂c/∂θ of
+eq. 11-12 are also given separately (:func:`aero_partials`), both ways.
+
+Closed loop (eq. 14): the PI pitch controller acts on the generator-speed error,
+
+    Δθ = g_s (k_p N Δφ̇ + k_p/T_i ψ),   ψ̇ = N Δφ̇,
+
+with the gain-schedule factor g_s = f_gain(θ0) = 1/(1 + θ0/θ_K) of eq. 14 (``schedule
+= 'paper'``).  DISCON multiplies the stored integral by the *current* GK, which adds
+∂GK/∂θ·θ0/GK to the loop and reduces the small-signal factor to 1/(1 + 2θ0/θ_K)
+(``schedule = 'discon'``, what the nonlinear simulation does).  The generator-speed
+filter is left out as in the paper (Fig. 5); the generator torque is constant above
+rated (OC3 variant).
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .model import CHANNEL_INDEX, Model
+from .oppoint import OperatingPoint, operating_point
+
+STATE_NAMES = ('surge', 'pitch', 'tower_top', 'surge_velocity', 'pitch_velocity',
+               'tower_top_velocity', 'rotor_speed')
+INPUT_NAMES = ('wind', 'blade_pitch', 'gen_torque')
+OUTPUT_NAMES = ('tower_top_abs', 'rotor_speed', 'pitch', 'tower_base_moment')
+_FULL = [0, 1, 2, 4, 5, 6, 7]          # indices of the 7 linear states in the 8-state model
+_STEPS_X = np.array([1e-3, 1e-5, 1e-4, 1e-4, 1e-6, 1e-5, 1e-5])
+_STEPS_U = np.array([1e-3, 1e-5, 1.0])
+
+
+@dataclass
+class LinearModel:
+    """Δẋ = A Δx + B Δu, Δy = C Δx + D Δu about an operating point (SI)."""
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    op: OperatingPoint
+    gearbox_ratio: float
+    platform: str
+
+    def ss(self, inputs=None, outputs=None):
+        """A python-control StateSpace, optionally restricted to some inputs/outputs (names)."""
+        import control
+        iu = [INPUT_NAMES.index(n) for n in (inputs or INPUT_NAMES)]
+        iy = [OUTPUT_NAMES.index(n) for n in (outputs or OUTPUT_NAMES)]
+        return control.ss(self.A, self.B[:, iu], self.C[iy], self.D[np.ix_(iy, iu)])
+
+
+def linearize(model: Model, controller, wind: float, op: OperatingPoint | None = None) -> LinearModel:
+    """Linearize ``model`` about its steady state at ``wind`` (central differences)."""
+    op = op or operating_point(model, controller, wind)
+    x0 = np.array(op.state)
+    u0 = np.array([wind, op.blade_pitch, op.gen_torque])
+
+    def f(x7, u):
+        x = x0.copy()
+        x[_FULL] = x7
+        d = model.derivatives(x, u[0], u[1], u[2])
+        return d[_FULL]
+
+    def y(x7, u):
+        x = x0.copy()
+        x[_FULL] = x7
+        o = model.outputs(0.0, x, u[0], u[1], u[2])
+        return np.array([o[CHANNEL_INDEX[n]] for n in OUTPUT_NAMES])
+
+    x7 = x0[_FULL]
+    A = np.empty((7, 7))
+    C = np.empty((4, 7))
+    for j, h in enumerate(_STEPS_X):
+        e = np.zeros(7)
+        e[j] = h
+        A[:, j] = (f(x7 + e, u0) - f(x7 - e, u0)) / (2 * h)
+        C[:, j] = (y(x7 + e, u0) - y(x7 - e, u0)) / (2 * h)
+    B = np.empty((7, 3))
+    D = np.empty((4, 3))
+    for j, h in enumerate(_STEPS_U):
+        e = np.zeros(3)
+        e[j] = h
+        B[:, j] = (f(x7, u0 + e) - f(x7, u0 - e)) / (2 * h)
+        D[:, j] = (y(x7, u0 + e) - y(x7, u0 - e)) / (2 * h)
+    return LinearModel(A, B, C, D, op, model.gearbox_ratio, model.platform.name)
+
+
+def aero_partials(table, tsr: float, pitch: float, h_tsr: float = 1e-4, h_pitch: float = 1e-6,
+                  method: str = 'central'):
+    """∂c_P/∂λ, ∂c_P/∂θ, ∂c_T/∂λ, ∂c_T/∂θ at (λ, θ) (θ and ∂/∂θ in rad).
+
+    method 'central': central differences of the interpolant (the paper's scheme);
+    'exact': the derivative of the bilinear interpolant inside its cell.
+    """
+    if method == 'central':
+        out = []
+        for tab in (table.cp, table.ct):
+            from .aero import interp2
+            dl = (interp2(table.tsr, table.pitch, tab, tsr + h_tsr, pitch)
+                  - interp2(table.tsr, table.pitch, tab, tsr - h_tsr, pitch)) / (2 * h_tsr)
+            dt = (interp2(table.tsr, table.pitch, tab, tsr, pitch + h_pitch)
+                  - interp2(table.tsr, table.pitch, tab, tsr, pitch - h_pitch)) / (2 * h_pitch)
+            out += [dl, dt]
+        return tuple(out)
+    i = int(np.clip(np.searchsorted(table.tsr, tsr) - 1, 0, len(table.tsr) - 2))
+    j = int(np.clip(np.searchsorted(table.pitch, pitch) - 1, 0, len(table.pitch) - 2))
+    x0, x1 = table.tsr[i], table.tsr[i + 1]
+    y0, y1 = table.pitch[j], table.pitch[j + 1]
+    wx = (tsr - x0) / (x1 - x0)
+    wy = (pitch - y0) / (y1 - y0)
+    out = []
+    for tab in (table.cp, table.ct):
+        f00, f01, f10, f11 = tab[i, j], tab[i, j + 1], tab[i + 1, j], tab[i + 1, j + 1]
+        dl = ((1 - wy) * (f10 - f00) + wy * (f11 - f01)) / (x1 - x0)
+        dt = ((1 - wx) * (f01 - f00) + wx * (f11 - f10)) / (y1 - y0)
+        out += [dl, dt]
+    return tuple(out)
+
+
+def schedule_factor(pitch0: float, theta_k: float, schedule: str = 'paper') -> float:
+    """Small-signal gain-schedule factor: eq. 14 f_gain, or DISCON's effective value."""
+    if schedule == 'paper':
+        return 1.0 / (1.0 + pitch0 / theta_k)
+    if schedule == 'discon':
+        return 1.0 / (1.0 + 2.0 * pitch0 / theta_k)
+    raise ValueError(f"schedule must be 'paper' or 'discon', got {schedule!r}")
+
+
+def closed_loop(lin: LinearModel, kp: float, Ti: float, theta_k: float,
+                schedule: str = 'paper'):
+    """(A_cl, B_cl_wind, C_cl) of the PI closed loop (eq. 14) with state [Δx, ψ]."""
+    N = lin.gearbox_ratio
+    g = schedule_factor(lin.op.blade_pitch, theta_k, schedule)
+    K = np.zeros(8)
+    K[6] = g * kp * N            # on Δφ̇
+    K[7] = g * kp / Ti           # on ψ, the integral of the generator-speed error
+    A = np.zeros((8, 8))
+    A[:7, :7] = lin.A
+    A[:7, :] += np.outer(lin.B[:, 1], K)
+    A[7, 6] = N
+    B = np.zeros((8, 1))
+    B[:7, 0] = lin.B[:, 0]
+    C = np.zeros((lin.C.shape[0], 8))
+    C[:, :7] = lin.C
+    C[:, :] += np.outer(lin.D[:, 1], K)
+    return A, B, C
+
+
+@dataclass(frozen=True)
+class Mode:
+    """A named eigenmode: eigenvalue (rad/s), natural frequency (rad/s), damping ratio."""
+
+    name: str
+    eigenvalue: complex
+    omega: float
+    zeta: float
+
+
+def _participation(vec, lin_states: int = 7):
+    """Share of each coordinate (surge, pitch, tower, rotor, integrator) in an eigenvector.
+
+    Position and velocity parts are combined; each coordinate is scaled by a
+    typical amplitude (m, rad, m, rad/s) so that the shares are comparable.
+    """
+    v = np.abs(vec)
+    scale = np.array([10.0, 0.05, 0.3, 0.1])
+    s = np.array([max(v[0], v[3] / max(abs(1e-9), 1.0)) / scale[0],
+                  max(v[1], v[4]) / scale[1], max(v[2], v[5]) / scale[2], v[6] / scale[3]])
+    return s / s.sum()
+
+
+def name_modes(A: np.ndarray) -> list[Mode]:
+    """Eigenvalues of A with names: surge, combi (platform pitch/tower/rotor), tower, rotor, integrator.
+
+    One name per oscillatory pair (the member with positive imaginary part is listed);
+    real eigenvalues are named by their dominant coordinate.
+    """
+    w, V = np.linalg.eig(A)
+    modes = []
+    used = set()
+    osc = [(i, w[i]) for i in range(len(w)) if w[i].imag > 1e-9]
+    real = [(i, w[i]) for i in range(len(w)) if abs(w[i].imag) <= 1e-9]
+    # Oscillatory modes: the highest is the tower; of the others, the lowest is surge,
+    # the remaining one the combined platform-pitch mode.
+    osc.sort(key=lambda t: abs(t[1]))
+    names = {}
+    if osc:
+        names[osc[-1][0]] = 'tower'
+        if len(osc) >= 2:
+            names[osc[0][0]] = 'surge'
+        for i, _ in osc[1:-1]:
+            names[i] = 'combi' if 'combi' not in names.values() else 'other'
+    for i, lam in osc:
+        om = abs(lam)
+        modes.append(Mode(names[i], complex(lam), om, -lam.real / om))
+    for i, lam in real:
+        p = _participation(V[:7, i]) if A.shape[0] >= 7 else None
+        name = 'rotor' if p is not None and np.argmax(p) == 3 else 'real'
+        if A.shape[0] == 8 and abs(V[7, i]) > 0.9 * np.max(np.abs(V[:, i])) and name != 'rotor':
+            name = 'integrator'
+        modes.append(Mode(name, complex(lam), abs(lam.real), 1.0 if lam.real < 0 else -1.0))
+    order = {'surge': 0, 'combi': 1, 'tower': 2, 'rotor': 3}
+    modes.sort(key=lambda m: (order.get(m.name, 9), m.omega))
+    return modes
+
+
+def mode(A: np.ndarray, name: str) -> Mode:
+    for m in name_modes(A):
+        if m.name == name:
+            return m
+    raise KeyError(name)
+
+
+def combi_pole(lin: LinearModel, kp: float, Ti: float, theta_k: float, schedule='paper') -> complex:
+    """The combined platform mode's closed-loop eigenvalue (positive imaginary part).
+
+    Tracked as the complex eigenvalue nearest in frequency to the open-loop combi mode
+    that is not the surge or tower mode.
+    """
+    A, _, _ = closed_loop(lin, kp, Ti, theta_k, schedule)
+    w = np.linalg.eigvals(A)
+    ol = mode(lin.A, 'combi').omega
+    cand = [x for x in w if x.imag > 1e-6 and 0.3 * ol < abs(x) < 3.0 * ol]
+    if not cand:
+        raise RuntimeError('combi mode not found')
+    return min(cand, key=lambda x: abs(abs(x) - ol))
+
+
+def stability_boundary(lin: LinearModel, Ti_values, theta_k: float, kp_max: float = 0.2,
+                       schedule='paper') -> list[tuple[float, float]]:
+    """For each T_i the proportional gain k_p that puts the combi pole on the imaginary axis.
+
+    Root finding (brentq) on Re(λ_combi(k_p)) between 0 and kp_max; NaN where the combi
+    mode stays stable (or unstable) over the whole range.
+    """
+    from scipy.optimize import brentq
+    out = []
+    for Ti in Ti_values:
+        def re(kp):
+            return combi_pole(lin, kp, Ti, theta_k, schedule).real
+        grid = np.concatenate([np.linspace(1e-4, 0.02, 21), np.linspace(0.02, kp_max, 40)[1:]])
+        vals = [re(k) for k in grid]
+        kp_c = math.nan
+        for i in range(len(grid) - 1):
+            if vals[i] < 0.0 <= vals[i + 1]:
+                kp_c = brentq(re, grid[i], grid[i + 1], xtol=1e-9)
+                break
+        out.append((float(Ti), kp_c))
+    return out
+
+
+def implied_schedule(model: Model, controller, winds=None):
+    """The gain schedule that the rotor table implies (ROSCO-style bandwidth view).
+
+    At each above-rated operating point, ∂P/∂θ = Ω J ∂φ̈/∂θ is taken from the linearized
+    model (full system, aerodynamics through the table).  DISCON's schedule assumes
+    ∂P/∂θ(θ) = ∂P/∂θ(0)·(1 + θ/θ_K); a least-squares fit of that line gives the table's own
+    ∂P/∂θ(0) and θ_K.  Returns (rows [(wind, θ0, ∂P/∂θ)], dPdθ0, θ_K).
+    """
+    winds = np.arange(12.0, 25.01, 1.0) if winds is None else winds
+    rows = []
+    J = model.param('J_r')
+    for v in winds:
+        lin = linearize(model, controller, float(v))
+        rows.append((float(v), lin.op.blade_pitch, lin.op.rotor_speed * J * lin.B[6, 1]))
+    # The fit skips the points within 5 deg of fine pitch, where region 2.5 and the
+    # table's steep low-pitch slope distort the line (the report fits 5-25 deg as well).
+    sel = [r for r in rows if r[1] >= math.radians(5.0)] or rows
+    th = np.array([r[1] for r in sel])
+    dp = np.array([r[2] for r in sel])
+    slope, icpt = np.polyfit(th, dp, 1)
+    return rows, float(icpt), float(icpt / slope)

@@ -1,0 +1,130 @@
+"""Linearization and closed-loop analysis (paper eq. 8-14, Fig. 4, 6, 7, Table 2)."""
+import math
+
+import numpy as np
+import pytest
+
+from fwt_sim.linear import (aero_partials, closed_loop, combi_pole, linearize, mode, name_modes,
+                            stability_boundary)
+
+THETA_K = 0.1099965
+
+
+@pytest.fixture(scope='module')
+def lins(models, oc3_controller):
+    return {n: linearize(models[n], oc3_controller, 16.0) for n in ('spar1', 'spar2', 'spar3')}
+
+
+def test_aero_partials_central_differences_equal_exact_interpolant_derivative(turbine):
+    """Inside a table cell the bilinear interpolant is linear in each variable, so a central
+    difference with a step inside the cell equals its exact derivative up to rounding
+    (~1e-12/h); 1e-7 relative allows for that."""
+    tab = turbine.table
+    for lam, th in ((5.0 + 0.13, 0.208), (6.97, 0.05), (4.2, 0.31)):
+        c = aero_partials(tab, lam, th, method='central')
+        e = aero_partials(tab, lam, th, method='exact')
+        for a, b in zip(c, e):
+            assert a == pytest.approx(b, rel=1e-7, abs=1e-9)
+
+
+def test_linear_model_matches_nonlinear_small_wind_step(models, lins):
+    """Open loop (pitch and torque held): a small wind step; the linear response agrees with
+    the nonlinear one within 2 % of the response amplitude over 200 s (the issue's figure).
+
+    "Small" is set by the rotor table: the operating point at 16 m/s sits at λ = 4.996, just
+    below the grid line λ = 5.0 where the bilinear interpolant (the paper's choice) has a kink.
+    In open loop the rotor speeds up after a wind step and λ crosses that line already for
+    ΔΩ = 0.07 % of rated: +0.1 m/s gives a 12 % difference, +0.02 m/s 8 %; +0.01 m/s stays
+    in the cell and the difference is second order (0.03 %). A smooth (C1) interpolant of
+    the table would remove this; see docs/model.md, "known limitations"."""
+    import control
+    m, lin = models['spar1'], lins['spar1']
+    op = lin.op
+    x = np.array(op.state)
+    dv, dt, n = 0.01, 0.05, 4000
+    out0 = m.outputs(0.0, x, 16.0, op.blade_pitch, op.gen_torque)
+    from fwt_sim.model import CHANNEL_INDEX as ci
+    names = ('tower_top_abs', 'rotor_speed', 'pitch')
+    nl = {k: [] for k in names}
+    for k in range(n):
+        x = m.advance(x, dt, 4, 16.0 + dv, 16.0 + dv, op.blade_pitch, op.gen_torque)
+        o = m.outputs(0.0, x, 16.0 + dv, op.blade_pitch, op.gen_torque)
+        for name in names:
+            nl[name].append(o[ci[name]] - out0[ci[name]])
+    t = dt * np.arange(1, n + 1)
+    sys = lin.ss(['wind'], list(names))
+    resp = control.forced_response(sys, T=np.r_[0.0, t], U=np.full(n + 1, dv))
+    for i, name in enumerate(names):
+        y_lin = resp.outputs[i][1:]
+        y_nl = np.array(nl[name])
+        err = np.max(np.abs(y_lin - y_nl)) / np.max(np.abs(y_nl))
+        assert err < 0.02, (name, err)
+
+
+def test_modes_are_named_and_near_the_paper(lins):
+    """Paper: ω_surge ≈ 0.045, ω_tower ≈ 2.9 rad/s, ω_combi ≈ 0.19/0.21/0.23 rad/s.
+
+    Tolerances: 20 % for surge (spar 1 is 18 % higher: mass + A11 of our Table-1 spar; the
+    paper quotes one value for all three), 10 % for the tower, 15 % for combi (the issue's
+    threshold for an explained difference; docs/model.md discusses each)."""
+    paper_combi = {'spar1': 0.19, 'spar2': 0.21, 'spar3': 0.23}
+    for name, lin in lins.items():
+        ms = {m.name: m for m in name_modes(lin.A)}
+        assert set(ms) >= {'surge', 'combi', 'tower', 'rotor'}
+        assert ms['surge'].omega == pytest.approx(0.045, rel=0.20)
+        assert ms['tower'].omega == pytest.approx(2.9, rel=0.10)
+        assert ms['combi'].omega == pytest.approx(paper_combi[name], rel=0.15)
+        assert 0.05 < ms['combi'].zeta < 0.2          # paper 0.087-0.108
+        assert ms['rotor'].eigenvalue.real < 0         # ∂M_a/∂Ω < 0 above rated
+    # Fig. 1 / Table 2 trend: the combi frequency rises from spar 1 to spar 3.
+    w = [mode(lins[n].A, 'combi').omega for n in ('spar1', 'spar2', 'spar3')]
+    assert w[0] < w[1] < w[2]
+
+
+def test_pitch_to_rotor_speed_loop_has_rhp_zero_near_combi_mode(lins):
+    """The floating-turbine problem: the loop the PI closes (θ → φ̇) has a right-half-plane
+    zero pair at about the combi frequency (within 20 %)."""
+    import control
+    for lin in lins.values():
+        z = control.zeros(lin.ss(['blade_pitch'], ['rotor_speed']))
+        rhp = [x for x in z if x.real > 0 and x.imag > 0]
+        wc = mode(lin.A, 'combi').omega
+        assert any(abs(abs(x) - wc) < 0.2 * wc for x in rhp)
+
+
+def test_stability_boundary_puts_combi_pole_on_imaginary_axis(lins):
+    """Root finding: at the boundary gains Re(λ_combi) = 0 (brentq to 1e-9 in k_p gives
+    |Re| < 1e-8 1/s); slightly below it is stable, above unstable; the boundary k_p rises with
+    T_i (Fig. 7: larger T_i allows larger k_p) and with the spar radius."""
+    Tis = [15.0, 45.0, 85.0, 115.0]
+    prev = None
+    for name in ('spar1', 'spar2', 'spar3'):
+        lin = lins[name]
+        b = stability_boundary(lin, Tis, THETA_K)
+        kps = [k for _, k in b]
+        assert all(np.isfinite(kps)) and all(x < y for x, y in zip(kps, kps[1:]))
+        for Ti, kp in b:
+            assert abs(combi_pole(lin, kp, Ti, THETA_K).real) < 1e-8
+            assert combi_pole(lin, 0.98 * kp, Ti, THETA_K).real < 0
+            assert combi_pole(lin, 1.02 * kp, Ti, THETA_K).real > 0
+        if prev is not None:
+            assert all(k > p for k, p in zip(kps, prev))
+        prev = kps
+
+
+def test_closed_loop_rotor_mode_matches_drivetrain_pole_placement(lins):
+    """Bandwidth view: the rigid drivetrain J Δφ̈ = (∂M_a/∂Ω) ΔΩ + (∂M_a/∂θ) Δθ with the PI
+    has ω_n² = −N g K_I ∂M_a/∂θ / J and 2ζω_n = −(∂M_a/∂Ω + N g K_P ∂M_a/∂θ)/J. With the
+    platform clamped (surge, pitch, tower rows removed) the closed-loop rotor poles of the
+    full linear model equal the roots of s² + 2ζω_n s + ω_n² to 1e-9."""
+    lin = lins['spar2']
+    kp, Ti = 0.006275604, 7.0
+    A, _, _ = closed_loop(lin, kp, Ti, THETA_K)
+    sub = A[np.ix_([6, 7], [6, 7])]
+    N = lin.gearbox_ratio
+    g = 1.0 / (1.0 + lin.op.blade_pitch / THETA_K)
+    a_om, b_th = lin.A[6, 6], lin.B[6, 1]          # ∂φ̈/∂φ̇ and ∂φ̈/∂θ (already / J)
+    wn2 = -N * g * (kp / Ti) * b_th
+    two_zw = -(a_om + N * g * kp * b_th)
+    roots = np.sort_complex(np.roots([1.0, two_zw, wn2]))
+    assert np.allclose(np.sort_complex(np.linalg.eigvals(sub)), roots, rtol=1e-9)
