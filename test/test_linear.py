@@ -128,3 +128,24 @@ def test_closed_loop_rotor_mode_matches_drivetrain_pole_placement(lins):
     two_zw = -(a_om + N * g * kp * b_th)
     roots = np.sort_complex(np.roots([1.0, two_zw, wn2]))
     assert np.allclose(np.sort_complex(np.linalg.eigvals(sub)), roots, rtol=1e-9)
+
+
+def test_cli_linearize_and_stability_json_and_plots(tmp_path):
+    """The commands run, print JSON that parses, and write their PNG plots."""
+    import json
+    import subprocess
+    import sys
+    r = subprocess.run([sys.executable, '-m', 'fwt_sim.cli', 'linearize', '--platforms', 'spar2',
+                        '--json', '--plot', str(tmp_path / 'bode.png')], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    rep = json.loads(r.stdout)['reports'][0]
+    assert {m['name'] for m in rep['modes']} >= {'surge', 'combi', 'tower', 'rotor'}
+    assert len(rep['rhp_zeros']) >= 2 and (tmp_path / 'bode.png').stat().st_size > 10_000
+    r = subprocess.run([sys.executable, '-m', 'fwt_sim.cli', 'stability', '--platforms', 'spar3',
+                        '--ti-min', '20', '--ti-max', '60', '--ti-step', '20', '--kp-count', '6',
+                        '--plot-dir', str(tmp_path), '--json'], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    kps = [b['kp'] for b in out['platforms']['spar3']['boundary']]
+    assert len(kps) == 3 and all(0.005 < k < 0.03 for k in kps)
+    assert (tmp_path / 'stability_boundary.png').exists() and (tmp_path / 'spar3_pzmap.png').exists()
