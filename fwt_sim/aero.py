@@ -10,8 +10,12 @@ wind speed v_rel (wind minus the hub velocity along the rotor axis):
     F_a = ½ ρ π R² v_rel² c_T(λ, θ)              (eq. 12, nonlinear)
 
 The tables are interpolated bilinearly, as the paper does ("interpolating
-linearly between the data points").  Outside the table the nearest edge value
-is used (the operating points of interest are well inside it).
+linearly between the data points").  The bilinear surface has kinks on the grid
+lines, which limit how far a linearization holds; ``interpolation: cubic`` in the
+turbine file instead samples an interpolating bicubic spline of the table on a grid
+``refine`` times finer (the kinks shrink by about that factor, the tabulated values are
+kept exactly).  Outside the table the nearest edge value is used (the operating
+points of interest are well inside it).
 
 Table format: the ROSCO ``Cp_Ct_Cq.*.txt`` text format (pitch vector in deg,
 TSR vector, wind-speed vector, then the Cp, Ct and Cq blocks with TSR as rows
@@ -53,6 +57,23 @@ class RotorTable:
         """Largest tabulated c_P and where it is: (c_P, λ, θ [rad])."""
         i, j = np.unravel_index(np.argmax(self.cp), self.cp.shape)
         return float(self.cp[i, j]), float(self.tsr[i]), float(self.pitch[j])
+
+
+def refined(table: RotorTable, factor: int) -> RotorTable:
+    """The table resampled from its interpolating bicubic spline on a ``factor`` times finer grid."""
+    from scipy.interpolate import RectBivariateSpline
+    if factor <= 1:
+        return table
+
+    def fine(g):
+        return np.concatenate([np.linspace(a, b, factor, endpoint=False)
+                               for a, b in zip(g[:-1], g[1:])] + [g[-1:]])
+    tsr, pitch = fine(table.tsr), fine(table.pitch)
+    out = []
+    for tab in (table.cp, table.ct):
+        spl = RectBivariateSpline(table.tsr, table.pitch, tab, kx=3, ky=3, s=0)
+        out.append(np.ascontiguousarray(spl(tsr, pitch)))
+    return RotorTable(tsr, pitch, out[0], out[1], source=f'{table.source} (bicubic x{factor})')
 
 
 def _numbers(line: str, path: str, lineno: int) -> list[float]:

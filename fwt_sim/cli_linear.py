@@ -14,25 +14,25 @@ PAPER = {  # Table 2 and text of Sandner et al. 2014
 }
 
 
-def _setup(platform, wind, controller='nrel5mw_oc3'):
+def _setup(platform, wind, controller='nrel5mw_oc3', interpolation=None):
     from fwt_controller.baseline import BaselineController, load_controller_params
     from .linear import linearize
     from .model import build_model
     from .platform import load_platform
     from .schema import resolve_named
     from .turbine import load_turbine
-    turbine = load_turbine('nrel5mw')
+    turbine = load_turbine('nrel5mw', interpolation)
     model = build_model(turbine, load_platform(platform, turbine))
     ctl = BaselineController(load_controller_params(resolve_named(controller, 'controller',
                                                                   'controller')))
     return model, ctl, linearize(model, ctl, wind)
 
 
-def linear_report(platform: str, wind: float) -> dict:
+def linear_report(platform: str, wind: float, interpolation=None) -> dict:
     """Modes, wind→x_t,isys poles and zeros, and the RHP zero of one platform."""
     import control
     from .linear import name_modes
-    model, ctl, lin = _setup(platform, wind)
+    model, ctl, lin = _setup(platform, wind, interpolation=interpolation)
     g = lin.ss(['wind'], ['tower_top_abs'])
     zeros = control.zeros(g)
     poles = control.poles(g)
@@ -56,10 +56,10 @@ def linear_report(platform: str, wind: float) -> dict:
 
 def cmd_linearize(args) -> int:
     from .freqplot import bode_wind_to_tower_top
-    reports = [linear_report(p, args.wind) for p in args.platforms]
+    reports = [linear_report(p, args.wind, args.interpolation) for p in args.platforms]
     systems = []
     for p in args.platforms:
-        _, _, lin = _setup(p, args.wind)
+        _, _, lin = _setup(p, args.wind, interpolation=args.interpolation)
         systems.append((p, lin.ss(['wind'], ['tower_top_abs'])))
     png = bode_wind_to_tower_top(systems, args.plot)
     if args.json:
@@ -89,7 +89,7 @@ def cmd_linearize(args) -> int:
     if args.schedule_table:
         from fwt_controller.gains import pole_placement_gains
         from .linear import implied_schedule
-        model, ctl, lin = _setup(args.platforms[0], args.wind)
+        model, ctl, lin = _setup(args.platforms[0], args.wind, interpolation=args.interpolation)
         rows, dp0, tk = implied_schedule(model, ctl)
         J, om, N = model.param('J_r'), ctl.params.rated_gen_speed / 97.0, lin.gearbox_ratio
         print('Gain schedule implied by the rotor table (bandwidth view, zeta = 0.7):')
@@ -113,9 +113,9 @@ def cmd_linearize(args) -> int:
 
 
 def stability_report(platform: str, wind: float, Ti_values, kp_values, Ti_pz: float,
-                     schedule: str):
+                     schedule: str, interpolation=None):
     from .linear import closed_loop, combi_pole, mode, name_modes, stability_boundary
-    model, ctl, lin = _setup(platform, wind)
+    model, ctl, lin = _setup(platform, wind, interpolation=interpolation)
     tk = ctl.params.gain_corner_pitch
     boundary = stability_boundary(lin, Ti_values, tk, schedule=schedule)
     pz = {}
@@ -140,7 +140,8 @@ def cmd_stability(args) -> int:
     plots = []
     for p in args.platforms:
         lin, boundary, pz, curves, ol, tk = stability_report(p, args.wind, Ti_values, kp_values,
-                                                             args.ti_pz, args.schedule)
+                                                             args.ti_pz, args.schedule,
+                                                             args.interpolation)
         zeros = control.zeros(lin.ss(['blade_pitch'], ['rotor_speed']))
         stem = f'{args.plot_dir}/{p}'
         plots.append(pole_zero_map(pz, zeros, f'{stem}_pzmap.png',  # zeros of the PI loop
@@ -196,6 +197,8 @@ def register(sub) -> None:
     s.add_argument('--wind', type=_float(12.0, 25.0, 'm/s (above rated)'), default=16.0,
                    help='wind speed of the operating point, m/s (default %(default)s)')
     s.add_argument('--plot', default='out/bode_wind_tower_top.png', help='Bode PNG path')
+    s.add_argument('--interpolation', choices=('linear', 'cubic'),
+                   help="rotor-table interpolation (default: the turbine file's, linear as the paper)")
     s.add_argument('--json', action='store_true', help='JSON output incl. A, B, C, D (SI)')
     s.add_argument('--schedule-table', action='store_true',
                    help='also print the gain schedule the rotor table implies (12-25 m/s)')
@@ -221,6 +224,8 @@ def register(sub) -> None:
                    help='T_i for the closed-loop table, s (default: OC3)')
     s.add_argument('--schedule', choices=('paper', 'discon'), default='paper',
                    help="gain-schedule factor: eq. 14 f_gain (paper) or DISCON's effective one")
+    s.add_argument('--interpolation', choices=('linear', 'cubic'),
+                   help="rotor-table interpolation (default: the turbine file's, linear as the paper)")
     s.add_argument('--plot-dir', default='out', help='directory of the PNG plots')
     s.add_argument('--json', action='store_true')
     s.set_defaults(func=cmd_stability)

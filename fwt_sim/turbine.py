@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .aero import RotorTable, read_rotor_table
+from .aero import RotorTable, read_rotor_table, refined
 from .schema import ConfigError, Field, load_validated, resolve_named
 from .tower import TOWER_SPEC, TowerProperties, tower_properties
 
@@ -20,6 +20,8 @@ TURBINE_SPEC = {
         'drivetrain_inertia': Field('float', 1.0, 1e10, 'kg m^2', lo_open=True),
         'gearbox_ratio': Field('float', 1.0, 1000.0, '-'),
         'generator_efficiency': Field('float', 0.1, 1.0, '-', lo_open=True),
+        'interpolation': Field('choice', choices=('linear', 'cubic'), default='linear'),
+        'refine': Field('int', 1, 50, default=8),
     },
     'rna': {
         'mass': Field('float', 1.0, 1e7, 'kg'),
@@ -51,10 +53,17 @@ class Turbine:
         return self.tower_cfg['top_z'] + self.rna['hub_z']
 
 
-def load_turbine(name_or_path: str = 'nrel5mw') -> Turbine:
-    """Load and validate a turbine file (a shipped name such as 'nrel5mw' or a path)."""
+def load_turbine(name_or_path: str = 'nrel5mw', interpolation: str | None = None) -> Turbine:
+    """Load and validate a turbine file (a shipped name such as 'nrel5mw' or a path).
+
+    interpolation: override of ``rotor.interpolation`` ('linear' or 'cubic').
+    """
     path = resolve_named(name_or_path, 'turbine', 'turbine')
     cfg = load_validated(path, TURBINE_SPEC)
+    if interpolation is not None:
+        if interpolation not in ('linear', 'cubic'):
+            raise ConfigError(f"rotor interpolation {interpolation!r}: expected 'linear' or 'cubic'")
+        cfg['rotor']['interpolation'] = interpolation
     tw = cfg['tower']
     if tw['top_z'] <= tw['base_z']:
         raise ConfigError(f"{path}: key 'tower.top_z': {tw['top_z']:g} must be above "
@@ -64,5 +73,7 @@ def load_turbine(name_or_path: str = 'nrel5mw') -> Turbine:
             raise ConfigError(f"{path}: key 'tower.{end}_thickness': must be below half of "
                               f"tower.{end}_diameter = {tw[f'{end}_diameter'] / 2:g} m")
     table = read_rotor_table(cfg['rotor']['table'])
+    if cfg['rotor']['interpolation'] == 'cubic':
+        table = refined(table, cfg['rotor']['refine'])
     return Turbine(source=path, env=cfg['environment'], rotor=cfg['rotor'], rna=cfg['rna'],
                    tower_cfg=tw, tower=tower_properties(tw), table=table)

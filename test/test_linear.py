@@ -61,6 +61,36 @@ def test_linear_model_matches_nonlinear_small_wind_step(models, lins):
         assert err < 0.02, (name, err)
 
 
+def test_cubic_table_linearization_holds_for_larger_steps(oc3_controller):
+    """With the bicubic-spline table (kinks 8x smaller) a +0.1 m/s open-loop step agrees
+    within 2 % over 200 s (1.6 % measured), where the bilinear table gives 12 %."""
+    import control
+    from fwt_sim.model import CHANNEL_INDEX as ci
+    from fwt_sim.turbine import load_turbine
+    t = load_turbine(interpolation='cubic')
+    m = build_model_for(t)
+    lin = linearize(m, oc3_controller, 16.0)
+    op = lin.op
+    x = np.array(op.state)
+    dv, dt, n = 0.1, 0.05, 4000
+    y0 = m.outputs(0.0, x, 16.0, op.blade_pitch, op.gen_torque)[ci['tower_top_abs']]
+    ys = []
+    for _ in range(n):
+        x = m.advance(x, dt, 4, 16.0 + dv, 16.0 + dv, op.blade_pitch, op.gen_torque)
+        ys.append(m.outputs(0.0, x, 16.0 + dv, op.blade_pitch, op.gen_torque)[ci['tower_top_abs']] - y0)
+    t_ = dt * np.arange(1, n + 1)
+    r = control.forced_response(lin.ss(['wind'], ['tower_top_abs']), T=np.r_[0.0, t_],
+                                U=np.full(n + 1, dv))
+    ys = np.array(ys)
+    assert np.max(np.abs(r.outputs[1:] - ys)) / np.max(np.abs(ys)) < 0.02
+
+
+def build_model_for(turbine, platform='spar1'):
+    from fwt_sim.model import build_model
+    from fwt_sim.platform import load_platform
+    return build_model(turbine, load_platform(platform, turbine))
+
+
 def test_modes_are_named_and_near_the_paper(lins):
     """Paper: ω_surge ≈ 0.045, ω_tower ≈ 2.9 rad/s, ω_combi ≈ 0.19/0.21/0.23 rad/s.
 

@@ -11,6 +11,8 @@ rotor:
   drivetrain_inertia: 4.3784e7  # kg m^2 on the low-speed shaft, J_R + 97^2 J_G [SWE-NMPC]
   gearbox_ratio: 97.0       # GBRatio [ED-OC3]
   generator_efficiency: 0.944   # GenEff [SrvD-OC3]
+  interpolation: linear     # bilinear on the table, as the paper; 'cubic' = bicubic spline sampled
+  refine: 8                 # ... on a grid 8x finer (used with interpolation: cubic)
 rna:
   mass: 349389.8            # kg, tower-top mass [ED-sum] (rotor 109389.8 + nacelle 240000)
   cm_x: -0.414              # m, RNA CM upwind of the tower axis [BMI] cm_loc
