@@ -12,6 +12,9 @@ generator torque T_g (N m, high-speed shaft).  Forces:
 * Morison drag, velocity term, strip-integrated over the submerged hull with the
   velocity of each strip normal to the hull axis (eq. 3):
   dF = ½ ρ C_D D dz |u_r| u_r, u_r = u_water,n − (ẋ_p cos β_p + z β̇_p);
+  in waves also the Morison inertia term of the water acceleration (Froude-Krylov plus
+  diffraction), dF = ρ (1 + C_a) A dz u̇_water,n; the body's own added mass is in M.
+  Wave kinematics are those of the undisplaced strip (slender-body, linear waves);
 * tower damping c_t ẋ_t; drivetrain: rigid, J φ̈ = M_a − N T_g.
 
 The numeric kernels are compiled with numba; :class:`Model` packs the parameters
@@ -84,10 +87,12 @@ def _solve_spd(M, b, out):
 
 
 @numba.njit(cache=True)
-def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, Q, aux):
+def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, uw, aw, Q, aux):
     """Generalized forces Q (4) and auxiliary outputs aux at state x.
 
-    ap = [R, rho_air, N_gear, c_t, rho_w] followed by nothing else; tables in strips tuple.
+    ap = [R, rho_air, N_gear, c_t, generator efficiency]; strips = (tsr grid, pitch grid,
+    cp, ct, strip z, drag factor ½ρC_D D dz, inertia factor ρ(1+C_a)A dz).
+    uw, aw: horizontal water velocity (m/s) and acceleration (m/s²) at each strip.
     aux = [thrust, aero_torque, aero_power, v_rel, tsr, cp, ct, x_top, xd_top]
     """
     q = x[:4]
@@ -97,7 +102,7 @@ def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, Q, aux):
     k = np.empty(11)
     eom.kinematics(q, u, p, k)
     v_rel = v_wind * k[10] - k[4]
-    tsr_grid, pitch_grid, cp_tab, ct_tab, sz, kd = strips
+    tsr_grid, pitch_grid, cp_tab, ct_tab, sz, kd, ki = strips
     thrust, torque, power, tsr, cp, ct = rotor_loads(v_rel, u[3], pitch, ap[0], ap[1],
                                                      tsr_grid, pitch_grid, cp_tab, ct_tab)
     for i in range(4):
@@ -108,8 +113,8 @@ def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, Q, aux):
     q0 = 0.0
     q1 = 0.0
     for j in range(sz.shape[0]):
-        un = u[0] * cb + sz[j] * u[1]
-        dF = -kd[j] * abs(un) * un
+        ur = uw[j] * cb - (u[0] * cb + sz[j] * u[1])
+        dF = kd[j] * abs(ur) * ur + ki[j] * aw[j] * cb
         q0 += dF
         q1 += dF * sz[j]
     Q[0] += q0 * cb
@@ -126,11 +131,11 @@ def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, Q, aux):
 
 
 @numba.njit(cache=True)
-def derivatives(x, p, ap, strips, v_wind, pitch, gen_torque, dx):
+def derivatives(x, p, ap, strips, v_wind, pitch, gen_torque, uw, aw, dx):
     """State derivative dx = [q̇, q̈] (eq. 7)."""
     Q = np.empty(4)
     aux = np.empty(9)
-    _loads(x, p, ap, strips, v_wind, pitch, gen_torque, Q, aux)
+    _loads(x, p, ap, strips, v_wind, pitch, gen_torque, uw, aw, Q, aux)
     M = np.empty((4, 4))
     eom.mass_matrix(x[:4], p, M)
     acc = np.empty(4)
@@ -141,12 +146,21 @@ def derivatives(x, p, ap, strips, v_wind, pitch, gen_torque, dx):
 
 
 @numba.njit(cache=True)
-def advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, gen_torque):
+def advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, gen_torque, uw0, uw1, aw0, aw1):
     """Integrate over one control interval of length dt with n_sub classical RK4 steps.
 
-    The wind varies linearly from v0 to v1 over the interval; pitch and generator
-    torque are held (zero-order hold of the controller output).  Returns the new state.
+    The wind (and the wave kinematics at the strips) vary linearly from their values at
+    the start (v0, uw0, aw0) to those at the end (v1, uw1, aw1) of the interval; pitch
+    and generator torque are held (zero-order hold of the controller output).
+    Returns the new state.
     """
+    ns = uw0.shape[0]
+    uwa = np.empty(ns)
+    awa = np.empty(ns)
+    uwm = np.empty(ns)
+    awm = np.empty(ns)
+    uwb = np.empty(ns)
+    awb = np.empty(ns)
     h = dt / n_sub
     xs = x.copy()
     k1 = np.empty(8)
@@ -161,27 +175,34 @@ def advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, gen_torque):
         va = v0 + (v1 - v0) * a0
         vm = v0 + (v1 - v0) * am
         vb = v0 + (v1 - v0) * a1
-        derivatives(xs, p, ap, strips, va, pitch, gen_torque, k1)
+        for j in range(ns):
+            uwa[j] = uw0[j] + (uw1[j] - uw0[j]) * a0
+            uwm[j] = uw0[j] + (uw1[j] - uw0[j]) * am
+            uwb[j] = uw0[j] + (uw1[j] - uw0[j]) * a1
+            awa[j] = aw0[j] + (aw1[j] - aw0[j]) * a0
+            awm[j] = aw0[j] + (aw1[j] - aw0[j]) * am
+            awb[j] = aw0[j] + (aw1[j] - aw0[j]) * a1
+        derivatives(xs, p, ap, strips, va, pitch, gen_torque, uwa, awa, k1)
         for i in range(8):
             tmp[i] = xs[i] + 0.5 * h * k1[i]
-        derivatives(tmp, p, ap, strips, vm, pitch, gen_torque, k2)
+        derivatives(tmp, p, ap, strips, vm, pitch, gen_torque, uwm, awm, k2)
         for i in range(8):
             tmp[i] = xs[i] + 0.5 * h * k2[i]
-        derivatives(tmp, p, ap, strips, vm, pitch, gen_torque, k3)
+        derivatives(tmp, p, ap, strips, vm, pitch, gen_torque, uwm, awm, k3)
         for i in range(8):
             tmp[i] = xs[i] + h * k3[i]
-        derivatives(tmp, p, ap, strips, vb, pitch, gen_torque, k4)
+        derivatives(tmp, p, ap, strips, vb, pitch, gen_torque, uwb, awb, k4)
         for i in range(8):
             xs[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
     return xs
 
 
 @numba.njit(cache=True)
-def outputs(t, x, p, ap, strips, v_wind, pitch, gen_torque, out):
+def outputs(t, x, p, ap, strips, v_wind, pitch, gen_torque, uw, aw, out):
     """Fill the CHANNELS vector ``out`` at state x."""
     Q = np.empty(4)
     aux = np.empty(9)
-    _loads(x, p, ap, strips, v_wind, pitch, gen_torque, Q, aux)
+    _loads(x, p, ap, strips, v_wind, pitch, gen_torque, uw, aw, Q, aux)
     L = p[15]
     kt = p[19]
     s = x[2] / L
@@ -230,21 +251,45 @@ class Model:
     def gearbox_ratio(self) -> float:
         return float(self.ap[2])
 
-    def derivatives(self, x, wind: float, pitch: float, gen_torque: float) -> np.ndarray:
+    @property
+    def n_strips(self) -> int:
+        return self.strips[4].shape[0]
+
+    @property
+    def still_water(self) -> np.ndarray:
+        """Zero water velocity/acceleration at every strip."""
+        return self._zeros
+
+    def __post_init__(self):
+        self._zeros = np.zeros(self.strips[4].shape[0])
+
+    def derivatives(self, x, wind: float, pitch: float, gen_torque: float,
+                    uw=None, aw=None) -> np.ndarray:
+        """State derivative; uw, aw: water velocity and acceleration at the strips (default still water)."""
         dx = np.empty(N_STATE)
+        z = self._zeros
         derivatives(np.asarray(x, dtype=float), self.p, self.ap, self.strips, float(wind),
-                    float(pitch), float(gen_torque), dx)
+                    float(pitch), float(gen_torque), z if uw is None else uw,
+                    z if aw is None else aw, dx)
         return dx
 
     def advance(self, x, dt: float, n_sub: int, v0: float, v1: float, pitch: float,
-                gen_torque: float) -> np.ndarray:
-        return advance(x, self.p, self.ap, self.strips, dt, n_sub, v0, v1, pitch, gen_torque)
+                gen_torque: float, waves=None) -> np.ndarray:
+        """One control interval; waves = (uw0, uw1, aw0, aw1) at the strips, or None (still water)."""
+        if waves is None:
+            z = self._zeros
+            return advance(x, self.p, self.ap, self.strips, dt, n_sub, v0, v1, pitch, gen_torque,
+                           z, z, z, z)
+        return advance(x, self.p, self.ap, self.strips, dt, n_sub, v0, v1, pitch, gen_torque,
+                       *waves)
 
     def outputs(self, t: float, x, wind: float, pitch: float, gen_torque: float,
-                out: np.ndarray | None = None) -> np.ndarray:
+                out: np.ndarray | None = None, uw=None, aw=None) -> np.ndarray:
         if out is None:
             out = np.empty(len(CHANNELS))
-        outputs(t, x, self.p, self.ap, self.strips, wind, pitch, gen_torque, out)
+        z = self._zeros
+        outputs(t, x, self.p, self.ap, self.strips, wind, pitch, gen_torque,
+                z if uw is None else uw, z if aw is None else aw, out)
         return out
 
     def energy(self, x) -> tuple[float, float]:
@@ -304,9 +349,12 @@ def build_model(turbine, platform, overrides: dict | None = None) -> Model:
     ap = np.array([turbine.rotor['radius'], rho_air, turbine.rotor['gearbox_ratio'],
                    c_t, turbine.rotor['generator_efficiency']], dtype=float)
     kd = 0.5 * rho * cd * platform.strip_d * platform.strip_dz
+    ki = rho * (1.0 + platform.added_mass_coefficient) * math.pi / 4 * platform.strip_d**2 * \
+        platform.strip_dz
     tab = turbine.table
     strips = (tab.tsr.copy(), tab.pitch.copy(), np.ascontiguousarray(tab.cp),
-              np.ascontiguousarray(tab.ct), platform.strip_z.astype(float).copy(), kd.astype(float))
+              np.ascontiguousarray(tab.ct), platform.strip_z.astype(float).copy(), kd.astype(float),
+              ki.astype(float))
     return Model(turbine=turbine, platform=platform, p=p, ap=ap, strips=strips,
                  system_mass=m_sys, system_cm_z=z_sys, tower_damping=float(c_t),
                  tower_fixed_base_omega=omega_fixed)

@@ -25,15 +25,40 @@ class PlantError(RuntimeError):
     """The simulation left its physical range (NaN, overspeed, capsizing)."""
 
 
+class StripKinematics:
+    """Horizontal water velocity and acceleration at the Morison strips on the control grid.
+
+    Evaluated from a fwt_env sea state (linear Airy waves at x = 0, the undisplaced hull)
+    in chunks of ``chunk`` steps, so that a long run never holds more than one chunk.
+    """
+
+    def __init__(self, sea, strip_z, t0: float, dt: float, chunk: int = 1200):
+        self.sea, self.z = sea, np.asarray(strip_z, dtype=float)
+        self.t0, self.dt, self.chunk = float(t0), float(dt), int(chunk)
+        self._k0 = None
+        self._u = self._a = None
+
+    def at(self, k: int):
+        """(u, du/dt) at the strips at t0 + k·dt, m/s and m/s²."""
+        if self._k0 is None or not (self._k0 <= k < self._k0 + self.chunk):
+            self._k0 = k
+            t = self.t0 + (k + np.arange(self.chunk)) * self.dt
+            u, _, a, _ = self.sea.kinematics(t, self.z)
+            self._u, self._a = np.ascontiguousarray(u), np.ascontiguousarray(a)
+        i = k - self._k0
+        return self._u[i], self._a[i]
+
+
 class Plant:
     """State holder around a :class:`Model` with fixed-step integration.
 
     dt: control interval, s; substeps: RK4 steps per interval.
     x0: initial state [q, q̇]; pitch0/torque0: actuator values before the first command.
+    sea: a fwt_env sea state (waves) or None for still water.
     """
 
     def __init__(self, model: Model, dt: float, substeps: int, x0, pitch0: float,
-                 torque0: float, t0: float = 0.0):
+                 torque0: float, t0: float = 0.0, sea=None):
         self.model = model
         self.dt = float(dt)
         self.substeps = int(substeps)
@@ -45,6 +70,8 @@ class Plant:
         self.pitch = float(pitch0)
         self.gen_torque = float(torque0)
         self._out = np.empty(len(CHANNELS))
+        still = sea is None or getattr(sea, 'Hs', 0.0) == 0.0
+        self.waves = None if still else StripKinematics(sea, model.strips[4], self.t0, self.dt)
 
     @property
     def time(self) -> float:
@@ -61,15 +88,23 @@ class Plant:
 
     def record(self, wind: float, pitch: float, gen_torque: float) -> np.ndarray:
         """All output channels at t_k with command (pitch, gen_torque) and wind ``wind``."""
-        return self.model.outputs(self.time, self.x, wind, pitch, gen_torque)
+        if self.waves is None:
+            return self.model.outputs(self.time, self.x, wind, pitch, gen_torque)
+        uw, aw = self.waves.at(self.k)
+        return self.model.outputs(self.time, self.x, wind, pitch, gen_torque, uw=uw, aw=aw)
 
     def step(self, wind_now: float, wind_next: float, pitch: float, gen_torque: float) -> None:
         """Integrate from t_k to t_{k+1} with the command held."""
         if not (math.isfinite(pitch) and math.isfinite(gen_torque)):
             raise PlantError(f'non-finite command at t = {self.time:.3f} s: pitch {pitch}, '
                              f'torque {gen_torque}')
+        waves = None
+        if self.waves is not None:
+            uw0, aw0 = self.waves.at(self.k)
+            uw1, aw1 = self.waves.at(self.k + 1)
+            waves = (uw0, uw1, aw0, aw1)
         x = self.model.advance(self.x, self.dt, self.substeps, wind_now, wind_next, pitch,
-                               gen_torque)
+                               gen_torque, waves)
         if not np.all(np.isfinite(x)):
             raise PlantError(f'the state became non-finite after t = {self.time:.3f} s')
         if abs(x[1]) > 1.2 or abs(x[2]) > 0.5 * self.model.param('L_t') or x[7] < -1.0 or x[7] > 5.0:

@@ -19,7 +19,7 @@ import numpy as np
 from .model import CHANNEL_INDEX, CHANNELS
 from .oppoint import operating_point
 from .plant import Plant
-from .scenario import Scenario, build_controller, build_model_for, build_wind
+from .scenario import Scenario, build_controller, build_model_for, build_waves, build_wind
 
 
 @dataclass
@@ -49,15 +49,19 @@ def initial_state(model, controller, wind0: float, mode: str):
     return x0, 0.0, 0.0
 
 
-def make_plant(scn: Scenario, model=None, controller=None, wind=None):
-    """Model, controller, wind and a Plant at t = 0 for a scenario; the controller is reset."""
+def make_plant(scn: Scenario, model=None, controller=None, wind=None, sea=None):
+    """Model, controller, wind and a Plant at t = 0 for a scenario; the controller is reset.
+
+    The plant carries the scenario's sea state (``waves:``), if any.
+    """
     model = model or build_model_for(scn)
     controller = controller or build_controller(scn)
     wind = wind or build_wind(scn)
     v0 = scn.data['initial_wind'] or float(wind.speed(np.array([0.0]))[0])
     x0, p0, t0 = initial_state(model, controller, v0, scn.data['initial'])
     controller.reset(gen_speed=x0[7] * model.gearbox_ratio, pitch=p0, gen_torque=t0)
-    plant = Plant(model, scn.dt, scn.data['substeps'], x0, p0, t0)
+    sea = sea if sea is not None else build_waves(scn)
+    plant = Plant(model, scn.dt, scn.data['substeps'], x0, p0, t0, sea=sea)
     return model, controller, wind, plant
 
 

@@ -143,3 +143,44 @@ def test_free_decay_periods_match_hydrostatic_and_mooring_estimates(turbine, nam
               f'pitch decay {tp:.2f} s (estimate {T_pitch:.2f} s)')
     assert ts == pytest.approx(T_surge, rel=0.04)
     assert tp == pytest.approx(T_pitch, rel=0.04)
+
+
+def test_morison_wave_forces_on_the_hull_at_rest(turbine):
+    """Generalized Morison forces of a uniform water acceleration a and current u on the
+    upright hull at rest, by hand: inertia ρ(1+C_a)V a (surge) and ρ(1+C_a)a ∫A z dz (pitch
+    about MSL); drag ½ρC_D Σ D dz |u|u and its moment. Strip sums are exact for the strip
+    model, so 1e-9 relative (solver round-off) applies."""
+    p = load_platform('spar2', turbine)
+    m = build_model(turbine, p, {'air_density': 0.0})
+    x = np.zeros(8)
+    ns = m.n_strips
+    M = m.mass_matrix(np.zeros(4))
+    base = M @ m.derivatives(x, 0.0, 0.0, 0.0)[4:]
+    rho, ca = turbine.env['water_density'], p.added_mass_coefficient
+    area = math.pi * p.strip_d**2 / 4
+    a, u = 0.7, 1.3
+    dq = M @ m.derivatives(x, 0.0, 0.0, 0.0, aw=np.full(ns, a))[4:] - base
+    assert dq[0] == pytest.approx(rho * (1 + ca) * np.sum(area * p.strip_dz) * a, rel=1e-9)
+    assert dq[1] == pytest.approx(rho * (1 + ca) * a * np.sum(area * p.strip_dz * p.strip_z), rel=1e-9)
+    drag = 0.5 * rho * p.drag_coefficient * p.strip_d * p.strip_dz * u * u
+    dq = M @ m.derivatives(x, 0.0, 0.0, 0.0, uw=np.full(ns, u))[4:] - base
+    assert dq[0] == pytest.approx(drag.sum(), rel=1e-9)
+    assert dq[1] == pytest.approx(np.sum(drag * p.strip_z), rel=1e-9)
+
+
+def test_irregular_waves_excite_the_platform(tmp_path):
+    """Under JONSWAP waves (Hs 4.3 m, Tp 13.5 s, Table 3) and steady wind, platform pitch and
+    tower-base moment vary where still water keeps them constant; runs repeat bit for bit."""
+    from fwt_sim.scenario import load_scenario
+    from fwt_sim.simulate import run
+    body = 'platform: spar1\nwind: {type: constant, speed: 16.0}\nduration: 200.0\n'
+    (tmp_path / 'calm.yaml').write_text(body)
+    (tmp_path / 'sea.yaml').write_text(body + 'waves: {type: jonswap, Hs: 4.3, Tp: 13.5, seed: 3, '
+                                              'depth: 320}\n')
+    calm = run(load_scenario(str(tmp_path / 'calm.yaml')))
+    sea = run(load_scenario(str(tmp_path / 'sea.yaml')))
+    sea2 = run(load_scenario(str(tmp_path / 'sea.yaml')))
+    assert np.array_equal(sea.data, sea2.data)
+    assert np.ptp(calm['pitch']) < 1e-7
+    assert np.std(sea['pitch']) > 1e-3            # > 0.06 deg of wave-driven pitch
+    assert np.std(sea['tower_base_moment']) > 1e6  # > 1 MN m
