@@ -189,7 +189,8 @@ def build_parser() -> argparse.ArgumentParser:
     # Subcommands of the other areas register themselves here (node graph, bags, linear
     # analysis, optimization); each module owns its parser and handler.
     import importlib
-    for mod in ('fwt_ros.cli_ros', 'fwt_sim.cli_linear', 'fwt_sim.cli_optimize'):
+    for mod in ('fwt_ros.cli_ros', 'fwt_sim.cli_linear', 'fwt_sim.cli_optimize',
+                'fwt_sim.cli_compare'):
         try:
             m = importlib.import_module(mod)
         except ModuleNotFoundError as exc:
