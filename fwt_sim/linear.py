@@ -174,16 +174,15 @@ class Mode:
     zeta: float
 
 
-def _participation(vec, lin_states: int = 7):
-    """Share of each coordinate (surge, pitch, tower, rotor, integrator) in an eigenvector.
+def _participation(vec):
+    """Share of each coordinate (surge, pitch, tower, rotor) in an eigenvector.
 
     Position and velocity parts are combined; each coordinate is scaled by a
     typical amplitude (m, rad, m, rad/s) so that the shares are comparable.
     """
     v = np.abs(vec)
     scale = np.array([10.0, 0.05, 0.3, 0.1])
-    s = np.array([max(v[0], v[3] / max(abs(1e-9), 1.0)) / scale[0],
-                  max(v[1], v[4]) / scale[1], max(v[2], v[5]) / scale[2], v[6] / scale[3]])
+    s = np.array([max(v[0], v[3]), max(v[1], v[4]), max(v[2], v[5]), v[6]]) / scale
     return s / s.sum()
 
 

@@ -55,7 +55,6 @@ class SteadyStateError(RuntimeError):
 
 def _structure_guess(model: Model, thrust: float) -> np.ndarray:
     """Small-angle estimate of (x_p, β_p, x_t) under a thrust at hub height."""
-    from .derive import PARAM_NAMES  # noqa: F401  (documentation of the order)
     x = np.zeros(N_STATE)
     # Stiffnesses from finite differences of the static forces.
     K = np.zeros((3, 3))
