@@ -35,7 +35,7 @@ def _turbine_platform(args):
 
 
 def cmd_design_space(args) -> int:
-    from .hydrostatics import design_space, load_design_space
+    from .hydrostatics import design_space, load_design_space, turbine_parts
     from .plots import plot_design_space
     from .platform import load_platform
     from .turbine import load_turbine
@@ -52,11 +52,12 @@ def cmd_design_space(args) -> int:
     rows = [dict(radius=d.radius, draft=d.draft, system_mass=d.system_mass,
                  system_cm_z=d.system_cm_z, C55=d.C55, I22=d.I22, I22a=d.I22a, T55=d.T55,
                  ballast_height=d.ballast_height) for d in designs]
+    # The Table 1 spars as shipped (radius and draft from Table 1, mass from the hull model).
+    payload = sum(x.mass for x in turbine_parts(turbine))
     marks = []
     for name in ('spar1', 'spar2', 'spar3'):
         p = load_platform(name, turbine)
-        marks.append((name, p.sections[0][2] / 2, p.draft, p.mass + sum(
-            x.mass for x in __import__('fwt_sim.hydrostatics', fromlist=['x']).turbine_parts(turbine))))
+        marks.append((name, p.sections[0][2] / 2, p.draft, p.mass + payload))
     png = plot_design_space(designs, args.plot, marks, c55)
     if args.json:
         print(json.dumps({'C55': c55, 'designs': rows, 'plot': png}, indent=2))
