@@ -182,6 +182,51 @@ def cmd_stability(args) -> int:
     return 0
 
 
+def cmd_tune(args) -> int:
+    """Bandwidth (pole-placement) design, ROSCO/NREL style, checked on the coupled linear model."""
+    from fwt_controller.gains import closed_loop_drivetrain, kp_ki_to_kp_ti, pole_placement_gains
+    from .linear import closed_loop, name_modes
+    model, ctl, lin = _setup(args.platform, args.wind, interpolation=args.interpolation)
+    J = model.param('J_r')
+    N = lin.gearbox_ratio
+    if args.dpdtheta is not None:
+        dp, om, basis = args.dpdtheta, args.rotor_speed, 'given'
+        pitch_k = 0.0
+    else:
+        dp, om, basis = lin.op.rotor_speed * J * lin.B[6, 1], lin.op.rotor_speed, \
+            f'linearized model at {args.wind:g} m/s'
+        pitch_k = lin.op.blade_pitch
+    KP, KI = pole_placement_gains(args.omega, args.zeta, dp, J, om, N)
+    kp, Ti = kp_ki_to_kp_ti(KP, KI)
+    out = dict(omega=args.omega, zeta=args.zeta, dP_dtheta=dp, basis=basis, rotor_speed=om,
+               KP=KP, KI=KI, kp=kp, Ti=Ti)
+    kp_zero = KP
+    if pitch_k > 0.0:
+        # Designed at the operating pitch; the schedule stores gains at zero pitch (divide by f_gain).
+        g = 1.0 / (1.0 + pitch_k / ctl.params.gain_corner_pitch)
+        kp_zero = KP / g
+        out['KP_zero_pitch'], out['KI_zero_pitch'] = KP / g, KI / g
+    # The coupled closed loop at the operating point, zero-pitch gains scheduled by eq. 14.
+    A, _, _ = closed_loop(lin, kp_zero, Ti, ctl.params.gain_corner_pitch)
+    modes = name_modes(A)
+    out['coupled_modes'] = [dict(name=m.name, omega=m.omega, zeta=m.zeta) for m in modes]
+    w_dt, z_dt = closed_loop_drivetrain(KP, KI, dp, J, om, N)
+    out['drivetrain'] = dict(omega=w_dt, zeta=z_dt)
+    if args.json:
+        print(json.dumps(out, indent=1))
+        return 0
+    print(f'Pole placement of the rigid drivetrain: omega = {args.omega:g} rad/s, zeta = {args.zeta:g}, '
+          f'dP/dtheta = {dp / 1e6:.3f} MW/rad ({basis})')
+    print(f'  KP = {KP:.9g} s, KI = {KI:.9g}   (paper notation: kp = {kp:.9g} s, Ti = {Ti:.6g} s)')
+    if 'KP_zero_pitch' in out:
+        print(f"  stored at zero pitch for the schedule 1/(1 + theta/theta_K): KP = {out['KP_zero_pitch']:.6g} s, "
+              f"KI = {out['KI_zero_pitch']:.6g}")
+    print(f'  coupled closed loop of {args.platform} at {args.wind:g} m/s (eq. 14):')
+    for m in modes:
+        print(f'    {m.name:8s} omega {m.omega:.4f} rad/s  zeta {m.zeta:+.4f}')
+    return 0
+
+
 def _float(lo, hi, unit):
     from .cli import _positive_float
     return _positive_float(lo, hi, unit)
@@ -229,3 +274,23 @@ def register(sub) -> None:
     s.add_argument('--plot-dir', default='out', help='directory of the PNG plots')
     s.add_argument('--json', action='store_true')
     s.set_defaults(func=cmd_stability)
+
+    s = sub.add_parser('tune', help='bandwidth (pole-placement) PI design, checked on the coupled model',
+                       description='The classic design view (NREL report, ROSCO): choose the '
+                       'drivetrain closed-loop frequency and damping, get KP/KI from dP/dtheta, and '
+                       'see the coupled platform modes those gains give. --dpdtheta -25.52e6 '
+                       '--rotor-speed 1.26711 reproduces the NREL 5-MW gains (omega 0.6) and the OC3 '
+                       'gains (omega 0.2).')
+    s.add_argument('--omega', type=_float(0.001, 10.0, 'rad/s'), default=0.6,
+                   help='drivetrain closed-loop natural frequency, rad/s (default %(default)s)')
+    s.add_argument('--zeta', type=_float(0.01, 10.0, '-'), default=0.7, help='damping ratio')
+    s.add_argument('--dpdtheta', type=float, default=None,
+                   help='dP/dtheta at zero pitch in W/rad, negative, written --dpdtheta=-25.52e6; '
+                   'default: from the linearized model at --wind')
+    s.add_argument('--rotor-speed', type=_float(0.1, 5.0, 'rad/s'), default=1.26711,
+                   help='rotor speed for --dpdtheta, rad/s (default 12.1 rpm)')
+    s.add_argument('--platform', default='spar1')
+    s.add_argument('--wind', type=_float(12.0, 25.0, 'm/s (above rated)'), default=16.0)
+    s.add_argument('--interpolation', choices=('linear', 'cubic'))
+    s.add_argument('--json', action='store_true')
+    s.set_defaults(func=cmd_tune)

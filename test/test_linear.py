@@ -179,3 +179,19 @@ def test_cli_linearize_and_stability_json_and_plots(tmp_path):
     kps = [b['kp'] for b in out['platforms']['spar3']['boundary']]
     assert len(kps) == 3 and all(0.005 < k < 0.03 for k in kps)
     assert (tmp_path / 'stability_boundary.png').exists() and (tmp_path / 'spar3_pzmap.png').exists()
+
+
+def test_cli_tune_reproduces_nrel_and_oc3_gains():
+    """Bandwidth view: ζ = 0.7, ∂P/∂θ(0) = −25.52 MW/rad, Ω0 = 12.1 rpm, J = 4.3784e7 kg m² give
+    the DISCON gains (ω = 0.6 rad/s) and the OC3 gains (ω = 0.2 rad/s). The published inputs
+    carry 4 digits (−25.52 MW/rad, J rounded to 4.3784e7), so they match to 1e-4 relative."""
+    import json
+    import subprocess
+    import sys
+    for omega, KP, KI in ((0.6, 0.01882681, 0.008068634), (0.2, 0.006275604, 0.0008965149)):
+        r = subprocess.run([sys.executable, '-m', 'fwt_sim.cli', 'tune', '--dpdtheta=-25.52e6',
+                            '--omega', str(omega), '--json'], capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        out = json.loads(r.stdout)
+        assert out['KP'] == pytest.approx(KP, rel=1e-4) and out['KI'] == pytest.approx(KI, rel=1e-4)
+        assert out['drivetrain']['omega'] == pytest.approx(omega, rel=1e-12)
