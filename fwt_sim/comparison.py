@@ -64,7 +64,7 @@ COMPARISON_SPEC = {
 
 
 def load_comparison(path_or_name: str = 'fig10') -> dict:
-    path = resolve_named(path_or_name, 'scenarios', 'comparison')
+    path = resolve_named(path_or_name, 'studies', 'comparison')
     cfg = load_validated(path, COMPARISON_SPEC)
     if cfg['transient'] >= cfg['duration']:
         raise ConfigError(f"{path}: key 'transient': {cfg['transient']:g} s must be below the "

@@ -99,3 +99,17 @@ def test_cli_user_error_has_no_traceback(tmp_path):
     r = subprocess.run([sys.executable, '-m', 'fwt_sim.cli', 'oppoint', '--wind', '40'],
                        capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 2 and 'expected [3, 25] m/s' in r.stderr and 'Traceback' not in r.stderr
+
+
+def test_every_shipped_scenario_loads_and_builds():
+    """Each file in config/scenarios is a valid scenario whose inputs build."""
+    import os
+    from fwt_sim.scenario import build_controller, build_waves, build_wind
+    folder = config_path('scenarios')
+    names = sorted(f[:-5] for f in os.listdir(folder) if f.endswith('.yaml'))
+    assert 'default' in names
+    for name in names:
+        scn = load_scenario(name)
+        build_controller(scn)
+        build_waves(scn)
+        assert build_wind(scn).mean > 0

@@ -1,0 +1,54 @@
+# Nonlinear gain optimization (paper section "Optimization with nonlinear model", Fig. 8 and 9).
+# This is a SWEEP file for `fwt optimize` / `fwt gust` (fwt_sim/optimize.py), not a scenario for
+# `fwt simulate`. Every key is range-checked (OPTIMIZE_SPEC in fwt_sim/optimize.py). SI units.
+name: optimize
+description: "PI gains of spars 1-3 in turbulent wind at 16 m/s without waves, J of eq. 15"
+turbine: nrel5mw
+controller: nrel5mw_oc3       # base controller; the sweep overrides its gains {kp, Ti}
+dt: 0.05                      # s, controller sample time (20 Hz)
+substeps: 2                   # RK4 steps per control step (25 ms)
+spars: [spar1, spar2, spar3]
+
+wind:                         # rotor-effective IEC NTM turbulence (fwt_env.wind, type turbulent)
+  mean: 16.0                  # m/s
+  class: A
+seeds: 3                      # turbulence seeds first_seed .. first_seed + seeds - 1; every gain pair sees the same seeds
+first_seed: 1
+duration: 600.0               # s simulated per run (the issue: 600 s)
+transient: 60.0               # s discarded at the start before any statistic
+
+cost:                         # J = sigma^2(k_phi * rotor speed [rad/s]) + sigma^2(k_xt * x_t [m]), eq. 15
+  k_phi: 10.0
+  k_xt: 1.0
+
+grid:
+  # kp axis: from kp_min_fraction to kp_max_fraction times the largest kp of the linear stability boundary
+  # (fwt_sim.linear.stability_boundary at wind.mean over the Ti axis). 1.3 gives the margin beyond the
+  # boundary where the paper notes the nonlinear model still performs.
+  n_kp: 10
+  kp_min_fraction: 0.1
+  kp_max_fraction: 1.3
+  # Ti axis, s (the paper's Fig. 8 spans about 5 .. 100 s)
+  n_Ti: 10
+  Ti_min: 5.0
+  Ti_max: 100.0
+  Ti_spacing: linear          # linear or log
+  # Which small-signal gain schedule the boundary uses: 'discon' is what the nonlinear simulation
+  # (DISCON's stored integral times the current GK) does; 'paper' is eq. 14. discon's boundary lies at
+  # about 1.6x higher kp, so a grid built on it also covers the 'paper' boundary.
+  schedule: discon
+  include_reference: true     # also run the controller file's own gains (OC3) on every spar, for comparison
+  # Also run the gains ON the linear boundary (kp = kp_crit(Ti) at every Ti of the axis) for these
+  # schedules: the paper's own candidate set ("all gains which yield poles on the imaginary axis").
+  # [] for none.
+  boundary_points: [paper, discon]
+
+output: out/optimize.csv      # one row per (spar, kp, Ti, seed); a rerun resumes it
+
+gust:                         # `fwt gust`: extreme operating gust (IEC 61400-1 EOG), Fig. 9
+  mean: 16.0                  # m/s
+  class: A
+  turbine_class: I
+  start_time: 60.0            # s
+  duration: 200.0             # s simulated
+  output: out/gust.png

@@ -1,0 +1,321 @@
+"""``fwt optimize`` (nonlinear PI-gain sweep, paper Fig. 8) and ``fwt gust`` (EOG, Fig. 9).
+
+Registered by fwt_sim/cli.py through :func:`register`.  User errors raise ConfigError (one line,
+exit status 2).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import re
+
+from .schema import ConfigError
+
+RPM = 30.0 / math.pi
+
+
+def _pos_int(lo: int, hi: int):
+    def parse(text: str) -> int:
+        try:
+            v = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f'{text!r} is not an integer; expected [{lo}, {hi}]')
+        if not lo <= v <= hi:
+            raise argparse.ArgumentTypeError(f'{v} is out of range; expected [{lo}, {hi}]')
+        return v
+    return parse
+
+
+def _pos_float(lo: float, hi: float, unit: str):
+    def parse(text: str) -> float:
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f'{text!r} is not a number; expected [{lo:g}, {hi:g}] {unit}')
+        if not (lo <= v <= hi) or not math.isfinite(v):
+            raise argparse.ArgumentTypeError(f'{v:g} is out of range; expected [{lo:g}, {hi:g}] {unit}')
+        return v
+    return parse
+
+
+def _grid(text: str) -> tuple[int, int]:
+    m = re.fullmatch(r'\s*(\d+)\s*[xX×]\s*(\d+)\s*', text)
+    if not m or not (1 <= int(m.group(1)) <= 1000 and 1 <= int(m.group(2)) <= 1000):
+        raise argparse.ArgumentTypeError(f'{text!r}: expected NxM, N kp values by M Ti values, '
+                                         f'each in [1, 1000], e.g. 10x10')
+    return int(m.group(1)), int(m.group(2))
+
+
+def _spars(text: str) -> list[str]:
+    v = [s.strip() for s in text.split(',') if s.strip()]
+    if not v:
+        raise argparse.ArgumentTypeError('expected a comma-separated list such as spar1,spar2,spar3')
+    return v
+
+
+def _overrides(args) -> dict:
+    o: dict = {}
+    if getattr(args, 'spars', None):
+        o['spars'] = args.spars
+    if getattr(args, 'seeds', None):
+        o['seeds'] = args.seeds
+    if getattr(args, 'duration', None):
+        o['duration'] = args.duration
+    if getattr(args, 'transient', None) is not None:
+        o['transient'] = args.transient
+    if getattr(args, 'grid', None):
+        o['grid'] = {'n_kp': args.grid[0], 'n_Ti': args.grid[1]}
+    return o
+
+
+def _table(cfg, optima: dict, ref_pts: dict) -> list[str]:
+    lines = [f'{"spar":8s} {"gains":17s} {"kp [s]":>10} {"Ti [s]":>8} {"J":>8} {"±seeds":>7} '
+             f'{"σφ̇ [rpm]":>9} {"σx_t [m]":>9} {"σM_yT [MNm]":>11} {"overshoot":>9} '
+             f'{"P [MW]":>7} {"seeds":>5}']
+    for spar in cfg['spars']:
+        entries = [(_LABELS.get(k, k), v.get(spar)) for k, v in optima.items()]
+        for label, p in entries + [('OC3 (file) gains', ref_pts.get(spar))]:
+            if p is None:
+                continue
+            lines.append(f'{spar:8s} {label:17s} {p["kp"]:10.5g} {p["Ti"]:8.4g} {p["J"]:8.4f} '
+                         f'{p["J_std"]:7.4f} {p["sigma_rotor_speed"] * RPM:9.4f} '
+                         f'{p["sigma_tower_top"]:9.4f} {p["sigma_tower_base_moment"] / 1e6:11.3f} '
+                         f'{100 * p["overshoot"]:8.2f}% {p["mean_power"] / 1e6:7.3f} '
+                         f'{p["n_seeds"]:5d}')
+    return lines
+
+
+_LABELS = {'all': 'optimal (all)', 'grid': 'optimal (grid)', 'boundary-paper': 'on paper boundary',
+           'boundary-discon': 'on discon bound.'}
+
+
+def _trend(cfg, opt: dict) -> str:
+    names = [s for s in ('spar1', 'spar2', 'spar3') if s in opt]
+    if len(names) < 2:
+        return ''
+    kp = [opt[s]['kp'] for s in names]
+    Ti = [opt[s]['Ti'] for s in names]
+    dec = lambda v: all(a > b for a, b in zip(v, v[1:]))      # noqa: E731
+    nonin = lambda v: all(a >= b for a, b in zip(v, v[1:]))   # noqa: E731
+    def word(v):
+        return 'decreasing' if dec(v) else ('non-increasing' if nonin(v) else 'NOT decreasing')
+    return (f'kp {word(kp)} '
+            f'({", ".join(f"{k:.4g}" for k in kp)} s), Ti {word(Ti)} '
+            f'({", ".join(f"{t:.3g}" for t in Ti)} s)')
+
+
+def cmd_optimize(args) -> int:
+    from . import optimize as opt_mod
+    cfg = opt_mod.load_config(args.config, _overrides(args))
+    out = args.out or cfg['output']
+    if args.workers is not None and args.scheduler:
+        raise ConfigError('give either --workers (local pool) or --scheduler (Dask cluster), not both')
+    try:
+        res = opt_mod.sweep(cfg, out, workers=args.workers, scheduler=args.scheduler,
+                            progress=not args.quiet)
+    except KeyboardInterrupt:
+        import sys
+        print(f'fwt optimize: interrupted; the finished runs are in {os.path.abspath(out)}, rerun the '
+              f'same command to resume', file=sys.stderr)
+        raise
+    rows = [r for r in res.rows if r['spar'] in cfg['spars']]
+    sets = opt_mod.candidate_sets(res.grids, cfg)
+    optima = {name: opt_mod.optimal_gains(rows, cfg['spars'], among=among)
+              for name, among in sets.items()}
+    opt = optima['all']
+    ref = opt_mod.reference_gains(cfg)
+    summ = opt_mod.summarize(rows)
+    ref_pts = {s: p for s in summ for p in summ[s] if (p['kp'], p['Ti']) == ref}
+    png = None
+    if not args.no_plot and rows:
+        png = args.plot or os.path.splitext(res.path)[0] + '.png'
+        png = opt_mod.plot_cost_surface(rows, png, cfg, res.grids)
+    if args.json:
+        print(json.dumps({
+            'file': res.path, 'runs_total': res.total, 'runs_skipped': res.skipped,
+            'runs_computed': res.computed, 'wall_time': res.wall_time, 'plot': png,
+            'grid': {s: {'kp': g.kp, 'Ti': g.Ti, 'boundary': g.boundary,
+                         'kp_boundary_max': g.kp_boundary_max} for s, g in res.grids.items()},
+            'optimal': opt, 'optima': optima, 'reference': ref_pts}, indent=2))
+        return 0
+    print(f'fwt optimize: {res.computed} runs computed, {res.skipped} already in {res.path}, '
+          f'{res.total} in the sweep; {res.wall_time:.1f} s wall')
+    print(f'J = σ²({cfg["cost"]["k_phi"]:g}·φ̇) + σ²({cfg["cost"]["k_xt"]:g}·x_t) (eq. 15), turbulent '
+          f'{cfg["wind"]["mean"]:g} m/s class {cfg["wind"]["class"]}, {cfg["duration"]:g} s runs, first '
+          f'{cfg["transient"]:g} s discarded; seed means (±: seed std of J)')
+    for s, g in res.grids.items():
+        print(f'  grid {s}: kp {g.kp[0]:.4g} .. {g.kp[-1]:.4g} s ({len(g.kp)}), Ti {g.Ti[0]:.3g} .. '
+              f'{g.Ti[-1]:.3g} s ({len(g.Ti)}); largest linear boundary kp '
+              f'{g.kp_boundary_max:.4g} s ({cfg["grid"]["schedule"]} schedule)')
+    for line in _table(cfg, {k: v for k, v in optima.items() if k != 'grid'}, ref_pts):
+        print(line)
+    edge = [s for s, p in opt.items() if s in res.grids and (
+        p['kp'] in (res.grids[s].kp[0], res.grids[s].kp[-1]) or p['Ti'] in (res.grids[s].Ti[0],
+                                                                          res.grids[s].Ti[-1]))]
+    if edge:
+        print(f'note: the overall optimum lies on the edge of the grid for {", ".join(edge)}')
+    print('paper trend: spar 1 highest kp and highest Ti, both decreasing for spars 2 and 3; here:')
+    for name, o in optima.items():
+        if name == 'grid':
+            continue
+        trend = _trend(cfg, o)
+        if trend:
+            print(f'  {_LABELS.get(name, name):17s}: {trend}')
+    if png:
+        print(f'plot: {png}')
+    missing = res.total - len({opt_mod.task_key(r) for r in rows})
+    if missing > 0:
+        print(f'incomplete: {missing} runs still to do; rerun the same command to resume')
+        return 1
+    return 0
+
+
+def _parse_gains(items, spars) -> dict:
+    out = {}
+    for it in items or []:
+        m = re.fullmatch(r'\s*([^=\s]+)\s*=\s*([^,\s]+)\s*,\s*([^,\s]+)\s*', it)
+        try:
+            if not m:
+                raise ValueError
+            kp, Ti = float(m.group(2)), float(m.group(3))
+            if not (0 < kp <= 10 and 0.1 <= Ti <= 1000):
+                raise ValueError
+        except ValueError:
+            raise ConfigError(f'--gains {it!r}: expected SPAR=KP,TI with kp in (0, 10] s and Ti in '
+                              f'[0.1, 1000] s, e.g. spar1=0.0095,60') from None
+        out[m.group(1)] = (kp, Ti)
+    return out
+
+
+def cmd_gust(args) -> int:
+    from . import optimize as opt_mod
+    over = _overrides(args)
+    if args.start_time is not None:
+        over.setdefault('gust', {})['start_time'] = args.start_time
+    if args.gust_duration is not None:
+        over.setdefault('gust', {})['duration'] = args.gust_duration
+    cfg = opt_mod.load_config(args.config, over)
+    given = _parse_gains(args.gains, cfg['spars'])
+    opt = {}
+    sweep_file = args.sweep or cfg['output']
+    missing = [s for s in cfg['spars'] if s not in given]
+    if missing and os.path.exists(sweep_file):
+        among = None
+        if args.optimum != 'all':
+            grids = {s: opt_mod.build_grid(cfg, s) for s in missing}
+            among = opt_mod.candidate_sets(grids, cfg).get(args.optimum)
+            if among is None:
+                raise ConfigError(f'--optimum {args.optimum}: the config has no such candidate set '
+                                  f'(grid.boundary_points)')
+        opt = opt_mod.optimal_gains(opt_mod.read_rows(sweep_file), missing, among=among)
+    elif missing and args.sweep:
+        raise ConfigError(f'{args.sweep}: sweep file not found')
+    ref = opt_mod.reference_gains(cfg)
+    runs, table = [], []
+    for spar in cfg['spars']:
+        sets = [('OC3 gains' if cfg['controller'] == 'nrel5mw_oc3' else 'file gains', ref, True)]
+        if spar in given:
+            sets.append(('given gains', given[spar], False))
+        elif spar in opt:
+            sets.append(('optimal gains', (opt[spar]['kp'], opt[spar]['Ti']), False))
+        for label, (kp, Ti), is_ref in sets:
+            res, over_ = opt_mod.run_gust(cfg, spar, kp, Ti)
+            runs.append((spar, f'{label} kp={kp:.4g}, Ti={Ti:.3g}', res, over_, is_ref))
+            import numpy as np
+            xt = res['tower_top_abs']
+            table.append({'spar': spar, 'gains': label, 'kp': kp, 'Ti': Ti, 'overshoot': over_,
+                          'max_rotor_speed_rpm': float(np.max(res['rotor_speed'])) * RPM,
+                          'max_tower_top_abs': float(np.max(xt)),
+                          'range_tower_top_abs': float(np.max(xt) - np.min(xt)),
+                          'stopped': res.stopped_early})
+    png = None if args.no_plot else opt_mod.plot_gust(runs, args.plot or cfg['gust']['output'], cfg)
+    g = cfg['gust']
+    if args.json:
+        print(json.dumps({'gust': {k: g[k] for k in ('mean', 'class', 'turbine_class', 'start_time',
+                                                       'duration')},
+                          'rated_rotor_speed_rpm': opt_mod.rated_rotor_speed(cfg) * RPM,
+                          'runs': table, 'plot': png}, indent=2))
+        return 0
+    print(f'EOG at {g["mean"]:g} m/s, class {g["turbine_class"]}{g["class"]}, from t = '
+          f'{g["start_time"]:g} s, {g["duration"]:g} s simulated; rated rotor speed '
+          f'{opt_mod.rated_rotor_speed(cfg) * RPM:.3f} rpm')
+    if missing and not opt:
+        print(f'note: no sweep file {sweep_file}; only the reference gains are run '
+              f'(run `fwt optimize` or give --gains SPAR=KP,TI)')
+    print(f'{"spar":8s} {"gains":14s} {"kp [s]":>10} {"Ti [s]":>8} {"max φ̇ [rpm]":>12} '
+          f'{"overshoot":>9} {"max x_t,isys [m]":>16} {"range [m]":>9}')
+    for r in table:
+        print(f'{r["spar"]:8s} {r["gains"]:14s} {r["kp"]:10.5g} {r["Ti"]:8.4g} '
+              f'{r["max_rotor_speed_rpm"]:12.3f} {100 * r["overshoot"]:8.2f}% '
+              f'{r["max_tower_top_abs"]:16.3f} {r["range_tower_top_abs"]:9.3f}'
+              + (f'  stopped: {r["stopped"]}' if r['stopped'] else ''))
+    if png:
+        print(f'plot: {png}')
+    return 0
+
+
+def _common(s, plot_default):
+    s.add_argument('--config', default='optimize',
+                   help='sweep YAML or shipped name (default %(default)s: config/studies/optimize.yaml)')
+    s.add_argument('--spars', type=_spars, help='comma-separated platforms (default from the config: '
+                   'spar1,spar2,spar3)')
+    s.add_argument('--json', action='store_true', help='print JSON (SI units) instead of a table')
+    s.add_argument('--no-plot', action='store_true', help='do not write the PNG plot')
+    s.add_argument('--plot', help=f'PNG path (default: {plot_default})')
+
+
+def register(sub) -> None:
+    s = sub.add_parser(
+        'optimize', help='nonlinear PI-gain sweep per spar, turbulent 16 m/s (Fig. 8)',
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description='Nonlinear PI-gain sweep (paper eq. 15, Fig. 8).\n\n'
+        'For each spar, the cost J = var(10 * rotor speed [rad/s]) + var(tower-top x_t [m]) of\n'
+        'nonlinear runs in IEC turbulence (16 m/s, no waves; first seconds discarded) over a\n'
+        '(kp, Ti) grid that covers the linear stability region plus a margin beyond it, plus the\n'
+        'gains on the linear boundary and the OC3 gains, for several seeds.\n\n'
+        'Runs on all local cores, or on a Dask cluster with --scheduler. Every finished run is\n'
+        'appended as one CSV row (spar, kp, Ti, seed, J, sigmas, overshoot, power); rerunning the\n'
+        'same command after an interrupt computes only the missing runs. Prints the optimal gains\n'
+        '(minimum of the seed-mean J) and writes the cost-surface PNG beside the CSV.',
+        epilog='examples:\n  fwt optimize                                # shipped sweep, 3 spars\n'
+        '  fwt optimize --grid 5x5 --seeds 2 --duration 300 --out out/quick.csv\n'
+        '  fwt optimize --scheduler tcp://10.0.0.5:8786  # on a Dask cluster')
+    _common(s, 'the CSV path with .png')
+    s.add_argument('--seeds', type=_pos_int(1, 1000), help='number of turbulence seeds (default: config)')
+    s.add_argument('--duration', type=_pos_float(1.0, 1e5, 's'), help='simulated seconds per run')
+    s.add_argument('--transient', type=_pos_float(0.0, 1e5, 's'),
+                   help='initial seconds discarded before statistics')
+    s.add_argument('--grid', type=_grid, metavar='NxM', help='N kp values by M Ti values (default: config)')
+    s.add_argument('--workers', type=_pos_int(1, 4096), help='local worker processes (default: all cores; '
+                   '1 = in this process)')
+    s.add_argument('--scheduler', metavar='ADDR', help='dask.distributed scheduler address, e.g. '
+                   'tcp://host:8786, instead of the local pool')
+    s.add_argument('--out', metavar='FILE', help='result CSV, appended and resumed (default: config output)')
+    s.add_argument('--quiet', action='store_true', help='no progress line on stderr')
+    s.set_defaults(func=cmd_optimize)
+
+    s = sub.add_parser(
+        'gust', help='extreme operating gust at 16 m/s, OC3 vs optimal gains (Fig. 9)',
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description='Extreme operating gust (paper Fig. 9).\n\n'
+        'IEC 61400-1 EOG at the config\'s mean wind (16 m/s, class IA) for each spar, with the\n'
+        'controller file\'s gains (OC3, dashed) and with the spar\'s optimal gains (solid) from the\n'
+        'sweep file of `fwt optimize` (or --gains). Prints the rotor-speed overshoot\n'
+        '(max rotor speed / rated - 1) and writes a PNG of rotor speed and absolute tower-top\n'
+        'displacement x_t,isys.',
+        epilog='examples:\n  fwt gust                                     # optimal gains from out/optimize.csv\n'
+        '  fwt gust --gains spar1=0.0095,60 --spars spar1')
+    _common(s, 'gust.output of the config, out/gust.png')
+    s.add_argument('--sweep', metavar='FILE', help='sweep CSV to take the optimal gains from '
+                   '(default: the config output)')
+    s.add_argument('--gains', action='append', metavar='SPAR=KP,TI',
+                   help='gains of one spar (s, s); repeat for several spars; overrides the sweep file')
+    s.add_argument('--optimum', default='all', choices=('all', 'grid', 'boundary-paper', 'boundary-discon'),
+                   help='which optimum of the sweep file: over all its points (default), the rectangular '
+                   'grid only, or only the gains on the paper/discon linear stability boundary')
+    s.add_argument('--start-time', type=_pos_float(0.0, 1e5, 's'), help='gust start, s')
+    s.add_argument('--duration', dest='gust_duration', type=_pos_float(1.0, 1e5, 's'),
+                   help='simulated seconds')
+    s.set_defaults(func=cmd_gust)
