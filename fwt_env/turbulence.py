@@ -134,7 +134,9 @@ def disc_coherence_factor(c, rotor_radius: float = DEFAULT_ROTOR_RADIUS,
     step = max(1, 500_000 // rho.size)
     for i in range(0, flat_c.size, step):
         x = flat_c[i:i + step, None] * rotor_radius * rho[None, :]
-        flat_o[i:i + step] = (rho**2 * _q(x)) @ w
+        # A plain reduction rather than a BLAS matrix product: BLAS sums in an order that
+        # depends on its thread count, and the record must repeat bit for bit by seed.
+        flat_o[i:i + step] = np.sum(rho**2 * _q(x) * w, axis=1)
     return flat_o.reshape(c.shape) if c.shape else float(flat_o[0])
 
 
