@@ -1,0 +1,132 @@
+"""Speed of the ROS 2 node graph in lockstep, compared with the in-process run.
+
+    .venv/bin/python bench/bench_graph.py [--duration 3600] [--scenario default] [--skip-no-bag]
+
+Runs the scenario (default: the built-in default scenario, spar 1 at 16 m/s, 20 Hz control,
+stretched to --duration seconds) three ways:
+
+1. in process (fwt_sim.simulate.run);
+2. node graph with the recorder (environment, controller, plant, recorder: 4 processes);
+3. node graph without recording (environment, controller, plant).
+
+and prints steps/s, real-time factor (stepping only, and including start-up), and the CPU
+seconds the node processes used per step: with 2 cores, CPU/step x steps/s close to 2 means
+the run is CPU bound (every process is busy), well below it means latency bound (the
+plant <-> controller round trip over DDS). A last 60 s run in real-time mode (--rt-factor,
+default 10x) reports the achieved pacing error.
+
+Measured (2026-12-13, 2-core VM, another engineer's benchmark using the cores part of the time,
+load average 1.7-3.0), 1 h at 20 Hz = 72 000 steps:
+
+    in-process         38 469 steps/s   1923x real time
+    graph + recorder    1 103 steps/s   55.1x real time (52.7x with the 3.7 s start-up); bag 576 012 msgs, 91 MB
+    graph, no bag       1 301 steps/s   65.0x real time (61.2x with start-up)
+    node CPU per step   plant 0.67 ms, recorder 0.46, controller 0.29, environment 0.11 (start-up included)
+    real time 10x       60 s in 6.005 s; pacing error mean 0.8 ms, rms 0.9 ms, max 8 ms (period 5 ms)
+
+What bounds it: with the recorder the four processes need 1.54 ms of CPU per step on 2 cores
+(1.6 cores busy): CPU bound, the recorder (8 messages per step) being the second consumer after
+the plant (6 publishes and 2 takes per step, plus the DDS threads). Without it 0.93 ms of CPU per
+step keeps only 1.1 cores busy: the plant -> controller -> plant round trip (two DDS hops of about
+0.25 ms each on loopback, plus the work on each side) is the limit. The in-process run does the
+same arithmetic about 30x faster; the graph costs about 0.75-0.9 ms per step of messaging.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import shutil
+import sys
+import tempfile
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, ROOT)
+
+
+def children_cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('--scenario', default='default')
+    ap.add_argument('--duration', type=float, default=3600.0)
+    ap.add_argument('--skip-no-bag', action='store_true')
+    ap.add_argument('--json', help='also write the figures to this JSON file')
+    ap.add_argument('--rt-factor', type=float, default=10.0,
+                    help='real-time mode check: factor for a 60 s run (0 = skip; default %(default)s)')
+    args = ap.parse_args()
+
+    from fwt_ros.launcher import run_graph
+    from fwt_sim.scenario import load_scenario
+    from fwt_sim.simulate import run
+    scn = load_scenario(args.scenario, {'duration': args.duration})
+    n = int(round(scn.duration / scn.dt))
+    out = {'scenario': scn.name, 'duration_s': scn.duration, 'dt_s': scn.dt, 'steps': n,
+           'cpus': os.cpu_count(), 'load_avg_before': os.getloadavg()}
+    t = time.perf_counter()
+    r = run(scn)
+    wall = time.perf_counter() - t
+    out['in_process'] = {'wall_s': wall, 'steps_per_s': n / wall, 'rtf': scn.duration / wall}
+    print(f'in-process : {n} steps in {wall:.2f} s = {n / wall:9.0f} steps/s, {scn.duration / wall:8.1f}x real time',
+          flush=True)
+
+    tmp = tempfile.mkdtemp(prefix='fwt-bench-')
+    try:
+        cases = [('graph+recorder', os.path.join(tmp, 'bag'))]
+        if not args.skip_no_bag:
+            cases.append(('graph, no bag', None))
+        for label, bag in cases:
+            cpu0 = children_cpu()
+            g = run_graph(args.scenario, bag=bag, duration=args.duration, progress=False)
+            cpu = children_cpu() - cpu0
+            if g.rc != 0:
+                print(f'{label}: FAILED: {g.message}')
+                return 1
+            res = g.result
+            d = {'stepping_wall_s': res['wall'], 'total_wall_s': g.wall, 'steps_per_s': n / res['wall'],
+                 'rtf': scn.duration / res['wall'], 'rtf_with_startup': scn.duration / g.wall,
+                 'node_cpu_s': cpu, 'node_cpu_ms_per_step': 1e3 * cpu / n,
+                 'cores_busy': cpu / g.wall,
+                 'cpu_ms_per_step_by_node': {k: 1e3 * v / n for k, v in g.node_cpu.items()}}
+            if bag:
+                import yaml
+                with open(os.path.join(bag, 'metadata.yaml'), encoding='utf-8') as fh:
+                    md = yaml.safe_load(fh)['rosbag2_bagfile_information']
+                size = sum(os.path.getsize(os.path.join(bag, f)) for f in os.listdir(bag))
+                d.update(bag_messages=md['message_count'], bag_mb=size / 1e6)
+            out[label] = d
+            print(f'{label:15s}: {n / res["wall"]:7.0f} steps/s, {d["rtf"]:6.1f}x real time stepping, '
+                  f'{d["rtf_with_startup"]:6.1f}x with start-up ({g.wall:.1f} s wall); node CPU '
+                  f'{d["node_cpu_ms_per_step"]:.3f} ms/step, {d["cores_busy"]:.2f} cores busy'
+                  + (f'; bag {d["bag_messages"]} msgs, {d["bag_mb"]:.1f} MB' if bag else ''), flush=True)
+            print('                 CPU ms/step by node (incl. start-up): ' + ', '.join(
+                f'{k} {v:.3f}' for k, v in d['cpu_ms_per_step_by_node'].items()), flush=True)
+        if args.rt_factor > 0:
+            g = run_graph(args.scenario, bag=None, duration=60.0, real_time_factor=args.rt_factor, progress=False)
+            if g.rc != 0:
+                print(f'real time: FAILED: {g.message}')
+                return 1
+            pc = g.result['pacing']
+            out['real_time'] = {'factor': args.rt_factor, 'sim_s': 60.0, 'stepping_wall_s': g.result['wall'],
+                                'achieved_rtf': g.result['rtf'], **pc}
+            print(f'real time {args.rt_factor:g}x: 60 s in {g.result["wall"]:.3f} s (achieved {g.result["rtf"]:.3f}x); '
+                  f'pacing error mean {pc["mean_abs_s"] * 1e3:.3f} ms, rms {pc["rms_s"] * 1e3:.3f} ms, '
+                  f'max {pc["max_abs_s"] * 1e3:.3f} ms (period {scn.dt / args.rt_factor * 1e3:.1f} ms)', flush=True)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    out['load_avg_after'] = os.getloadavg()
+    print(f'load average before/after: {out["load_avg_before"]} / {out["load_avg_after"]} '
+          f'(other work on the machine slows the graph down)')
+    if args.json:
+        with open(args.json, 'w', encoding='utf-8') as fh:
+            json.dump(out, fh, indent=2)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,240 @@
+"""``fwt run``, ``fwt analyze``, ``fwt compare`` and ``fwt recover-bag`` (registered by fwt_sim/cli.py).
+
+User errors raise fwt_sim.schema.ConfigError, which the CLI prints as one line.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+import time
+
+from fwt_sim.schema import ConfigError
+
+
+def _float_range(lo, hi, unit):
+    import argparse
+
+    def parse(text):
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f'{text!r} is not a number; expected [{lo:g}, {hi:g}] {unit}')
+        if not (math.isfinite(v) and lo <= v <= hi):
+            raise argparse.ArgumentTypeError(f'{v:g} is out of range; expected [{lo:g}, {hi:g}] {unit}')
+        return v
+    return parse
+
+
+def _int_range(lo, hi):
+    import argparse
+
+    def parse(text):
+        try:
+            v = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f'{text!r} is not an integer; expected [{lo}, {hi}]')
+        if not lo <= v <= hi:
+            raise argparse.ArgumentTypeError(f'{v} is out of range; expected [{lo}, {hi}]')
+        return v
+    return parse
+
+
+def register(sub) -> None:
+    s = sub.add_parser('run', help='run the ROS 2 node graph (plant, controller, inputs, recorder)',
+                       description='Start the environment (or player), controller, plant and recorder nodes as '
+                       'separate processes on a private ROS_DOMAIN_ID with loopback-only discovery, run the '
+                       'scenario in lockstep (default) or real time, record every topic to a rosbag2 bag '
+                       'and print a summary.')
+    s.add_argument('scenario', nargs='?', default='default',
+                   help='scenario YAML or shipped name (default %(default)s: spar 1, 16 m/s, 10 min)')
+    s.add_argument('--bag', help='bag directory to create (default out/bags/<scenario>-<date>)')
+    s.add_argument('--no-bag', action='store_true', help='do not record')
+    s.add_argument('--controller', choices=('baseline', 'nacelle_feedback'), default='baseline',
+                   help='controller executable (default %(default)s)')
+    s.add_argument('--real-time-factor', type=_float_range(0, 1000, '(0 = lockstep)'), default=0.0,
+                   help='pace on the wall clock at this factor (0 = lockstep, as fast as possible)')
+    s.add_argument('--replay-wind', metavar='BAG', help='replay /fwt/wind of an earlier bag instead of the '
+                   "scenario's wind")
+    s.add_argument('--storage', choices=('mcap', 'sqlite3'), default='mcap', help='bag storage (default mcap)')
+    s.add_argument('--domain-id', type=_int_range(0, 101), help='ROS_DOMAIN_ID (default: random in 1..101)')
+    s.add_argument('--duration', type=_float_range(0.05, 1e6, 's'), help='override the duration, s')
+    s.add_argument('--command-timeout', type=_float_range(0.01, 3600, 's'), default=10.0,
+                   help='stop if the controller does not answer within this many seconds (default %(default)s)')
+    s.add_argument('--quiet', action='store_true', help='no progress line')
+    s.set_defaults(func=cmd_run)
+
+    s = sub.add_parser('analyze', help='statistics, spectra and plots of a bag (no ROS needed)',
+                       description='Read a bag recorded by fwt run: statistics per signal (mean, std, min, max), '
+                       'rotor-speed variance, tower-top displacement; PNG time series and PSD (Welch).')
+    s.add_argument('bag', help='bag directory (or .mcap/.db3 file)')
+    s.add_argument('--out', help='directory for the PNG files (default out/analysis/<bag name>)')
+    s.add_argument('--from', dest='t_from', type=_float_range(0, 1e6, 's'), default=0.0,
+                   help='ignore the start-up before this time, s (default 0)')
+    s.add_argument('--json', action='store_true', help='print JSON (SI units)')
+    s.add_argument('--no-plot', action='store_true')
+    s.set_defaults(func=cmd_analyze)
+
+    s = sub.add_parser('compare', help='two bags side by side (e.g. two controllers, same disturbance)',
+                       description='Key figures of two bags side by side, whether they saw the same wind, and '
+                       'overlay time-series and PSD plots.')
+    s.add_argument('bag_a')
+    s.add_argument('bag_b')
+    s.add_argument('--out', help='directory for the PNG files (default out/analysis/<A>_vs_<B>)')
+    s.add_argument('--from', dest='t_from', type=_float_range(0, 1e6, 's'), default=0.0)
+    s.add_argument('--json', action='store_true')
+    s.add_argument('--no-plot', action='store_true')
+    s.set_defaults(func=cmd_compare)
+
+    s = sub.add_parser('recover-bag', help='rebuild a bag left without metadata by a killed recorder',
+                       description='Salvage every complete record of the .mcap (or the committed rows of the '
+                       '.db3) of a recording that was killed and write a new, complete bag.')
+    s.add_argument('bag', help='bag directory or its .mcap/.db3 file')
+    s.add_argument('-o', '--output', help='new bag directory (default BAG-recovered)')
+    s.set_defaults(func=cmd_recover)
+
+
+def cmd_run(args) -> int:
+    from .launcher import run_graph
+    from fwt_sim.scenario import load_scenario
+    if args.no_bag and args.bag:
+        raise ConfigError('--bag and --no-bag exclude each other')
+    bag = None
+    if not args.no_bag:
+        if args.bag:
+            bag = args.bag
+        else:
+            name = load_scenario(args.scenario).name
+            bag = os.path.join('out', 'bags', f'{name}-{time.strftime("%Y%m%d-%H%M%S")}')
+    r = run_graph(args.scenario, bag=bag, controller=args.controller, real_time_factor=args.real_time_factor,
+                  replay_wind=args.replay_wind, storage=args.storage, domain_id=args.domain_id,
+                  duration=args.duration, progress=not args.quiet, command_timeout=args.command_timeout)
+    res = r.result
+    print(f'run: {r.state}' + (f': {r.message}' if r.message else ''))
+    if res:
+        print(f'  mode {res.get("mode")}, {res.get("steps")} of {res.get("n")} steps, t = {res.get("t", 0):.2f} s '
+              f'simulated in {res.get("wall", 0):.2f} s of stepping ({res.get("rtf", 0):.1f}x real time); '
+              f'{r.wall:.1f} s wall in total with start-up')
+        pc = res.get('pacing')
+        if pc:
+            print(f'  pacing at {pc["target_rtf"]:g}x: mean |error| {pc["mean_abs_s"] * 1e3:.3f} ms, '
+                  f'rms {pc["rms_s"] * 1e3:.3f} ms, max {pc["max_abs_s"] * 1e3:.3f} ms')
+    if r.bag and os.path.exists(os.path.join(r.bag, 'metadata.yaml')):
+        import yaml
+        with open(os.path.join(r.bag, 'metadata.yaml'), encoding='utf-8') as fh:
+            md = yaml.safe_load(fh)['rosbag2_bagfile_information']
+        print(f'  bag {r.bag}: {md["message_count"]} messages ({md["storage_identifier"]}); '
+              f'analyze with: fwt analyze {r.bag}')
+    elif r.bag:
+        print(f'  bag {r.bag}: not closed cleanly; try: fwt recover-bag {r.bag}')
+    if r.log_dir:
+        print(f'  node logs: {r.log_dir}')
+    return r.rc
+
+
+def _default_out(*bags) -> str:
+    names = [os.path.basename(os.path.normpath(b)) for b in bags]
+    return os.path.join('out', 'analysis', '_vs_'.join(names))
+
+
+def _main_rows(stats, units):
+    from fwt_sim.analysis import MAIN, _SCALE
+    rows = []
+    for name in MAIN:
+        if name not in stats:
+            continue
+        f, u = _SCALE.get(name, (1.0, units.get(name, '')))
+        s = stats[name]
+        rows.append((name, u, s['mean'] * f, s['std'] * f, s['min'] * f, s['max'] * f))
+    return rows
+
+
+def cmd_analyze(args) -> int:
+    from fwt_sim.analysis import key_figures, plot_psd, plot_time_series, statistics
+    from fwt_sim.bag import read_bag
+    b = read_bag(args.bag)
+    if not b.outputs or b.outputs['time'].size == 0:
+        raise ConfigError(f'{args.bag}: no /fwt/outputs messages (not an fwt run bag?)')
+    stats = statistics(b.outputs)
+    figs = key_figures(b.outputs, args.t_from)
+    pngs = []
+    if not args.no_plot:
+        out = args.out or _default_out(args.bag)
+        os.makedirs(out, exist_ok=True)
+        name = os.path.basename(os.path.normpath(args.bag))
+        pngs.append(plot_time_series({name: b.outputs}, os.path.join(out, 'timeseries.png'), b.units, name))
+        pngs.append(plot_psd({name: b.outputs}, os.path.join(out, 'psd.png'), b.units, name, args.t_from))
+    if args.json:
+        print(json.dumps({'bag': args.bag, 'status': b.final_status, 'counts': b.counts, 'statistics': stats,
+                          'key_figures': figs, 'plots': pngs}, indent=2))
+        return 0
+    st = b.final_status
+    print(f'{args.bag}: {b.outputs["time"].size} steps, t = {b.outputs["time"][0]:g} .. '
+          f'{b.outputs["time"][-1]:g} s, run {st.get("state", "?")}' + (f' ({st["message"]})' if st.get('message')
+                                                                       else ''))
+    print(f'{"signal":20s} {"unit":>6} {"mean":>12} {"std":>11} {"min":>12} {"max":>12}')
+    for name, u, mean, std, lo, hi in _main_rows(stats, b.units):
+        print(f'{name:20s} {u:>6} {mean:12.5g} {std:11.5g} {lo:12.5g} {hi:12.5g}')
+    print(f'from t = {figs["t_from"]:g} s:')
+    print(f'  rotor-speed variance      {figs["rotor_speed_variance"]:.6g} (rad/s)^2 '
+          f'(std {figs["rotor_speed_std"] * 30 / math.pi:.4g} rpm)')
+    print(f'  tower-top displacement    mean {figs["tower_top_mean"]:.4g} m, std {figs["tower_top_std"]:.4g} m, '
+          f'max |x| {figs["tower_top_max_abs"]:.4g} m')
+    print(f'  platform pitch std        {math.degrees(figs["platform_pitch_std"]):.4g} deg')
+    print(f'  tower-base moment std     {figs["tower_base_moment_std"] / 1e6:.4g} MN m')
+    for p in pngs:
+        print(f'plot: {p}')
+    return 0
+
+
+def cmd_compare(args) -> int:
+    import numpy as np
+    from fwt_sim.analysis import compare_table, key_figures, plot_psd, plot_time_series
+    from fwt_sim.bag import read_bag
+    a, b = read_bag(args.bag_a), read_bag(args.bag_b)
+    for path, d in ((args.bag_a, a), (args.bag_b, b)):
+        if not d.outputs or d.outputs['time'].size == 0:
+            raise ConfigError(f'{path}: no /fwt/outputs messages (not an fwt run bag?)')
+    fa, fb = key_figures(a.outputs, args.t_from), key_figures(b.outputs, args.t_from)
+    rows = compare_table(fa, fb)
+    na = min(a.wind[1].size, b.wind[1].size)
+    same_t = na > 0 and np.array_equal(a.wind[0][:na], b.wind[0][:na])
+    dwind = float(np.max(np.abs(a.wind[1][:na] - b.wind[1][:na]))) if same_t else float('nan')
+    la = os.path.basename(os.path.normpath(args.bag_a))
+    lb = os.path.basename(os.path.normpath(args.bag_b))
+    if la == lb:
+        la, lb = 'A', 'B'
+    pngs = []
+    if not args.no_plot:
+        out = args.out or _default_out(args.bag_a, args.bag_b)
+        os.makedirs(out, exist_ok=True)
+        runs = {la: a.outputs, lb: b.outputs}
+        pngs.append(plot_time_series(runs, os.path.join(out, 'timeseries.png'), a.units, f'{la} vs {lb}'))
+        pngs.append(plot_psd(runs, os.path.join(out, 'psd.png'), a.units, f'{la} vs {lb}', args.t_from))
+    if args.json:
+        print(json.dumps({'a': args.bag_a, 'b': args.bag_b, 'same_wind': bool(same_t and dwind == 0.0),
+                          'max_wind_difference': dwind, 'a_figures': fa, 'b_figures': fb, 'plots': pngs},
+                         indent=2))
+        return 0
+    if same_t and dwind == 0.0:
+        print(f'same disturbance: yes ({na} wind samples identical)')
+    else:
+        print(f'same disturbance: NO (max |wind A - wind B| = {dwind:.6g} m/s over {na} samples)')
+    print(f'{"figure (SI units)":28s} {la[:14]:>14} {lb[:14]:>14} {"B/A - 1":>9}')
+    for k, va, vb, rel in rows:
+        print(f'{k:28s} {va:14.6g} {vb:14.6g} {rel * 100:8.1f}%')
+    for p in pngs:
+        print(f'plot: {p}')
+    return 0
+
+
+def cmd_recover(args) -> int:
+    from fwt_sim.bag import recover_bag
+    out, n = recover_bag(args.bag, args.output)
+    print(f'recovered {n} messages into {out}')
+    return 0 if n else 1
+
+
+if __name__ == '__main__':  # pragma: no cover
+    sys.exit(0)

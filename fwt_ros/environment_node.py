@@ -1,0 +1,117 @@
+"""ROS 2 node ``environment``: publishes the exogenous inputs of a scenario from fwt_env.
+
+* /fwt/wind (geometry_msgs/Vector3Stamped): vector.x = rotor-effective wind speed (m/s,
+  +x downwind, frame ``world``) at the stamp t_k = k·dt, for k = 0..n;
+* /fwt/wave_elevation (geometry_msgs/PointStamped): point.z = free-surface elevation (m)
+  at the platform (x = 0), and /fwt/sea_state (std_msgs/String, latched, once): JSON of the
+  sea state, only if the scenario has a ``waves`` block.
+
+The samples are the ones fwt_sim.simulate.run uses (the same vectorised call on the same
+time grid), so the graph and the in-process run see bit-identical inputs. Inputs are
+exogenous, so the node publishes ahead of the plant: it keeps ``lookahead`` seconds of
+samples published beyond the latest /clock it has seen, and is not on the lockstep
+critical path. The topics are RELIABLE, KEEP_ALL, TRANSIENT_LOCAL: a late-joining plant
+or recorder still receives every sample.
+"""
+from __future__ import annotations
+
+import json
+import sys
+
+import numpy as np
+
+from . import topics as T
+from ._node import run_node, scenario_param
+
+
+def main(argv=None) -> int:
+    return run_node('environment', _environment, argv)
+
+
+def feed(rt, streams, lookahead: float, startup_timeout: float, exit_on_end: bool,
+         poll_period: float = 0.01) -> None:
+    """Publish time-ordered samples ahead of the plant's clock.
+
+    streams: list of (publisher, stamps_ns (sorted int array), make(i) -> message or bytes).
+    The clock is polled every ``poll_period`` s of wall time (only its latest value is kept)
+    rather than handled message by message: the node stays off the CPU the lockstep needs.
+    """
+    from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+    latest_only = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE)
+    sub_clock = rt.subscription(T.CLOCK, raw=True, qos=latest_only)
+    sub_status = rt.subscription(T.STATUS)
+    rt.wait_until(lambda: sub_clock.get_publisher_count() >= 1, startup_timeout,
+                  f'no publisher on {T.CLOCK} within {startup_timeout:g} s (is the plant running on this '
+                  f'ROS_DOMAIN_ID?)')
+    ahead = int(lookahead * T.NS)
+    pos = [0] * len(streams)
+    clock = 0
+
+    def publish_until(limit):
+        for j, (pub, stamps, make) in enumerate(streams):
+            i = pos[j]
+            end = int(np.searchsorted(stamps, limit, side='right'))
+            while i < end:
+                pub.publish(make(i))
+                i += 1
+            pos[j] = i
+
+    publish_until(clock + ahead)
+    try:
+        while True:
+            for s in rt.take_all(sub_status):
+                if exit_on_end and json.loads(s.data).get('state') in ('done', 'error', 'stopped'):
+                    return
+            clocks = rt.take_all(sub_clock)
+            if clocks:
+                c = max(T.header_stamp_ns(m) for m in clocks)
+                if c > clock:
+                    clock = c
+                    publish_until(clock + ahead)
+                if poll_period > 0:
+                    rt.sleep(poll_period)
+            else:
+                rt.wait(1.0)
+    finally:
+        rt.flush_publishers(2.0)
+
+
+def _environment(rt) -> None:
+    from fwt_sim.scenario import build_waves, build_wind
+    from fwt_sim.schema import ConfigError
+    duration = rt.param('duration', 0.0, 0.0, 1e6, 's')
+    scn = scenario_param(rt, {'duration': duration} if duration > 0 else None)
+    lookahead = rt.param('lookahead', 10.0, 0.0, 1e6, 's')
+    startup_timeout = rt.param('startup_timeout', 30.0, 0.1, 3600.0, 's')
+    exit_on_end = rt.param('exit_on_plant_end', True)
+    poll = rt.param('poll_period', 0.01, 0.0, 1.0, 's')
+    n = int(round(scn.duration / scn.dt))
+    times = 0.0 + np.arange(n + 1) * scn.dt          # the grid of fwt_sim.simulate.run (t0 = 0)
+    v = np.asarray(build_wind(scn).speed(times), dtype=float)
+    bad = np.flatnonzero(~np.isfinite(v) | (v < 0) | (v > 70.0))
+    if bad.size:
+        raise ConfigError(f'{scn.source}: wind speed {v[bad[0]]!r} m/s at t = {times[bad[0]]:g} s is out of '
+                          f'range; expected [0, 70] m/s')
+    stamps = np.array([T.stamp_ns(t) for t in times], dtype=np.int64)
+    pk = T.Packer()
+    streams = [(rt.publisher(T.WIND), stamps, lambda i: pk.wind(int(stamps[i]), v[i]))]
+    waves = build_waves(scn)
+    if waves is not None and type(waves).__name__ != 'NoWaves':
+        from geometry_msgs.msg import PointStamped
+        eta = np.asarray(waves.elevation(times), dtype=float)
+        msg = PointStamped()
+        msg.header.frame_id = T.FRAME_WORLD
+
+        def wave(i):
+            T.set_stamp(msg.header.stamp, int(stamps[i]))
+            msg.point.z = float(eta[i])
+            return msg
+        streams.append((rt.publisher(T.WAVE_ELEVATION), stamps, wave))
+        sea = {k: v for k, v in scn.data['waves']['_raw'].items()}
+        sea.update(description=getattr(waves, 'description', ''), Hs_m=float(getattr(waves, 'Hs', 0.0)))
+        rt.publisher(T.SEA_STATE).publish(pk.string(json.dumps(sea, default=str)))
+    feed(rt, streams, lookahead, startup_timeout, exit_on_end, poll)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

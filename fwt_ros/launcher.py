@@ -1,0 +1,343 @@
+"""``fwt run``: start the node graph as separate processes, as a launch file would.
+
+Every process gets ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, the same private
+ROS_DOMAIN_ID, its own ROS_LOG_DIR and the fast-discovery Fast DDS profile (ros2-wheels.md
+§6.6); parameters go through one generated ``--params-file``. The launcher waits for the
+plant to finish, lets the other nodes end on the plant's final /fwt/status, stops any
+left by PID (SIGTERM, SIGKILL only as the last resort) and returns a summary.
+"""
+from __future__ import annotations
+
+import json
+import os
+import random
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from dataclasses import dataclass, field
+
+import yaml
+
+from fwt_sim.schema import ConfigError
+
+FAST_DISCOVERY_XML = """<?xml version="1.0" encoding="UTF-8" ?>
+<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <participant profile_name="fast_discovery" is_default_profile="true">
+    <rtps><builtin><discovery_config>
+      <leaseDuration><sec>10</sec></leaseDuration>
+      <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+      <initialAnnouncements><count>10</count><period><nanosec>100000000</nanosec></period></initialAnnouncements>
+    </discovery_config></builtin></rtps>
+  </participant>
+</profiles>
+"""
+
+#: node name -> (module, function)
+NODES = {
+    'environment': ('environment_node', 'main'),
+    'plant': ('plant_node', 'main'),
+    'controller': ('controller_node', 'main'),
+    'controller_nacelle_feedback': ('controller_node', 'main_nacelle_feedback'),
+    'recorder': ('recorder_node', 'main'),
+    'player': ('player_node', 'main'),
+}
+
+
+def node_command(exe: str, params_file: str | None = None, extra=()) -> list[str]:
+    """argv that runs node ``exe`` with this interpreter (same as lib/fwt/<exe>)."""
+    mod, fn = NODES[exe]
+    cmd = [sys.executable, '-c', f'import sys; from fwt_ros.{mod} import {fn}; sys.exit({fn}())']
+    ros = []
+    if params_file:
+        ros += ['--params-file', params_file]
+    ros += list(extra)
+    if ros:
+        cmd += ['--ros-args', *ros]
+    return cmd
+
+
+def ros_env(domain_id: int, log_dir: str, base=None) -> dict:
+    """Environment of a graph process: loopback discovery, private domain, own log dir."""
+    env = dict(os.environ if base is None else base)
+    os.makedirs(log_dir, exist_ok=True)
+    xml = os.path.join(log_dir, 'fast_discovery.xml')
+    if not os.path.exists(xml):
+        with open(xml, 'w', encoding='utf-8') as fh:
+            fh.write(FAST_DISCOVERY_XML)
+    env.update(ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', ROS_DOMAIN_ID=str(domain_id),
+               ROS_LOG_DIR=os.path.join(log_dir, 'ros'), FASTRTPS_DEFAULT_PROFILES_FILE=xml,
+               PYTHONUNBUFFERED='1')
+    env.pop('ROS_LOCALHOST_ONLY', None)
+    return env
+
+
+def write_params(path: str, per_node: dict) -> str:
+    """--params-file with one section per node name."""
+    doc = {name: {'ros__parameters': p} for name, p in per_node.items()}
+    with open(path, 'w', encoding='utf-8') as fh:
+        yaml.safe_dump(doc, fh, sort_keys=True)
+    return path
+
+
+@dataclass
+class RunResult:
+    rc: int
+    state: str                      # done | error | stopped | failed
+    message: str
+    result: dict = field(default_factory=dict)      # the plant's RESULT line
+    bag: str | None = None
+    wall: float = 0.0
+    node_rc: dict = field(default_factory=dict)
+    log_dir: str = ''
+    logs: dict = field(default_factory=dict)       # node -> log file
+    node_cpu: dict = field(default_factory=dict)   # node -> CPU seconds (user + system), last sample
+
+
+def _tail(path: str, n: int = 5) -> str:
+    try:
+        with open(path, encoding='utf-8', errors='replace') as fh:
+            lines = [ln.rstrip() for ln in fh.readlines() if ln.strip()]
+        return '\n'.join(lines[-n:])
+    except OSError:
+        return ''
+
+
+def _error_line(path: str) -> str:
+    try:
+        with open(path, encoding='utf-8', errors='replace') as fh:
+            lines = [ln.strip() for ln in fh if ': error:' in ln]
+        return lines[-1] if lines else _tail(path, 1)
+    except OSError:
+        return ''
+
+
+def _cpu_seconds(pid: int) -> float | None:
+    try:
+        with open(f'/proc/{pid}/stat', encoding='ascii') as fh:
+            f = fh.read().rsplit(')', 1)[1].split()
+        return (int(f[11]) + int(f[12])) / os.sysconf('SC_CLK_TCK')
+    except (OSError, IndexError, ValueError):
+        return None
+
+
+def _stop(procs: dict, names, sig=signal.SIGTERM, timeout: float = 10.0) -> None:
+    """Send ``sig`` to the named processes (by PID) and wait; SIGKILL after ``timeout``."""
+    alive = [(n, procs[n]) for n in names if n in procs and procs[n].poll() is None]
+    for _n, p in alive:
+        try:
+            p.send_signal(sig)
+        except ProcessLookupError:
+            pass
+    end = time.monotonic() + timeout
+    for _n, p in alive:
+        try:
+            p.wait(max(end - time.monotonic(), 0.1))
+        except subprocess.TimeoutExpired:
+            p.kill()
+            p.wait()
+
+
+def run_graph(scenario: str = 'default', bag: str | None = None, controller: str = 'baseline',
+              real_time_factor: float = 0.0, replay_wind: str | None = None, storage: str = 'mcap',
+              domain_id: int | None = None, duration: float | None = None, progress: bool = True,
+              log_dir: str | None = None, command_timeout: float = 10.0, startup_timeout: float = 30.0,
+              controller_cmd: list | None = None, stream=None, keep_logs: bool = False,
+              plant_params: dict | None = None, recorder_params: dict | None = None) -> RunResult:
+    """Run the node graph for a scenario and return a :class:`RunResult`.
+
+    controller: 'baseline' or 'nacelle_feedback' (the executable controller or
+    controller_nacelle_feedback), or controller_cmd: argv of any other controller process
+    (it gets the same environment and the params file path appended via --ros-args).
+    """
+    from fwt_sim.scenario import load_scenario
+    stream = stream or sys.stderr
+    if controller not in ('baseline', 'nacelle_feedback'):
+        raise ConfigError(f"--controller: '{controller}' is not accepted; expected baseline or nacelle_feedback")
+    if storage not in ('mcap', 'sqlite3'):
+        raise ConfigError(f"--storage: '{storage}' is not accepted; expected mcap or sqlite3")
+    if not (0.0 <= real_time_factor <= 1000.0):
+        raise ConfigError(f'--real-time-factor: {real_time_factor:g} is out of range; expected [0, 1000] '
+                          f'(0 = lockstep, as fast as possible)')
+    if domain_id is None:
+        domain_id = random.randint(1, 101)
+    if not (0 <= domain_id <= 101):
+        raise ConfigError(f'--domain-id: {domain_id} is out of range; expected [0, 101]')
+    overrides = {'controller': {'kind': controller}}
+    if duration:
+        overrides['duration'] = duration
+    scn = load_scenario(scenario, overrides)       # validates before anything starts
+    scn_path = os.path.abspath(scn.source)
+    if bag is not None:
+        bag = os.path.abspath(bag)
+        if os.path.exists(bag):
+            raise ConfigError(f'--bag: {bag} exists already; give a new path')
+    if replay_wind is not None:
+        from fwt_sim.bag import read_raw
+        from . import topics as T
+        replay_wind = os.path.abspath(replay_wind)
+        rows = read_raw(replay_wind, {T.WIND})     # BagError (a ConfigError) if unreadable
+        if not rows:
+            raise ConfigError(f'--replay-wind: {replay_wind} has no /fwt/wind messages')
+        last = max(T.header_stamp_ns(r[3]) for r in rows) / T.NS
+        if last < scn.duration - 1e-6:
+            raise ConfigError(f'--replay-wind: {replay_wind}: /fwt/wind ends at t = {last:g} s; the run needs '
+                              f'{scn.duration:g} s')
+
+    own_logs = log_dir is None
+    log_dir = log_dir or tempfile.mkdtemp(prefix='fwt-run-')
+    os.makedirs(log_dir, exist_ok=True)
+    env = ros_env(domain_id, log_dir)
+    common = {'scenario': scn_path, 'duration': float(scn.duration), 'startup_timeout': float(startup_timeout)}
+    ctl_exe = 'controller' if controller == 'baseline' else 'controller_nacelle_feedback'
+    per_node = {
+        'plant': {**common, 'controller_kind': controller, 'real_time_factor': float(real_time_factor),
+                  'command_timeout': float(command_timeout), 'wait_for_recorder': bag is not None,
+                  'progress_period': 0.5, **(plant_params or {})},
+        ctl_exe: {k: v for k, v in common.items() if k != 'duration'} | {
+            'min_command_subscribers': 2 if bag else 1},
+    }
+    if controller == 'baseline':
+        per_node[ctl_exe]['kind'] = 'baseline'
+    if replay_wind:
+        per_node['player'] = {'bag': replay_wind, 'duration': float(scn.duration),
+                              'startup_timeout': float(startup_timeout)}
+        inp = 'player'
+    else:
+        per_node['environment'] = dict(common)
+        inp = 'environment'
+    if bag:
+        per_node['recorder'] = {'bag': bag, 'storage': storage, **(recorder_params or {})}
+    params = write_params(os.path.join(log_dir, 'params.yaml'), per_node)
+
+    order = (['recorder'] if bag else []) + [inp, 'controller', 'plant']
+    procs: dict[str, subprocess.Popen] = {}
+    logs: dict[str, str] = {}
+    files = []
+    result: dict = {}
+    t_wall = time.monotonic()
+    interrupted = False
+    failed = ''
+
+    def reader(pipe, fh):
+        for line in pipe:
+            fh.write(line)
+            fh.flush()
+            if line.startswith('PROGRESS '):
+                d = json.loads(line[9:])
+                if progress:
+                    rtf = d['t'] / d['wall'] if d['wall'] > 0 else 0.0
+                    pct = 100.0 * d['k'] / d['n'] if d['n'] else 100.0
+                    stream.write(f'\r{scn.name}: t = {d["t"]:8.1f} / {scn.duration:.0f} s ({pct:5.1f} %), '
+                                 f'{rtf:7.1f}x real time')
+                    stream.flush()
+            elif line.startswith('RESULT '):
+                result.update(json.loads(line[7:]))
+                if progress and result.get('wall'):
+                    pct = 100.0 * result['steps'] / result['n'] if result.get('n') else 100.0
+                    stream.write(f'\r{scn.name}: t = {result["t"]:8.1f} / {scn.duration:.0f} s ({pct:5.1f} %), '
+                                 f'{result["rtf"]:7.1f}x real time')
+                    stream.flush()
+
+    threads = []
+    cpu: dict = {}
+    old_term = None
+    if threading.current_thread() is threading.main_thread():
+        def _term(_s, _f):
+            raise KeyboardInterrupt
+        old_term = signal.signal(signal.SIGTERM, _term)     # SIGTERM to fwt run: stop the graph cleanly
+    try:
+        for name in order:
+            logs[name] = os.path.join(log_dir, f'{name}.log')
+            fh = open(logs[name], 'w', encoding='utf-8')
+            files.append(fh)
+            if name == 'controller' and controller_cmd:
+                cmd = list(controller_cmd) + ['--ros-args', '--params-file', params]
+            else:
+                cmd = node_command(ctl_exe if name == 'controller' else name, params)
+            if name == 'plant':
+                p = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=fh, text=True,
+                                     start_new_session=True)
+                th = threading.Thread(target=reader, args=(p.stdout, fh), daemon=True)
+                th.start()
+                threads.append(th)
+            else:
+                p = subprocess.Popen(cmd, env=env, stdout=fh, stderr=subprocess.STDOUT,
+                                     start_new_session=True)
+            procs[name] = p
+        plant = procs['plant']
+
+        def sample():
+            for nm, pr in procs.items():
+                c = _cpu_seconds(pr.pid) if pr.poll() is None else None
+                if c is not None:
+                    cpu[nm] = c
+        last_sample = 0.0
+        while plant.poll() is None:
+            if time.monotonic() - last_sample > 0.25:
+                sample()
+                last_sample = time.monotonic()
+            for name, p in procs.items():
+                if name == 'plant' or p.poll() is None:
+                    continue
+                if p.returncode == 2 or (name in ('recorder', inp) and p.returncode != 0):
+                    failed = f'{name} exited early (code {p.returncode}): {_error_line(logs[name])}'
+            if failed:
+                _stop(procs, ['plant'])
+                break
+            time.sleep(0.05)
+        for th in threads:
+            th.join(5.0)
+        # the others end on the plant's final /fwt/status; the recorder may still drain its backlog
+        deadline = time.monotonic() + 3.0
+        for name in order:
+            if name == 'plant':
+                continue
+            p = procs[name]
+            extra = 0.0 if name != 'recorder' else max(30.0, 0.5 * (time.monotonic() - t_wall))
+            try:
+                p.wait(max(deadline + extra - time.monotonic(), 0.1))
+            except subprocess.TimeoutExpired:
+                _stop(procs, [name], signal.SIGTERM, 15.0)
+    except KeyboardInterrupt:
+        interrupted = True
+        _stop(procs, ['plant'], signal.SIGTERM, 10.0)
+        _stop(procs, [n for n in order if n not in ('plant', 'recorder')], signal.SIGTERM, 10.0)
+        _stop(procs, ['recorder'], signal.SIGTERM, 30.0)
+    finally:
+        if old_term is not None:
+            signal.signal(signal.SIGTERM, old_term)
+        _stop(procs, [n for n in order if n != 'recorder'], signal.SIGTERM, 10.0)
+        _stop(procs, ['recorder'], signal.SIGTERM, 30.0)
+        for fh in files:
+            fh.close()
+        if progress and result:
+            stream.write('\n')
+            stream.flush()
+    wall = time.monotonic() - t_wall
+    node_rc = {n: p.returncode for n, p in procs.items()}
+    state = result.get('state', 'failed')
+    message = result.get('message', '')
+    if interrupted:
+        state, message, rc = 'stopped', 'interrupted (SIGINT/SIGTERM to fwt run)', 130
+    elif failed:
+        state, message, rc = 'failed', failed, 1
+    elif state == 'done':
+        rc = 0
+        bad = {n: c for n, c in node_rc.items() if c != 0}
+        if bad:
+            state, rc = 'failed', 1
+            message = '; '.join(f'{n} exited with code {c}: {_error_line(logs[n])}' for n, c in bad.items())
+    else:
+        rc = 1
+        if not message:
+            message = _error_line(logs.get('plant', '')) or 'the plant ended without a result'
+    res = RunResult(rc=rc, state=state, message=message, result=result, bag=bag, wall=wall, node_rc=node_rc,
+                    log_dir=log_dir, logs=logs, node_cpu=dict(cpu))
+    if own_logs and rc == 0 and not keep_logs:
+        shutil.rmtree(log_dir, ignore_errors=True)
+        res.log_dir, res.logs = '', {}
+    return res

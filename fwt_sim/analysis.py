@@ -1,0 +1,148 @@
+"""Offline analysis of fwt bags (no rclpy): statistics, spectra, plots, side-by-side comparison.
+
+* :func:`statistics`: mean, std, min, max of every output channel;
+* :func:`key_figures`: rotor-speed variance, tower-top displacement, platform pitch,
+  blade pitch activity and tower-base moment in SI units;
+* :func:`psd`: one-sided power spectral density by Welch's method (scipy.signal.welch,
+  Hann window, 50 % overlap), density units (signal unit)^2/Hz;
+* :func:`plot_time_series`, :func:`plot_psd`, :func:`plot_compare`: PNG files (Agg).
+"""
+from __future__ import annotations
+
+import math
+import os
+
+import numpy as np
+
+#: channels shown in plots and the key-figure table
+MAIN = ('wind', 'rotor_speed', 'blade_pitch', 'gen_power', 'thrust', 'pitch', 'tower_top', 'tower_base_moment')
+PSD_CHANNELS = ('rotor_speed', 'pitch', 'tower_top', 'blade_pitch', 'tower_base_moment')
+
+
+def statistics(outputs: dict) -> dict:
+    """{channel: {'mean', 'std', 'min', 'max'}} over all samples (SI units)."""
+    out = {}
+    for name, x in outputs.items():
+        x = np.asarray(x, dtype=float)
+        if name == 'time' or x.size == 0:
+            continue
+        out[name] = {'mean': float(np.mean(x)), 'std': float(np.std(x)), 'min': float(np.min(x)),
+                     'max': float(np.max(x))}
+    return out
+
+
+def key_figures(outputs: dict, t_from: float = 0.0) -> dict:
+    """Figures of merit from t >= t_from (s): rotor-speed variance (rad/s)^2, tower-top displacement
+    (m: mean, std, max |x|), platform pitch std (rad), blade-pitch travel (rad), tower-base moment std (N m)."""
+    t = np.asarray(outputs['time'])
+    sel = t >= t_from
+    if not np.any(sel):
+        from .schema import ConfigError
+        last = f'{t[-1]:g} s' if t.size else 'no samples at all'
+        raise ConfigError(f'--from {t_from:g} s: no samples from that time on (the record ends at {last})')
+
+    def g(name):
+        return np.asarray(outputs[name])[sel]
+    w = g('rotor_speed')
+    tt = g('tower_top')
+    return {
+        't_from': float(t[sel][0]), 't_to': float(t[sel][-1]), 'samples': int(sel.sum()),
+        'rotor_speed_variance': float(np.var(w)),
+        'rotor_speed_std': float(np.std(w)),
+        'tower_top_mean': float(np.mean(tt)), 'tower_top_std': float(np.std(tt)),
+        'tower_top_max_abs': float(np.max(np.abs(tt))),
+        'platform_pitch_std': float(np.std(g('pitch'))),
+        'blade_pitch_travel': float(np.sum(np.abs(np.diff(g('blade_pitch'))))),
+        'tower_base_moment_std': float(np.std(g('tower_base_moment'))),
+        'gen_power_mean': float(np.mean(g('gen_power'))),
+    }
+
+
+def psd(t, x, nperseg_s: float = 200.0):
+    """(f Hz, S (unit^2/Hz)) of x sampled at the times t (uniform), Welch with Hann segments of
+    ``nperseg_s`` seconds (fewer if the record is shorter), mean removed."""
+    from scipy.signal import welch
+    t = np.asarray(t, dtype=float)
+    x = np.asarray(x, dtype=float)
+    if t.size < 8:
+        raise ValueError('at least 8 samples are needed for a spectrum')
+    dt = float(np.median(np.diff(t)))
+    fs = 1.0 / dt
+    nper = int(min(max(8, round(nperseg_s * fs)), x.size))
+    f, s = welch(x - np.mean(x), fs=fs, window='hann', nperseg=nper, noverlap=nper // 2, detrend='constant')
+    return f, s
+
+
+def _plt():
+    import matplotlib
+    matplotlib.use('Agg')
+    import matplotlib.pyplot as plt
+    return plt
+
+
+_SCALE = {'rotor_speed': (30 / math.pi, 'rpm'), 'gen_speed': (30 / math.pi, 'rpm'),
+          'blade_pitch': (180 / math.pi, 'deg'), 'pitch': (180 / math.pi, 'deg'),
+          'gen_power': (1e-6, 'MW'), 'thrust': (1e-3, 'kN'), 'tower_base_moment': (1e-6, 'MN m')}
+
+
+def _label(name, units):
+    f, u = _SCALE.get(name, (1.0, units.get(name, '')))
+    return f, f'{name} [{u}]'
+
+
+def plot_time_series(runs: dict, path: str, units: dict, title: str = '') -> str:
+    """runs: {label: outputs dict}; one panel per MAIN channel, every run overlaid."""
+    plt = _plt()
+    fig, axes = plt.subplots(len(MAIN), 1, figsize=(10, 2.0 * len(MAIN)), sharex=True)
+    for ax, name in zip(axes, MAIN):
+        f, lab = _label(name, units)
+        for label, o in runs.items():
+            if name in o:
+                ax.plot(o['time'], np.asarray(o[name]) * f, lw=0.9, label=label)
+        ax.set_ylabel(lab, fontsize=8)
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(fontsize=8, loc='upper right')
+    axes[-1].set_xlabel('time [s]')
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path
+
+
+def plot_psd(runs: dict, path: str, units: dict, title: str = '', t_from: float = 0.0) -> str:
+    plt = _plt()
+    fig, axes = plt.subplots(len(PSD_CHANNELS), 1, figsize=(8, 2.2 * len(PSD_CHANNELS)), sharex=True)
+    for ax, name in zip(axes, PSD_CHANNELS):
+        for label, o in runs.items():
+            t = np.asarray(o['time'])
+            sel = t >= t_from
+            if sel.sum() < 8:
+                continue
+            f, s = psd(t[sel], np.asarray(o[name])[sel])
+            ax.semilogy(f[1:], s[1:], lw=0.9, label=label)
+        ax.set_ylabel(f'{name}\n[({units.get(name, "")})²/Hz]', fontsize=8)
+        ax.grid(True, which='both', alpha=0.3)
+        ax.set_xlim(0, 0.5)
+    axes[0].legend(fontsize=8)
+    axes[-1].set_xlabel('frequency [Hz]')
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path
+
+
+def compare_table(figs_a: dict, figs_b: dict) -> list[tuple[str, float, float, float]]:
+    """Rows (figure, A, B, B/A - 1) for the numeric key figures."""
+    rows = []
+    for k, a in figs_a.items():
+        if k in ('t_from', 't_to', 'samples'):
+            continue
+        b = figs_b.get(k)
+        rel = (b / a - 1.0) if a not in (0.0, None) and b is not None else float('nan')
+        rows.append((k, a, b, rel))
+    return rows

@@ -1,0 +1,72 @@
+"""A controller written from docs/interfaces.md alone (plain rclpy, no fwt import) that
+misbehaves on purpose, for the fault tests. It is a real node on the real topics.
+
+usage: python ros_rogue_controller.py MODE K [--ros-args ...]
+  MODE nan     answer correctly-shaped commands, pitch = NaN from step K on
+  MODE torque  generator torque 1e9 N m (out of range) from step K on
+  MODE die     answer steps 0..K-1, then exit (the controller process ends)
+  MODE silent  subscribe, never answer
+Before step K it sends a constant, valid command (pitch 0.2 rad, torque 43093.55 N m).
+"""
+import math
+import signal
+import sys
+
+import rclpy
+from rclpy.node import Node
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
+from sensor_msgs.msg import JointState
+
+stop = []
+
+
+def main():
+    mode, k_bad = sys.argv[1], int(sys.argv[2])
+    rclpy.init(args=sys.argv, signal_handler_options=SignalHandlerOptions.NO)
+    signal.signal(signal.SIGTERM, lambda *a: stop.append(1))
+    signal.signal(signal.SIGINT, lambda *a: stop.append(1))
+    node = Node('rogue_controller')
+    qos = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=ReliabilityPolicy.RELIABLE)
+    pub = node.create_publisher(JointState, '/fwt/command', qos)
+    seen = set()
+    count = [0]
+    last = []
+
+    def on_meas(m):
+        t = (m.header.stamp.sec, m.header.stamp.nanosec)
+        if t in seen:
+            if last and last[0] == t:
+                pub.publish(last[1])      # repeated measurement: same answer (contract)
+            return
+        seen.add(t)
+        k = count[0]
+        count[0] += 1
+        if mode == 'silent' or (mode == 'die' and k >= k_bad):
+            if mode == 'die':
+                stop.append(1)
+            return
+        c = JointState()
+        c.header.stamp = m.header.stamp
+        c.name = ['blade_pitch', 'generator']
+        pitch, torque = 0.2, 43093.55
+        if k >= k_bad and mode == 'nan':
+            pitch = math.nan
+        if k >= k_bad and mode == 'torque':
+            torque = 1e9
+        c.position = [pitch, 0.0]
+        c.effort = [0.0, torque]
+        pub.publish(c)
+        last[:] = [t, c]
+
+    node.create_subscription(JointState, '/fwt/measurement', on_meas, qos)
+    try:
+        while not stop:
+            rclpy.spin_once(node, timeout_sec=0.1)
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == '__main__':
+    main()
