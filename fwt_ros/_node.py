@@ -70,7 +70,7 @@ class Runtime:
         from rclpy.exceptions import InvalidParameterTypeException
         try:
             p = self.node.declare_parameter(name, default)
-        except InvalidParameterTypeException as exc:
+        except InvalidParameterTypeException:
             raise ConfigError(f"parameter '{name}': wrong type; expected "
                               f'{type(default).__name__} {_range_text(lo, hi, unit, choices)}'.rstrip()) from None
         v = p.value

@@ -11,34 +11,9 @@ import sys
 import time
 
 from fwt_sim.schema import ConfigError
+from fwt_sim.cliargs import float_arg as _float_range, int_arg as _int_range
 
 
-def _float_range(lo, hi, unit):
-    import argparse
-
-    def parse(text):
-        try:
-            v = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f'{text!r} is not a number; expected [{lo:g}, {hi:g}] {unit}')
-        if not (math.isfinite(v) and lo <= v <= hi):
-            raise argparse.ArgumentTypeError(f'{v:g} is out of range; expected [{lo:g}, {hi:g}] {unit}')
-        return v
-    return parse
-
-
-def _int_range(lo, hi):
-    import argparse
-
-    def parse(text):
-        try:
-            v = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f'{text!r} is not an integer; expected [{lo}, {hi}]')
-        if not lo <= v <= hi:
-            raise argparse.ArgumentTypeError(f'{v} is out of range; expected [{lo}, {hi}]')
-        return v
-    return parse
 
 
 def register(sub) -> None:

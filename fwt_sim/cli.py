@@ -12,19 +12,9 @@ import math
 import os
 import sys
 
+from .cliargs import float_arg as _positive_float
 from .schema import ConfigError
 
-
-def _positive_float(lo: float, hi: float, unit: str):
-    def parse(text: str) -> float:
-        try:
-            v = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f'{text!r} is not a number; expected [{lo:g}, {hi:g}] {unit}')
-        if not (lo <= v <= hi) or not math.isfinite(v):
-            raise argparse.ArgumentTypeError(f'{v:g} is out of range; expected [{lo:g}, {hi:g}] {unit}')
-        return v
-    return parse
 
 
 def _turbine_platform(args):

@@ -41,7 +41,7 @@ def cmd_compare_spars(args) -> int:
 
 
 def register(sub) -> None:
-    from .cli import _positive_float
+    from .cliargs import float_arg as _positive_float
     s = sub.add_parser('compare-spars', help='spars under turbulent wind and irregular waves (Fig. 10)',
                        description='Rotor-speed variance and tower-base damage-equivalent load of '
                        'each spar under IEC turbulence and JONSWAP seas of Table 3 (paper Fig. 10), '

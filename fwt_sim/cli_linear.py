@@ -6,7 +6,6 @@ import math
 
 import numpy as np
 
-from .schema import ConfigError
 
 PAPER = {  # Table 2 and text of Sandner et al. 2014
     'surge_omega': 0.045, 'tower_omega': 2.9,
@@ -114,7 +113,7 @@ def cmd_linearize(args) -> int:
 
 def stability_report(platform: str, wind: float, Ti_values, kp_values, Ti_pz: float,
                      schedule: str, interpolation=None):
-    from .linear import closed_loop, combi_pole, mode, name_modes, stability_boundary
+    from .linear import closed_loop, combi_pole, mode, stability_boundary
     model, ctl, lin = _setup(platform, wind, interpolation=interpolation)
     tk = ctl.params.gain_corner_pitch
     boundary = stability_boundary(lin, Ti_values, tk, schedule=schedule)
@@ -228,8 +227,8 @@ def cmd_tune(args) -> int:
 
 
 def _float(lo, hi, unit):
-    from .cli import _positive_float
-    return _positive_float(lo, hi, unit)
+    from .cliargs import float_arg
+    return float_arg(lo, hi, unit)
 
 
 def register(sub) -> None:

@@ -12,32 +12,11 @@ import os
 import re
 
 from .schema import ConfigError
+from .cliargs import float_arg as _pos_float, int_arg as _pos_int
 
 RPM = 30.0 / math.pi
 
 
-def _pos_int(lo: int, hi: int):
-    def parse(text: str) -> int:
-        try:
-            v = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f'{text!r} is not an integer; expected [{lo}, {hi}]')
-        if not lo <= v <= hi:
-            raise argparse.ArgumentTypeError(f'{v} is out of range; expected [{lo}, {hi}]')
-        return v
-    return parse
-
-
-def _pos_float(lo: float, hi: float, unit: str):
-    def parse(text: str) -> float:
-        try:
-            v = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f'{text!r} is not a number; expected [{lo:g}, {hi:g}] {unit}')
-        if not (lo <= v <= hi) or not math.isfinite(v):
-            raise argparse.ArgumentTypeError(f'{v:g} is out of range; expected [{lo:g}, {hi:g}] {unit}')
-        return v
-    return parse
 
 
 def _grid(text: str) -> tuple[int, int]:

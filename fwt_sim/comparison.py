@@ -8,7 +8,6 @@ wind and waves for a given seed.
 """
 from __future__ import annotations
 
-import math
 import os
 import tempfile
 from dataclasses import dataclass

@@ -165,9 +165,9 @@ def _emit(name, args, outputs, out_name, scalar=False):
     printer = PythonCodePrinter({'fully_qualified_modules': True,
                                                     'standard': 'python3'})
     lines = ['', '', '@numba.njit(cache=True, fastmath=False)', f'def {name}({", ".join(args)}):']
-    lines.append(f'    q0, q1, q2, q3 = q[0], q[1], q[2], q[3]')
+    lines.append('    q0, q1, q2, q3 = q[0], q[1], q[2], q[3]')
     if 'u' in args:
-        lines.append(f'    u0, u1, u2, u3 = u[0], u[1], u[2], u[3]')
+        lines.append('    u0, u1, u2, u3 = u[0], u[1], u[2], u[3]')
     for k, n in enumerate(PARAM_NAMES):
         lines.append(f'    {n} = p[{k}]')
     for sym, expr in repl:

@@ -194,7 +194,6 @@ def name_modes(A: np.ndarray) -> list[Mode]:
     """
     w, V = np.linalg.eig(A)
     modes = []
-    used = set()
     osc = [(i, w[i]) for i in range(len(w)) if w[i].imag > 1e-9]
     real = [(i, w[i]) for i in range(len(w)) if abs(w[i].imag) <= 1e-9]
     # Oscillatory modes: the highest is the tower; of the others, the lowest is surge,

@@ -11,7 +11,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 
-from .schema import ConfigError, Field, load_validated, resolve_named, validate
+from .schema import ConfigError, Field, resolve_named, validate
 
 
 def _any_mapping(value, source, key, base_dir):

@@ -9,7 +9,6 @@ from fwt_sim.aero import read_rotor_table
 from fwt_sim.platform import load_platform
 from fwt_sim.scenario import load_scenario
 from fwt_sim.schema import ConfigError, config_path
-from fwt_sim.turbine import load_turbine
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 

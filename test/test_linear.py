@@ -1,5 +1,4 @@
 """Linearization and closed-loop analysis (paper eq. 8-14, Fig. 4, 6, 7, Table 2)."""
-import math
 
 import numpy as np
 import pytest

@@ -37,7 +37,7 @@ def test_static_offsets_agree_with_hand_equilibrium(models, oc3_controller, turb
     (small angles, tower mass neglected; these omissions are < 1 %).
     Surge: the mooring spring carries F, c11 (x_p + z_m sin β) = F.
     """
-    from fwt_sim.hydrostatics import combine, restoring_c55, turbine_parts
+    from fwt_sim.hydrostatics import restoring_c55, turbine_parts
     m = models['spar1']
     p = m.platform
     op = operating_point(m, oc3_controller, 16.0)

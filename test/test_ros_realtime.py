@@ -1,7 +1,6 @@
 """Real-time mode: wall-clock pacing with a zero-order hold of the latest command."""
 from __future__ import annotations
 
-import numpy as np
 
 from fwt_sim.bag import read_bag
 from ros_helpers import domain_id, write_scenario

@@ -1,6 +1,4 @@
 """In-process simulation: steady state, step response, reproducibility, output files."""
-import math
-import os
 import subprocess
 import sys
 
