@@ -149,3 +149,18 @@ def test_fwt_run_cli_default_scenario(tmp_path):
     assert 'run: done' in out.stdout and '40 of 40 steps' in out.stdout and 'messages (mcap)' in out.stdout
     ref = run(load_scenario('default', {'duration': 2.0}))
     assert _max_diff(read_bag(bag).outputs, ref) <= TOL
+
+
+def test_graph_with_waves_matches_in_process_run(tmp_path):
+    """With an irregular sea the plant node evaluates the same wave kinematics at its hull strips
+    (same sea state and seed as the in-process run), so the graph still equals the in-process run
+    to 1e-9; the environment publishes the elevation and the latched sea state, one per step."""
+    scn = write_scenario(tmp_path, name='sea', duration=10.0,
+                         extra='waves: {type: jonswap, Hs: 4.3, Tp: 13.5, seed: 2, depth: 320.0}')
+    bag = tmp_path / 'bag'
+    _graph(scn, bag)
+    b = read_bag(bag)
+    ref = run(load_scenario(scn))
+    assert _max_diff(b.outputs, ref) <= TOL
+    assert np.std(ref['pitch']) > 0 and b.counts['/fwt/sea_state'] == 1
+    assert b.counts['/fwt/wave_elevation'] >= ref.data.shape[0]
