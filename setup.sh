@@ -6,7 +6,16 @@ cd "$(dirname "$0")"
 PY=${PYTHON:-python3.11}
 command -v "$PY" >/dev/null 2>&1 || PY=python3
 if [ ! -x .venv/bin/python ]; then
-  "$PY" -m venv .venv
+  if ! "$PY" -m venv .venv 2>/dev/null; then
+    # Debian's python3 without python3-venv has no ensurepip: make the venv without pip and
+    # bootstrap pip from its wheel (fetched from PyPI by the system pip).
+    rm -rf .venv
+    "$PY" -m venv --without-pip .venv
+    tmp=$(mktemp -d)
+    "$PY" -m pip download --disable-pip-version-check -q --no-deps -d "$tmp" pip
+    .venv/bin/python "$(ls "$tmp"/pip-*.whl)/pip" install -q --no-index "$(ls "$tmp"/pip-*.whl)"
+    rm -rf "$tmp"
+  fi
 fi
 stamp=.venv/.fwt-installed
 if [ ! -f "$stamp" ] || [ requirements.txt -nt "$stamp" ] || [ setup.py -nt "$stamp" ]; then
