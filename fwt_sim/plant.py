@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 
 from .model import CHANNEL_INDEX, CHANNELS, N_STATE, Model
@@ -23,6 +24,27 @@ from .model import CHANNEL_INDEX, CHANNELS, N_STATE, Model
 
 class PlantError(RuntimeError):
     """The simulation left its physical range (NaN, overspeed, capsizing)."""
+
+
+@numba.njit(cache=True)
+def _airy_u_and_a(t, omega, phase, cu, ca, u, a):
+    """u[i, j] = Σ_n cu[n, j] cos(φ_n − ω_n t_i), a[i, j] = Σ_n ca[n, j] sin(φ_n − ω_n t_i).
+
+    Plain loops in a fixed order: the result does not depend on BLAS threads, so the plant
+    node and the in-process run compute the same bits.
+    """
+    nt, nc, nz = t.shape[0], omega.shape[0], cu.shape[1]
+    for i in range(nt):
+        for j in range(nz):
+            u[i, j] = 0.0
+            a[i, j] = 0.0
+        for n in range(nc):
+            th = phase[n] - omega[n] * t[i]
+            c = math.cos(th)
+            s = math.sin(th)
+            for j in range(nz):
+                u[i, j] += cu[n, j] * c
+                a[i, j] += ca[n, j] * s
 
 
 class StripKinematics:
@@ -37,14 +59,29 @@ class StripKinematics:
         self.t0, self.dt, self.chunk = float(t0), float(dt), int(chunk)
         self._k0 = None
         self._u = self._a = None
+        self._airy = None
+        if all(hasattr(sea, n) for n in ('amplitude', 'omega', 'phase', 'k', 'depth')):
+            # Linear Airy sea at x = 0 (fwt_env.waves.LinearSea): u = Σ a ω C cos θ and
+            # du/dt = Σ a ω² C sin θ, θ = φ − ω t, C = cosh(k(z+h))/sinh(kh) (depth_factors).
+            from fwt_env.waves import depth_factors
+            c, _ = depth_factors(sea.k, self.z, sea.depth)
+            a, w = sea.amplitude[:, None], sea.omega[:, None]
+            self._airy = (np.ascontiguousarray(sea.omega, dtype=float),
+                          np.ascontiguousarray(sea.phase, dtype=float),
+                          np.ascontiguousarray(a * w * c), np.ascontiguousarray(a * w**2 * c))
 
     def at(self, k: int):
         """(u, du/dt) at the strips at t0 + k·dt, m/s and m/s²."""
         if self._k0 is None or not (self._k0 <= k < self._k0 + self.chunk):
             self._k0 = k
             t = self.t0 + (k + np.arange(self.chunk)) * self.dt
-            u, _, a, _ = self.sea.kinematics(t, self.z)
-            self._u, self._a = np.ascontiguousarray(u), np.ascontiguousarray(a)
+            if self._airy is not None:
+                self._u = np.empty((t.size, self.z.size))
+                self._a = np.empty((t.size, self.z.size))
+                _airy_u_and_a(t, *self._airy, self._u, self._a)
+            else:
+                u, _, a, _ = self.sea.kinematics(t, self.z)
+                self._u, self._a = np.ascontiguousarray(u), np.ascontiguousarray(a)
         i = k - self._k0
         return self._u[i], self._a[i]
 

@@ -184,3 +184,20 @@ def test_irregular_waves_excite_the_platform(tmp_path):
     assert np.ptp(calm['pitch']) < 1e-7
     assert np.std(sea['pitch']) > 1e-3            # > 0.06 deg of wave-driven pitch
     assert np.std(sea['tower_base_moment']) > 1e6  # > 1 MN m
+
+
+def test_strip_kinematics_equal_the_airy_sea():
+    """The plant's own Airy sum (fixed summation order, no BLAS) equals fwt_env's kinematics:
+    both add the same 500 components; 1e-10 of the amplitude covers the different rounding of
+    cos(φ − ωt) against exp(i(kx − ωt + φ)) at t up to an hour (ωt ~ 1e4 rad)."""
+    from fwt_env.waves import IrregularSea
+    from fwt_sim.plant import StripKinematics
+    sea = IrregularSea(4.3, 13.5, 320.0, seed=4)
+    z = np.linspace(-120.0, -1.0, 40)
+    sk = StripKinematics(sea, z, 0.0, 0.05, chunk=500)
+    ks = np.array([0, 1, 499, 500, 12345, 71999])
+    u, _, a, _ = sea.kinematics(ks * 0.05, z)
+    for i, k in enumerate(ks):
+        uu, aa = sk.at(int(k))
+        assert np.max(np.abs(uu - u[i])) < 1e-10 * np.max(np.abs(u))
+        assert np.max(np.abs(aa - a[i])) < 1e-10 * np.max(np.abs(a))
