@@ -40,7 +40,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .schema import ConfigError, Field, load_yaml, resolve_named, validate
+from .schema import ConfigError, Field, load_mapping, resolve_named, validate
 
 __all__ = ['OPTIMIZE_SPEC', 'COLUMNS', 'KEY', 'load_config', 'cost', 'run_stats', 'build_grid',
            'make_tasks', 'evaluate', 'sweep', 'read_rows', 'summarize', 'optimal_gains',
@@ -126,28 +126,13 @@ _MAGIC = '# fwt optimize sweep; settings: '
 
 # ------------------------------------------------------------------------------------ configuration
 
-def _merge(base: dict, over: dict) -> dict:
-    out = dict(base)
-    for k, v in over.items():
-        if isinstance(v, dict) and isinstance(out.get(k), dict):
-            out[k] = _merge(out[k], v)
-        else:
-            out[k] = v
-    return out
-
-
 def load_config(path_or_name: str = 'optimize', overrides: dict | None = None) -> dict:
     """Load and validate a sweep file (default: the shipped config/studies/optimize.yaml).
 
     overrides: nested dict merged into the file before validation (the CLI's --seeds, --grid, ...).
     """
     path = resolve_named(path_or_name, 'studies', 'sweep file')
-    raw = load_yaml(path)
-    if raw is None:
-        raw = {}
-    if not isinstance(raw, dict):
-        raise ConfigError(f'{path}: expected a mapping at the top level')
-    raw = _merge(raw, overrides or {})
+    raw = load_mapping(path, overrides)
     cfg = validate(raw, OPTIMIZE_SPEC, path, base_dir=os.path.dirname(os.path.abspath(path)))
     if cfg['transient'] >= cfg['duration']:
         raise ConfigError(f"{path}: key 'transient': {cfg['transient']:g} s leaves nothing of the "
@@ -755,7 +740,7 @@ def plot_cost_surface(rows: list[dict], path: str, cfg: dict, grids: dict | None
     boundaries ('discon' solid, 'paper' dashed), the grid optimum (star) and the OC3 gains (square).
     Middle and bottom: J along the boundary curves over Ti and over kp, as the paper plots it, with
     the optimum of each curve marked by a vertical line."""
-    from .plots import _plt
+    from .plots import _plt, save_figure
     plt = _plt()
     grids = grids or {s: build_grid(cfg, s) for s in cfg['spars']}
     summ = summarize(rows)
@@ -826,12 +811,7 @@ def plot_cost_surface(rows: list[dict], path: str, cfg: dict, grids: dict | None
     fig.suptitle(f"Cost J = σ²({cfg['cost']['k_phi']:g}·φ̇) + σ²({cfg['cost']['k_xt']:g}·x_t), "
                  f"turbulent {cfg['wind']['mean']:g} m/s class {cfg['wind']['class']}, "
                  f"{cfg['duration']:g} s runs (Fig. 8)")
-    fig.tight_layout()
-    path = os.path.abspath(path)
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, 110)
 
 
 # ------------------------------------------------------------------------------------ EOG (Fig. 9)
@@ -852,7 +832,7 @@ def plot_gust(runs: list, path: str, cfg: dict) -> str:
     """Fig. 9: rotor speed (rpm) and absolute tower-top displacement per spar; dashed: the
     controller file's (OC3) gains, solid: the spar's optimal gains.  runs: [(spar, label, Result,
     overshoot, is_reference)]."""
-    from .plots import _plt
+    from .plots import _plt, save_figure
     plt = _plt()
     spars = list(dict.fromkeys(r[0] for r in runs))
     fig, axes = plt.subplots(2, len(spars), figsize=(4.6 * len(spars), 6.5), squeeze=False,
@@ -878,9 +858,4 @@ def plot_gust(runs: list, path: str, cfg: dict) -> str:
     g = cfg['gust']
     fig.suptitle(f"Extreme operating gust at {g['mean']:g} m/s, class {g['turbine_class']}{g['class']}, "
                  f"from t = {g['start_time']:g} s (Fig. 9)")
-    fig.tight_layout()
-    path = os.path.abspath(path)
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, 110)

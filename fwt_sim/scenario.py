@@ -11,7 +11,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 
-from .schema import ConfigError, Field, resolve_named, validate
+from .schema import ConfigError, Field, load_mapping, resolve_named, validate
 
 
 def _any_mapping(value, source, key, base_dir):
@@ -77,17 +77,7 @@ def load_scenario(path_or_name: str, overrides: dict | None = None) -> Scenario:
     CLI uses it for --platform, --wind, --duration, ...).
     """
     path = resolve_named(path_or_name, 'scenarios', 'scenario')
-    from .schema import load_yaml
-    raw = load_yaml(path)
-    if raw is None:
-        raw = {}
-    if not isinstance(raw, dict):
-        raise ConfigError(f'{path}: expected a mapping at the top level')
-    for k, v in (overrides or {}).items():
-        if isinstance(v, dict) and isinstance(raw.get(k), dict):
-            raw[k] = {**raw[k], **v}
-        else:
-            raw[k] = v
+    raw = load_mapping(path, overrides)
     base = os.path.dirname(os.path.abspath(path))
     data = validate(raw, SCENARIO_SPEC, path, base_dir=base)
     if data['wind'] is None:

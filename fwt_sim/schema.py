@@ -181,6 +181,32 @@ def load_yaml(path: str) -> Any:
         raise ConfigError(f'{path}: not a UTF-8 text file') from None
 
 
+def merge_overrides(base: dict, over: Mapping) -> dict:
+    """``base`` with ``over`` merged in, nested mappings key by key.
+
+    A mapping that names a different ``type`` (a wind block ``{type: constant, ...}`` over a
+    turbulent one, say) replaces the block whole: the keys of one type mean nothing to another.
+    """
+    out = dict(base)
+    for k, v in over.items():
+        old = out.get(k)
+        if isinstance(v, Mapping) and isinstance(old, Mapping) and v.get('type', old.get('type')) == old.get('type'):
+            out[k] = merge_overrides(old, v)
+        else:
+            out[k] = v
+    return out
+
+
+def load_mapping(path: str, overrides: Mapping | None = None) -> dict:
+    """A YAML file that must hold a mapping (empty file: {}), with ``overrides`` merged in."""
+    raw = load_yaml(path)
+    if raw is None:
+        raw = {}
+    if not isinstance(raw, Mapping):
+        raise ConfigError(f'{path}: expected a mapping at the top level')
+    return merge_overrides(dict(raw), overrides or {})
+
+
 def load_validated(path: str, spec: Mapping) -> dict:
     """Load ``path`` and validate it against ``spec``; relative paths resolve beside the file."""
     return validate(load_yaml(path), spec, path, base_dir=os.path.dirname(os.path.abspath(path)))

@@ -112,3 +112,12 @@ def test_every_shipped_scenario_loads_and_builds():
         build_controller(scn)
         build_waves(scn)
         assert build_wind(scn).mean > 0
+
+
+def test_override_of_another_wind_type_replaces_the_block():
+    """`fwt simulate turbulent --wind 14` replaces the turbulent block by a constant one; an
+    override of the same type merges key by key."""
+    scn = load_scenario('turbulent', {'wind': {'type': 'constant', 'speed': 14.0}})
+    assert scn.data['wind']['_raw'] == {'type': 'constant', 'speed': 14.0}
+    scn = load_scenario('turbulent', {'wind': {'seed': 9}})
+    assert scn.data['wind']['_raw']['seed'] == 9 and scn.data['wind']['_raw']['class'] == 'A'
