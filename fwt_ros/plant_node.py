@@ -155,7 +155,6 @@ def _plant(rt) -> None:
              mode='real_time' if rtf > 0 else 'lockstep')
         raise
 
-    ix_top = CHANNEL_INDEX['tower_top_abs']
     ix_thrust = CHANNEL_INDEX['thrust']
     ix_aero = CHANNEL_INDEX['aero_torque']
     ix_tbm = CHANNEL_INDEX['tower_base_moment']
@@ -165,8 +164,7 @@ def _plant(rt) -> None:
         t_ns = T.stamp_ns(plant.time)
         m = plant.measure()
         x = plant.x
-        o = model.outputs(plant.time, x, 0.0, plant.pitch, plant.gen_torque)
-        pub_meas.publish(pk.measurement(t_ns, x[3] * N, m['pitch'], o[ix_top], m['gen_speed'],
+        pub_meas.publish(pk.measurement(t_ns, x[3] * N, m['pitch'], m['nacelle_position'], m['gen_speed'],
                                         m['nacelle_velocity'], plant.gen_torque))
         pub_clock.publish(pk.clock(t_ns))
         pub_state.publish(pk.state(t_ns, x))

@@ -10,9 +10,10 @@
 from __future__ import annotations
 
 import math
-import os
 
 import numpy as np
+
+from .plots import _plt, save_figure
 
 #: channels shown in plots and the key-figure table
 MAIN = ('wind', 'rotor_speed', 'blade_pitch', 'gen_power', 'thrust', 'pitch', 'tower_top', 'tower_base_moment')
@@ -73,11 +74,6 @@ def psd(t, x, nperseg_s: float = 200.0):
     return f, s
 
 
-def _plt():
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
-    return plt
 
 
 _SCALE = {'rotor_speed': (30 / math.pi, 'rpm'), 'gen_speed': (30 / math.pi, 'rpm'),
@@ -105,11 +101,7 @@ def plot_time_series(runs: dict, path: str, units: dict, title: str = '') -> str
     axes[-1].set_xlabel('time [s]')
     if title:
         fig.suptitle(title)
-    fig.tight_layout()
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, 90)
 
 
 def plot_psd(runs: dict, path: str, units: dict, title: str = '', t_from: float = 0.0) -> str:
@@ -130,10 +122,7 @@ def plot_psd(runs: dict, path: str, units: dict, title: str = '', t_from: float 
     axes[-1].set_xlabel('frequency [Hz]')
     if title:
         fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, 90)
 
 
 def compare_table(figs_a: dict, figs_b: dict) -> list[tuple[str, float, float, float]]:

@@ -138,7 +138,7 @@ def summarize(rows: list[RunStats]) -> dict:
 
 
 def plot_comparison(summary: dict, path: str) -> str:
-    from .plots import _plt
+    from .plots import _plt, save_figure
     plt = _plt()
     names = list(summary)
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 4))
@@ -149,8 +149,4 @@ def plot_comparison(summary: dict, path: str) -> str:
     for a in (a1, a2):
         a.grid(True, axis='y', alpha=0.3)
     fig.suptitle('Spars under turbulent wind and irregular waves (paper Fig. 10; fwt 4-DOF model)')
-    fig.tight_layout()
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, 110)

@@ -1,20 +1,14 @@
 """Plots of the linear analysis: Bode (Fig. 4), pole-zero map (Fig. 6), combi pole (Fig. 7), boundary."""
 from __future__ import annotations
 
-import os
 
 import numpy as np
 
-from .plots import _plt
+from .plots import _plt, save_figure
 
 
 def _save(fig, path):
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    import matplotlib.pyplot as plt
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, 110)
 
 
 def bode_wind_to_tower_top(systems, path, omega=None):

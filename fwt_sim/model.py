@@ -262,6 +262,7 @@ class Model:
 
     def __post_init__(self):
         self._zeros = np.zeros(self.strips[4].shape[0])
+        self._kin = np.empty(len(eom.KIN_NAMES))
 
     def derivatives(self, x, wind: float, pitch: float, gen_torque: float,
                     uw=None, aw=None) -> np.ndarray:
@@ -291,6 +292,16 @@ class Model:
         outputs(t, x, self.p, self.ap, self.strips, wind, pitch, gen_torque,
                 z if uw is None else uw, z if aw is None else aw, out)
         return out
+
+    def nacelle_motion(self, x) -> tuple[float, float]:
+        """Absolute fore-aft position (m, x_t,isys of eq. 13) and velocity (m/s) of the tower top.
+
+        Kinematics only: no loads are evaluated.
+        """
+        k = self._kin
+        x = np.asarray(x, dtype=float)
+        eom.kinematics(x[:4], x[4:], self.p, k)
+        return float(k[5]), float(k[6])
 
     def energy(self, x) -> tuple[float, float]:
         """(kinetic, potential) energy in J of the conservative multibody part."""

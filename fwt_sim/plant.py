@@ -19,7 +19,7 @@ import math
 import numba
 import numpy as np
 
-from .model import CHANNEL_INDEX, CHANNELS, N_STATE, Model
+from .model import N_STATE, Model
 
 
 class PlantError(RuntimeError):
@@ -106,7 +106,6 @@ class Plant:
         self.k = 0
         self.pitch = float(pitch0)
         self.gen_torque = float(torque0)
-        self._out = np.empty(len(CHANNELS))
         still = sea is None or getattr(sea, 'Hs', 0.0) == 0.0
         self.waves = None if still else StripKinematics(sea, model.strips[4], self.t0, self.dt)
 
@@ -116,11 +115,12 @@ class Plant:
         return self.t0 + self.k * self.dt
 
     def measure(self) -> dict:
-        """Sensor values at t_k: generator speed (rad/s), applied pitch (rad), nacelle velocity (m/s)."""
+        """Sensor values at t_k: generator speed (rad/s), applied pitch (rad), nacelle position (m)
+        and velocity (m/s), rotor speed (rad/s)."""
         m = self.model
-        out = m.outputs(self.time, self.x, 0.0, self.pitch, self.gen_torque, self._out)
+        pos, vel = m.nacelle_motion(self.x)
         return {'time': self.time, 'gen_speed': float(self.x[7] * m.gearbox_ratio),
-                'pitch': self.pitch, 'nacelle_velocity': float(out[CHANNEL_INDEX['nacelle_velocity']]),
+                'pitch': self.pitch, 'nacelle_position': pos, 'nacelle_velocity': vel,
                 'rotor_speed': float(self.x[7])}
 
     def record(self, wind: float, pitch: float, gen_torque: float) -> np.ndarray:

@@ -14,6 +14,17 @@ def _plt():
     return plt
 
 
+def save_figure(fig, path: str, dpi: int = 110) -> str:
+    """Write ``fig`` as PNG to ``path`` (creating its folder), close it, return the path."""
+    import matplotlib.pyplot as plt
+    path = os.path.abspath(path)
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    fig.tight_layout()
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    return path
+
+
 def plot_design_space(designs, path: str, marks=(), c55: float | None = None) -> str:
     """Fig. 1: draft, system mass, pitch inertia and eigenperiod over the spar radius."""
     plt = _plt()
@@ -41,11 +52,7 @@ def plot_design_space(designs, path: str, marks=(), c55: float | None = None) ->
     if c55:
         title += f' at $C_{{55}}$ = {c55:.3g} N m/rad (paper Fig. 1)'
     fig.suptitle(title)
-    fig.tight_layout()
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, 110)
 
 
 def plot_time_series(series: dict, path: str, title: str = '') -> str:
@@ -71,8 +78,4 @@ def plot_time_series(series: dict, path: str, title: str = '') -> str:
     np.atleast_1d(axes)[-1].set_xlabel('time [s]')
     if title:
         fig.suptitle(title)
-    fig.tight_layout()
-    os.makedirs(os.path.dirname(os.path.abspath(path)), exist_ok=True)
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path, 100)

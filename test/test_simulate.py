@@ -91,3 +91,19 @@ def test_cli_simulate_default_scenario(tmp_path):
     assert out.exists() and (tmp_path / 'run.png').stat().st_size > 10_000
     data = read_result(str(out))
     assert data['time'][-1] == pytest.approx(30.0, abs=1e-9)
+
+
+def test_measurement_nacelle_motion_equals_the_output_channels(tmp_path):
+    """Plant.measure() takes the nacelle position and velocity from the kinematics alone; they
+    are the same numbers as the tower_top_abs and nacelle_velocity channels (bit for bit)."""
+    from fwt_sim.model import CHANNEL_INDEX
+    from fwt_sim.simulate import make_plant
+    scn = _scenario(tmp_path, 'platform: spar3\nwind: {type: step, speed: 16, step: 2, time: 1}\n'
+                              'duration: 5.0\n')
+    _, ctl, _, plant = make_plant(scn)
+    for _ in range(60):
+        plant.step(18.0, 18.0, 0.2, 43093.55)
+    m = plant.measure()
+    out = plant.record(18.0, 0.2, 43093.55)
+    assert m['nacelle_position'] == out[CHANNEL_INDEX['tower_top_abs']]
+    assert m['nacelle_velocity'] == out[CHANNEL_INDEX['nacelle_velocity']]
