@@ -22,7 +22,8 @@ setup(
     name=PACKAGE,
     version='0.1.0',
     packages=find_packages(include=['fwt_sim', 'fwt_sim.*', 'fwt_controller', 'fwt_controller.*',
-                                    'fwt_env', 'fwt_env.*', 'fwt_ros', 'fwt_ros.*']),
+                                    'fwt_env', 'fwt_env.*', 'fwt_ros', 'fwt_ros.*',
+                                    'fwt_studies', 'fwt_studies.*']),
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
         ('share/' + PACKAGE, ['package.xml']),
@@ -38,7 +39,7 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-            'fwt = fwt_sim.cli:main',
+            'fwt = fwt_studies.cli:main',
             # ROS 2 nodes (thin adapters, fwt_ros/): `ros2 run fwt <name>`
             'environment = fwt_ros.environment_node:main',
             'plant = fwt_ros.plant_node:main',

@@ -61,7 +61,7 @@ def main() -> int:
                     help='real-time mode check: factor for a 60 s run (0 = skip; default %(default)s)')
     args = ap.parse_args()
 
-    from fwt_ros.launcher import run_graph
+    from fwt_studies.launcher import run_graph
     from fwt_sim.scenario import load_scenario
     from fwt_sim.simulate import run
     scn = load_scenario(args.scenario, {'duration': args.duration})

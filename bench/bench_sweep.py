@@ -31,7 +31,7 @@ def main() -> int:
     ap.add_argument('--serial-sample', type=int, default=6, help='runs timed in one process')
     args = ap.parse_args()
 
-    from fwt_sim import optimize as opt
+    from fwt_studies import optimize as opt
     n_kp, n_Ti = (int(x) for x in args.grid.lower().split('x'))
     over = {'seeds': args.seeds, 'duration': args.duration, 'grid': {'n_kp': n_kp, 'n_Ti': n_Ti}}
     if args.grid_only:

@@ -23,7 +23,7 @@ def main(argv=None) -> int:
 
 
 def _player(rt) -> None:
-    from fwt_sim.bag import read_raw
+    from .bag import read_raw
     from fwt_sim.schema import ConfigError
 
     from .environment_node import feed

@@ -40,7 +40,7 @@ def _flush(w) -> None:
 def _recorder(rt) -> None:
     from rosbags.rosbag2 import StoragePlugin, Writer
 
-    from fwt_sim.bag import typestore
+    from .bag import typestore
     from fwt_sim.schema import ConfigError
     path = rt.param('bag', '')
     if not path:
@@ -97,7 +97,7 @@ def _recorder(rt) -> None:
                         if t > latest[0]:
                             latest[0] = t
                     elif topic == T.OUTPUTS:
-                        from fwt_sim.bag import _f64_multiarray, deserialize
+                        from .bag import _f64_multiarray, deserialize
                         a = _f64_multiarray(raw)
                         if a is None:
                             a = deserialize(raw, typ).data

@@ -2,7 +2,7 @@
 
 docs/interfaces.md is the human-readable form of this module. Names, type strings
 and the joint/channel layouts are plain constants (importable without rclpy, so the
-offline bag reader fwt_sim/bag.py can use them); the ROS message classes and QoS
+offline bag reader fwt_ros/bag.py can use them); the ROS message classes and QoS
 profiles are imported lazily by the functions that need them.
 
 Units are SI (REP-103): m, rad, s, m/s, rad/s, N, N m. Stamps are simulation time

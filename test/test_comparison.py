@@ -3,7 +3,7 @@ import json
 import subprocess
 import sys
 
-from fwt_sim.comparison import load_comparison, run_case
+from fwt_studies.comparison import load_comparison, run_case
 
 
 def test_waves_raise_the_tower_base_del():
@@ -22,7 +22,7 @@ def test_cli_compare_spars_json(tmp_path):
     cfg.write_text('spars: [spar1, spar3]\nturbulence_class: B\nsea_states: [{wind: 18.0, Hs: 4.7, '
                    'Tp: 15.1}]\nduration: 120.0\ntransient: 20.0\nseeds: [2]\nwohler_exponent: 4.0\n'
                    'gains: {spar3: {kp: 0.008, Ti: 20.0}}\n')
-    r = subprocess.run([sys.executable, '-m', 'fwt_sim.cli', 'compare-spars', '--config', str(cfg),
+    r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'compare-spars', '--config', str(cfg),
                         '--plot', str(tmp_path / 'f.png'), '--json'], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout)
@@ -34,6 +34,6 @@ def test_bad_comparison_config(tmp_path):
     cfg = tmp_path / 'bad.yaml'
     cfg.write_text('spars: [spar1]\nturbulence_class: Z\nsea_states: [{wind: 16, Hs: 4, Tp: 13}]\n'
                    'duration: 100\ntransient: 10\nseeds: [1]\nwohler_exponent: 4\ngains: {}\n')
-    r = subprocess.run([sys.executable, '-m', 'fwt_sim.cli', 'compare-spars', '--config', str(cfg)],
+    r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'compare-spars', '--config', str(cfg)],
                        capture_output=True, text=True)
     assert r.returncode == 2 and "key 'turbulence_class'" in r.stderr and 'Traceback' not in r.stderr

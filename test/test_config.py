@@ -90,12 +90,12 @@ def test_scenario_duration_must_be_whole_steps(tmp_path):
 
 def test_cli_user_error_has_no_traceback(tmp_path):
     path = _write(tmp_path, 'bad.yaml', _platform_text(**{'draft: 138.5': 'draft: 9000'}))
-    r = subprocess.run([sys.executable, '-m', 'fwt_sim.cli', 'oppoint', '--platform', path,
+    r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'oppoint', '--platform', path,
                         '--wind', '16'], capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 2
     assert 'Traceback' not in r.stderr
     assert "key 'hull.draft'" in r.stderr and 'bad.yaml' in r.stderr
-    r = subprocess.run([sys.executable, '-m', 'fwt_sim.cli', 'oppoint', '--wind', '40'],
+    r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'oppoint', '--wind', '40'],
                        capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 2 and 'expected [3, 25] m/s' in r.stderr and 'Traceback' not in r.stderr
 

@@ -3,7 +3,8 @@ import math
 
 import pytest
 
-from fwt_sim.hydrostatics import design_space, load_design_space, restoring_c55
+from fwt_sim.hydrostatics import load_design_space, restoring_c55
+from fwt_studies.design_space import design_space
 
 TABLE1 = [(4.0, 138.5, 7.1e6), (5.0, 105.8, 8.5e6), (6.0, 85.7, 9.9e6)]
 
@@ -50,7 +51,7 @@ def test_cli_design_space_writes_plot(tmp_path):
     import subprocess
     import sys
     png = tmp_path / 'fig1.png'
-    r = subprocess.run([sys.executable, '-m', 'fwt_sim.cli', 'design-space', '--plot', str(png)],
+    r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'design-space', '--plot', str(png)],
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert png.stat().st_size > 10_000

@@ -2,7 +2,7 @@
 import numpy as np
 import pytest
 
-from fwt_sim.fatigue import damage_equivalent_load
+from fwt_studies.fatigue import damage_equivalent_load
 
 
 def test_del_of_a_sine_is_its_range():

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from fwt_sim.linear import (aero_partials, closed_loop, combi_pole, linearize, mode, name_modes,
+from fwt_studies.linear import (aero_partials, closed_loop, combi_pole, linearize, mode, name_modes,
                             stability_boundary)
 
 THETA_K = 0.1099965
@@ -164,13 +164,13 @@ def test_cli_linearize_and_stability_json_and_plots(tmp_path):
     import json
     import subprocess
     import sys
-    r = subprocess.run([sys.executable, '-m', 'fwt_sim.cli', 'linearize', '--platforms', 'spar2',
+    r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'linearize', '--platforms', 'spar2',
                         '--json', '--plot', str(tmp_path / 'bode.png')], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     rep = json.loads(r.stdout)['reports'][0]
     assert {m['name'] for m in rep['modes']} >= {'surge', 'combi', 'tower', 'rotor'}
     assert len(rep['rhp_zeros']) >= 2 and (tmp_path / 'bode.png').stat().st_size > 10_000
-    r = subprocess.run([sys.executable, '-m', 'fwt_sim.cli', 'stability', '--platforms', 'spar3',
+    r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'stability', '--platforms', 'spar3',
                         '--ti-min', '20', '--ti-max', '60', '--ti-step', '20', '--kp-count', '6',
                         '--plot-dir', str(tmp_path), '--json'], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
@@ -188,7 +188,7 @@ def test_cli_tune_reproduces_nrel_and_oc3_gains():
     import subprocess
     import sys
     for omega, KP, KI in ((0.6, 0.01882681, 0.008068634), (0.2, 0.006275604, 0.0008965149)):
-        r = subprocess.run([sys.executable, '-m', 'fwt_sim.cli', 'tune', '--dpdtheta=-25.52e6',
+        r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'tune', '--dpdtheta=-25.52e6',
                             '--omega', str(omega), '--json'], capture_output=True, text=True)
         assert r.returncode == 0, r.stderr
         out = json.loads(r.stdout)

@@ -12,7 +12,7 @@ import time
 import numpy as np
 import pytest
 
-from fwt_sim import optimize as opt
+from fwt_studies import optimize as opt
 from fwt_sim.model import CHANNEL_INDEX, CHANNELS
 from fwt_sim.schema import ConfigError
 from fwt_sim.simulate import Result
@@ -144,11 +144,11 @@ def test_resume_after_sigkill(tiny_cfg, serial_rows, tmp_path):
         yaml.safe_dump(raw, fh)
     env = dict(os.environ, PYTHONPATH=ROOT)
     p = subprocess.Popen([sys.executable, '-c',
-                          'import sys, time; import fwt_sim.optimize as o\n'
+                          'import sys, time; import fwt_studies.optimize as o\n'
                           'orig = o.evaluate\n'
                           'def slow(*a):\n    time.sleep(0.4); return orig(*a)\n'
                           'o.evaluate = slow\n'
-                          'from fwt_sim.cli import main; sys.exit(main(sys.argv[1:]))',
+                          'from fwt_studies.cli import main; sys.exit(main(sys.argv[1:]))',
                           'optimize', '--config', cfg_path, '--workers', '1', '--out', path,
                           '--quiet', '--no-plot'], env=env, cwd=str(tmp_path),
                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -211,7 +211,7 @@ def test_gust_overshoot(tmp_path):
 
 
 def test_cli(tmp_path, capsys):
-    from fwt_sim.cli import main
+    from fwt_studies.cli import main
     out = str(tmp_path / 'cli.csv')
     rc = main(['optimize', '--spars', 'spar1', '--grid', '2x2', '--seeds', '1', '--duration', '30',
                '--transient', '5', '--workers', '1', '--out', out, '--json', '--quiet'])

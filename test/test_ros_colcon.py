@@ -11,7 +11,7 @@ import sys
 import numpy as np
 import pytest
 
-from fwt_sim.bag import read_bag
+from fwt_ros.bag import read_bag
 from ros_helpers import domain_id, read, stop_all, write_scenario
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -55,7 +55,7 @@ def test_ros2_run_resolution_and_graph(install, tmp_path):
     graph 1's wind, controller_nacelle_feedback, plant, recorder) run to the end: 41 steps each,
     the replayed wind bit-identical, the two controllers' pitch different, and graph 1's wave
     elevation (the scenario has JONSWAP waves) recorded bit-identical to fwt_env.waves."""
-    from fwt_ros.launcher import ros_env, write_params
+    from fwt_studies.launcher import ros_env, write_params
     ws, prefix, run_env = install
     exes = _resolve(run_env)
     for exe, path in exes.items():

@@ -12,7 +12,7 @@ import time
 import numpy as np
 import pytest
 
-from fwt_sim.bag import BagError, read_bag, recover_bag
+from fwt_ros.bag import BagError, read_bag, recover_bag
 from fwt_sim.scenario import load_scenario
 from ros_helpers import (domain_id, read, remove_domain_port_files, rogue_cmd, shm_existing, shm_of, start_node,
                          stop_all, write_scenario)
@@ -21,7 +21,7 @@ TOL = 1e-9
 
 
 def _graph(tmp_path, bag, **kw):
-    from fwt_ros.launcher import run_graph
+    from fwt_studies.launcher import run_graph
     return run_graph(kw.pop('scn'), bag=str(bag), domain_id=domain_id(), progress=False,
                      log_dir=str(tmp_path / 'logs'), **kw)
 
@@ -68,7 +68,7 @@ def test_bad_command_stops_the_run(tmp_path, mode, field, rng):
 
 def test_bad_parameters(tmp_path):
     """Bad parameters: exit code 2, one line naming the parameter and the accepted range, no traceback."""
-    from fwt_ros.launcher import ros_env
+    from fwt_studies.launcher import ros_env
     env = ros_env(domain_id(), str(tmp_path / 'log'))
     cases = [
         ('plant', {'real_time_factor': -1.0}, "parameter 'real_time_factor': -1.0 is out of range; expected [0, 1000]"),
@@ -95,7 +95,7 @@ def test_bad_parameters(tmp_path):
 def test_cli_user_errors(tmp_path):
     """CLI user errors: status 2 and one line, no traceback."""
     def fwt(*a):
-        return subprocess.run([sys.executable, '-m', 'fwt_sim.cli', *a], capture_output=True, text=True,
+        return subprocess.run([sys.executable, '-m', 'fwt_studies.cli', *a], capture_output=True, text=True,
                               timeout=120)
     r = fwt('run', '--real-time-factor', '-1')
     assert r.returncode == 2 and 'expected [0, 1000]' in r.stderr
@@ -113,7 +113,7 @@ def test_signals_clean_exit(tmp_path):
     """Every node exits 0 on SIGINT or SIGTERM, mid-run or while waiting, with no traceback and no
     leftover Fast DDS shared-memory segment (the segments each node had mapped while running are all
     gone after the exits); the recorder closes a readable bag of what it got."""
-    from fwt_ros.launcher import ros_env
+    from fwt_studies.launcher import ros_env
     scn = write_scenario(tmp_path, name='long', duration=600.0)
     dom = domain_id()
     env = ros_env(dom, str(tmp_path / 'log'))
@@ -179,7 +179,7 @@ def test_sigkilled_recorder_recover(tmp_path, storage):
     """SIGKILL the recorder mid-run: the bag has no metadata and is refused with a hint; recover-bag
     rebuilds it; it holds every step up to the last flush/commit (0.2 s period) and they equal the
     in-process run to 1e-9."""
-    from fwt_ros.launcher import ros_env
+    from fwt_studies.launcher import ros_env
     from fwt_sim.simulate import run
     scn = write_scenario(tmp_path, name='long', duration=600.0)
     dom = domain_id()
@@ -217,7 +217,7 @@ def test_sigkilled_recorder_recover(tmp_path, storage):
     assert not (bag / 'metadata.yaml').exists()
     with pytest.raises(BagError, match='fwt recover-bag'):
         read_bag(bag)
-    out = subprocess.run([sys.executable, '-m', 'fwt_sim.cli', 'recover-bag', str(bag)], capture_output=True,
+    out = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'recover-bag', str(bag)], capture_output=True,
                          text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     fixed = str(bag) + '-recovered'

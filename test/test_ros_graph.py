@@ -14,7 +14,7 @@ import sys
 import numpy as np
 import pytest
 
-from fwt_sim.bag import read_bag
+from fwt_ros.bag import read_bag
 from fwt_sim.scenario import load_scenario
 from fwt_sim.simulate import run
 from ros_helpers import domain_id, write_scenario
@@ -25,7 +25,7 @@ STEP_TOPICS = ('/clock', '/fwt/wind', '/fwt/measurement', '/fwt/command', '/fwt/
 
 
 def _graph(scn_path, bag, **kw):
-    from fwt_ros.launcher import run_graph
+    from fwt_studies.launcher import run_graph
     r = run_graph(scn_path, bag=str(bag), domain_id=domain_id(), progress=False,
                   log_dir=str(bag) + '.logs', **kw)
     assert r.rc == 0, (r.message, r.logs and {k: open(v).read()[-2000:] for k, v in r.logs.items()})
@@ -110,7 +110,7 @@ def test_swap_and_replay(work):
     assert dpitch > 1e-5, dpitch
     # CLI: compare and analyze read the bags without ROS
     env = dict(os.environ)
-    out = subprocess.run([sys.executable, '-m', 'fwt_sim.cli', 'compare', str(work['bag_a']), str(bag_b),
+    out = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'compare', str(work['bag_a']), str(bag_b),
                           '--out', str(work['dir'] / 'cmp')], capture_output=True, text=True, env=env, timeout=120)
     assert out.returncode == 0, out.stderr
     assert 'same disturbance: yes (401 wind samples identical)' in out.stdout
@@ -123,7 +123,7 @@ def test_analyze_cli(work):
     """fwt analyze prints the statistics; the rotor-speed variance it reports equals numpy's
     variance of the recorded rotor speed (same samples, relative 1e-12 for formatting-free JSON)."""
     import json
-    out = subprocess.run([sys.executable, '-m', 'fwt_sim.cli', 'analyze', str(work['bag_a']), '--json',
+    out = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'analyze', str(work['bag_a']), '--json',
                           '--out', str(work['dir'] / 'an')], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     d = json.loads(out.stdout)
@@ -131,7 +131,7 @@ def test_analyze_cli(work):
     assert d['key_figures']['rotor_speed_variance'] == pytest.approx(np.var(ref['rotor_speed']), rel=1e-12)
     assert d['statistics']['tower_top']['max'] == pytest.approx(ref['tower_top'].max(), rel=1e-12)
     assert 'rclpy' not in subprocess.run(
-        [sys.executable, '-c', 'import sys; from fwt_sim.bag import read_bag; '
+        [sys.executable, '-c', 'import sys; from fwt_ros.bag import read_bag; '
          f'read_bag({str(work["bag_a"])!r}); print(" ".join(sys.modules))'],
         capture_output=True, text=True, timeout=60).stdout.split()
     for png in ('timeseries.png', 'psd.png'):
@@ -143,7 +143,7 @@ def test_fwt_run_cli_default_scenario(tmp_path):
     --duration): exit 0, a summary with 40 of 40 steps, and a bag whose outputs equal the in-process
     run of the same scenario to 1e-9."""
     bag = tmp_path / 'bag'
-    out = subprocess.run([sys.executable, '-m', 'fwt_sim.cli', 'run', '--duration', '2', '--quiet', '--bag', str(bag),
+    out = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'run', '--duration', '2', '--quiet', '--bag', str(bag),
                           '--domain-id', str(domain_id())], capture_output=True, text=True, timeout=180)
     assert out.returncode == 0, out.stdout + out.stderr
     assert 'run: done' in out.stdout and '40 of 40 steps' in out.stdout and 'messages (mcap)' in out.stdout

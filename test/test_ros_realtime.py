@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 
-from fwt_sim.bag import read_bag
+from fwt_ros.bag import read_bag
 from ros_helpers import domain_id, write_scenario
 
 
@@ -12,7 +12,7 @@ def test_real_time_pacing_and_zero_order_hold(tmp_path):
     scheduling on a loaded 2-core machine). The reported mean pacing error stays below half a
     period (10 ms). Every applied (pitch, torque) pair is a command the controller sent for a
     stamp <= t_k, or the initial actuator state (zero-order hold, never a value from the future)."""
-    from fwt_ros.launcher import run_graph
+    from fwt_studies.launcher import run_graph
     scn = write_scenario(tmp_path, duration=10.0)
     r = run_graph(scn, bag=str(tmp_path / 'bag'), domain_id=domain_id(), real_time_factor=5.0, progress=False,
                   log_dir=str(tmp_path / 'logs'))

@@ -84,7 +84,7 @@ def test_integration_step_is_converged(tmp_path):
 
 def test_cli_simulate_default_scenario(tmp_path):
     out = tmp_path / 'run.csv'
-    r = subprocess.run([sys.executable, '-m', 'fwt_sim.cli', 'simulate', '--duration', '30',
+    r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'simulate', '--duration', '30',
                         '--output', str(out), '--quiet'], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert 'rotor speed' in r.stdout and 'real time' in r.stdout

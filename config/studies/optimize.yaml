@@ -1,6 +1,6 @@
 # Nonlinear gain optimization (paper section "Optimization with nonlinear model", Fig. 8 and 9).
-# This is a SWEEP file for `fwt optimize` / `fwt gust` (fwt_sim/optimize.py), not a scenario for
-# `fwt simulate`. Every key is range-checked (OPTIMIZE_SPEC in fwt_sim/optimize.py). SI units.
+# This is a SWEEP file for `fwt optimize` / `fwt gust` (fwt_studies/optimize.py), not a scenario for
+# `fwt simulate`. Every key is range-checked (OPTIMIZE_SPEC in fwt_studies/optimize.py). SI units.
 name: optimize
 description: "PI gains of spars 1-3 in turbulent wind at 16 m/s without waves, J of eq. 15"
 turbine: nrel5mw
@@ -23,7 +23,7 @@ cost:                         # J = sigma^2(k_phi * rotor speed [rad/s]) + sigma
 
 grid:
   # kp axis: from kp_min_fraction to kp_max_fraction times the largest kp of the linear stability boundary
-  # (fwt_sim.linear.stability_boundary at wind.mean over the Ti axis). 1.3 gives the margin beyond the
+  # (fwt_studies.linear.stability_boundary at wind.mean over the Ti axis). 1.3 gives the margin beyond the
   # boundary where the paper notes the nonlinear model still performs.
   n_kp: 10
   kp_min_fraction: 0.1

@@ -1,6 +1,6 @@
 """``fwt optimize`` (nonlinear PI-gain sweep, paper Fig. 8) and ``fwt gust`` (EOG, Fig. 9).
 
-Registered by fwt_sim/cli.py through :func:`register`.  User errors raise ConfigError (one line,
+Registered by fwt_studies/cli.py through :func:`register`.  User errors raise ConfigError (one line,
 exit status 2).
 """
 from __future__ import annotations
@@ -11,7 +11,7 @@ import math
 import os
 import re
 
-from .schema import ConfigError
+from fwt_sim.schema import ConfigError
 from .cliargs import float_arg as _pos_float, int_arg as _pos_int
 
 RPM = 30.0 / math.pi

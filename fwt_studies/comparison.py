@@ -15,11 +15,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from .fatigue import damage_equivalent_load
-from .schema import ConfigError, Field, load_validated, resolve_named
+from fwt_sim.schema import ConfigError, Field, load_validated, resolve_named
 
 
 def _sea_states(value, source, key, base_dir):
-    from .schema import validate
+    from fwt_sim.schema import validate
     if not isinstance(value, list) or not value:
         raise ConfigError(f"{source}: key '{key}': expected a list of {{wind, Hs, Tp}}")
     spec = {'wind': Field('float', 11.5, 25.0, 'm/s'), 'Hs': Field('float', 0.0, 20.0, 'm'),
@@ -28,7 +28,7 @@ def _sea_states(value, source, key, base_dir):
 
 
 def _gains(value, source, key, base_dir):
-    from .schema import validate
+    from fwt_sim.schema import validate
     if value in (None, {}):
         return {}
     if not isinstance(value, dict):
@@ -84,8 +84,8 @@ class RunStats:
 
 
 def run_case(spar: str, sea: dict, seed: int, cfg: dict) -> RunStats:
-    from .scenario import load_scenario
-    from .simulate import run
+    from fwt_sim.scenario import load_scenario
+    from fwt_sim.simulate import run
     gains = cfg['gains'].get(spar)
     text = (f'name: {spar}_{sea["wind"]:g}_{seed}\nplatform: {spar}\n'
             f'wind: {{type: turbulent, mean: {sea["wind"]!r}, class: {cfg["turbulence_class"]}, '

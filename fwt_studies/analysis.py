@@ -38,7 +38,7 @@ def key_figures(outputs: dict, t_from: float = 0.0) -> dict:
     t = np.asarray(outputs['time'])
     sel = t >= t_from
     if not np.any(sel):
-        from .schema import ConfigError
+        from fwt_sim.schema import ConfigError
         last = f'{t[-1]:g} s' if t.size else 'no samples at all'
         raise ConfigError(f'--from {t_from:g} s: no samples from that time on (the record ends at {last})')
 

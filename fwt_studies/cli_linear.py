@@ -16,10 +16,10 @@ PAPER = {  # Table 2 and text of Sandner et al. 2014
 def _setup(platform, wind, controller='nrel5mw_oc3', interpolation=None):
     from fwt_controller.baseline import BaselineController, load_controller_params
     from .linear import linearize
-    from .model import build_model
-    from .platform import load_platform
-    from .schema import resolve_named
-    from .turbine import load_turbine
+    from fwt_sim.model import build_model
+    from fwt_sim.platform import load_platform
+    from fwt_sim.schema import resolve_named
+    from fwt_sim.turbine import load_turbine
     turbine = load_turbine('nrel5mw', interpolation)
     model = build_model(turbine, load_platform(platform, turbine))
     ctl = BaselineController(load_controller_params(resolve_named(controller, 'controller',

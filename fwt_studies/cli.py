@@ -13,22 +13,23 @@ import os
 import sys
 
 from .cliargs import float_arg as _positive_float
-from .schema import ConfigError
+from fwt_sim.schema import ConfigError
 
 
 
 def _turbine_platform(args):
-    from .platform import load_platform
-    from .turbine import load_turbine
+    from fwt_sim.platform import load_platform
+    from fwt_sim.turbine import load_turbine
     turbine = load_turbine(args.turbine)
     return turbine, load_platform(args.platform, turbine)
 
 
 def cmd_design_space(args) -> int:
-    from .hydrostatics import design_space, load_design_space, turbine_parts
+    from fwt_sim.hydrostatics import load_design_space, turbine_parts
+    from .design_space import design_space
     from .plots import plot_design_space
-    from .platform import load_platform
-    from .turbine import load_turbine
+    from fwt_sim.platform import load_platform
+    from fwt_sim.turbine import load_turbine
     cfg = load_design_space(args.config)
     turbine = load_turbine(cfg['turbine'])
     if args.rmin is not None:
@@ -64,14 +65,14 @@ def cmd_design_space(args) -> int:
 
 def _controller_for(args):
     from fwt_controller.baseline import BaselineController, load_controller_params
-    from .schema import resolve_named
+    from fwt_sim.schema import resolve_named
     path = resolve_named(args.controller, 'controller', 'controller')
     return BaselineController(load_controller_params(path))
 
 
 def cmd_oppoint(args) -> int:
-    from .model import build_model
-    from .oppoint import operating_point
+    from fwt_sim.model import build_model
+    from fwt_sim.oppoint import operating_point
     turbine, platform = _turbine_platform(args)
     model = build_model(turbine, platform)
     op = operating_point(model, _controller_for(args), args.wind)
@@ -114,8 +115,8 @@ def _scenario_overrides(args) -> dict:
 
 def cmd_simulate(args) -> int:
     from .plots import plot_time_series
-    from .scenario import load_scenario
-    from .simulate import read_result, run, summary, write_result
+    from fwt_sim.scenario import load_scenario
+    from fwt_sim.simulate import read_result, run, summary, write_result
     scn = load_scenario(args.scenario, _scenario_overrides(args))
     result = run(scn, progress=not args.quiet)
     path = write_result(result, scn.output)
@@ -180,8 +181,8 @@ def build_parser() -> argparse.ArgumentParser:
     # Subcommands of the other areas register themselves here (node graph, bags, linear
     # analysis, optimization); each module owns its parser and handler.
     import importlib
-    for mod in ('fwt_ros.cli_ros', 'fwt_sim.cli_linear', 'fwt_sim.cli_optimize',
-                'fwt_sim.cli_compare'):
+    for mod in ('fwt_studies.cli_run', 'fwt_studies.cli_linear', 'fwt_studies.cli_optimize',
+                'fwt_studies.cli_compare'):
         try:
             m = importlib.import_module(mod)
         except ModuleNotFoundError as exc:

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .schema import ConfigError
+from fwt_sim.schema import ConfigError
 
 NS = 1_000_000_000
 MCAP_MAGIC = b'\x89MCAP0\r\n'
@@ -145,8 +145,8 @@ class BagData:
 
 def read_bag(path) -> BagData:
     """Read every fwt topic of a bag into arrays (see :class:`BagData`)."""
-    from fwt_ros import topics as T
-    from .model import CHANNELS
+    from . import topics as T
+    from fwt_sim.model import CHANNELS
     msgs = read_raw(path)
     bd = BagData(path=str(path))
     by_topic: dict[str, list] = {}

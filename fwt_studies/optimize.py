@@ -10,7 +10,7 @@ with φ̇ the rotor speed (rad/s) and x_t the tower-top displacement in platform
 after an initial transient is discarded; besides J each row records σ(φ̇), σ(x_t), σ of the tower-base
 moment, the rotor-speed overshoot max φ̇/Ω_rated − 1 and the mean electrical power.
 
-The grid covers the linear stability region (:func:`fwt_sim.linear.stability_boundary` at the mean
+The grid covers the linear stability region (:func:`fwt_studies.linear.stability_boundary` at the mean
 wind) plus a margin beyond its boundary.  The optimal gains of a spar minimise the seed-averaged J.
 
 Execution
@@ -40,7 +40,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .schema import ConfigError, Field, load_mapping, resolve_named, validate
+from fwt_sim.schema import ConfigError, Field, load_mapping, resolve_named, validate
 
 __all__ = ['OPTIMIZE_SPEC', 'COLUMNS', 'KEY', 'load_config', 'cost', 'run_stats', 'build_grid',
            'make_tasks', 'evaluate', 'sweep', 'read_rows', 'summarize', 'optimal_gains',
@@ -242,9 +242,9 @@ def _model(turbine: str, platform: str):
     key = (turbine, platform)
     m = _MODELS.get(key)
     if m is None:
-        from .model import build_model
-        from .platform import load_platform
-        from .turbine import load_turbine
+        from fwt_sim.model import build_model
+        from fwt_sim.platform import load_platform
+        from fwt_sim.turbine import load_turbine
         t = load_turbine(turbine)
         m = build_model(t, load_platform(platform, t))
         _MODELS[key] = m
@@ -338,7 +338,7 @@ def task_key(d: dict) -> tuple:
 # ------------------------------------------------------------------------------------ one run
 
 def _scenario(spar: str, kp: float, Ti: float, wind_block: dict, s: dict, duration: float):
-    from .scenario import SCENARIO_SPEC, Scenario
+    from fwt_sim.scenario import SCENARIO_SPEC, Scenario
     raw = {'name': f'optimize-{os.path.basename(spar)}', 'turbine': s['turbine'], 'platform': spar,
            'controller': {'file': s['controller'], 'kind': 'baseline',
                           'gains': {'kp': kp, 'Ti': Ti}, 'dt': s['dt']},
@@ -381,8 +381,8 @@ def sweep_winds(tasks: list[dict]) -> dict:
 
 def _simulate(spar: str, kp: float, Ti: float, wind_block: dict, s: dict, duration: float,
               wind=None):
-    from .scenario import build_controller
-    from .simulate import run
+    from fwt_sim.scenario import build_controller
+    from fwt_sim.simulate import run
     scn = _scenario(spar, kp, Ti, wind_block, s, duration)
     wind = wind if wind is not None else _wind(wind_block)
     return run(scn, model=_model(s['turbine'], spar), controller=build_controller(scn), wind=wind)

@@ -176,8 +176,8 @@ def run_graph(scenario: str = 'default', bag: str | None = None, controller: str
         if os.path.exists(bag):
             raise ConfigError(f'--bag: {bag} exists already; give a new path')
     if replay_wind is not None:
-        from fwt_sim.bag import read_raw
-        from . import topics as T
+        from fwt_ros.bag import read_raw
+        from fwt_ros import topics as T
         replay_wind = os.path.abspath(replay_wind)
         rows = read_raw(replay_wind, {T.WIND})     # BagError (a ConfigError) if unreadable
         if not rows:

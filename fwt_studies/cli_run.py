@@ -1,4 +1,4 @@
-"""``fwt run``, ``fwt analyze``, ``fwt compare`` and ``fwt recover-bag`` (registered by fwt_sim/cli.py).
+"""``fwt run``, ``fwt analyze``, ``fwt compare`` and ``fwt recover-bag`` (registered by fwt_studies/cli.py).
 
 User errors raise fwt_sim.schema.ConfigError, which the CLI prints as one line.
 """
@@ -11,7 +11,7 @@ import sys
 import time
 
 from fwt_sim.schema import ConfigError
-from fwt_sim.cliargs import float_arg as _float_range, int_arg as _int_range
+from .cliargs import float_arg as _float_range, int_arg as _int_range
 
 
 
@@ -114,7 +114,7 @@ def _default_out(*bags) -> str:
 
 
 def _main_rows(stats, units):
-    from fwt_sim.analysis import MAIN, _SCALE
+    from .analysis import MAIN, _SCALE
     rows = []
     for name in MAIN:
         if name not in stats:
@@ -126,8 +126,8 @@ def _main_rows(stats, units):
 
 
 def cmd_analyze(args) -> int:
-    from fwt_sim.analysis import key_figures, plot_psd, plot_time_series, statistics
-    from fwt_sim.bag import read_bag
+    from .analysis import key_figures, plot_psd, plot_time_series, statistics
+    from fwt_ros.bag import read_bag
     b = read_bag(args.bag)
     if not b.outputs or b.outputs['time'].size == 0:
         raise ConfigError(f'{args.bag}: no /fwt/outputs messages (not an fwt run bag?)')
@@ -165,8 +165,8 @@ def cmd_analyze(args) -> int:
 
 def cmd_compare(args) -> int:
     import numpy as np
-    from fwt_sim.analysis import compare_table, key_figures, plot_psd, plot_time_series
-    from fwt_sim.bag import read_bag
+    from .analysis import compare_table, key_figures, plot_psd, plot_time_series
+    from fwt_ros.bag import read_bag
     a, b = read_bag(args.bag_a), read_bag(args.bag_b)
     for path, d in ((args.bag_a, a), (args.bag_b, b)):
         if not d.outputs or d.outputs['time'].size == 0:
@@ -205,7 +205,7 @@ def cmd_compare(args) -> int:
 
 
 def cmd_recover(args) -> int:
-    from fwt_sim.bag import recover_bag
+    from fwt_ros.bag import recover_bag
     out, n = recover_bag(args.bag, args.output)
     print(f'recovered {n} messages into {out}')
     return 0 if n else 1

@@ -35,8 +35,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .model import CHANNEL_INDEX, Model
-from .oppoint import OperatingPoint, operating_point
+from fwt_sim.model import CHANNEL_INDEX, Model
+from fwt_sim.oppoint import OperatingPoint, operating_point
 
 STATE_NAMES = ('surge', 'pitch', 'tower_top', 'surge_velocity', 'pitch_velocity',
                'tower_top_velocity', 'rotor_speed')
@@ -113,7 +113,7 @@ def aero_partials(table, tsr: float, pitch: float, h_tsr: float = 1e-4, h_pitch:
     if method == 'central':
         out = []
         for tab in (table.cp, table.ct):
-            from .aero import interp2
+            from fwt_sim.aero import interp2
             dl = (interp2(table.tsr, table.pitch, tab, tsr + h_tsr, pitch)
                   - interp2(table.tsr, table.pitch, tab, tsr - h_tsr, pitch)) / (2 * h_tsr)
             dt = (interp2(table.tsr, table.pitch, tab, tsr, pitch + h_pitch)
