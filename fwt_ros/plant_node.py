@@ -68,7 +68,8 @@ def _plant(rt) -> None:
 
     dt = scn.dt
     n = int(round(scn.duration / dt))
-    pk = T.Packer()
+    model = build_model_for(scn)
+    pk = T.Packer(model.dof_names)
     pub_clock = rt.publisher(T.CLOCK)
     pub_meas = rt.publisher(T.MEASUREMENT)
     pub_state = rt.publisher(T.STATE)
@@ -83,7 +84,6 @@ def _plant(rt) -> None:
     pub_names.publish(pk.string(','.join(f'{c}[{u}]' for c, u, _ in CHANNELS)))
     pub_status.publish(pk.string(status_text('starting', 0.0, 0)))
 
-    model = build_model_for(scn)
     controller = build_controller(scn)
     t0_ns = 0
     winds: dict[int, float] = {}

@@ -67,8 +67,8 @@ MEAS_JOINTS = ('generator', 'blade_pitch', 'nacelle_fore_aft')
 #: /fwt/command joints: position[blade_pitch] = collective pitch demand (rad), effort[generator] =
 #: generator torque demand on the HSS (N m); the other entries are ignored.
 CMD_JOINTS = ('blade_pitch', 'generator')
-#: /fwt/state joints: position q, velocity q_dot (fwt_sim.model state order)
-STATE_JOINTS = ('platform_surge', 'platform_pitch', 'tower_top_fore_aft', 'rotor_azimuth')
+#: /fwt/state joints: the model's generalized coordinates (fwt_sim.model.Model.dof_names), position q and
+#: velocity q_dot in state order
 
 #: default accepted command range (plant parameters pitch_min/pitch_max, torque_min/torque_max)
 PITCH_RANGE = (-math.pi / 2, math.pi / 2)   # rad
@@ -127,7 +127,7 @@ def msg_class(type_str: str):
 class Packer:
     """Reusable message objects for the plant, controller and environment (fewer allocations)."""
 
-    def __init__(self):
+    def __init__(self, state_names=()):
         from geometry_msgs.msg import Vector3Stamped, WrenchStamped
         from rosgraph_msgs.msg import Clock
         from sensor_msgs.msg import JointState
@@ -140,7 +140,7 @@ class Packer:
         self._cmd = JointState()
         self._cmd.name = list(CMD_JOINTS)
         self._state = JointState()
-        self._state.name = list(STATE_JOINTS)
+        self._state.name = list(state_names)   # the model's generalized coordinates (Model.dof_names)
         self._out = Float64MultiArray()
         self._rotor = WrenchStamped()
         self._rotor.header.frame_id = FRAME_HUB
@@ -176,8 +176,9 @@ class Packer:
     def state(self, t_ns: int, x):
         m = self._state
         set_stamp(m.header.stamp, t_ns)
-        m.position = [float(v) for v in x[:4]]
-        m.velocity = [float(v) for v in x[4:8]]
+        n = len(m.name)
+        m.position = [float(v) for v in x[:n]]
+        m.velocity = [float(v) for v in x[n:2 * n]]
         return m
 
     def outputs(self, values):

@@ -34,6 +34,8 @@ from .hydrostatics import combine, turbine_parts
 
 N_DOF = 4
 N_STATE = 8
+#: Names of the generalized coordinates, in state order (the joint names of /fwt/state).
+DOF_NAMES = ('platform_surge', 'platform_pitch', 'tower_top_fore_aft', 'rotor_azimuth')
 
 #: Output channels recorded at every control step: (name, unit, description).
 CHANNELS = (
@@ -243,6 +245,15 @@ class Model:
     system_cm_z: float
     tower_damping: float
     tower_fixed_base_omega: float
+
+    @property
+    def dof_names(self) -> tuple:
+        """Names of the generalized coordinates q, in state order (x = [q, q̇])."""
+        return DOF_NAMES
+
+    @property
+    def n_dof(self) -> int:
+        return len(self.dof_names)
 
     def param(self, name: str) -> float:
         return float(self.p[eom.PARAM_NAMES.index(name)])

@@ -15,7 +15,8 @@ if ROOT not in sys.path:
     sys.path.insert(0, ROOT)
 
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
-os.environ.setdefault('ROS_DOMAIN_ID', str(50 + os.getpid() % 40))
+os.environ.setdefault('ROS_DOMAIN_ID', str(int(os.environ.get('FWT_TEST_DOMAIN_BASE', '50'))
+                                            + os.getpid() % int(os.environ.get('FWT_TEST_DOMAIN_SPAN', '40'))))
 os.environ.setdefault('ROS_LOG_DIR', tempfile.mkdtemp(prefix='fwt-roslog-'))
 os.environ.setdefault('MPLBACKEND', 'Agg')
 

@@ -12,9 +12,14 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 _counter = itertools.count()
 
 
+_BASE = int(os.environ.get('FWT_TEST_DOMAIN_BASE', '50'))
+_SPAN = int(os.environ.get('FWT_TEST_DOMAIN_SPAN', '50'))
+
+
 def domain_id() -> int:
-    """A ROS_DOMAIN_ID private to this test: 50..99, from the pid and a counter."""
-    return 50 + (os.getpid() * 7 + next(_counter) * 13) % 50
+    """A ROS_DOMAIN_ID private to this test: FWT_TEST_DOMAIN_BASE + [0, FWT_TEST_DOMAIN_SPAN) (default
+    50..99), from the pid and a counter; test runs side by side on one machine get disjoint ranges."""
+    return _BASE + (os.getpid() * 7 + next(_counter) * 13) % _SPAN
 
 
 SCENARIO = """name: {name}
