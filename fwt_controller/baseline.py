@@ -51,6 +51,9 @@ import math
 from dataclasses import dataclass, replace
 from typing import Any, Mapping
 
+import numba
+import numpy as np
+
 from fwt_sim.schema import ConfigError, Field, check_value, load_yaml, validate
 
 from .gains import kp_ki_to_kp_ti, kp_ti_to_kp_ki
@@ -341,6 +344,103 @@ def load_controller_params(path: str, overrides: Mapping | None = None) -> Basel
     return BaselineParams.from_dict(data, source)
 
 
+# ---------------------------------------------------------------------------------------------------------------
+# The controller step as a compiled kernel over two small arrays. It is the ONLY implementation of the control law:
+# BaselineController.step (the controller node, the step-at-a-time simulation) calls it from Python, and the
+# compiled closed loop of the studies (fwt_sim.closed_loop) calls it from compiled code, so both compute the same
+# bits by construction. fastmath stays off (IEEE order of operations, no fused multiply-add).
+
+#: Index of each constant in the kernel's constants array (BaselineController.kernel_constants).
+C_ONE_MINUS_ALPHA, C_CTINSP, C_RGN2SP, C_TRGNSP, C_RTGNSP, C_SYSP, C_SLOPE15, C_SLOPE25, C_K2, C_RTPWR, \
+    C_CONST_TORQUE, C_RT_TRQ, C_MAXTQ, C_DTRQ_MAX, C_RGN3MP, C_REF, C_KP, C_KI, C_KK, C_PMIN, C_PMAX, \
+    C_DPITCH_MAX, C_RATE_VS_MEASURED, C_KNV, C_DT = range(25)
+N_CONSTANTS = 25
+#: Index of each entry of the kernel's state array (BaselineController.kernel_state).
+S_WF, S_INT, S_PITCH, S_TRQ = range(4)
+N_STATES = 4
+
+
+@numba.njit(cache=True)
+def torque_law(c, wf, p_prev):
+    """Generator torque (N·m) of the DISCON law at filtered speed wf (rad/s) and previous pitch command p_prev (rad),
+    capped at VS_MaxTq; no rate limit. c: the constants array."""
+    if wf >= c[C_RTGNSP] or p_prev >= c[C_RGN3MP]:
+        if c[C_CONST_TORQUE] != 0.0:
+            trq = c[C_RT_TRQ]
+        elif wf * c[C_MAXTQ] <= c[C_RTPWR]:
+            return c[C_MAXTQ]
+        else:
+            trq = c[C_RTPWR] / wf
+    elif wf <= c[C_CTINSP]:
+        trq = 0.0
+    elif wf < c[C_RGN2SP]:
+        trq = c[C_SLOPE15] * (wf - c[C_CTINSP])
+    elif wf < c[C_TRGNSP]:
+        trq = c[C_K2] * wf * wf
+    else:
+        trq = c[C_SLOPE25] * (wf - c[C_SYSP])
+    return trq if trq < c[C_MAXTQ] else c[C_MAXTQ]
+
+
+@numba.njit(cache=True)
+def controller_step(c, s, gen_speed, pitch_measured, nacelle_velocity):
+    """One DISCON call of dt seconds (the steps of the module docstring); returns (pitch rad, torque N·m).
+
+    c: constants array (C_* indices), s: state array (S_* indices), updated in place.
+    gen_speed: measured generator speed, rad/s; pitch_measured: measured blade pitch, rad;
+    nacelle_velocity: fore-aft nacelle velocity, m/s (used only if C_KNV is non-zero).
+    """
+    wf = s[S_WF]
+    wf += c[C_ONE_MINUS_ALPHA] * (gen_speed - wf)
+    s[S_WF] = wf
+    p_prev = s[S_PITCH]
+
+    # --- generator torque (uses the previous pitch command, as DISCON) ---
+    trq = torque_law(c, wf, p_prev)
+    last = s[S_TRQ]
+    lim = c[C_DTRQ_MAX]
+    if trq - last > lim:
+        trq = last + lim
+    elif last - trq > lim:
+        trq = last - lim
+    s[S_TRQ] = trq
+
+    # --- collective pitch ---
+    gk = 1.0 / (1.0 + p_prev / c[C_KK])
+    ki = c[C_KI]
+    err = wf - c[C_REF]
+    integ = s[S_INT] + err * c[C_DT]
+    gki = gk * ki
+    lo = c[C_PMIN] / gki
+    hi = c[C_PMAX] / gki
+    if integ < lo:
+        integ = lo
+    elif integ > hi:
+        integ = hi
+    s[S_INT] = integ
+    cmd = gk * c[C_KP] * err + gki * integ
+    if c[C_KNV] != 0.0:
+        cmd += c[C_KNV] * nacelle_velocity
+    pmin = c[C_PMIN]
+    pmax = c[C_PMAX]
+    if cmd < pmin:
+        cmd = pmin
+    elif cmd > pmax:
+        cmd = pmax
+    ref = pitch_measured if c[C_RATE_VS_MEASURED] != 0.0 else p_prev
+    dmax = c[C_DPITCH_MAX]
+    if cmd - ref > dmax:
+        cmd = ref + dmax
+    elif ref - cmd > dmax:
+        cmd = ref - dmax
+    if cmd < pmin:
+        cmd = pmin
+    elif cmd > pmax:
+        cmd = pmax
+    s[S_PITCH] = cmd
+    return cmd, trq
+
+
 class BaselineController:
     """DISCON torque and collective-pitch controller, one :meth:`step` per sample of ``dt`` seconds.
 
@@ -348,6 +448,9 @@ class BaselineController:
     that first measurement, as DISCON does on its first call: the filter starts at the measured speed, the
     last pitch command at the measured pitch, the integrator so that the pitch stays where it is, and the
     last torque at the torque law's value.
+
+    The law itself is the compiled :func:`controller_step`, over :attr:`kernel_constants` and the live
+    :attr:`kernel_state`; the compiled closed loop (fwt_sim.closed_loop) advances the same state array.
     """
 
     # The nacelle-velocity gain lives here as zero so that NacelleFeedbackController reuses step() unchanged.
@@ -360,40 +463,55 @@ class BaselineController:
         self.params = params
         p = params
         self._dt = p.dt
-        self._one_minus_alpha = 1.0 - math.exp(-p.dt * p.corner_freq)
-        self._ctinsp = p.cut_in_speed
-        self._rgn2sp = p.region2_speed
-        self._trgnsp = p.transition_speed
-        self._rtgnsp = p.vs_rated_speed
-        self._sysp = p.sync_speed
-        self._slope15 = p.slope15
-        self._slope25 = p.slope25
-        self._k2 = p.region2_k
-        self._rtpwr = p.rated_power
-        self._const_torque = p.region3_law == 'constant_torque'
-        self._rt_trq = p.rated_torque
-        self._maxtq = p.max_torque
-        self._dtrq_max = p.max_torque_rate * p.dt
-        self._rgn3mp = p.region3_min_pitch
-        self._ref = p.rated_gen_speed
-        self._kp = p.KP
-        self._ki = p.KI
         self._kk = p.gain_corner_pitch
-        self._pmin = p.min_pitch
-        self._pmax = p.max_pitch
-        self._dpitch_max = p.max_pitch_rate * p.dt
-        self._rate_vs_measured = p.pitch_rate_reference == 'measured'
+        self._ki = p.KI
         self._knv = p.k_nv if self._k_nv_active else 0.0
+        c = np.empty(N_CONSTANTS)
+        c[C_ONE_MINUS_ALPHA] = 1.0 - math.exp(-p.dt * p.corner_freq)
+        c[C_CTINSP] = p.cut_in_speed
+        c[C_RGN2SP] = p.region2_speed
+        c[C_TRGNSP] = p.transition_speed
+        c[C_RTGNSP] = p.vs_rated_speed
+        c[C_SYSP] = p.sync_speed
+        c[C_SLOPE15] = p.slope15
+        c[C_SLOPE25] = p.slope25
+        c[C_K2] = p.region2_k
+        c[C_RTPWR] = p.rated_power
+        c[C_CONST_TORQUE] = 1.0 if p.region3_law == 'constant_torque' else 0.0
+        c[C_RT_TRQ] = p.rated_torque
+        c[C_MAXTQ] = p.max_torque
+        c[C_DTRQ_MAX] = p.max_torque_rate * p.dt
+        c[C_RGN3MP] = p.region3_min_pitch
+        c[C_REF] = p.rated_gen_speed
+        c[C_KP] = p.KP
+        c[C_KI] = p.KI
+        c[C_KK] = p.gain_corner_pitch
+        c[C_PMIN] = p.min_pitch
+        c[C_PMAX] = p.max_pitch
+        c[C_DPITCH_MAX] = p.max_pitch_rate * p.dt
+        c[C_RATE_VS_MEASURED] = 1.0 if p.pitch_rate_reference == 'measured' else 0.0
+        c[C_KNV] = self._knv
+        c[C_DT] = p.dt
+        c.setflags(write=False)
+        self._c = c
+        self._s = np.array([p.rated_gen_speed, 0.0, p.min_pitch, 0.0])
         self._ready = False
-        self._wf = p.rated_gen_speed
-        self._int = 0.0
-        self._pitch = p.min_pitch
-        self._trq = 0.0
 
     @property
     def dt(self) -> float:
         """Sample time, s."""
         return self._dt
+
+    @property
+    def kernel_constants(self) -> np.ndarray:
+        """The constants array of :func:`controller_step` (read-only; C_* indices)."""
+        return self._c
+
+    @property
+    def kernel_state(self) -> np.ndarray:
+        """The live state array of :func:`controller_step` (S_* indices): the compiled closed loop advances it in
+        place, so that this object afterwards holds the state the loop ended with."""
+        return self._s
 
     def gain_factor(self, pitch: float) -> float:
         """Gain-scheduling factor GK = 1/(1 + θ/θ_K), -; pitch in rad."""
@@ -415,34 +533,19 @@ class BaselineController:
         pitch (rad) stands for DISCON's previous pitch command: at or above VS_Rgn3MP it forces region 3.
         The default of 0 lets the speed alone pick the region.
         """
-        w = gen_speed
-        if w >= self._rtgnsp or pitch >= self._rgn3mp:
-            if self._const_torque:
-                trq = self._rt_trq
-            elif w * self._maxtq <= self._rtpwr:
-                return self._maxtq
-            else:
-                trq = self._rtpwr / w
-        elif w <= self._ctinsp:
-            trq = 0.0
-        elif w < self._rgn2sp:
-            trq = self._slope15 * (w - self._ctinsp)
-        elif w < self._trgnsp:
-            trq = self._k2 * w * w
-        else:
-            trq = self._slope25 * (w - self._sysp)
-        return trq if trq < self._maxtq else self._maxtq
+        return torque_law(self._c, float(gen_speed), float(pitch))
 
     def torque_region(self, gen_speed: float, pitch: float = 0.0) -> float:
         """DISCON torque region (1, 1.5, 2, 2.5 or 3) for a filtered speed (rad/s) and previous pitch (rad)."""
+        c = self._c
         w = gen_speed
-        if w >= self._rtgnsp or pitch >= self._rgn3mp:
+        if w >= c[C_RTGNSP] or pitch >= c[C_RGN3MP]:
             return 3.0
-        if w <= self._ctinsp:
+        if w <= c[C_CTINSP]:
             return 1.0
-        if w < self._rgn2sp:
+        if w < c[C_RGN2SP]:
             return 1.5
-        if w < self._trgnsp:
+        if w < c[C_TRGNSP]:
             return 2.0
         return 2.5
 
@@ -453,17 +556,24 @@ class BaselineController:
         pitch/(GK·K_I), so the PI output equals pitch while the speed error is zero (DISCON's
         initialisation). The last torque command is gen_torque.
         """
-        self._wf = float(gen_speed)
-        self._pitch = float(pitch)
-        self._int = float(pitch) / (self.gain_factor(pitch) * self._ki)
-        self._trq = float(gen_torque)
+        s = self._s
+        s[S_WF] = float(gen_speed)
+        s[S_PITCH] = float(pitch)
+        s[S_INT] = float(pitch) / (self.gain_factor(pitch) * self._ki)
+        s[S_TRQ] = float(gen_torque)
         self._ready = True
+
+    def start(self, m: Measurement) -> None:
+        """Initialise from the first measurement as DISCON's first call does, unless :meth:`reset` was called."""
+        if not self._ready:
+            self.reset(m.gen_speed, m.pitch, self.steady_torque(m.gen_speed, m.pitch))
 
     @property
     def state(self) -> tuple:
         """(filtered generator speed rad/s, integral of speed error rad, last pitch command rad,
         last torque command N·m)."""
-        return (self._wf, self._int, self._pitch, self._trq)
+        s = self._s
+        return (float(s[S_WF]), float(s[S_INT]), float(s[S_PITCH]), float(s[S_TRQ]))
 
     def step(self, m: Measurement) -> Command:
         """Advance one sample of dt seconds and return the new pitch (rad) and generator torque (N·m) demands.
@@ -471,70 +581,7 @@ class BaselineController:
         ``m.time`` is not used: the controller assumes it is called every ``dt`` seconds.
         """
         if not self._ready:
-            self.reset(m.gen_speed, m.pitch, self.steady_torque(m.gen_speed, m.pitch))
-        w = m.gen_speed
-        wf = self._wf
-        wf += self._one_minus_alpha * (w - wf)
-        self._wf = wf
-        p_prev = self._pitch
-
-        # --- generator torque (uses the previous pitch command, as DISCON) ---
-        if wf >= self._rtgnsp or p_prev >= self._rgn3mp:
-            if self._const_torque:
-                trq = self._rt_trq
-            elif wf * self._maxtq <= self._rtpwr:
-                trq = self._maxtq
-            else:
-                trq = self._rtpwr / wf
-        elif wf <= self._ctinsp:
-            trq = 0.0
-        elif wf < self._rgn2sp:
-            trq = self._slope15 * (wf - self._ctinsp)
-        elif wf < self._trgnsp:
-            trq = self._k2 * wf * wf
-        else:
-            trq = self._slope25 * (wf - self._sysp)
-        if trq > self._maxtq:
-            trq = self._maxtq
-        last = self._trq
-        lim = self._dtrq_max
-        if trq - last > lim:
-            trq = last + lim
-        elif last - trq > lim:
-            trq = last - lim
-        self._trq = trq
-
-        # --- collective pitch ---
-        gk = 1.0 / (1.0 + p_prev / self._kk)
-        ki = self._ki
-        err = wf - self._ref
-        integ = self._int + err * self._dt
-        gki = gk * ki
-        lo = self._pmin / gki
-        hi = self._pmax / gki
-        if integ < lo:
-            integ = lo
-        elif integ > hi:
-            integ = hi
-        self._int = integ
-        cmd = gk * self._kp * err + gki * integ
-        if self._knv:
-            cmd += self._knv * m.nacelle_velocity
-        pmin = self._pmin
-        pmax = self._pmax
-        if cmd < pmin:
-            cmd = pmin
-        elif cmd > pmax:
-            cmd = pmax
-        ref = m.pitch if self._rate_vs_measured else p_prev
-        dmax = self._dpitch_max
-        if cmd - ref > dmax:
-            cmd = ref + dmax
-        elif ref - cmd > dmax:
-            cmd = ref - dmax
-        if cmd < pmin:
-            cmd = pmin
-        elif cmd > pmax:
-            cmd = pmax
-        self._pitch = cmd
-        return Command(cmd, trq)
+            self.start(m)
+        pitch, trq = controller_step(self._c, self._s, float(m.gen_speed), float(m.pitch),
+                                     float(m.nacelle_velocity))
+        return Command(pitch, trq)
