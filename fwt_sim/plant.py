@@ -70,18 +70,25 @@ class StripKinematics:
                           np.ascontiguousarray(sea.phase, dtype=float),
                           np.ascontiguousarray(a * w * c), np.ascontiguousarray(a * w**2 * c))
 
+    def block(self, k0: int, m: int):
+        """(u, du/dt) at the strips at t0 + k·dt for k = k0 .. k0+m-1: two (m, n_strips) arrays, m/s and m/s².
+
+        Row i depends on k0 + i only, not on where a block starts (the compiled closed loop,
+        fwt_sim.closed_loop, takes its blocks from here too)."""
+        t = self.t0 + (k0 + np.arange(m)) * self.dt
+        if self._airy is not None:
+            u = np.empty((t.size, self.z.size))
+            a = np.empty((t.size, self.z.size))
+            _airy_u_and_a(t, *self._airy, u, a)
+            return u, a
+        u, _, a, _ = self.sea.kinematics(t, self.z)
+        return np.ascontiguousarray(u), np.ascontiguousarray(a)
+
     def at(self, k: int):
         """(u, du/dt) at the strips at t0 + k·dt, m/s and m/s²."""
         if self._k0 is None or not (self._k0 <= k < self._k0 + self.chunk):
             self._k0 = k
-            t = self.t0 + (k + np.arange(self.chunk)) * self.dt
-            if self._airy is not None:
-                self._u = np.empty((t.size, self.z.size))
-                self._a = np.empty((t.size, self.z.size))
-                _airy_u_and_a(t, *self._airy, self._u, self._a)
-            else:
-                u, _, a, _ = self.sea.kinematics(t, self.z)
-                self._u, self._a = np.ascontiguousarray(u), np.ascontiguousarray(a)
+            self._u, self._a = self.block(k, self.chunk)
         i = k - self._k0
         return self._u[i], self._a[i]
 

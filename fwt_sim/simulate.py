@@ -89,16 +89,46 @@ class Progress:
         self.stream.flush()
 
 
-def run(scn: Scenario, progress: bool = False, model=None, controller=None, wind=None) -> Result:
-    """Simulate a scenario in one process and return every channel at every control step."""
-    from fwt_controller.baseline import Measurement
+def run(scn: Scenario, progress: bool = False, model=None, controller=None, wind=None,
+        engine: str = 'compiled', v=None) -> Result:
+    """Simulate a scenario in one process and return every channel at every control step.
+
+    engine: 'compiled' (the whole closed loop in compiled code, fwt_sim.closed_loop; the default whenever
+    the controller is a baseline one) or 'stepwise' (Plant and the controller object one step at a time, in
+    Python, as the node graph runs them). Both give the same numbers bit for bit.
+    v: the wind samples on the control grid t_k = k dt, k = 0 .. n, if already computed (a sweep computes
+    them once per seed); otherwise wind.speed(t_k).
+    """
+    if engine not in ('compiled', 'stepwise'):
+        raise ValueError(f"engine must be 'compiled' or 'stepwise', got {engine!r}")
     model, controller, wind, plant = make_plant(scn, model, controller, wind)
     n = int(round(scn.duration / scn.dt))
-    times = plant.t0 + np.arange(n + 1) * scn.dt
-    v = np.asarray(wind.speed(times), dtype=float)
-    data = np.empty((n + 1, len(CHANNELS)))
+    if v is None:
+        v = wind_samples(wind, plant.t0, scn.dt, n)
     prog = Progress(scn.duration, f'{scn.name}: ') if progress else None
     t_wall = _time.perf_counter()
+    from . import closed_loop
+    if engine == 'compiled' and closed_loop.supports(controller):
+        data, stopped = closed_loop.simulate(plant, controller, v, n,
+                                             progress=prog.update if prog is not None else None)
+    else:
+        data, stopped = _run_stepwise(plant, controller, v, n, prog)
+    if prog is not None:
+        prog.update(plant.time, force=True)
+    return Result(data=data, scenario=scn, wall_time=_time.perf_counter() - t_wall,
+                  stopped_early=stopped)
+
+
+def wind_samples(wind, t0: float, dt: float, n: int) -> np.ndarray:
+    """Wind speed (m/s) at t_k = t0 + k dt, k = 0 .. n: ONE vectorised call, as the environment node makes."""
+    times = t0 + np.arange(n + 1) * dt
+    return np.asarray(wind.speed(times), dtype=float)
+
+
+def _run_stepwise(plant, controller, v, n: int, prog):
+    """The step-at-a-time loop (the sequence of fwt_sim.plant): (data, stopped)."""
+    from fwt_controller.baseline import Measurement
+    data = np.empty((n + 1, len(CHANNELS)))
     stopped = ''
     k = 0
     try:
@@ -118,10 +148,7 @@ def run(scn: Scenario, progress: bool = False, model=None, controller=None, wind
     except RuntimeError as exc:  # PlantError and friends: keep what was computed
         stopped = str(exc)
         data = data[:k + 1]
-    if prog is not None:
-        prog.update(plant.time, force=True)
-    return Result(data=data, scenario=scn, wall_time=_time.perf_counter() - t_wall,
-                  stopped_early=stopped)
+    return data, stopped
 
 
 def write_result(result: Result, path: str) -> str:
