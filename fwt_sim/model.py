@@ -30,6 +30,7 @@ import numpy as np
 
 from . import _eom4 as eom
 from .aero import rotor_loads
+from .borrowed import borrow
 from .hydrostatics import combine, turbine_parts
 
 N_DOF = 4
@@ -70,9 +71,19 @@ CHANNEL_INDEX = {name: i for i, (name, _, _) in enumerate(CHANNELS)}
 @numba.njit(cache=True)
 def _solve_spd(M, b, out):
     """Solve M out = b for a small symmetric positive-definite M (Gauss, no pivoting)."""
+    _solve_into(M, b, out, np.empty_like(M), np.empty_like(b))
+
+
+# The right-hand side proper takes its work arrays from its caller and its helpers are inlined: an allocation
+# or a call boundary in it costs reference-count instructions on every array involved (bench/README.md).
+@numba.njit(cache=True, inline='always')
+def _solve_into(M, b, out, A, y):
+    """_solve_spd with the work arrays A (n, n) and y (n) given."""
     n = b.shape[0]
-    A = M.copy()
-    y = b.copy()
+    for i in range(n):
+        y[i] = b[i]
+        for j in range(n):
+            A[i, j] = M[i, j]
     for k in range(n):
         piv = A[k, k]
         for i in range(k + 1, n):
@@ -90,7 +101,13 @@ def _solve_spd(M, b, out):
 
 @numba.njit(cache=True)
 def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, uw, aw, Q, aux):
-    """Generalized forces Q (4) and auxiliary outputs aux at state x.
+    """Generalized forces Q (4) and auxiliary outputs aux at state x (see _loads_into)."""
+    _loads_into(x, p, ap, strips, v_wind, pitch, gen_torque, uw, aw, Q, aux, np.empty(11))
+
+
+@numba.njit(cache=True, inline='always')
+def _loads_into(x, p, ap, strips, v_wind, pitch, gen_torque, uw, aw, Q, aux, k):
+    """Generalized forces Q (4) and auxiliary outputs aux at state x; k: work array of the kinematics (11).
 
     ap = [R, rho_air, N_gear, c_t, generator efficiency]; strips = (tsr grid, pitch grid,
     cp, ct, strip z, drag factor ½ρC_D D dz, inertia factor ρ(1+C_a)A dz).
@@ -99,16 +116,14 @@ def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, uw, aw, Q, aux):
     """
     q = x[:4]
     u = x[4:]
-    f = np.empty(4)
-    eom.forcing(q, u, p, f)
-    k = np.empty(11)
+    eom.forcing(q, u, p, Q)        # Q holds the multibody forcing f until the loads are added
     eom.kinematics(q, u, p, k)
     v_rel = v_wind * k[10] - k[4]
     tsr_grid, pitch_grid, cp_tab, ct_tab, sz, kd, ki = strips
     thrust, torque, power, tsr, cp, ct = rotor_loads(v_rel, u[3], pitch, ap[0], ap[1],
                                                      tsr_grid, pitch_grid, cp_tab, ct_tab)
     for i in range(4):
-        Q[i] = f[i] + thrust * k[i]
+        Q[i] = Q[i] + thrust * k[i]
     Q[3] += torque - ap[2] * gen_torque
     Q[2] -= ap[3] * u[2]
     cb = math.cos(q[1])
@@ -135,13 +150,20 @@ def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, uw, aw, Q, aux):
 @numba.njit(cache=True)
 def derivatives(x, p, ap, strips, v_wind, pitch, gen_torque, uw, aw, dx):
     """State derivative dx = [q̇, q̈] (eq. 7)."""
-    Q = np.empty(4)
-    aux = np.empty(9)
-    _loads(x, p, ap, strips, v_wind, pitch, gen_torque, uw, aw, Q, aux)
-    M = np.empty((4, 4))
+    _derivatives_into(x, p, ap, strips, v_wind, pitch, gen_torque, uw, aw, dx, np.empty(32),
+                      np.empty((2, 4, 4)))
+
+
+@numba.njit(cache=True)
+def _derivatives_into(x, p, ap, strips, v_wind, pitch, gen_torque, uw, aw, dx, w, wm):
+    """derivatives with the work arrays w (32) and wm (2, 4, 4) given."""
+    Q = w[0:4]
+    aux = w[4:13]
+    acc = w[13:17]
+    _loads_into(x, p, ap, strips, v_wind, pitch, gen_torque, uw, aw, Q, aux, w[17:28])
+    M = wm[0]
     eom.mass_matrix(x[:4], p, M)
-    acc = np.empty(4)
-    _solve_spd(M, Q, acc)
+    _solve_into(M, Q, acc, wm[1], w[28:32])
     for i in range(4):
         dx[i] = x[4 + i]
         dx[4 + i] = acc[i]
@@ -170,6 +192,17 @@ def advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, gen_torque, uw0, uw1, aw
     k3 = np.empty(8)
     k4 = np.empty(8)
     tmp = np.empty(8)
+    w = np.empty(32)
+    wm = np.empty((2, 4, 4))
+    # The right-hand side runs on borrowed views (fwt_sim.borrowed) of these arrays and of the arguments:
+    # all live until the return, and no reference count changes in the 4 * n_sub calls.
+    xs_, k1_, k2_, k3_, k4_, tmp_, w_, wm_ = (borrow(xs), borrow(k1), borrow(k2), borrow(k3), borrow(k4),
+                                              borrow(tmp), borrow(w), borrow(wm))
+    uwa_, awa_, uwm_, awm_, uwb_, awb_ = (borrow(uwa), borrow(awa), borrow(uwm), borrow(awm), borrow(uwb),
+                                          borrow(awb))
+    p_, ap_ = borrow(p), borrow(ap)
+    st_ = (borrow(strips[0]), borrow(strips[1]), borrow(strips[2]), borrow(strips[3]), borrow(strips[4]),
+           borrow(strips[5]), borrow(strips[6]))
     for s in range(n_sub):
         a0 = s / n_sub
         am = (s + 0.5) / n_sub
@@ -184,16 +217,16 @@ def advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, gen_torque, uw0, uw1, aw
             awa[j] = aw0[j] + (aw1[j] - aw0[j]) * a0
             awm[j] = aw0[j] + (aw1[j] - aw0[j]) * am
             awb[j] = aw0[j] + (aw1[j] - aw0[j]) * a1
-        derivatives(xs, p, ap, strips, va, pitch, gen_torque, uwa, awa, k1)
+        _derivatives_into(xs_, p_, ap_, st_, va, pitch, gen_torque, uwa_, awa_, k1_, w_, wm_)
         for i in range(8):
             tmp[i] = xs[i] + 0.5 * h * k1[i]
-        derivatives(tmp, p, ap, strips, vm, pitch, gen_torque, uwm, awm, k2)
+        _derivatives_into(tmp_, p_, ap_, st_, vm, pitch, gen_torque, uwm_, awm_, k2_, w_, wm_)
         for i in range(8):
             tmp[i] = xs[i] + 0.5 * h * k2[i]
-        derivatives(tmp, p, ap, strips, vm, pitch, gen_torque, uwm, awm, k3)
+        _derivatives_into(tmp_, p_, ap_, st_, vm, pitch, gen_torque, uwm_, awm_, k3_, w_, wm_)
         for i in range(8):
             tmp[i] = xs[i] + h * k3[i]
-        derivatives(tmp, p, ap, strips, vb, pitch, gen_torque, uwb, awb, k4)
+        _derivatives_into(tmp_, p_, ap_, st_, vb, pitch, gen_torque, uwb_, awb_, k4_, w_, wm_)
         for i in range(8):
             xs[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
     return xs
@@ -202,9 +235,9 @@ def advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, gen_torque, uw0, uw1, aw
 @numba.njit(cache=True)
 def outputs(t, x, p, ap, strips, v_wind, pitch, gen_torque, uw, aw, out):
     """Fill the CHANNELS vector ``out`` at state x."""
-    Q = np.empty(4)
-    aux = np.empty(9)
-    _loads(x, p, ap, strips, v_wind, pitch, gen_torque, uw, aw, Q, aux)
+    w = np.empty(24)
+    aux = w[4:13]
+    _loads_into(x, p, ap, strips, v_wind, pitch, gen_torque, uw, aw, w[0:4], aux, w[13:24])
     L = p[15]
     kt = p[19]
     s = x[2] / L
