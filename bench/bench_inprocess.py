@@ -1,76 +1,168 @@
 #!/usr/bin/env python3
-"""Real-time factor of the in-process simulation (issue 2 speed target: >= 1000x).
+"""Real-time factor of the in-process simulation (issue 12 target: >= 10,000x for the 4-DOF model).
 
-1 h at a 16 m/s mean with a turbulent-like wind (IEC class A rotor-effective turbulence,
-seed 1) and the OC3 baseline controller at 20 Hz, RK4 at 25 ms. Reports the real-time
-factor (simulated / wall time) and a breakdown of the cost per control step.
+1 h of IEC class A turbulence at a 16 m/s mean (the shipped `turbulent` scenario: spar 1, seed 1) with the
+OC3 baseline controller at 20 Hz and RK4 at 25 ms, in still water and with the Table 3 sea state (JONSWAP
+Hs 4.3 m, Tp 13.5 s). Each case runs --repeat times through `fwt_sim.simulate.run` (the compiled closed loop)
+and once step at a time (engine='stepwise', the path of the node graph) for comparison; both must give the
+same numbers, which is checked here too.
 
-    .venv/bin/python bench/bench_inprocess.py [--platform spar1] [--repeat 3]
+Reported per case: the median real-time factor over wall time (what a user sees) and over the process's CPU
+time (less sensitive to other work on a shared machine), and the cost per control step split into the
+compiled kernels. --memory also runs `fwt simulate turbulent` (1 h with waves) in a child process and reports
+its peak resident memory.
+
+    .venv/bin/python bench/bench_inprocess.py [--platform spar1] [--repeat 5] [--duration 3600] [--memory]
 """
 import argparse
 import os
+import resource  # noqa: F401  (used in the child)
+import statistics
+import subprocess
 import sys
 import tempfile
 import time
 
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, ROOT)
+
+
+def _time_run(run, scn, **kw):
+    c0, w0 = time.process_time(), time.perf_counter()
+    r = run(scn, **kw)
+    return r, time.perf_counter() - w0, time.process_time() - c0
+
+
+def _kernel_breakdown(scn, n: int = 20000, repeat: int = 5) -> dict:
+    """ns per control step of each compiled part of the loop, timed inside compiled loops."""
+    import numba
+    import numpy as np
+
+    from fwt_controller.baseline import controller_step
+    from fwt_sim import closed_loop as cl
+    from fwt_sim.simulate import make_plant
+
+    model, ctl, wind, plant = make_plant(scn)
+    p, ap, strips = cl.model_arrays(model)
+    x = plant.x.copy()
+    cc, cs = ctl.kernel_constants, ctl.kernel_state.copy()
+    ns = model.n_strips
+    if plant.waves is not None:
+        uw, aw = plant.waves.block(0, n + 1)
+    else:
+        uw = aw = np.zeros((n + 1, ns))
+    B = cl.borrow
+
+    @numba.njit
+    def t_advance(m, x, p, ap, strips, uw, aw):
+        s = 0.0
+        xb, pb, apb, uwb, awb = B(x), B(p), B(ap), B(uw), B(aw)
+        sb = cl._borrow_strips(strips)
+        for k in range(m):
+            y = cl._advance(xb, pb, apb, sb, 0.05, 2, 16.0, 16.01, 0.2, 43093.55, uwb[k], uwb[k + 1], awb[k],
+                            awb[k + 1])
+            s += y[1]
+        return s
+
+    @numba.njit
+    def t_outputs(m, x, p, ap, strips, uw, aw):
+        out = np.empty(cl.N_CHANNELS)
+        xb, pb, apb, uwb, awb = B(x), B(p), B(ap), B(uw), B(aw)
+        sb = cl._borrow_strips(strips)
+        s = 0.0
+        for k in range(m):
+            cl._record(k * 0.05, xb, pb, apb, sb, 16.0, 0.2, 43093.55, uwb[k], awb[k], out)
+            s += out[13]
+        return s
+
+    @numba.njit
+    def t_sensors_controller_check(m, x, p, ap, cc, cs):
+        kin = np.empty(cl.N_KIN)
+        s = 0.0
+        xb, pb, apb = B(x), B(p), B(ap)
+        for k in range(m):
+            g, nv = cl._sensors(xb, pb, apb, kin)
+            pitch, trq = controller_step(cc, cs, g + 1e-9 * (k % 5), 0.2, nv)
+            s += pitch + cl._check(xb, pb)
+        return s
+
+    def med(fn, *args):
+        fn(10, *args)
+        ts = []
+        for _ in range(repeat):
+            t0 = time.process_time()
+            fn(n, *args)
+            ts.append(time.process_time() - t0)
+        return statistics.median(ts) / n * 1e9
+    return {'advance (2 RK4 steps = 8 right-hand sides)': med(t_advance, x, p, ap, strips, uw, aw),
+            'outputs (1 load evaluation + 24 channels)': med(t_outputs, x, p, ap, strips, uw, aw),
+            'sensors + controller + state check': med(t_sensors_controller_check, x, p, ap, cc, cs)}
+
+
+_RSS_WRAPPER = (
+    'import resource, sys\n'
+    'from fwt_studies.cli import main\n'
+    'rc = main(sys.argv[1:])\n'
+    'print("PEAK_RSS_KIB", resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, file=sys.stderr)\n'
+    'sys.exit(rc)\n')
+
+
+def peak_rss_of_fwt(argv) -> float:
+    """Peak resident memory (MiB) of `fwt ARGV` run in a child process (its own getrusage at exit)."""
+    r = subprocess.run([sys.executable, '-c', _RSS_WRAPPER, *argv], cwd=ROOT, capture_output=True, text=True,
+                       env=dict(os.environ, PYTHONPATH=ROOT))
+    if r.returncode != 0:
+        raise RuntimeError(r.stderr[-2000:])
+    line = [ln for ln in r.stderr.splitlines() if ln.startswith('PEAK_RSS_KIB')][-1]
+    return int(line.split()[1]) / 1024.0
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument('--platform', default='spar1')
-    ap.add_argument('--repeat', type=int, default=3)
+    ap.add_argument('--repeat', type=int, default=5)
     ap.add_argument('--duration', type=float, default=3600.0)
+    ap.add_argument('--no-stepwise', action='store_true', help='skip the step-at-a-time comparison run')
+    ap.add_argument('--memory', action='store_true', help='peak RSS of `fwt simulate turbulent` (1 h, waves)')
     args = ap.parse_args()
     import numpy as np
 
-    from fwt_controller.baseline import Measurement
     from fwt_sim.scenario import load_scenario
-    from fwt_sim.simulate import make_plant, run
+    from fwt_sim.simulate import run
 
-    with tempfile.TemporaryDirectory() as tmp:
-        path = os.path.join(tmp, 'bench.yaml')
-        with open(path, 'w') as fh:
-            fh.write(f'name: bench\nplatform: {args.platform}\n'
-                     f'wind: {{type: turbulent, mean: 16.0, class: A, seed: 1, '
-                     f'duration: {args.duration + 10:g}, dt: 0.05}}\n'
-                     f'duration: {args.duration:g}\nsubsteps: 2\n')
-        scn = load_scenario(path)
-        run(load_scenario(path, {'duration': 10.0}))  # compile / load the numba cache
-        rtfs = []
+    print(f'load average at start: {os.getloadavg()}')
+    run(load_scenario('turbulent', {'duration': 10.0}))       # compile or load the numba cache
+    for label, over in (('still water', {'waves': None}), ('Table 3 waves (Hs 4.3 m, Tp 13.5 s)', {})):
+        scn = load_scenario('turbulent', {'platform': args.platform, 'duration': args.duration, **over})
+        n = int(round(args.duration / scn.dt))
+        walls, cpus = [], []
         for _ in range(args.repeat):
-            t0 = time.perf_counter()
-            r = run(scn)
-            wall = time.perf_counter() - t0
-            rtfs.append(args.duration / wall)
-        print(f'in-process, {args.platform}, {args.duration:.0f} s turbulent 16 m/s, 20 Hz controller, '
-              f'RK4 25 ms: real-time factor {np.median(rtfs):.0f}x (runs: '
-              f'{", ".join(f"{x:.0f}" for x in rtfs)}); rotor-speed std '
-              f'{np.std(r["rotor_speed"]) * 30 / np.pi:.3f} rpm')
-        # Cost breakdown per control step.
-        model, ctl, wind, plant = make_plant(scn)
-        n = 20000
-        x = plant.x.copy()
-        t0 = time.perf_counter()
-        for _ in range(n):
-            model.advance(x, 0.05, 2, 16.0, 16.0, 0.2, 43093.55)
-        t_adv = (time.perf_counter() - t0) / n
-        out = np.empty(24)
-        t0 = time.perf_counter()
-        for _ in range(n):
-            model.outputs(0.0, x, 16.0, 0.2, 43093.55, out)
-        t_out = (time.perf_counter() - t0) / n
-        m = Measurement(0.0, 122.9, 0.2, 0.0)
-        t0 = time.perf_counter()
-        for _ in range(n):
-            ctl.step(m)
-        t_ctl = (time.perf_counter() - t0) / n
-        t0 = time.perf_counter()
-        for _ in range(n):
-            plant.measure()
-        t_meas = (time.perf_counter() - t0) / n
-        print(f'per control step: integrate (2 RK4 steps) {t_adv * 1e6:.1f} us, outputs '
-              f'{t_out * 1e6:.1f} us, measure {t_meas * 1e6:.1f} us, controller {t_ctl * 1e6:.1f} us')
+            r, w, c = _time_run(run, scn)
+            walls.append(w)
+            cpus.append(c)
+        wall, cpu = statistics.median(walls), statistics.median(cpus)
+        print(f'{label}: {args.platform}, {args.duration:.0f} s turbulent 16 m/s, 20 Hz, RK4 25 ms, compiled loop: '
+              f'{args.duration / wall:.0f}x real time (wall, median of {args.repeat}: '
+              f'{", ".join(f"{args.duration / x:.0f}" for x in walls)}), {args.duration / cpu:.0f}x per CPU second; '
+              f'{cpu / n * 1e6:.2f} us CPU per control step')
+        if not args.no_stepwise:
+            rs, w, c = _time_run(run, scn, engine='stepwise')
+            same = np.array_equal(rs.data, r.data)
+            print(f'    step at a time (Plant + Python controller): {args.duration / w:.0f}x real time (wall), '
+                  f'{c / n * 1e6:.2f} us CPU per step; identical to the compiled loop: {same}')
+            if not same:
+                return 1
+        for part, ns in _kernel_breakdown(scn).items():
+            print(f'    {part:48s} {ns:7.0f} ns per step')
+        print(f'    rotor-speed std {np.std(r["rotor_speed"]) * 30 / np.pi:.3f} rpm')
+    if args.memory:
+        with tempfile.TemporaryDirectory() as tmp:
+            for ext in ('csv', 'npz'):
+                mib = peak_rss_of_fwt(['simulate', 'turbulent', '--quiet', '--no-plot', '--output',
+                                       os.path.join(tmp, f'run.{ext}')])
+                print(f'peak resident memory of `fwt simulate turbulent` (1 h with waves, .{ext} output): '
+                      f'{mib:.0f} MiB')
+    print(f'load average at end: {os.getloadavg()}')
     return 0
 
 

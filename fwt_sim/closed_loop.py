@@ -36,6 +36,7 @@ import numpy as np
 from fwt_controller.baseline import controller_step
 
 from . import _eom4 as eom
+from .borrowed import borrow
 from .model import CHANNEL_INDEX, CHANNELS, advance, outputs
 from .plant import Plant, PlantError
 
@@ -58,6 +59,13 @@ def model_arrays(model) -> tuple:
 
 
 N_KIN = len(eom.KIN_NAMES)
+
+
+@numba.njit(cache=True)
+def _borrow_strips(strips):
+    """The model's strip and table arrays as borrowed views (fwt_sim.borrowed)."""
+    return (borrow(strips[0]), borrow(strips[1]), borrow(strips[2]), borrow(strips[3]), borrow(strips[4]),
+            borrow(strips[5]), borrow(strips[6]))
 
 
 @numba.njit(cache=True)
@@ -104,6 +112,10 @@ def run_steps(k_start, k_stop, n, t0, dt, n_sub, x, act, cc, cs, v, uw, aw, wave
     Returns (status, k): (OK, k_stop) when every step ran; otherwise the step k whose integration failed (row k
     is recorded, x is still the state at t_k) and the reason (BAD_COMMAND, NON_FINITE, OUT_OF_RANGE).
     """
+    x, act, cc, cs, v, uw, aw, p, ap, data, kin = (
+        borrow(x), borrow(act), borrow(cc), borrow(cs), borrow(v), borrow(uw), borrow(aw), borrow(p),
+        borrow(ap), borrow(data), borrow(kin))
+    strips = _borrow_strips(strips)
     still = wave_k0 < 0
     for k in range(k_start, k_stop):
         gen_speed, nacelle_velocity = _sensors(x, p, ap, kin)
