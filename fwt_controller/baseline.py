@@ -47,7 +47,9 @@ PC_KI = 0.0008965149. (With the other gear convention, i = 97 = generator/rotor,
 """
 from __future__ import annotations
 
+import copy
 import math
+import os
 from dataclasses import dataclass, replace
 from typing import Any, Mapping
 
@@ -327,6 +329,22 @@ def _apply_overrides(data: Any, overrides: Mapping, path: str, source: str) -> d
     return out
 
 
+_FILES: dict = {}   # path -> ((mtime_ns, size), parsed mapping): a sweep builds thousands of controllers
+
+
+def _read_file(path: str):
+    """The parsed YAML of a controller file, read once per process while the file is unchanged (a fresh copy)."""
+    try:
+        st = os.stat(path)
+    except OSError:
+        return load_yaml(path)            # the ConfigError naming the file
+    stamp = (st.st_mtime_ns, st.st_size)
+    hit = _FILES.get(path)
+    if hit is None or hit[0] != stamp:
+        hit = _FILES[path] = (stamp, load_yaml(path))
+    return copy.deepcopy(hit[1])
+
+
 def load_controller_params(path: str, overrides: Mapping | None = None) -> BaselineParams:
     """Load a controller YAML file (config/controller/*.yaml) and validate it.
 
@@ -336,7 +354,7 @@ def load_controller_params(path: str, overrides: Mapping | None = None) -> Basel
     its own pair, taken from the file: ``{'Ti': 20.0}`` keeps kp, and ``{'KI': ..}`` keeps KP.
     Errors raise ConfigError naming the file, the key and the accepted range.
     """
-    data = load_yaml(path)
+    data = _read_file(path)
     source = path
     if overrides:
         source = f"{path} (with overrides {', '.join(sorted(overrides))})"

@@ -19,6 +19,8 @@ Units: m/s, m, s, Hz.  Spectra are one-sided, in (m/s)^2/Hz.
 """
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from scipy.interpolate import CubicSpline
 
@@ -177,8 +179,7 @@ def _fast_coherence_factor(f: np.ndarray, mean: float, rotor_radius: float,
     if not pos.any():
         return np.full(f.shape, rotor_coherence_factor(0.0, mean, rotor_radius, hub_height))
     lo, hi = f[pos].min(), f.max()
-    table = np.geomspace(lo, hi, 256) if hi > lo else np.array([lo, lo * 2])
-    g = rotor_coherence_factor(table, mean, rotor_radius, hub_height)
+    table, g = _coherence_table(float(lo), float(hi), mean, rotor_radius, hub_height)
     spline = CubicSpline(np.log(table), np.log(g))
     out = np.empty_like(f)
     out[pos] = np.exp(spline(np.log(f[pos])))
@@ -186,6 +187,20 @@ def _fast_coherence_factor(f: np.ndarray, mean: float, rotor_radius: float,
     return out
 
 
+@functools.lru_cache(maxsize=32)
+def _coherence_table(lo: float, hi: float, mean: float, rotor_radius: float, hub_height: float):
+    """(frequencies, gamma) of the spline table of _fast_coherence_factor, read-only.
+
+    The table is the costly part of a record (about 60 ms). It depends only on these scalars, so the seeds of
+    a sweep, which share duration and mean wind, compute it once per process."""
+    table = np.geomspace(lo, hi, 256) if hi > lo else np.array([lo, lo * 2])
+    g = rotor_coherence_factor(table, mean, rotor_radius, hub_height)
+    table.setflags(write=False)
+    g.setflags(write=False)
+    return table, g
+
+
+@functools.lru_cache(maxsize=64)
 def effective_variance(mean: float, turbulence_class: str,
                        hub_height: float = DEFAULT_HUB_HEIGHT,
                        rotor_radius: float = DEFAULT_ROTOR_RADIUS) -> float:

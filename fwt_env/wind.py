@@ -77,7 +77,7 @@ class TabulatedWind(WindInput):
     """Wind speed tabulated at increasing times (s); linear in between, held outside
     (or, if `period` (s) is given, repeated with that period)."""
 
-    def __init__(self, t, v, description: str = 'tabulated wind', period: float | None = None,
+    def __init__(self, t, v, description: str | None = 'tabulated wind', period: float | None = None,
                  time_shift: float = 0.0):
         self.t = np.asarray(t, dtype=float)
         self.v = np.asarray(v, dtype=float)
@@ -94,7 +94,8 @@ class TabulatedWind(WindInput):
             # close the loop so the interpolation wraps continuously from the last sample to the first
             self._tt = np.append(self.t, self.t[0] + period)
             self._vv = np.append(self.v, self.v[0])
-        self.description = description
+        if description is not None:       # None: the subclass composes its own (a property)
+            self.description = description
 
     def speed(self, t) -> np.ndarray:
         tq = np.asarray(t, dtype=float) + self.time_shift
@@ -178,14 +179,27 @@ class TurbulentWind(TabulatedWind):
         t, v = _turb.generate(mean, turbulence_class, duration, dt, seed, hub_height, rotor_radius)
         self.turbulence_class, self.seed = turbulence_class, seed
         self.sigma_point = _turb.ntm_sigma(mean, turbulence_class)
-        self.sigma_target = math.sqrt(_turb.effective_variance(mean, turbulence_class,
-                                                               hub_height, rotor_radius))
-        super().__init__(t, v, period=t.size * dt,
-                         description=(f'turbulent IEC class {turbulence_class}, mean {mean:g} m/s, '
-                                      f'sigma_1 {self.sigma_point:.3g} m/s, rotor-effective sigma '
-                                      f'{self.sigma_target:.3g} m/s, seed {seed}, '
-                                      f'{t.size * dt:g} s at dt {dt:g} s'))
+        self._spectrum_args = (mean, turbulence_class, hub_height, rotor_radius)
+        self._record = (t.size, dt)
+        super().__init__(t, v, period=t.size * dt, description=None)
         self.mean = float(mean)
+
+    @property
+    def sigma_target(self) -> float:
+        """Standard deviation of the rotor-effective wind of the design spectrum, m/s.
+
+        Computed on first use (a quadrature of about 0.2 s, cached per spectrum): only the description needs it,
+        and a run should not wait for it."""
+        return math.sqrt(_turb.effective_variance(*self._spectrum_args))
+
+    @property
+    def description(self) -> str:
+        mean, turbulence_class = self._spectrum_args[:2]
+        n, dt = self._record
+        return (f'turbulent IEC class {turbulence_class}, mean {mean:g} m/s, '
+                f'sigma_1 {self.sigma_point:.3g} m/s, rotor-effective sigma '
+                f'{self.sigma_target:.3g} m/s, seed {self.seed}, '
+                f'{n * dt:g} s at dt {dt:g} s')
 
 
 class GustWind(WindInput):

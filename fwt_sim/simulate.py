@@ -49,16 +49,23 @@ def initial_state(model, controller, wind0: float, mode: str):
     return x0, 0.0, 0.0
 
 
-def make_plant(scn: Scenario, model=None, controller=None, wind=None, sea=None):
+def initial_wind(scn: Scenario, wind) -> float:
+    """The wind speed (m/s) of the initial state: the scenario's initial_wind, or the wind at t = 0."""
+    return scn.data['initial_wind'] or float(wind.speed(np.array([0.0]))[0])
+
+
+def make_plant(scn: Scenario, model=None, controller=None, wind=None, sea=None, initial=None):
     """Model, controller, wind and a Plant at t = 0 for a scenario; the controller is reset.
 
-    The plant carries the scenario's sea state (``waves:``), if any.
+    The plant carries the scenario's sea state (``waves:``), if any. initial: (x0, pitch0, torque0) of
+    :func:`initial_state` if already known (a sweep solves the steady state once per platform, not per run).
     """
     model = model or build_model_for(scn)
     controller = controller or build_controller(scn)
     wind = wind or build_wind(scn)
-    v0 = scn.data['initial_wind'] or float(wind.speed(np.array([0.0]))[0])
-    x0, p0, t0 = initial_state(model, controller, v0, scn.data['initial'])
+    if initial is None:
+        initial = initial_state(model, controller, initial_wind(scn, wind), scn.data['initial'])
+    x0, p0, t0 = initial
     controller.reset(gen_speed=x0[7] * model.gearbox_ratio, pitch=p0, gen_torque=t0)
     sea = sea if sea is not None else build_waves(scn)
     plant = Plant(model, scn.dt, scn.data['substeps'], x0, p0, t0, sea=sea)
@@ -90,18 +97,18 @@ class Progress:
 
 
 def run(scn: Scenario, progress: bool = False, model=None, controller=None, wind=None,
-        engine: str = 'compiled', v=None) -> Result:
+        engine: str = 'compiled', v=None, initial=None) -> Result:
     """Simulate a scenario in one process and return every channel at every control step.
 
     engine: 'compiled' (the whole closed loop in compiled code, fwt_sim.closed_loop; the default whenever
     the controller is a baseline one) or 'stepwise' (Plant and the controller object one step at a time, in
     Python, as the node graph runs them). Both give the same numbers bit for bit.
     v: the wind samples on the control grid t_k = k dt, k = 0 .. n, if already computed (a sweep computes
-    them once per seed); otherwise wind.speed(t_k).
+    them once per seed); otherwise wind.speed(t_k). initial: see :func:`make_plant`.
     """
     if engine not in ('compiled', 'stepwise'):
         raise ValueError(f"engine must be 'compiled' or 'stepwise', got {engine!r}")
-    model, controller, wind, plant = make_plant(scn, model, controller, wind)
+    model, controller, wind, plant = make_plant(scn, model, controller, wind, initial=initial)
     n = int(round(scn.duration / scn.dt))
     if v is None:
         v = wind_samples(wind, plant.t0, scn.dt, n)
