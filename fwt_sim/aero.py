@@ -173,6 +173,18 @@ def interp2(xg, yg, table, x, y):
             + wx * ((1.0 - wy) * table[i + 1, j] + wy * table[i + 1, j + 1]))
 
 
+@numba.njit(cache=True, inline='always')
+def interp2_pair(xg, yg, ta, tb, x, y):
+    """(interp2(xg, yg, ta, x, y), interp2(xg, yg, tb, x, y)) with one grid lookup for both tables."""
+    i, wx = _locate(xg, x)
+    j, wy = _locate(yg, y)
+    a = ((1.0 - wx) * ((1.0 - wy) * ta[i, j] + wy * ta[i, j + 1])
+         + wx * ((1.0 - wy) * ta[i + 1, j] + wy * ta[i + 1, j + 1]))
+    b = ((1.0 - wx) * ((1.0 - wy) * tb[i, j] + wy * tb[i, j + 1])
+         + wx * ((1.0 - wy) * tb[i + 1, j] + wy * tb[i + 1, j + 1]))
+    return a, b
+
+
 @numba.njit(cache=True)
 def rotor_loads(v_rel, omega, pitch, radius, rho_air, tsr_grid, pitch_grid, cp_tab, ct_tab):
     """Aerodynamic thrust F_a [N] and torque M_a [N·m] on the rotor (eq. 11-12, nonlinear).
@@ -185,8 +197,7 @@ def rotor_loads(v_rel, omega, pitch, radius, rho_air, tsr_grid, pitch_grid, cp_t
     area = math.pi * radius * radius
     v = v_rel if v_rel > 0.1 else 0.1  # keep λ finite in a (non-physical) reverse flow
     tsr = omega * radius / v
-    cp = interp2(tsr_grid, pitch_grid, cp_tab, tsr, pitch)
-    ct = interp2(tsr_grid, pitch_grid, ct_tab, tsr, pitch)
+    cp, ct = interp2_pair(tsr_grid, pitch_grid, cp_tab, ct_tab, tsr, pitch)
     q = 0.5 * rho_air * area
     thrust = q * v_rel * abs(v_rel) * ct
     power = q * v * v * v * cp
