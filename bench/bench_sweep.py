@@ -1,23 +1,47 @@
 #!/usr/bin/env python3
-"""Wall time of the full 3-spar nonlinear gain sweep (issue 5 speed target).
+"""Wall time of the full 3-spar nonlinear gain sweep (issue 12 target: under 60 s on 2 cores).
 
-Runs the shipped sweep (config/studies/optimize.yaml: spars 1-3, 10 x 10 (kp, Ti) grid, plus the
-gains on the 'paper' and 'discon' linear stability boundaries and the OC3 gains, 3 seeds, 600 s
-each) from scratch into a temporary file on all local cores, then times a few of the same runs in
-one process to give the single-core cost per run and the parallel efficiency.
+Runs the shipped sweep (config/studies/optimize.yaml: spars 1-3, 10 x 10 (kp, Ti) grid, plus the gains on the
+'paper' and 'discon' linear stability boundaries and the OC3 gains, 3 seeds, 600 s each = 1089 runs) from
+scratch into a temporary file on the local process pool, --repeat times, then times a few of the same runs in
+this process for the single-core cost per run and the parallel efficiency.
 
-    .venv/bin/python bench/bench_sweep.py [--workers N] [--grid 10x10] [--seeds 3] [--duration 600]
-                                          [--grid-only] [--out FILE] [--serial-sample 6]
+    .venv/bin/python bench/bench_sweep.py [--workers N] [--grid 10x10] [--seeds 3] [--duration 600] [--grid-only]
+                                          [--repeat 1] [--dask] [--compare FILE] [--memory] [--out FILE]
 
---grid-only drops the boundary and OC3 points (exactly 10 x 10 x 3 x 3 = 900 runs).
+--grid-only  drops the boundary and OC3 points: exactly 10 x 10 x 3 x 3 = 900 runs.
+--dask       also runs the sweep on a dask.distributed LocalCluster with 2 worker processes (1 thread each).
+--compare    checks that every row equals the row of the same (spar, kp, Ti, seed) in FILE bit for bit (a
+             sweep file written by another version or another executor).
+--memory     runs `fwt optimize` itself (full sweep, --no-plot) in a child process and reports its peak
+             resident memory and that of its largest worker.
 """
 import argparse
 import os
+import statistics
+import subprocess
 import sys
 import tempfile
 import time
 
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, ROOT)
+
+_RSS_WRAPPER = (
+    'import resource, sys\n'
+    'from fwt_studies.cli import main\n'
+    'rc = main(sys.argv[1:])\n'
+    'print("PEAK_RSS_KIB", resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,\n'
+    '      resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, file=sys.stderr)\n'
+    'sys.exit(rc)\n')
+
+
+def _compare(rows, path) -> str:
+    from fwt_studies import optimize as opt
+    ref = {opt.task_key(r): r for r in opt.read_rows(path)}
+    diff = [r for r in rows if opt.task_key(r) in ref and ref[opt.task_key(r)] != r]
+    common = sum(opt.task_key(r) in ref for r in rows)
+    return f'{common} rows in common with {path}, {len(diff)} differ'
 
 
 def main() -> int:
@@ -27,8 +51,12 @@ def main() -> int:
     ap.add_argument('--seeds', type=int, default=3)
     ap.add_argument('--duration', type=float, default=600.0)
     ap.add_argument('--grid-only', action='store_true', help='no boundary or reference points')
-    ap.add_argument('--out', help='result CSV (default: a temporary file, removed afterwards)')
-    ap.add_argument('--serial-sample', type=int, default=6, help='runs timed in one process')
+    ap.add_argument('--repeat', type=int, default=1, help='local-pool sweeps to time (median reported)')
+    ap.add_argument('--dask', action='store_true', help='also on a Dask LocalCluster with 2 workers')
+    ap.add_argument('--compare', metavar='FILE', help='reference sweep file: rows must be identical')
+    ap.add_argument('--memory', action='store_true', help='peak RSS of `fwt optimize` (child process)')
+    ap.add_argument('--out', help='result CSV of the (last) local sweep (default: temporary, removed)')
+    ap.add_argument('--serial-sample', type=int, default=12, help='runs timed in one process')
     args = ap.parse_args()
 
     from fwt_studies import optimize as opt
@@ -38,42 +66,84 @@ def main() -> int:
         over['grid'].update({'boundary_points': [], 'include_reference': False})
     cfg = opt.load_config('optimize', over)
     workers = args.workers or opt.default_workers()
+    print(f'load average at start: {os.getloadavg()}')
 
     with tempfile.TemporaryDirectory() as tmp:
-        out = args.out or os.path.join(tmp, 'bench_sweep.csv')
-        if os.path.exists(out):
-            os.unlink(out)
-        load0 = os.getloadavg()[0]
-        t0 = time.perf_counter()
-        res = opt.sweep(cfg, out, workers=workers, progress=True)
-        wall = time.perf_counter() - t0
-        load1 = os.getloadavg()[0]
+        walls = []
+        for i in range(args.repeat):
+            out = args.out if (args.out and i == args.repeat - 1) else os.path.join(tmp, f'sweep{i}.csv')
+            if os.path.exists(out):
+                os.unlink(out)
+            t0 = time.perf_counter()
+            res = opt.sweep(cfg, out, workers=workers, progress=True)
+            walls.append(time.perf_counter() - t0)
+        wall = statistics.median(walls)
         n = res.computed
-        # single-core cost per run: a few runs of the same sweep, in this process (models warm)
-        tasks = opt.make_tasks(cfg, res.grids)[:max(1, args.serial_sample)]
+        rows = res.rows
+        # fixed costs, in this process: grids (linearization, stability boundaries) and turbulence records
+        t0 = time.perf_counter()
+        grids = {s: opt.build_grid(cfg, s) for s in cfg['spars']}
+        t_grid = time.perf_counter() - t0
+        tasks = opt.make_tasks(cfg, grids)
+        opt._WINDS.clear()
+        t0 = time.perf_counter()
         winds = opt.sweep_winds(tasks)
-        opt.evaluate(tasks[0], winds[tasks[0]['seed']])
-        t1 = time.perf_counter()
-        for t in tasks:
+        t_wind = time.perf_counter() - t0
+        # single-core cost per run, in this process (models, steady states, wind warm)
+        sample = tasks[:max(1, args.serial_sample)]
+        opt.evaluate(sample[0], winds[sample[0]['seed']])
+        t0 = time.perf_counter()
+        for t in sample:
             opt.evaluate(t, winds[t['seed']])
-        per_run = (time.perf_counter() - t1) / len(tasks)
-        best = opt.optimal_gains(res.rows, cfg['spars'])
+        per_run = (time.perf_counter() - t0) / len(sample)
+        best = opt.optimal_gains(rows, cfg['spars'])
+        dask_wall = None
+        if args.dask:
+            import distributed
+            with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host='127.0.0.1',
+                                          dashboard_address=None) as cluster:
+                t0 = time.perf_counter()
+                rd = opt.sweep(cfg, os.path.join(tmp, 'dask.csv'), scheduler=cluster.scheduler_address,
+                               progress=True)
+                dask_wall = time.perf_counter() - t0
+            key = opt.task_key
+            dask_same = sorted(rd.rows, key=key) == sorted(rows, key=key)
 
     sim_h = n * cfg['duration'] / 3600.0
     ideal = n * per_run / workers
-    print(f'full sweep: {len(cfg["spars"])} spars x {n // (len(cfg["spars"]) * cfg["seeds"])} gain pairs '
-          f'x {cfg["seeds"]} seeds x {cfg["duration"]:g} s = {n} runs ({sim_h:.0f} h simulated) on '
-          f'{workers} worker processes ({opt.default_workers()} cores): wall time {wall:.1f} s '
-          f'({wall / 60:.2f} min), {n / wall:.2f} runs/s, {sim_h * 3600 / wall:.0f}x real time overall')
-    print(f'single core: {per_run:.3f} s per {cfg["duration"]:g} s run '
+    per_spar_seed = n // (len(cfg['spars']) * cfg['seeds'])
+    print(f'full sweep: {len(cfg["spars"])} spars x {per_spar_seed} gain pairs x {cfg["seeds"]} seeds x '
+          f'{cfg["duration"]:g} s = {n} runs ({sim_h:.0f} h simulated) on {workers} worker processes '
+          f'({opt.default_workers()} cores): wall time {wall:.1f} s (median of {len(walls)}: '
+          f'{", ".join(f"{w:.1f}" for w in walls)}), {n / wall:.1f} runs/s, {sim_h * 3600 / wall:.0f}x real time')
+    print(f'single core: {per_run * 1e3:.1f} ms per {cfg["duration"]:g} s run '
           f'({cfg["duration"] / per_run:.0f}x real time); ideal {workers}-core wall {ideal:.1f} s; '
           f'parallel efficiency {ideal / wall:.2f}')
-    print(f'estimate for P cores: {n} x {per_run:.3f} s / P + ~{max(0.0, wall - ideal):.0f} s fixed '
-          f'(pool start-up, grid linearization, wind generation, stragglers)')
-    print(f'1-min load average at start / end: {load0:.2f} / {load1:.2f} (above {workers} means other '
-          f'processes shared the cores and the wall time is pessimistic)')
+    print(f'fixed costs in the submitting process: grids (linearization + boundaries) {t_grid:.2f} s, '
+          f'turbulence records {t_wind:.2f} s; the rest of {max(0.0, wall - ideal):.1f} s is pool start-up '
+          f'(numba cache loads) and stragglers')
+    if dask_wall is not None:
+        print(f'Dask LocalCluster, 2 workers x 1 thread: wall time {dask_wall:.1f} s, {n / dask_wall:.1f} runs/s; '
+              f'rows identical to the local pool: {dask_same}')
+    if args.compare:
+        print('compare: ' + _compare(rows, args.compare))
     for s, p in best.items():
         print(f'  optimum {s}: kp = {p["kp"]:.4g} s, Ti = {p["Ti"]:.3g} s, J = {p["J"]:.4f}')
+    if args.memory:
+        with tempfile.TemporaryDirectory() as tmp:
+            argv = ['optimize', '--out', os.path.join(tmp, 'm.csv'), '--no-plot', '--quiet', '--seeds',
+                    str(args.seeds), '--duration', str(args.duration), '--grid', args.grid]
+            t0 = time.perf_counter()
+            r = subprocess.run([sys.executable, '-c', _RSS_WRAPPER, *argv], cwd=tmp, capture_output=True,
+                               text=True, env=dict(os.environ, PYTHONPATH=ROOT))
+            if r.returncode != 0:
+                print(r.stderr[-2000:])
+                return 1
+            self_kib, child_kib = [int(x) for x in
+                                   [ln for ln in r.stderr.splitlines() if ln.startswith('PEAK_RSS_KIB')][-1].split()[1:]]
+            print(f'peak resident memory of `fwt optimize` (full sweep, {time.perf_counter() - t0:.0f} s): '
+                  f'main process {self_kib / 1024:.0f} MiB, largest worker {child_kib / 1024:.0f} MiB')
+    print(f'load average at end: {os.getloadavg()}')
     return 0
 
 

@@ -29,12 +29,13 @@ import numpy as np  # noqa: E402
 
 
 def _median_ns(fn, n: int, repeat: int, args) -> float:
+    """Median CPU time per call, ns (process time: less sensitive to other work on a shared machine)."""
     fn(10, *args)                           # compile / warm
     ts = []
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         fn(n, *args)
-        ts.append(time.perf_counter() - t0)
+        ts.append(time.process_time() - t0)
     return statistics.median(ts) / n * 1e9
 
 
@@ -48,6 +49,7 @@ def main() -> int:
     from fwt_sim import _eom4 as eom
     from fwt_sim import model as mdl
     from fwt_sim.aero import rotor_loads
+    from fwt_sim.borrowed import borrow
     from fwt_sim.oppoint import operating_point
     from fwt_sim.plant import _airy_u_and_a
     from fwt_sim.scenario import build_controller, load_scenario
@@ -71,6 +73,31 @@ def main() -> int:
         for _ in range(m):
             y = mdl.advance(x, p, ap_, strips, 0.05, 2, 16.0, 16.1, pitch, trq, z, z, z, z)
             s += y[0]
+        return s
+
+    @numba.njit
+    def t_rhs_borrowed(m, x, p, ap_, strips, pitch, trq, z):
+        dx = np.empty(8)
+        w = np.empty(32)
+        wm = np.empty((2, 4, 4))
+        B = borrow
+        xb, pb, apb, zb, dxb, wb, wmb = B(x), B(p), B(ap_), B(z), B(dx), B(w), B(wm)
+        sb = (B(strips[0]), B(strips[1]), B(strips[2]), B(strips[3]), B(strips[4]), B(strips[5]), B(strips[6]))
+        s = 0.0
+        for _ in range(m):
+            mdl._derivatives_into(xb, pb, apb, sb, 16.0, pitch, trq, zb, zb, dxb, wb, wmb)
+            s += dxb[5]
+        return s
+
+    @numba.njit
+    def t_rhs_counted(m, x, p, ap_, strips, pitch, trq, z):
+        dx = np.empty(8)
+        w = np.empty(32)
+        wm = np.empty((2, 4, 4))
+        s = 0.0
+        for _ in range(m):
+            mdl._derivatives_into(x, p, ap_, strips, 16.0, pitch, trq, z, z, dx, w, wm)
+            s += dx[5]
         return s
 
     @numba.njit
@@ -144,9 +171,11 @@ def main() -> int:
         eom.mass_matrix(x[:4], p, M)
         b = np.ones(4)
         out = np.empty(4)
+        A = np.empty((4, 4))
+        y = np.empty(4)
         s = 0.0
         for _ in range(m):
-            mdl._solve_spd(M, b, out)
+            mdl._solve_into(M, b, out, A, y)
             s += out[0]
         return s
 
@@ -186,6 +215,39 @@ def main() -> int:
         return s
 
     @numba.njit
+    def t_pow(m, x, p, ap_, strips, pitch, trq, z):
+        s = 0.0
+        for i in range(m):
+            a = 1.0 + x[2] / p[15] + 1e-12 * i
+            s += a ** (-3 / 2)
+        return s
+
+    @numba.njit
+    def _leaf(a, b, i):
+        return a[i % 4] / b[0]
+
+    @numba.njit
+    def _call8(a0, a1, a2, a3, a4, a5, a6, a7, i):
+        # one call of a compiled function that can raise (division): numba counts references on all 8 arrays
+        return _leaf(a0, a1, i) + a2[0] + a3[0] + a4[0] + a5[0] + a6[0] + a7[0]
+
+    @numba.njit
+    def t_refcount_counted(m, x, p, ap_, strips, pitch, trq, z):
+        s = 0.0
+        for i in range(m):
+            s += _call8(x, p, ap_, z, strips[4], strips[5], strips[6], strips[0], i)
+        return s
+
+    @numba.njit
+    def t_refcount_borrowed(m, x, p, ap_, strips, pitch, trq, z):
+        s = 0.0
+        B = borrow
+        a0, a1, a2, a3, a4, a5, a6, a7 = B(x), B(p), B(ap_), B(z), B(strips[4]), B(strips[5]), B(strips[6]), B(strips[0])
+        for i in range(m):
+            s += _call8(a0, a1, a2, a3, a4, a5, a6, a7, i)
+        return s
+
+    @numba.njit
     def t_asin_sqrt(m, x, p, ap_, strips, pitch, trq, z):
         s = 0.0
         for i in range(m):
@@ -197,23 +259,28 @@ def main() -> int:
     rows = [
         ('advance (1 control step: 2 RK4 steps = 8 RHS)', t_advance),
         ('outputs (1 load evaluation + channels)', t_outputs),
-        ('derivatives (one RHS)', t_derivatives),
-        ('  _loads (forcing + kinematics + rotor + Morison)', t_loads),
+        ('one RHS as advance runs it (_derivatives_into, borrowed views)', t_rhs_borrowed),
+        ('  the same on ordinary arrays (reference counts on ~16 arrays)', t_rhs_counted),
+        ('  derivatives() (allocating wrapper, ordinary arrays)', t_derivatives),
+        ('  _loads (forcing + kinematics + rotor + Morison; allocates)', t_loads),
         ('  eom.mass_matrix', t_mass),
         ('  eom.forcing', t_forcing),
         ('  eom.kinematics', t_kin),
         ('  rotor_loads (2 bilinear table lookups)', t_rotor),
-        ('  _solve_spd (4x4 Gauss, 2 copies)', t_solve),
+        ('  _solve_into (4x4 Gauss with copies into work arrays)', t_solve),
         (f'  Morison strip loop ({ns} strips)', t_morison),
         ('  np.empty(4) inside njit (one allocation + free)', t_empty),
         ('  math.sin + math.cos (one pair)', t_trig),
         ('  math.asin + math.sqrt (one pair)', t_asin_sqrt),
+        ('  x ** (-3/2) (pow call, as in the generated forcing)', t_pow),
+        ('call of a raising kernel with 8 ordinary array arguments', t_refcount_counted),
+        ('  the same call with 8 borrowed views', t_refcount_borrowed),
     ]
     print(f'{args.platform}, 16 m/s operating point, {ns} Morison strips; median of {rep} loops of '
           f'{n} calls, ns per call (compiled loop, no dispatch):')
     res = {}
     for label, fn in rows:
-        m = n if 'advance' not in label else max(1, n // 8)
+        m = n if 'advance (' not in label else max(1, n // 8)
         res[label] = _median_ns(fn, m, rep, kargs)
         print(f'  {label:58s} {res[label]:9.0f} ns')
 
@@ -231,9 +298,9 @@ def main() -> int:
     _airy_u_and_a(t, om, ph, cu, ca, u, a)
     ts = []
     for _ in range(rep):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         _airy_u_and_a(t, om, ph, cu, ca, u, a)
-        ts.append(time.perf_counter() - t0)
+        ts.append(time.process_time() - t0)
     print(f'  wave kinematics at the strips per step ({om.size} components x {ns} strips) '
           f'{statistics.median(ts) / nt * 1e9:9.0f} ns')
 
@@ -247,10 +314,10 @@ def main() -> int:
     def py(fn):
         ts = []
         for _ in range(rep):
-            t0 = time.perf_counter()
+            t0 = time.process_time()
             for _ in range(k):
                 fn()
-            ts.append(time.perf_counter() - t0)
+            ts.append(time.process_time() - t0)
         return statistics.median(ts) / k * 1e9
     print('Python side of the step-at-a-time path (Plant + controller object), ns per call:')
     for label, fn in (('Plant.measure()', plant.measure),

@@ -15,9 +15,13 @@ wind) plus a margin beyond its boundary.  The optimal gains of a spar minimise t
 
 Execution
 ---------
-* Local: a process pool on all cores (``spawn`` start method; each worker loads the numba cache once
-  and keeps its models and wind records).  ``workers=1`` runs in this process.
-* Dask: the same tasks on a ``dask.distributed`` cluster given its scheduler address.
+* Every run goes through the compiled closed loop (fwt_sim.closed_loop).  A process builds each model,
+  reads the controller file and solves each platform's steady state once and keeps them; the turbulence
+  records are generated once per seed in the submitting process (see sweep_winds).
+* Local: a process pool on all cores (``spawn`` start method; each worker loads the numba cache once).
+  The runs go to the workers in batches of up to BATCH runs of one spar and seed, so that a seed's wind
+  record crosses the process boundary once per batch.  ``workers=1`` runs in this process.
+* Dask: the same batches on a ``dask.distributed`` cluster given its scheduler address.
 * Both write to ONE CSV file, from the submitting process only, one ``os.write`` of a whole line per
   finished run (an O_APPEND write of a few hundred bytes: a killed sweep leaves whole lines, and a
   torn last line, if ever, is cut off on resume).  A rerun reads the file, skips every (spar, kp, Ti,
@@ -43,7 +47,7 @@ import numpy as np
 from fwt_sim.schema import ConfigError, Field, load_mapping, resolve_named, validate
 
 __all__ = ['OPTIMIZE_SPEC', 'COLUMNS', 'KEY', 'load_config', 'cost', 'run_stats', 'build_grid',
-           'make_tasks', 'evaluate', 'sweep', 'read_rows', 'summarize', 'optimal_gains',
+           'make_tasks', 'evaluate', 'evaluate_batch', 'sweep', 'read_rows', 'summarize', 'optimal_gains',
            'plot_cost_surface', 'run_gust', 'plot_gust', 'rated_rotor_speed']
 
 
@@ -379,13 +383,33 @@ def sweep_winds(tasks: list[dict]) -> dict:
     return out
 
 
+def _initial(s: dict, spar: str, controller, v0: float):
+    """(x0, pitch0, torque0): the steady state of ``spar`` at v0 (m/s), solved once per process and setting.
+
+    The steady state uses the controller's torque law, pitch limits and rated point, never its PI gains, so every
+    gain pair of a platform shares it (fwt_sim.oppoint.operating_point)."""
+    key = (s['turbine'], spar, s['controller'], s['dt'], float(v0))
+    hit = _INITIAL.get(key)
+    if hit is None:
+        from fwt_sim.simulate import initial_state
+        hit = _INITIAL[key] = initial_state(_model(s['turbine'], spar), controller, v0, 'steady')
+    return hit
+
+
+_INITIAL: dict = {}
+
+
 def _simulate(spar: str, kp: float, Ti: float, wind_block: dict, s: dict, duration: float,
               wind=None):
+    """One run of ``spar`` with gains (kp, Ti), in the compiled closed loop. Per process, the model, the controller
+    file, the steady state and the wind record are built once and shared by all runs."""
     from fwt_sim.scenario import build_controller
-    from fwt_sim.simulate import run
+    from fwt_sim.simulate import initial_wind, run
     scn = _scenario(spar, kp, Ti, wind_block, s, duration)
     wind = wind if wind is not None else _wind(wind_block)
-    return run(scn, model=_model(s['turbine'], spar), controller=build_controller(scn), wind=wind)
+    controller = build_controller(scn)
+    return run(scn, model=_model(s['turbine'], spar), controller=controller, wind=wind,
+               initial=_initial(s, spar, controller, initial_wind(scn, wind)))
 
 
 def evaluate(task: dict, wind=None) -> dict:
@@ -400,6 +424,36 @@ def evaluate(task: dict, wind=None) -> dict:
     stats = run_stats(res, s['transient'], p.rated_gen_speed / p.gearbox_ratio, s['k_phi'], s['k_xt'])
     return {'spar': task['spar'], 'kp': float(task['kp']), 'Ti': float(task['Ti']),
             'seed': int(task['seed']), **stats}
+
+
+def evaluate_batch(tasks: list[dict], wind=None) -> list[dict]:
+    """The rows of several tasks of one seed (one wind record, shipped once): what a worker gets per call."""
+    return [evaluate(t, wind) for t in tasks]
+
+
+#: Runs per worker call: a few seconds of work, so that the pool or cluster stays busy and an interrupt loses
+#: little, while the wind record crosses the process boundary once per batch instead of once per run.
+BATCH = 12
+
+
+def batches(todo: list[dict], size: int = BATCH) -> list[list[dict]]:
+    """Consecutive tasks of the same (spar, seed), at most ``size`` per batch, in the order of ``todo``."""
+    out: list[list[dict]] = []
+    for t in todo:
+        last = out[-1] if out else None
+        if last and len(last) < size and (last[0]['spar'], last[0]['seed']) == (t['spar'], t['seed']):
+            last.append(t)
+        else:
+            out.append([t])
+    return out
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's cache) the closed loop in this process, before workers start: on a fresh
+    install the workers then load the compiled code instead of each compiling it."""
+    from fwt_sim.scenario import load_scenario
+    from fwt_sim.simulate import run
+    run(load_scenario('default', {'duration': 0.1}))
 
 
 def _worker_init():
@@ -606,14 +660,16 @@ def sweep(cfg: dict, out: str | None = None, workers: int | None = None,
         if not todo:
             pass
         elif client is not None or scheduler:
-            _run_dask(todo, winds, writer, prog, client, scheduler)
+            warm_up()
+            _run_dask(batches(todo), winds, writer, prog, client, scheduler)
         elif (workers or default_workers()) <= 1 or len(todo) == 1:
             for t in todo:
                 writer.append(evaluate(t, winds[t['seed']]))
                 if prog:
                     prog.update()
         else:
-            _run_pool(todo, winds, writer, prog, workers or default_workers())
+            warm_up()
+            _run_pool(batches(todo), winds, writer, prog, workers or default_workers())
     finally:
         writer.close()
         if prog:
@@ -623,28 +679,30 @@ def sweep(cfg: dict, out: str | None = None, workers: int | None = None,
 
 
 def _run_pool(todo, winds, writer, prog, workers: int) -> None:
+    """todo: batches of tasks (see batches); rows are written as each batch finishes."""
     import multiprocessing as mp
     from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
     ctx = mp.get_context('spawn')
     ex = ProcessPoolExecutor(max_workers=min(workers, len(todo)), mp_context=ctx,
                              initializer=_worker_init)
     try:
-        # Keep a bounded number of tasks in flight so that an interrupt loses little work.
+        # Keep a bounded number of batches in flight so that an interrupt loses little work.
         it = iter(todo)
         pending = set()
-        for t in it:
-            pending.add(ex.submit(evaluate, t, winds[t['seed']]))
-            if len(pending) >= 4 * workers:
+        for b in it:
+            pending.add(ex.submit(evaluate_batch, b, winds[b[0]['seed']]))
+            if len(pending) >= 2 * workers:
                 break
         while pending:
             finished, pending = wait(pending, return_when=FIRST_COMPLETED)
             for f in finished:
-                writer.append(f.result())
-                if prog:
-                    prog.update()
+                for row in f.result():
+                    writer.append(row)
+                    if prog:
+                        prog.update()
                 nxt = next(it, None)
                 if nxt is not None:
-                    pending.add(ex.submit(evaluate, nxt, winds[nxt['seed']]))
+                    pending.add(ex.submit(evaluate_batch, nxt, winds[nxt[0]['seed']]))
     except BaseException:
         ex.shutdown(wait=False, cancel_futures=True)
         for p in list((getattr(ex, '_processes', None) or {}).values()):
@@ -654,6 +712,7 @@ def _run_pool(todo, winds, writer, prog, workers: int) -> None:
 
 
 def _run_dask(todo, winds, writer, prog, client, scheduler) -> None:
+    """todo: batches of tasks (see batches); each seed's wind record is scattered once to every worker."""
     try:
         from distributed import Client, as_completed
     except ImportError:
@@ -667,12 +726,13 @@ def _run_dask(todo, winds, writer, prog, client, scheduler) -> None:
             raise ConfigError(f'--scheduler {scheduler}: cannot reach the Dask scheduler ({exc})') from None
     try:
         wf = {seed: client.scatter(w, broadcast=True) for seed, w in winds.items()}
-        futs = client.map(evaluate, todo, [wf[t['seed']] for t in todo], pure=False)
+        futs = client.map(evaluate_batch, todo, [wf[b[0]['seed']] for b in todo], pure=False)
         try:
             for f in as_completed(futs):
-                writer.append(f.result())
-                if prog:
-                    prog.update()
+                for row in f.result():
+                    writer.append(row)
+                    if prog:
+                        prog.update()
         except BaseException:
             client.cancel(futs)
             raise

@@ -1,0 +1,74 @@
+"""The execution path of `fwt optimize` (issue 12): a sweep's shortcuts give the numbers of the plain path.
+
+A worker keeps the models, the parsed controller file and each platform's steady state, receives its runs in
+batches of one spar and seed, and runs them in the compiled closed loop. Every row must equal, bit for bit,
+the row of the same task computed the long way: a fresh scenario, model, controller and steady state, the
+step-at-a-time loop (the node graph's path) and the same statistics. Short runs (20 s) keep this file fast.
+"""
+import numpy as np
+import pytest
+
+from fwt_studies import optimize as opt
+
+TINY = {'spars': ['spar1', 'spar2'], 'seeds': 2, 'duration': 20.0, 'transient': 5.0,
+        'grid': {'n_kp': 2, 'n_Ti': 2, 'boundary_points': []}}
+
+
+@pytest.fixture(scope='module')
+def cfg():
+    return opt.load_config('optimize', TINY)
+
+
+def _row_the_long_way(task):
+    """The row of a task without any of the sweep's caches: scenario, model, controller and steady state built
+    from the files, the step-at-a-time loop, the same statistics."""
+    from fwt_controller.baseline import load_controller_params
+    from fwt_sim.scenario import build_controller, build_model_for, build_wind
+    from fwt_sim.schema import resolve_named
+    from fwt_sim.simulate import run
+    s = task['settings']
+    scn = opt._scenario(task['spar'], task['kp'], task['Ti'], opt._wind_block(s, task['seed']), s, s['duration'])
+    res = run(scn, model=build_model_for(scn), controller=build_controller(scn), wind=build_wind(scn),
+              engine='stepwise')
+    p = load_controller_params(resolve_named(s['controller'], 'controller', 'controller'))
+    stats = opt.run_stats(res, s['transient'], p.rated_gen_speed / p.gearbox_ratio, s['k_phi'], s['k_xt'])
+    return {'spar': task['spar'], 'kp': float(task['kp']), 'Ti': float(task['Ti']), 'seed': int(task['seed']),
+            **stats}
+
+
+def test_sweep_rows_equal_the_plain_path_bit_for_bit(cfg):
+    tasks = opt.make_tasks(cfg)
+    pick = [tasks[0], tasks[3], tasks[-1]]          # both spars, both seeds, grid and OC3 gains
+    winds = opt.sweep_winds(pick)
+    for t in pick:
+        assert opt.evaluate(t, winds[t['seed']]) == _row_the_long_way(t)
+
+
+def test_batches_keep_order_and_group_one_spar_and_seed(cfg):
+    tasks = opt.make_tasks(cfg)
+    bs = opt.batches(tasks, size=3)
+    assert [t for b in bs for t in b] == tasks
+    for b in bs:
+        assert 1 <= len(b) <= 3
+        assert len({(t['spar'], t['seed']) for t in b}) == 1
+    # a new batch starts only where the (spar, seed) changes or the batch is full
+    for a, b in zip(bs, bs[1:]):
+        assert len(a) == 3 or (a[0]['spar'], a[0]['seed']) != (b[0]['spar'], b[0]['seed'])
+    winds = opt.sweep_winds(bs[0])
+    assert opt.evaluate_batch(bs[0], winds[bs[0][0]['seed']]) == [opt.evaluate(t, winds[t['seed']]) for t in bs[0]]
+
+
+def test_steady_state_is_shared_by_the_gain_pairs_of_a_platform(cfg):
+    """The cached initial state is the steady state solved afresh with any other gains."""
+    from fwt_sim.model import build_model
+    from fwt_sim.platform import load_platform
+    from fwt_sim.scenario import build_controller
+    from fwt_sim.simulate import initial_state
+    from fwt_sim.turbine import load_turbine
+    s = opt.settings_signature(cfg)
+    wb = opt._wind_block(s, 1)
+    a = opt._initial(s, 'spar2', build_controller(opt._scenario('spar2', 0.004, 10.0, wb, s, 20.0)), 16.0)
+    t = load_turbine('nrel5mw')
+    b = initial_state(build_model(t, load_platform('spar2', t)),
+                      build_controller(opt._scenario('spar2', 0.03, 90.0, wb, s, 20.0)), 16.0, 'steady')
+    assert np.array_equal(a[0], b[0]) and a[1:] == b[1:]
