@@ -22,7 +22,6 @@ from __future__ import annotations
 import functools
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 #: IEC 61400-1 ed. 3 turbulence reference intensity I_ref per turbulence class.
 I_REF = {'A+': 0.18, 'A': 0.16, 'B': 0.14, 'C': 0.12}
@@ -179,6 +178,7 @@ def _fast_coherence_factor(f: np.ndarray, mean: float, rotor_radius: float,
     if not pos.any():
         return np.full(f.shape, rotor_coherence_factor(0.0, mean, rotor_radius, hub_height))
     lo, hi = f[pos].min(), f.max()
+    from scipy.interpolate import CubicSpline   # here: a sweep worker unpickles records without scipy
     table, g = _coherence_table(float(lo), float(hi), mean, rotor_radius, hub_height)
     spline = CubicSpline(np.log(table), np.log(g))
     out = np.empty_like(f)

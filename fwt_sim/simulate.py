@@ -17,7 +17,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from .model import CHANNEL_INDEX, CHANNELS
-from .oppoint import operating_point
 from .plant import Plant
 from .scenario import Scenario, build_controller, build_model_for, build_waves, build_wind
 
@@ -42,6 +41,7 @@ class Result:
 def initial_state(model, controller, wind0: float, mode: str):
     """(x0, pitch0, torque0): steady state at wind0, or at rest with the rotor at rated speed."""
     if mode == 'steady':
+        from .oppoint import operating_point      # here: scipy.optimize takes a second to import
         op = operating_point(model, controller, wind0)
         return np.array(op.state), op.blade_pitch, op.gen_torque
     x0 = np.zeros(8)

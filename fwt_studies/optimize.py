@@ -388,7 +388,7 @@ def _initial(s: dict, spar: str, controller, v0: float):
 
     The steady state uses the controller's torque law, pitch limits and rated point, never its PI gains, so every
     gain pair of a platform shares it (fwt_sim.oppoint.operating_point)."""
-    key = (s['turbine'], spar, s['controller'], s['dt'], float(v0))
+    key = _initial_key(s, spar, v0)
     hit = _INITIAL.get(key)
     if hit is None:
         from fwt_sim.simulate import initial_state
@@ -397,6 +397,10 @@ def _initial(s: dict, spar: str, controller, v0: float):
 
 
 _INITIAL: dict = {}
+
+
+def _initial_key(s: dict, spar: str, v0: float) -> tuple:
+    return (s['turbine'], spar, s['controller'], s['dt'], float(v0))
 
 
 def _simulate(spar: str, kp: float, Ti: float, wind_block: dict, s: dict, duration: float,
@@ -426,9 +430,29 @@ def evaluate(task: dict, wind=None) -> dict:
             'seed': int(task['seed']), **stats}
 
 
-def evaluate_batch(tasks: list[dict], wind=None) -> list[dict]:
-    """The rows of several tasks of one seed (one wind record, shipped once): what a worker gets per call."""
+def evaluate_batch(tasks: list[dict], wind=None, model=None, initial=None) -> list[dict]:
+    """The rows of several tasks of one spar and seed (one wind record, shipped once): what a worker gets per call.
+
+    model, initial: the spar's Model and steady state from the submitting process (see batch_context); a worker
+    that gets them builds no model and solves no steady state (nor imports scipy for it)."""
+    if tasks:
+        s, spar = tasks[0]['settings'], tasks[0]['spar']
+        if model is not None:
+            _MODELS.setdefault((s['turbine'], spar), model)
+        if initial is not None:
+            _INITIAL.setdefault(_initial_key(s, spar, _wind_block(s, tasks[0]['seed'])['mean']), initial)
     return [evaluate(t, wind) for t in tasks]
+
+
+def batch_context(batch: list[dict], wind) -> tuple:
+    """(model, initial) of a batch's spar, built or solved in this process (kept for the next batches)."""
+    from fwt_sim.scenario import build_controller
+    from fwt_sim.simulate import initial_wind
+    t = batch[0]
+    s = t['settings']
+    wb = _wind_block(s, t['seed'])
+    scn = _scenario(t['spar'], t['kp'], t['Ti'], wb, s, s['duration'])
+    return _model(s['turbine'], t['spar']), _initial(s, t['spar'], build_controller(scn), initial_wind(scn, wind))
 
 
 #: Runs per worker call: a few seconds of work, so that the pool or cluster stays busy and an interrupt loses
@@ -689,8 +713,11 @@ def _run_pool(todo, winds, writer, prog, workers: int) -> None:
         # Keep a bounded number of batches in flight so that an interrupt loses little work.
         it = iter(todo)
         pending = set()
+        def submit(b):
+            w = winds[b[0]['seed']]
+            return ex.submit(evaluate_batch, b, w, *batch_context(b, w))
         for b in it:
-            pending.add(ex.submit(evaluate_batch, b, winds[b[0]['seed']]))
+            pending.add(submit(b))
             if len(pending) >= 2 * workers:
                 break
         while pending:
@@ -702,7 +729,7 @@ def _run_pool(todo, winds, writer, prog, workers: int) -> None:
                         prog.update()
                 nxt = next(it, None)
                 if nxt is not None:
-                    pending.add(ex.submit(evaluate_batch, nxt, winds[nxt[0]['seed']]))
+                    pending.add(submit(nxt))
     except BaseException:
         ex.shutdown(wait=False, cancel_futures=True)
         for p in list((getattr(ex, '_processes', None) or {}).values()):
@@ -726,7 +753,9 @@ def _run_dask(todo, winds, writer, prog, client, scheduler) -> None:
             raise ConfigError(f'--scheduler {scheduler}: cannot reach the Dask scheduler ({exc})') from None
     try:
         wf = {seed: client.scatter(w, broadcast=True) for seed, w in winds.items()}
-        futs = client.map(evaluate_batch, todo, [wf[b[0]['seed']] for b in todo], pure=False)
+        ctx = [batch_context(b, winds[b[0]['seed']]) for b in todo]
+        futs = client.map(evaluate_batch, todo, [wf[b[0]['seed']] for b in todo], [c[0] for c in ctx],
+                          [c[1] for c in ctx], pure=False)
         try:
             for f in as_completed(futs):
                 for row in f.result():
