@@ -18,6 +18,7 @@ this process for the single-core cost per run and the parallel efficiency.
 """
 import argparse
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -34,6 +35,13 @@ _RSS_WRAPPER = (
     'print("PEAK_RSS_KIB", resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,\n'
     '      resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, file=sys.stderr)\n'
     'sys.exit(rc)\n')
+
+
+def _cpu() -> float:
+    """CPU seconds of this process and of its finished children (pool workers are reaped at shutdown)."""
+    a = resource.getrusage(resource.RUSAGE_SELF)
+    b = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return a.ru_utime + a.ru_stime + b.ru_utime + b.ru_stime
 
 
 def _compare(rows, path) -> str:
@@ -69,15 +77,17 @@ def main() -> int:
     print(f'load average at start: {os.getloadavg()}')
 
     with tempfile.TemporaryDirectory() as tmp:
-        walls = []
+        walls, cpus = [], []
         for i in range(args.repeat):
             out = args.out if (args.out and i == args.repeat - 1) else os.path.join(tmp, f'sweep{i}.csv')
             if os.path.exists(out):
                 os.unlink(out)
-            t0 = time.perf_counter()
+            c0, t0 = _cpu(), time.perf_counter()
             res = opt.sweep(cfg, out, workers=workers, progress=True)
             walls.append(time.perf_counter() - t0)
+            cpus.append(_cpu() - c0)
         wall = statistics.median(walls)
+        cpu = statistics.median(cpus)
         n = res.computed
         rows = res.rows
         # fixed costs, in this process: grids (linearization, stability boundaries) and turbulence records
@@ -100,12 +110,14 @@ def main() -> int:
         dask_wall = None
         if args.dask:
             import distributed
+            dc0 = _cpu()
             with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host='127.0.0.1',
                                           dashboard_address=None) as cluster:
                 t0 = time.perf_counter()
                 rd = opt.sweep(cfg, os.path.join(tmp, 'dask.csv'), scheduler=cluster.scheduler_address,
                                progress=True)
                 dask_wall = time.perf_counter() - t0
+            dask_cpu = _cpu() - dc0
             key = opt.task_key
             dask_same = sorted(rd.rows, key=key) == sorted(rows, key=key)
 
@@ -116,6 +128,9 @@ def main() -> int:
           f'{cfg["duration"]:g} s = {n} runs ({sim_h:.0f} h simulated) on {workers} worker processes '
           f'({opt.default_workers()} cores): wall time {wall:.1f} s (median of {len(walls)}: '
           f'{", ".join(f"{w:.1f}" for w in walls)}), {n / wall:.1f} runs/s, {sim_h * 3600 / wall:.0f}x real time')
+    print(f'CPU time of the sweep, all processes: {cpu:.1f} s (median; {", ".join(f"{c:.1f}" for c in cpus)}), '
+          f'i.e. {cpu / workers:.1f} s of wall time on {workers} otherwise idle cores; on this shared machine '
+          f'the sweep got {cpu / wall:.2f} cores on average')
     print(f'single core: {per_run * 1e3:.1f} ms per {cfg["duration"]:g} s run '
           f'({cfg["duration"] / per_run:.0f}x real time); ideal {workers}-core wall {ideal:.1f} s; '
           f'parallel efficiency {ideal / wall:.2f}')
@@ -124,6 +139,7 @@ def main() -> int:
           f'(numba cache loads) and stragglers')
     if dask_wall is not None:
         print(f'Dask LocalCluster, 2 workers x 1 thread: wall time {dask_wall:.1f} s, {n / dask_wall:.1f} runs/s; '
+              f'CPU time {dask_cpu:.1f} s with cluster start and stop ({dask_cpu / 2:.1f} s on 2 idle cores); '
               f'rows identical to the local pool: {dask_same}')
     if args.compare:
         print('compare: ' + _compare(rows, args.compare))

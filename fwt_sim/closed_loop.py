@@ -37,7 +37,7 @@ from fwt_controller.baseline import controller_step
 
 from . import _eom4 as eom
 from .borrowed import borrow
-from .model import CHANNEL_INDEX, CHANNELS, advance, outputs
+from .model import CHANNEL_INDEX, CHANNELS, DOF_NAMES, N_DOF, advance, outputs
 from .plant import Plant, PlantError
 
 #: Steps per compiled block (about 15 ms of work in still water: Ctrl-C and progress stay responsive).
@@ -59,6 +59,14 @@ def model_arrays(model) -> tuple:
 
 
 N_KIN = len(eom.KIN_NAMES)
+# Where the loop finds what it needs in the state x = [q, q̇], the kinematics and the parameters.
+_PITCH = DOF_NAMES.index('platform_pitch')
+_TOWER = DOF_NAMES.index('tower_top_fore_aft')
+_ROTOR_SPEED = N_DOF + DOF_NAMES.index('rotor_azimuth')
+_Q = N_DOF
+_NACELLE_VELOCITY = eom.KIN_NAMES.index('xd_top')
+_L_T = eom.PARAM_NAMES.index('L_t')
+_GEARBOX = 2                     # model.ap = [R, rho_air, gearbox ratio, c_t, generator efficiency]
 
 
 @numba.njit(cache=True)
@@ -70,19 +78,21 @@ def _borrow_strips(strips):
 
 @numba.njit(cache=True)
 def _advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, torque, uw0, uw1, aw0, aw1):
+    """The state one control interval later (Plant.step: Model.advance)."""
     return advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, torque, uw0, uw1, aw0, aw1)
 
 
 @numba.njit(cache=True)
 def _record(t, x, p, ap, strips, v, pitch, torque, uw, aw, out):
+    """Every output channel into ``out`` (Plant.record: Model.outputs)."""
     outputs(t, x, p, ap, strips, v, pitch, torque, uw, aw, out)
 
 
 @numba.njit(cache=True)
 def _sensors(x, p, ap, kin):
-    """(generator speed rad/s, nacelle fore-aft velocity m/s): Plant.measure()."""
-    eom.kinematics(x[:4], x[4:], p, kin)
-    return x[7] * ap[2], kin[6]
+    """(generator speed rad/s, nacelle fore-aft velocity m/s): Plant.measure() (Model.nacelle_motion)."""
+    eom.kinematics(x[:_Q], x[_Q:], p, kin)
+    return x[_ROTOR_SPEED] * ap[_GEARBOX], kin[_NACELLE_VELOCITY]
 
 
 @numba.njit(cache=True)
@@ -91,7 +101,8 @@ def _check(x, p):
     for i in range(x.shape[0]):
         if not math.isfinite(x[i]):
             return NON_FINITE
-    if abs(x[1]) > 1.2 or abs(x[2]) > 0.5 * p[15] or x[7] < -1.0 or x[7] > 5.0:
+    if (abs(x[_PITCH]) > 1.2 or abs(x[_TOWER]) > 0.5 * p[_L_T] or x[_ROTOR_SPEED] < -1.0
+            or x[_ROTOR_SPEED] > 5.0):
         return OUT_OF_RANGE
     return OK
 
