@@ -247,6 +247,11 @@ class Model:
     tower_fixed_base_omega: float
 
     @property
+    def variant(self) -> dict:
+        """The model variant really used (fwt_sim.variant): degrees of freedom and added-mass model."""
+        return {'model': '4dof', 'added_mass': self.platform.added_mass_model}
+
+    @property
     def dof_names(self) -> tuple:
         """Names of the generalized coordinates q, in state order (x = [q, q̇])."""
         return DOF_NAMES

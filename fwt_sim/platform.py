@@ -129,7 +129,9 @@ class Platform:
     cb_z: float                 # centre of buoyancy, m
     waterplane_inertia: float   # m⁴
     added_mass: tuple           # (A11 kg, A15 kg m, A55 kg m²) about MSL
-    added_mass_origin: str
+    added_mass_origin: str      # where the values came from, for messages and reports
+    added_mass_model: str       # 'strip_theory', a published set of config/added_mass/ ('table1'), or 'file'
+
     drag_coefficient: float
     added_mass_coefficient: float
     strip_z: np.ndarray = field(repr=False)   # Morison strip centres, m
@@ -186,8 +188,24 @@ def strip_added_mass(zc, d, dz, rho, cm):
     return float(a.sum()), float((a * zc).sum()), float((a * (zc**2 + dz**2 / 12)).sum())
 
 
-def load_platform(name_or_path: str, turbine) -> Platform:
-    """Load and validate a platform (shipped name such as 'spar1' or a YAML path)."""
+def _added_mass_set(name: str) -> tuple[dict, str]:
+    """A published added-mass set of config/added_mass/ (validated like a platform's own values)."""
+    from .schema import config_path, load_yaml
+    path = config_path('added_mass', name + '.yaml')
+    raw = load_yaml(path)
+    if not isinstance(raw, dict):
+        raise ConfigError(f'{path}: expected a mapping with A11, A15, A55, about')
+    raw = {k: v for k, v in raw.items() if k not in ('name', 'description')}
+    return _added_mass_spec(raw, path, '<top level>', '.'), path
+
+
+def load_platform(name_or_path: str, turbine, added_mass: str | None = None) -> Platform:
+    """Load and validate a platform (shipped name such as 'spar1' or a YAML path).
+
+    added_mass: the variant (fwt_sim.variant): None or 'platform' keeps the file's choice,
+    'strip_theory' uses strip theory with the file's C_M, a published set's name (e.g. 'table1')
+    uses that set of config/added_mass/.
+    """
     path = resolve_named(name_or_path, 'platforms', 'platform')
     cfg = load_validated(path, PLATFORM_SPEC)
     env = turbine.env
@@ -224,19 +242,27 @@ def load_platform(name_or_path: str, turbine) -> Platform:
         m, zc, ip = mm['mass'], mm['cm_z'], mm['pitch_inertia']
         parts = [MassPart('platform', m, zc, ip)]
     zs, ds_, dzs = morison_strips(secs, hyd['strips'])
-    am = cfg['added_mass']
+    am, am_model, am_source = cfg['added_mass'], 'file', path
+    if added_mass not in (None, 'platform'):
+        if added_mass == 'strip_theory':
+            am = 'strip_theory'
+        else:
+            am, am_source = _added_mass_set(added_mass)
+            am_model = added_mass
     if am == 'strip_theory':
         added = strip_added_mass(zs, ds_, dzs, rho, hyd['added_mass_coefficient'])
         origin = f"strip theory, C_M = {hyd['added_mass_coefficient']:g}"
+        am_model = 'strip_theory'
     else:
         about = {'msl': 0.0, 'platform_cm': zc}.get(am['about'], am['about'])
         a11, a15, a55 = am['A11'], am['A15'], am['A55']
         added = (a11, a15 + about * a11, a55 + 2 * about * a15 + about**2 * a11)
-        origin = f"given in {path} about z = {about:.3f} m"
+        origin = f"given in {am_source} about z = {about:.3f} m"
     moor = cfg['mooring']
     return Platform(name=cfg['name'], source=path, description=cfg['description'],
                     sections=tuple(secs), mass=m, cm_z=zc, pitch_inertia=ip, volume=vol,
                     cb_z=cb, waterplane_inertia=iwp, added_mass=added, added_mass_origin=origin,
+                    added_mass_model=am_model,
                     drag_coefficient=hyd['drag_coefficient'],
                     added_mass_coefficient=hyd['added_mass_coefficient'],
                     strip_z=zs, strip_d=ds_, strip_dz=dzs,

@@ -12,6 +12,7 @@ import os
 from dataclasses import dataclass
 
 from .schema import ConfigError, Field, load_mapping, resolve_named, validate
+from .variant import validate_variant
 
 
 def _any_mapping(value, source, key, base_dir):
@@ -41,6 +42,7 @@ SCENARIO_SPEC = {
     'initial': Field('choice', choices=('steady', 'rest'), default='steady'),
     'initial_wind': Field('float', 0.5, 70.0, 'm/s', default=None),
     'output': Field('str', default='out/{name}.csv'),
+    'variant': validate_variant,
 }
 
 
@@ -124,5 +126,5 @@ def build_model_for(scn: Scenario):
     from .platform import load_platform
     from .turbine import load_turbine
     turbine = load_turbine(scn.data['turbine'])
-    platform = load_platform(scn.data['platform'], turbine)
+    platform = load_platform(scn.data['platform'], turbine, scn.data['variant']['added_mass'])
     return build_model(turbine, platform)

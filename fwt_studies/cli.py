@@ -12,7 +12,7 @@ import math
 import os
 import sys
 
-from .cliargs import float_arg as _positive_float
+from .cliargs import add_variant_args, float_arg as _positive_float
 from fwt_sim.schema import ConfigError
 
 
@@ -21,7 +21,7 @@ def _turbine_platform(args):
     from fwt_sim.platform import load_platform
     from fwt_sim.turbine import load_turbine
     turbine = load_turbine(args.turbine)
-    return turbine, load_platform(args.platform, turbine)
+    return turbine, load_platform(args.platform, turbine, getattr(args, 'added_mass', None))
 
 
 def cmd_design_space(args) -> int:
@@ -110,6 +110,8 @@ def _scenario_overrides(args) -> dict:
         o['wind'] = {'type': 'constant', 'speed': args.wind}
     if getattr(args, 'output', None):
         o['output'] = args.output
+    if getattr(args, 'added_mass', None):
+        o['variant'] = {'added_mass': args.added_mass}
     return o
 
 
@@ -163,6 +165,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument('--wind', type=_positive_float(3.0, 25.0, 'm/s (cut-in to cut-out)'),
                    required=True, help='wind speed in m/s, cut-in 3 to cut-out 25')
     s.add_argument('--json', action='store_true', help='print JSON (SI units)')
+    add_variant_args(s)
     s.set_defaults(func=cmd_oppoint)
 
     s = sub.add_parser('simulate', help='in-process time simulation of a scenario',
@@ -176,6 +179,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument('--output', help='override the output path (.csv or .npz)')
     s.add_argument('--no-plot', action='store_true', help='do not write the PNG plot')
     s.add_argument('--quiet', action='store_true', help='no progress line')
+    add_variant_args(s)
     s.set_defaults(func=cmd_simulate)
 
     # Subcommands of the other areas register themselves here (node graph, bags, linear

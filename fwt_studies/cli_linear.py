@@ -13,7 +13,7 @@ PAPER = {  # Table 2 and text of Sandner et al. 2014
 }
 
 
-def _setup(platform, wind, controller='nrel5mw_oc3', interpolation=None):
+def _setup(platform, wind, controller='nrel5mw_oc3', interpolation=None, added_mass=None):
     from fwt_controller.baseline import BaselineController, load_controller_params
     from .linear import linearize
     from fwt_sim.model import build_model
@@ -21,17 +21,17 @@ def _setup(platform, wind, controller='nrel5mw_oc3', interpolation=None):
     from fwt_sim.schema import resolve_named
     from fwt_sim.turbine import load_turbine
     turbine = load_turbine('nrel5mw', interpolation)
-    model = build_model(turbine, load_platform(platform, turbine))
+    model = build_model(turbine, load_platform(platform, turbine, added_mass))
     ctl = BaselineController(load_controller_params(resolve_named(controller, 'controller',
                                                                   'controller')))
     return model, ctl, linearize(model, ctl, wind)
 
 
-def linear_report(platform: str, wind: float, interpolation=None) -> dict:
+def linear_report(platform: str, wind: float, interpolation=None, added_mass=None) -> dict:
     """Modes, wind→x_t,isys poles and zeros, and the RHP zero of one platform."""
     import control
     from .linear import name_modes
-    model, ctl, lin = _setup(platform, wind, interpolation=interpolation)
+    model, ctl, lin = _setup(platform, wind, interpolation=interpolation, added_mass=added_mass)
     g = lin.ss(['wind'], ['tower_top_abs'])
     zeros = control.zeros(g)
     poles = control.poles(g)
@@ -43,7 +43,7 @@ def linear_report(platform: str, wind: float, interpolation=None) -> dict:
     N = lin.gearbox_ratio
     J = model.param('J_r')
     dP_dtheta = lin.op.rotor_speed * J * lin.B[6, 1]
-    return dict(platform=platform, wind=wind, pitch0=lin.op.blade_pitch,
+    return dict(platform=platform, wind=wind, pitch0=lin.op.blade_pitch, variant=model.variant,
                 modes=modes,
                 poles=[[p.real, p.imag] for p in poles],
                 zeros=[[z.real, z.imag] for z in zeros if abs(z) < 1e3],
@@ -55,10 +55,10 @@ def linear_report(platform: str, wind: float, interpolation=None) -> dict:
 
 def cmd_linearize(args) -> int:
     from .freqplot import bode_wind_to_tower_top
-    reports = [linear_report(p, args.wind, args.interpolation) for p in args.platforms]
+    reports = [linear_report(p, args.wind, args.interpolation, args.added_mass) for p in args.platforms]
     systems = []
     for p in args.platforms:
-        _, _, lin = _setup(p, args.wind, interpolation=args.interpolation)
+        _, _, lin = _setup(p, args.wind, interpolation=args.interpolation, added_mass=args.added_mass)
         systems.append((p, lin.ss(['wind'], ['tower_top_abs'])))
     png = bode_wind_to_tower_top(systems, args.plot)
     if args.json:
@@ -88,7 +88,8 @@ def cmd_linearize(args) -> int:
     if args.schedule_table:
         from fwt_controller.gains import pole_placement_gains
         from .linear import implied_schedule
-        model, ctl, lin = _setup(args.platforms[0], args.wind, interpolation=args.interpolation)
+        model, ctl, lin = _setup(args.platforms[0], args.wind, interpolation=args.interpolation,
+                                 added_mass=args.added_mass)
         rows, dp0, tk = implied_schedule(model, ctl)
         J, om, N = model.param('J_r'), ctl.params.rated_gen_speed / 97.0, lin.gearbox_ratio
         print('Gain schedule implied by the rotor table (bandwidth view, zeta = 0.7):')
@@ -112,9 +113,9 @@ def cmd_linearize(args) -> int:
 
 
 def stability_report(platform: str, wind: float, Ti_values, kp_values, Ti_pz: float,
-                     schedule: str, interpolation=None):
+                     schedule: str, interpolation=None, added_mass=None):
     from .linear import closed_loop, combi_pole, mode, stability_boundary
-    model, ctl, lin = _setup(platform, wind, interpolation=interpolation)
+    model, ctl, lin = _setup(platform, wind, interpolation=interpolation, added_mass=added_mass)
     tk = ctl.params.gain_corner_pitch
     boundary = stability_boundary(lin, Ti_values, tk, schedule=schedule)
     pz = {}
@@ -134,13 +135,13 @@ def cmd_stability(args) -> int:
     from .linear import closed_loop, name_modes
     Ti_values = np.arange(args.ti_min, args.ti_max + 1e-9, args.ti_step)
     kp_values = np.linspace(args.kp_min, args.kp_max, args.kp_count)
-    out = {'wind': args.wind, 'schedule': args.schedule, 'platforms': {}}
+    out = {'wind': args.wind, 'schedule': args.schedule, 'added_mass': args.added_mass, 'platforms': {}}
     boundaries = []
     plots = []
     for p in args.platforms:
         lin, boundary, pz, curves, ol, tk = stability_report(p, args.wind, Ti_values, kp_values,
                                                              args.ti_pz, args.schedule,
-                                                             args.interpolation)
+                                                             args.interpolation, args.added_mass)
         zeros = control.zeros(lin.ss(['blade_pitch'], ['rotor_speed']))
         stem = f'{args.plot_dir}/{p}'
         plots.append(pole_zero_map(pz, zeros, f'{stem}_pzmap.png',  # zeros of the PI loop
@@ -185,7 +186,8 @@ def cmd_tune(args) -> int:
     """Bandwidth (pole-placement) design, ROSCO/NREL style, checked on the coupled linear model."""
     from fwt_controller.gains import closed_loop_drivetrain, kp_ki_to_kp_ti, pole_placement_gains
     from .linear import closed_loop, name_modes
-    model, ctl, lin = _setup(args.platform, args.wind, interpolation=args.interpolation)
+    model, ctl, lin = _setup(args.platform, args.wind, interpolation=args.interpolation,
+                             added_mass=args.added_mass)
     J = model.param('J_r')
     N = lin.gearbox_ratio
     if args.dpdtheta is not None:
@@ -232,6 +234,7 @@ def _float(lo, hi, unit):
 
 
 def register(sub) -> None:
+    from .cliargs import add_variant_args
     s = sub.add_parser('linearize', help='linearized open-loop model: modes, poles/zeros, Bode (Fig. 4)',
                        description='Linearize the nonlinear model about its steady state (eq. 8-13); '
                        'print the named modes beside the paper\'s values, the poles and zeros of '
@@ -246,6 +249,7 @@ def register(sub) -> None:
     s.add_argument('--json', action='store_true', help='JSON output incl. A, B, C, D (SI)')
     s.add_argument('--schedule-table', action='store_true',
                    help='also print the gain schedule the rotor table implies (12-25 m/s)')
+    add_variant_args(s)
     s.set_defaults(func=cmd_linearize)
 
     s = sub.add_parser('stability', help='PI closed loop: pole-zero maps and stability boundary (Fig. 6, 7)',
@@ -272,6 +276,7 @@ def register(sub) -> None:
                    help="rotor-table interpolation (default: the turbine file's, linear as the paper)")
     s.add_argument('--plot-dir', default='out', help='directory of the PNG plots')
     s.add_argument('--json', action='store_true')
+    add_variant_args(s)
     s.set_defaults(func=cmd_stability)
 
     s = sub.add_parser('tune', help='bandwidth (pole-placement) PI design, checked on the coupled model',
@@ -292,4 +297,5 @@ def register(sub) -> None:
     s.add_argument('--wind', type=_float(12.0, 25.0, 'm/s (above rated)'), default=16.0)
     s.add_argument('--interpolation', choices=('linear', 'cubic'))
     s.add_argument('--json', action='store_true')
+    add_variant_args(s)
     s.set_defaults(func=cmd_tune)

@@ -31,3 +31,11 @@ def int_arg(lo: int, hi: int):
             raise argparse.ArgumentTypeError(f'{v} is out of range; expected [{lo}, {hi}]')
         return v
     return parse
+
+
+def add_variant_args(s) -> None:
+    """--added-mass: the model variant for every platform of the command (fwt_sim.variant)."""
+    from fwt_sim.variant import added_mass_sets
+    s.add_argument('--added-mass', choices=('platform', 'strip_theory', *added_mass_sets()), default=None,
+                   help="added-mass variant for every platform: as each platform file says (default), "
+                   "strip theory, or a published set of config/added_mass/ (table1: the paper's Table 1)")

@@ -16,6 +16,7 @@ import numpy as np
 
 from .fatigue import damage_equivalent_load
 from fwt_sim.schema import ConfigError, Field, load_validated, resolve_named
+from fwt_sim.variant import validate_variant
 
 
 def _sea_states(value, source, key, base_dir):
@@ -59,6 +60,7 @@ COMPARISON_SPEC = {
     'seeds': _int_list,
     'wohler_exponent': Field('float', 1.0, 20.0, '-'),
     'gains': _gains,
+    'variant': validate_variant,
 }
 
 
@@ -90,7 +92,8 @@ def run_case(spar: str, sea: dict, seed: int, cfg: dict) -> RunStats:
     text = (f'name: {spar}_{sea["wind"]:g}_{seed}\nplatform: {spar}\n'
             f'wind: {{type: turbulent, mean: {sea["wind"]!r}, class: {cfg["turbulence_class"]}, '
             f'seed: {seed}, duration: {cfg["duration"] + 60.0!r}, dt: 0.05}}\n'
-            f'duration: {cfg["duration"]!r}\n')
+            f'duration: {cfg["duration"]!r}\n'
+            f'variant: {{model: {cfg["variant"]["model"]}, added_mass: {cfg["variant"]["added_mass"]}}}\n')
     if sea['Hs'] > 0:
         text += (f'waves: {{type: jonswap, Hs: {sea["Hs"]!r}, Tp: {sea["Tp"]!r}, seed: {seed}, '
                  'depth: 320.0}\n')

@@ -41,6 +41,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from fwt_sim.schema import ConfigError, Field, load_mapping, resolve_named, validate
+from fwt_sim.variant import validate_variant
 
 __all__ = ['OPTIMIZE_SPEC', 'COLUMNS', 'KEY', 'load_config', 'cost', 'run_stats', 'build_grid',
            'make_tasks', 'evaluate', 'sweep', 'read_rows', 'summarize', 'optimal_gains',
@@ -104,6 +105,7 @@ OPTIMIZE_SPEC = {
         'boundary_points': _schedules,
     },
     'output': Field('str', default='out/optimize.csv'),
+    'variant': validate_variant,
     'gust': {
         'mean': Field('float', 3.0, 25.0, 'm/s', default=16.0),
         'class': Field('choice', choices=('A+', 'A', 'B', 'C'), default='A'),
@@ -161,7 +163,8 @@ def settings_signature(cfg: dict) -> dict:
             'substeps': cfg['substeps'], 'wind_mean': cfg['wind']['mean'],
             'wind_class': cfg['wind']['class'], 'duration': cfg['duration'],
             'transient': cfg['transient'], 'k_phi': cfg['cost']['k_phi'],
-            'k_xt': cfg['cost']['k_xt']}
+            'k_xt': cfg['cost']['k_xt'], 'model': cfg['variant']['model'],
+            'added_mass': cfg['variant']['added_mass']}
 
 
 def _controller_path(cfg: dict) -> str:
@@ -238,15 +241,15 @@ def _round_sig(x: float, digits: int = 4) -> float:
     return float(f'{x:.{digits - 1}e}')
 
 
-def _model(turbine: str, platform: str):
-    key = (turbine, platform)
+def _model(turbine: str, platform: str, added_mass: str = 'platform'):
+    key = (turbine, platform, added_mass)
     m = _MODELS.get(key)
     if m is None:
         from fwt_sim.model import build_model
         from fwt_sim.platform import load_platform
         from fwt_sim.turbine import load_turbine
         t = load_turbine(turbine)
-        m = build_model(t, load_platform(platform, t))
+        m = build_model(t, load_platform(platform, t, added_mass))
         _MODELS[key] = m
     return m
 
@@ -281,7 +284,7 @@ def boundary_curve(cfg: dict, spar: str, Ti_values, schedule: str | None = None)
     from .linear import linearize, stability_boundary
     params = load_controller_params(_controller_path(cfg), {'dt': cfg['dt']})
     ctl = BaselineController(params)
-    lin = linearize(_model(cfg['turbine'], spar), ctl, cfg['wind']['mean'])
+    lin = linearize(_model(cfg['turbine'], spar, cfg['variant']['added_mass']), ctl, cfg['wind']['mean'])
     return stability_boundary(lin, list(Ti_values), params.gain_corner_pitch,
                               schedule=schedule or cfg['grid']['schedule'])
 
@@ -343,7 +346,8 @@ def _scenario(spar: str, kp: float, Ti: float, wind_block: dict, s: dict, durati
            'controller': {'file': s['controller'], 'kind': 'baseline',
                           'gains': {'kp': kp, 'Ti': Ti}, 'dt': s['dt']},
            'wind': wind_block, 'duration': duration, 'substeps': s['substeps'],
-           'initial': 'steady', 'initial_wind': wind_block['mean'], 'output': os.devnull}
+           'initial': 'steady', 'initial_wind': wind_block['mean'], 'output': os.devnull,
+           'variant': {'model': s['model'], 'added_mass': s['added_mass']}}
     return Scenario(validate(raw, SCENARIO_SPEC, '<fwt optimize>', base_dir='.'),
                     '<fwt optimize>', '.')
 
@@ -385,7 +389,8 @@ def _simulate(spar: str, kp: float, Ti: float, wind_block: dict, s: dict, durati
     from fwt_sim.simulate import run
     scn = _scenario(spar, kp, Ti, wind_block, s, duration)
     wind = wind if wind is not None else _wind(wind_block)
-    return run(scn, model=_model(s['turbine'], spar), controller=build_controller(scn), wind=wind)
+    return run(scn, model=_model(s['turbine'], spar, s['added_mass']), controller=build_controller(scn),
+               wind=wind)
 
 
 def evaluate(task: dict, wind=None) -> dict:

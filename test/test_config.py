@@ -121,3 +121,53 @@ def test_override_of_another_wind_type_replaces_the_block():
     assert scn.data['wind']['_raw'] == {'type': 'constant', 'speed': 14.0}
     scn = load_scenario('turbulent', {'wind': {'seed': 9}})
     assert scn.data['wind']['_raw']['seed'] == 9 and scn.data['wind']['_raw']['class'] == 'A'
+
+
+# --- model variants (issue 8 §1: one added-mass model for all spars) -------------------------------
+
+def test_spars_share_one_added_mass_model(turbine):
+    """By default all three spars use strip theory (C_M = 1) about MSL, the design space's model."""
+    from fwt_sim.hydrostatics import cylinder_added_inertia
+    for name in ('spar1', 'spar2', 'spar3'):
+        p = load_platform(name, turbine)
+        assert p.added_mass_model == 'strip_theory', name
+        # strip theory of a straight cylinder about MSL: A55 = rho*pi*R^2*C_M*draft^3/3 (exact per strip;
+        # the strips integrate z^2 exactly, so 1e-9 relative is floating-point round-off only)
+        R = p.sections[0][2] / 2
+        a55 = cylinder_added_inertia(R, p.draft, 0.0, 1.0, turbine.env['water_density'])
+        assert abs(p.added_mass[2] - a55) <= 1e-9 * a55, name
+
+
+def test_table1_variant_applies_to_every_spar(turbine):
+    """variant table1: A11 = 7.1e6 kg, A55 = 2.1e10 kg m^2, A15 = 0 about each platform's CM, moved to
+    MSL by the rigid-body transformation (exact: 1e-12 relative)."""
+    for name in ('spar1', 'spar2', 'spar3'):
+        p = load_platform(name, turbine, 'table1')
+        assert p.added_mass_model == 'table1'
+        a11, a15, a55 = p.added_mass
+        d = p.cm_z
+        assert a11 == 7.1e6
+        assert abs(a15 - d * 7.1e6) <= 1e-12 * abs(d * 7.1e6)
+        assert abs(a55 - (2.1e10 + d * d * 7.1e6)) <= 1e-12 * a55
+
+
+def test_scenario_variant_block(tmp_path):
+    from fwt_sim.scenario import build_model_for
+    path = tmp_path / 's.yaml'
+    path.write_text('platform: spar2\nwind: {type: constant, speed: 16.0}\nduration: 1.0\n'
+                    'variant: {added_mass: table1}\n')
+    m = build_model_for(load_scenario(str(path)))
+    assert m.variant == {'model': '4dof', 'added_mass': 'table1'}
+    path.write_text('platform: spar2\nwind: {type: constant, speed: 16.0}\nduration: 1.0\n'
+                    'variant: {added_mass: table7}\n')
+    with pytest.raises(ConfigError, match=r"key 'variant.added_mass': 'table7' is not accepted; expected one of "
+                                          r"'platform', 'strip_theory', 'table1'"):
+        load_scenario(str(path))
+
+
+def test_a_mix_of_variants_is_refused():
+    from fwt_sim.variant import require_one_variant
+    same = {'model': '4dof', 'added_mass': 'strip_theory'}
+    assert require_one_variant({'spar1': same, 'spar2': dict(same)}, 'x') == same
+    with pytest.raises(ConfigError, match=r"added_mass: spar1 has 'table1', spar2 has 'strip_theory'"):
+        require_one_variant({'spar1': {**same, 'added_mass': 'table1'}, 'spar2': same}, 'fwt compare-spars')

@@ -9,11 +9,9 @@ hull:
   draft: 138.5              # m, Table 1
   top_z: 10.0               # m above MSL, tower base (paper: h_TwrBs = 10 m)
 mass_model: hull            # mass properties from the hull mass model (design_space.yaml)
-added_mass:                 # Table 1 (given for spar 1 only); about the platform CM, see docs/model.md
-  A11: 7.1e6                # kg
-  A15: 0.0                  # kg m
-  A55: 2.1e10               # kg m^2
-  about: platform_cm
+added_mass: strip_theory    # C_M = 1 strip theory about MSL, as spars 2 and 3 and the design space (Fig. 1's
+                            # T55 = 33.3 s uses it); Table 1's published set is the variant `added_mass: table1`
+                            # (config/added_mass/table1.yaml), which applies to all spars at once
 hydrodynamics:
   drag_coefficient: 0.6     # Morison C_D, Table 1
   added_mass_coefficient: 1.0   # C_M, paper

@@ -9,7 +9,7 @@ hull:
   draft: 85.7              # m, Table 1
   top_z: 10.0               # m above MSL, tower base (paper: h_TwrBs = 10 m)
 mass_model: hull            # mass properties from the hull mass model (design_space.yaml)
-added_mass: strip_theory      # Table 1 gives it for spar 1 only: C_M = 1 strip theory, see docs/model.md
+added_mass: strip_theory    # C_M = 1 strip theory about MSL, as every spar (variant table1: Table 1's set)
 hydrodynamics:
   drag_coefficient: 0.6     # Morison C_D, Table 1
   added_mass_coefficient: 1.0   # C_M, paper

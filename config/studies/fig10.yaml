@@ -11,3 +11,6 @@ transient: 60.0              # s discarded before statistics
 seeds: [1]                   # wind and wave seeds (same seed for every spar: same disturbance)
 wohler_exponent: 4.0         # steel tower
 gains: {}                    # per spar {kp: .., Ti: ..}; empty: the OC3 gains for all
+variant:                      # model variant, the same for every spar (fwt_sim/variant.py)
+  model: 4dof                 # degrees of freedom
+  added_mass: platform        # as the platform files say (strip theory, C_M = 1); table1: the paper's Table 1 set

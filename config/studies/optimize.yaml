@@ -44,6 +44,9 @@ grid:
   boundary_points: [paper, discon]
 
 output: out/optimize.csv      # one row per (spar, kp, Ti, seed); a rerun resumes it
+variant:                      # model variant, the same for every spar (fwt_sim/variant.py)
+  model: 4dof                 # degrees of freedom
+  added_mass: platform        # as the platform files say (strip theory, C_M = 1); table1: the paper's Table 1 set
 
 gust:                         # `fwt gust`: extreme operating gust (IEC 61400-1 EOG), Fig. 9
   mean: 16.0                  # m/s
