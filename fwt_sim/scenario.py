@@ -66,22 +66,81 @@ class Scenario:
     def dt(self) -> float:
         return self.data['controller']['dt']
 
+    def input_files(self) -> list[str]:
+        """Absolute paths of the files this scenario reads: itself, the turbine (and its rotor table),
+        platform and controller files, a published added-mass set, a wind file.  Outputs must not be
+        any of them (fwt_sim.files)."""
+        from .schema import config_path
+        d = self.data
+        out = [self.source]
+        for name, sub, kind in ((d['turbine'], 'turbine', 'turbine'), (d['platform'], 'platforms', 'platform'),
+                                (d['controller']['file'], 'controller', 'controller')):
+            try:
+                out.append(resolve_named(name, sub, kind))
+            except ConfigError:
+                pass
+        am = d['variant']['added_mass']
+        if am not in ('platform', 'strip_theory'):
+            out.append(config_path('added_mass', am + '.yaml'))
+        out.append(config_path('rotor', 'Cp_Ct_Cq.NREL5MW.txt'))
+        for block in (d['wind'], d['waves']):
+            raw = (block or {}).get('_raw') or {}
+            f = raw.get('file')
+            if isinstance(f, str) and f:
+                out.append(f if os.path.isabs(f) else os.path.join(block['_base_dir'], f))
+        return [os.path.abspath(p) for p in out]
+
     @property
     def output(self) -> str:
         out = self.data['output'].format(name=self.name)
         return out if os.path.isabs(out) else os.path.join(os.getcwd(), out)
 
 
-def load_scenario(path_or_name: str, overrides: dict | None = None) -> Scenario:
+def load_scenario(path_or_name: str, overrides: dict | None = None, labels: dict | None = None) -> Scenario:
     """Load a scenario file (or a shipped name such as 'default').
 
     overrides: nested dict merged into the file's content before validation (the
-    CLI uses it for --platform, --wind, --duration, ...).
+    CLI uses it for --platform, --wind, --duration, ...).  labels: {top-level key: where the
+    override came from, e.g. '--output'}, so that an error blames the option, not the file.
     """
     path = resolve_named(path_or_name, 'scenarios', 'scenario')
+    try:
+        return _load_scenario(path, overrides)
+    except ConfigError as exc:
+        msg = str(exc)
+        for key, label in (labels or {}).items():
+            if key in (overrides or {}):
+                head = f"{path}: key '{key}"
+                if msg.startswith(head):
+                    rest = msg[len(head):]
+                    sub = rest[:rest.index("'")] if "'" in rest else ''
+                    raise ConfigError(f'{label}{" (" + key + sub + ")" if sub else ""}{rest[len(sub) + 1:]}') \
+                        from None
+        raise
+
+
+def _load_scenario(path: str, overrides: dict | None) -> Scenario:
     raw = load_mapping(path, overrides)
     base = os.path.dirname(os.path.abspath(path))
     data = validate(raw, SCENARIO_SPEC, path, base_dir=base)
+    for key, value, sub, kind in (('turbine', data['turbine'], 'turbine', 'turbine'),
+                                  ('platform', data['platform'], 'platforms', 'platform'),
+                                  ('controller.file', data['controller']['file'], 'controller', 'controller')):
+        try:
+            ref = resolve_named(value, sub, kind)
+        except ConfigError as exc:
+            raise ConfigError(f"{path}: key '{key}': {exc}") from None
+        if not os.path.isabs(ref) and not os.path.exists(ref):
+            ref = os.path.join(base, ref)        # a path relative to the scenario file
+        if not os.path.isfile(ref):
+            raise ConfigError(f"{path}: key '{key}': {value}: file not found; expected a shipped {kind} "
+                              f'name or a path to a YAML file')
+        if value.endswith(('.yaml', '.yml')) or os.sep in value:   # a path: keep it absolute for the nodes
+            ref = os.path.abspath(ref)
+            if key == 'controller.file':
+                data['controller']['file'] = ref
+            else:
+                data[key] = ref
     if data['wind'] is None:
         raise ConfigError(f"{path}: key 'wind': missing; expected a mapping such as "
                           '{type: constant, speed: 16.0}')
@@ -90,6 +149,11 @@ def load_scenario(path_or_name: str, overrides: dict | None = None) -> Scenario:
     if abs(n - round(n)) > 1e-9 * max(1.0, n):
         raise ConfigError(f"{path}: key 'duration': {data['duration']:g} s is not a whole number "
                           f'of controller steps dt = {dt:g} s')
+    try:
+        data['output'].format(name=data['name'])
+    except (KeyError, IndexError, ValueError, AttributeError) as exc:
+        raise ConfigError(f"{path}: key 'output': {data['output']!r} is not a valid file name template "
+                          f"({type(exc).__name__}: {exc}); the only placeholder is {{name}}") from None
     return Scenario(data=data, source=path, base_dir=base)
 
 

@@ -100,6 +100,11 @@ def cmd_oppoint(args) -> int:
     return 0
 
 
+#: scenario key -> the command-line option that overrides it (errors name the option)
+SCENARIO_OPTION_LABELS = {'platform': '--platform', 'duration': '--duration', 'wind': '--wind',
+                          'output': '--output', 'variant': '--added-mass'}
+
+
 def _scenario_overrides(args) -> dict:
     o = {}
     if getattr(args, 'platform', None):
@@ -108,7 +113,7 @@ def _scenario_overrides(args) -> dict:
         o['duration'] = args.duration
     if getattr(args, 'wind', None) is not None:
         o['wind'] = {'type': 'constant', 'speed': args.wind}
-    if getattr(args, 'output', None):
+    if getattr(args, 'output', None) is not None:
         o['output'] = args.output
     if getattr(args, 'added_mass', None):
         o['variant'] = {'added_mass': args.added_mass}
@@ -116,26 +121,41 @@ def _scenario_overrides(args) -> dict:
 
 
 def cmd_simulate(args) -> int:
-    from .plots import plot_time_series
+    from fwt_sim.files import check_output, partial_path
     from fwt_sim.scenario import load_scenario
     from fwt_sim.simulate import read_result, run, summary, write_result
-    scn = load_scenario(args.scenario, _scenario_overrides(args))
+    from .plots import plot_time_series
+    scn = load_scenario(args.scenario, _scenario_overrides(args), SCENARIO_OPTION_LABELS)
+    where = '--output' if args.output is not None else f"{scn.source}: key 'output'"
+    inputs = scn.input_files()
+    path = check_output(scn.output, where, inputs, suffixes=('.csv', '.npz'))
+    png = None
+    if not args.no_plot:
+        png = check_output(os.path.splitext(path)[0] + '.png', f'the plot beside {where}', inputs, others=[path])
     result = run(scn, progress=not args.quiet)
-    path = write_result(result, scn.output)
-    print(f'{scn.name}: {scn.duration:g} s simulated in {result.wall_time:.2f} s '
-          f'({scn.duration / max(result.wall_time, 1e-9):.0f}x real time), platform '
-          f'{scn.data["platform"]}')
-    if result.stopped_early:
+    stopped = bool(result.stopped_early)
+    if stopped:  # never replace a complete result with a partial one (fwt_sim/files.py, rule 3)
+        path = partial_path(path)
+        png = partial_path(png) if png else None
+    reached = float(result.data[-1, 0] - result.data[0, 0]) if len(result.data) else 0.0
+    if len(result.data):
+        write_result(result, path)
+    print(f'{scn.name}: {reached:g} of {scn.duration:g} s simulated in {result.wall_time:.2f} s '
+          f'({reached / max(result.wall_time, 1e-9):.0f}x real time), platform {scn.data["platform"]}')
+    if stopped:
         print(f'stopped early: {result.stopped_early}')
+    if len(result.data) < 2:
+        print('no result written: the run stopped before its second step')
+        return 1
     print(f'{"channel":24s} {"unit":>6} {"mean":>11} {"std":>10} {"min":>11} {"max":>11}')
     for label, unit, mean, std, lo, hi in summary(result):
         print(f'{label:24s} {unit:>6} {mean:11.4f} {std:10.4f} {lo:11.4f} {hi:11.4f}')
-    print(f'output: {path}')
-    if not args.no_plot:
-        png = os.path.splitext(path)[0] + '.png'
-        plot_time_series(read_result(path), png, f'{scn.name} ({scn.data["platform"]})')
+    print(f'{"partial result" if stopped else "output"}: {path}')
+    if png:
+        plot_time_series(read_result(path), png, f'{scn.name} ({scn.data["platform"]})'
+                         + (' - stopped early' if stopped else ''))
         print(f'plot: {png}')
-    return 1 if result.stopped_early else 0
+    return 1 if stopped else 0
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -176,7 +196,9 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument('--platform', help='override the platform')
     s.add_argument('--wind', type=_positive_float(0.5, 70, 'm/s'), help='override: constant wind, m/s')
     s.add_argument('--duration', type=_positive_float(0.05, 1e6, 's'), help='override the duration, s')
-    s.add_argument('--output', help='override the output path (.csv or .npz)')
+    s.add_argument('--output', help='override the output path (.csv or .npz; the PNG goes beside it). A complete '
+                   'result replaces an earlier file there; a run that stops early writes <stem>.partial.csv '
+                   'instead and exits 1 (README, "Output files")')
     s.add_argument('--no-plot', action='store_true', help='do not write the PNG plot')
     s.add_argument('--quiet', action='store_true', help='no progress line')
     add_variant_args(s)

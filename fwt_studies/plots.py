@@ -15,13 +15,16 @@ def _plt():
 
 
 def save_figure(fig, path: str, dpi: int = 110) -> str:
-    """Write ``fig`` as PNG to ``path`` (creating its folder), close it, return the path."""
+    """Write ``fig`` as PNG to ``path`` (temp file + rename, fwt_sim.files), close it, return the path."""
     import matplotlib.pyplot as plt
+    from fwt_sim.files import atomic_output
     path = os.path.abspath(path)
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    fig.tight_layout()
-    fig.savefig(path, dpi=dpi)
-    plt.close(fig)
+    try:
+        fig.tight_layout()
+        with atomic_output(path) as tmp:
+            fig.savefig(tmp, dpi=dpi, format='png')
+    finally:
+        plt.close(fig)
     return path
 
 
