@@ -228,6 +228,9 @@ class TurbSimWind(TabulatedWind):
         nt = data.t.size
         if nt < 2:
             raise ConfigError(f'{path}: only {nt} time step; at least 2 are needed')
+        if not np.all(np.isfinite(v)) or v.min() < 0.0 or v.max() > V_MAX:
+            raise ConfigError(f'{path}: the rotor-averaged wind spans {float(np.nanmin(v)):g} .. '
+                              f'{float(np.nanmax(v)):g} m/s; expected values in [0, {V_MAX:g}] m/s')
         half_width = 0.5 * (data.y[-1] - data.y[0])
         shift = 0.0 if data.periodic or data.uhub <= 0 else half_width / data.uhub
         self.data = data

@@ -67,6 +67,19 @@ class Field:
                 'any': 'any value'}.get(self.kind, self.kind)
 
 
+def show(value) -> str:
+    """A value as the user wrote it, for messages: numbers as numbers (not np.float64(...))."""
+    try:
+        import numpy as np
+        if isinstance(value, np.generic):
+            value = value.item()
+    except ImportError:  # pragma: no cover
+        pass
+    if isinstance(value, float):
+        return f'{value:g}'
+    return repr(value)
+
+
 def _fail(source: str, key: str, msg: str, spec: Field | None = None) -> None:
     tail = f'; expected {spec.describe()}' if spec is not None else ''
     raise ConfigError(f"{source}: key '{key}': {msg}{tail}")
@@ -80,10 +93,10 @@ def _check_number(source, key, value, spec: Field) -> float:
         except ValueError:
             pass
     if isinstance(value, bool) or not isinstance(value, (int, float)):
-        _fail(source, key, f'{value!r} is not a number', spec)
+        _fail(source, key, f'{show(value)} is not a number', spec)
     value = float(value)
     if not math.isfinite(value):
-        _fail(source, key, f'{value!r} is not finite', spec)
+        _fail(source, key, f'{show(value)} is not finite', spec)
     if spec.lo is not None and (value < spec.lo or (spec.lo_open and value == spec.lo)):
         _fail(source, key, f'{value:g} is out of range', spec)
     if spec.hi is not None and value > spec.hi:
@@ -100,29 +113,29 @@ def check_value(source: str, key: str, value: Any, spec: Field, base_dir: str = 
         return _check_number(source, key, value, spec)
     if k == 'int':
         if isinstance(value, bool) or not isinstance(value, int):
-            _fail(source, key, f'{value!r} is not an integer', spec)
+            _fail(source, key, f'{show(value)} is not an integer', spec)
         _check_number(source, key, value, spec)
         return int(value)
     if k == 'bool':
         if not isinstance(value, bool):
-            _fail(source, key, f'{value!r} is not true/false', spec)
+            _fail(source, key, f'{show(value)} is not true/false', spec)
         return value
     if k == 'str':
         if not isinstance(value, str) or not value:
-            _fail(source, key, f'{value!r} is not a non-empty string', spec)
+            _fail(source, key, f'{show(value)} is not a non-empty string', spec)
         return value
     if k == 'choice':
         if value not in spec.choices:
-            _fail(source, key, f'{value!r} is not accepted', spec)
+            _fail(source, key, f'{show(value)} is not accepted', spec)
         return value
     if k == 'path':
         if not isinstance(value, str) or not value:
-            _fail(source, key, f'{value!r} is not a path', spec)
+            _fail(source, key, f'{show(value)} is not a path', spec)
         path = value if os.path.isabs(value) else os.path.normpath(os.path.join(base_dir, value))
         return path
     if k == 'list_float':
         if not isinstance(value, (list, tuple)) or not value:
-            _fail(source, key, f'{value!r} is not a list', spec)
+            _fail(source, key, f'{show(value)} is not a list', spec)
         if spec.length is not None and len(value) != spec.length:
             _fail(source, key, f'has {len(value)} entries', spec)
         return [_check_number(source, f'{key}[{i}]', v, spec) for i, v in enumerate(value)]
@@ -164,21 +177,58 @@ def validate(data: Any, spec: Mapping, source: str, prefix: str = '',
     return out
 
 
+class _UniqueKeyLoader(yaml.SafeLoader):
+    """yaml.SafeLoader that refuses a key given twice in one mapping (PyYAML silently keeps the last)."""
+
+
+def _construct_unique_mapping(loader, node, deep=False):
+    loader.flatten_mapping(node)
+    seen = {}
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        try:
+            first = seen.get(key)
+        except TypeError:
+            raise yaml.constructor.ConstructorError(None, None, f'unhashable key {key!r}',
+                                                    key_node.start_mark) from None
+        if first is not None:
+            raise yaml.constructor.ConstructorError(
+                None, None, f'key {key!r} appears twice in one mapping (first on line {first})',
+                key_node.start_mark)
+        seen[key] = key_node.start_mark.line + 1
+    return yaml.SafeLoader.construct_mapping(loader, node, deep=deep)
+
+
+_UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_unique_mapping)
+
+
+def parse_yaml(text: str, source: str) -> Any:
+    """YAML text to Python, as :func:`load_yaml` (duplicate keys refused, one-line errors)."""
+    try:
+        return yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - a SafeLoader subclass
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, 'problem_mark', None)
+        where = f' (line {mark.line + 1}, column {mark.column + 1})' if mark else ''
+        problem = ' '.join(str(getattr(exc, 'problem', None) or exc).split())
+        raise ConfigError(f'{source}: not valid YAML{where}: {problem}') from None
+
+
 def load_yaml(path: str) -> Any:
     """Read a YAML file; any I/O or syntax problem becomes a ConfigError naming the file."""
     try:
         with open(path, encoding='utf-8') as fh:
-            return yaml.safe_load(fh)
+            text = fh.read()
     except FileNotFoundError:
         raise ConfigError(f'{path}: file not found') from None
     except IsADirectoryError:
         raise ConfigError(f'{path}: is a directory, expected a YAML file') from None
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, 'problem_mark', None)
-        where = f' (line {mark.line + 1}, column {mark.column + 1})' if mark else ''
-        raise ConfigError(f'{path}: not valid YAML{where}: {getattr(exc, "problem", exc)}') from None
+    except PermissionError:
+        raise ConfigError(f'{path}: permission denied') from None
     except UnicodeDecodeError:
         raise ConfigError(f'{path}: not a UTF-8 text file') from None
+    except OSError as exc:
+        raise ConfigError(f'{path}: cannot read ({exc.strerror or exc})') from None
+    return parse_yaml(text, path)
 
 
 def merge_overrides(base: dict, over: Mapping) -> dict:

@@ -20,6 +20,7 @@ from .model import CHANNEL_INDEX, CHANNELS
 from .oppoint import operating_point
 from .plant import Plant
 from .scenario import Scenario, build_controller, build_model_for, build_waves, build_wind
+from .schema import ConfigError
 
 
 @dataclass
@@ -39,10 +40,18 @@ class Result:
         return [c[0] for c in CHANNELS]
 
 
-def initial_state(model, controller, wind0: float, mode: str):
-    """(x0, pitch0, torque0): steady state at wind0, or at rest with the rotor at rated speed."""
+def initial_state(model, controller, wind0: float, mode: str, where: str = 'initial_wind'):
+    """(x0, pitch0, torque0): steady state at wind0, or at rest with the rotor at rated speed.
+
+    where: the file and key that set wind0, for the ConfigError when no steady state exists there.
+    """
     if mode == 'steady':
-        op = operating_point(model, controller, wind0)
+        try:
+            op = operating_point(model, controller, wind0)
+        except (ValueError, RuntimeError) as exc:  # out of range, or SteadyStateError
+            raise ConfigError(f'{where}: no steady initial state at {wind0:g} m/s ({exc}); give a wind '
+                              f"in the turbine's operating range (0.5 to about 30 m/s) for the first sample, "
+                              f'or initial: rest') from None
         return np.array(op.state), op.blade_pitch, op.gen_torque
     x0 = np.zeros(8)
     x0[7] = controller.params.rated_gen_speed / model.gearbox_ratio
@@ -58,7 +67,8 @@ def make_plant(scn: Scenario, model=None, controller=None, wind=None, sea=None):
     controller = controller or build_controller(scn)
     wind = wind or build_wind(scn)
     v0 = scn.data['initial_wind'] or float(wind.speed(np.array([0.0]))[0])
-    x0, p0, t0 = initial_state(model, controller, v0, scn.data['initial'])
+    where = f"{scn.source}: key '{'initial_wind' if scn.data['initial_wind'] else 'wind'}'"
+    x0, p0, t0 = initial_state(model, controller, v0, scn.data['initial'], where)
     controller.reset(gen_speed=x0[7] * model.gearbox_ratio, pitch=p0, gen_torque=t0)
     sea = sea if sea is not None else build_waves(scn)
     plant = Plant(model, scn.dt, scn.data['substeps'], x0, p0, t0, sea=sea)

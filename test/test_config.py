@@ -171,3 +171,49 @@ def test_a_mix_of_variants_is_refused():
     assert require_one_variant({'spar1': same, 'spar2': dict(same)}, 'x') == same
     with pytest.raises(ConfigError, match=r"added_mass: spar1 has 'table1', spar2 has 'strip_theory'"):
         require_one_variant({'spar1': {**same, 'added_mass': 'table1'}, 'spar2': same}, 'fwt compare-spars')
+
+
+# --- bad input (issue 11): duplicate keys, numbers in messages, winds without a steady state ---------
+
+def test_duplicate_yaml_key_is_refused(tmp_path):
+    p = tmp_path / 'dup.yaml'
+    p.write_text('platform: spar1\nwind: {type: constant, speed: 16.0}\nduration: 1.0\nplatform: spar2\n')
+    with pytest.raises(ConfigError, match=r"dup.yaml: not valid YAML \(line 4, column 1\): key 'platform' "
+                                          r"appears twice in one mapping \(first on line 1\)"):
+        load_scenario(str(p))
+
+
+def test_numbers_print_as_numbers():
+    import numpy as np
+    from fwt_sim.schema import Field, check_value
+    with pytest.raises(ConfigError) as e:
+        check_value('f.yaml', 'wind.speed', np.float64(150.2), Field('float', 0.0, 70.0, 'm/s'))
+    assert str(e.value) == "f.yaml: key 'wind.speed': 150.2 is out of range; expected a number in [0, 70] m/s"
+
+
+@pytest.mark.parametrize('wind', ['{type: constant, speed: 0.3}', '{type: step, speed: 0.2, step: 5, time: 1}',
+                                  '{type: constant, speed: 45.0}'])
+def test_wind_without_steady_state_is_a_config_error(tmp_path, wind):
+    """0-0.5 m/s (and winds where the rotor overspeeds at 45 deg) have no steady initial state: a
+    one-line ConfigError naming the scenario key, not a bare ValueError."""
+    from fwt_sim.simulate import run
+    p = tmp_path / 'w.yaml'
+    p.write_text(f'platform: spar1\nwind: {wind}\nduration: 1.0\n')
+    with pytest.raises(ConfigError, match=r"w.yaml: key 'wind': no steady initial state at"):
+        run(load_scenario(str(p)))
+
+
+def test_turbsim_wind_out_of_range(tmp_path):
+    """A TurbSim field whose rotor average exceeds 70 m/s is refused when the scenario's wind is built
+    (the environment node's per-sample check used to be the only one)."""
+    import numpy as np
+    from fwt_env import turbsim as TS
+    from fwt_sim.scenario import build_wind
+    u = np.full((20, 5, 5), 150.0)
+    z = np.zeros_like(u)
+    TS.write_bts(str(tmp_path / 'w.bts'), u, z, z, 40.0, 40.0, 0.5, 10.0, 90.0, 150.0)
+    p = tmp_path / 's.yaml'
+    p.write_text('platform: spar1\nwind: {type: turbsim, file: w.bts}\nduration: 1.0\n')
+    with pytest.raises(ConfigError, match=r'w.bts: the rotor-averaged wind spans 150 .. 150 m/s; expected '
+                                          r'values in \[0, 70\] m/s'):
+        build_wind(load_scenario(str(p)))
