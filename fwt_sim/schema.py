@@ -285,6 +285,8 @@ def config_path(*parts: str) -> str:
 
 def resolve_named(name_or_path: str, subdir: str, kind: str) -> str:
     """Accept either a path to a YAML file or a short name of a shipped one."""
+    if not isinstance(name_or_path, str) or not name_or_path.strip():
+        raise ConfigError(f'{name_or_path!r} is not a {kind} name; expected a shipped name or a path to a YAML file')
     if name_or_path.endswith(('.yaml', '.yml')) or os.sep in name_or_path:
         return name_or_path
     path = config_path(subdir, name_or_path + '.yaml')

@@ -12,7 +12,8 @@ import math
 import os
 import sys
 
-from .cliargs import add_variant_args, float_arg as _positive_float
+from .cliargs import (OneLineParser, add_variant_args, float_arg as _positive_float, named_arg, output_arg,
+                      text_arg)
 from fwt_sim.schema import ConfigError
 
 
@@ -159,7 +160,7 @@ def cmd_simulate(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(
+    p = OneLineParser(
         prog='fwt', description='Floating wind turbine simulator and design toolkit '
         '(Sandner et al., OMAE 2014). SI units; degrees and rpm only in printed tables.')
     sub = p.add_subparsers(dest='command', metavar='COMMAND')
@@ -168,20 +169,25 @@ def build_parser() -> argparse.ArgumentParser:
                        description='Draft, mass, pitch inertia and eigenperiod of straight spars with '
                        'a given hydrostatic stiffness C55 over a range of radii; prints the table '
                        'and writes the Fig. 1 plot.')
-    s.add_argument('--config', default='design_space', help='design-space YAML (default: shipped)')
+    s.add_argument('--config', type=named_arg('', 'design space'), default='design_space',
+                   help='design-space YAML (default: shipped)')
     s.add_argument('--c55', type=_positive_float(1e7, 1e12, 'N m/rad'), help='target C55 in N m/rad')
     s.add_argument('--rmin', type=_positive_float(0.5, 50, 'm'), help='smallest radius, m')
     s.add_argument('--rmax', type=_positive_float(0.5, 50, 'm'), help='largest radius, m')
-    s.add_argument('--plot', default='out/design_space.png', help='PNG path (default %(default)s)')
+    s.add_argument('--plot', type=output_arg('.png'), default='out/design_space.png',
+                   help='PNG path (default %(default)s)')
     s.add_argument('--json', action='store_true', help='print JSON instead of a table')
     s.set_defaults(func=cmd_design_space)
 
     s = sub.add_parser('oppoint', help='steady state at constant wind',
                        description='Steady operating point at constant wind: blade pitch, rotor and '
                        'generator speed, thrust, power, platform offsets, tower deflection.')
-    s.add_argument('--platform', default='spar1', help='platform name or YAML (default %(default)s)')
-    s.add_argument('--turbine', default='nrel5mw', help='turbine name or YAML (default %(default)s)')
-    s.add_argument('--controller', default='nrel5mw_oc3', help='controller name or YAML')
+    s.add_argument('--platform', type=named_arg('platforms', 'platform'), default='spar1',
+                   help='platform name or YAML (default %(default)s)')
+    s.add_argument('--turbine', type=named_arg('turbine', 'turbine'), default='nrel5mw',
+                   help='turbine name or YAML (default %(default)s)')
+    s.add_argument('--controller', type=named_arg('controller', 'controller'), default='nrel5mw_oc3',
+                   help='controller name or YAML')
     s.add_argument('--wind', type=_positive_float(3.0, 25.0, 'm/s (cut-in to cut-out)'),
                    required=True, help='wind speed in m/s, cut-in 3 to cut-out 25')
     s.add_argument('--json', action='store_true', help='print JSON (SI units)')
@@ -191,12 +197,12 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser('simulate', help='in-process time simulation of a scenario',
                        description='Run a scenario in one process (fixed-step RK4, controller at its '
                        'sample time). Writes every channel to CSV (or .npz) and a PNG plot.')
-    s.add_argument('scenario', nargs='?', default='default',
+    s.add_argument('scenario', nargs='?', default='default', type=named_arg('scenarios', 'scenario'),
                    help='scenario YAML or shipped name (default %(default)s)')
-    s.add_argument('--platform', help='override the platform')
+    s.add_argument('--platform', type=named_arg('platforms', 'platform'), help='override the platform')
     s.add_argument('--wind', type=_positive_float(0.5, 70, 'm/s'), help='override: constant wind, m/s')
     s.add_argument('--duration', type=_positive_float(0.05, 1e6, 's'), help='override the duration, s')
-    s.add_argument('--output', help='override the output path (.csv or .npz; the PNG goes beside it). A complete '
+    s.add_argument('--output', type=output_arg('.csv', '.npz'), help='override the output path (.csv or .npz; the PNG goes beside it). A complete '
                    'result replaces an earlier file there; a run that stops early writes <stem>.partial.csv '
                    'instead and exits 1 (README, "Output files")')
     s.add_argument('--no-plot', action='store_true', help='do not write the PNG plot')
@@ -219,7 +225,44 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+class _PipeSafeStdout:
+    """sys.stdout that survives a reader closing the pipe (``fwt run | head``): further output is
+    dropped, the command runs to its end and main() returns the command's own exit status, so a
+    failed run does not exit 0 just because nobody reads its summary."""
+
+    def __init__(self, stream):
+        self._s = stream
+        self.broken = False
+
+    def write(self, text):
+        if not self.broken:
+            try:
+                return self._s.write(text)
+            except BrokenPipeError:
+                self._drop()
+        return len(text)
+
+    def flush(self):
+        if not self.broken:
+            try:
+                self._s.flush()
+            except BrokenPipeError:
+                self._drop()
+
+    def _drop(self):
+        self.broken = True
+        try:
+            os.dup2(os.open(os.devnull, os.O_WRONLY), self._s.fileno())
+        except (OSError, ValueError):
+            pass
+
+    def __getattr__(self, name):
+        return getattr(self._s, name)
+
+
 def main(argv=None) -> int:
+    if not isinstance(sys.stdout, _PipeSafeStdout):
+        sys.stdout = _PipeSafeStdout(sys.stdout)
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, 'func', None):
@@ -233,9 +276,8 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print(f'fwt {args.command}: interrupted', file=sys.stderr)
         return 130
-    except BrokenPipeError:  # output piped into `head` and friends
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        return 0
+    except BrokenPipeError:  # a pipe other than stdout closed early
+        return 1
 
 
 if __name__ == '__main__':

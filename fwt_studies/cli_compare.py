@@ -41,7 +41,7 @@ def cmd_compare_spars(args) -> int:
 
 
 def register(sub) -> None:
-    from .cliargs import float_arg as _positive_float
+    from .cliargs import float_arg as _positive_float, int_arg as _int_arg
     s = sub.add_parser('compare-spars', help='spars under turbulent wind and irregular waves (Fig. 10)',
                        description='Rotor-speed variance and tower-base damage-equivalent load of '
                        'each spar under IEC turbulence and JONSWAP seas of Table 3 (paper Fig. 10), '
@@ -49,7 +49,7 @@ def register(sub) -> None:
     s.add_argument('--config', default='fig10', help='comparison YAML (default: shipped fig10)')
     s.add_argument('--duration', type=_positive_float(60.0, 1e5, 's'),
                    help='override: seconds per simulation (paper: 3600)')
-    s.add_argument('--seeds', type=int, help='override: number of seeds (1..N)')
+    s.add_argument('--seeds', type=_int_arg(1, 1000), help='override: number of seeds, 1 to 1000')
     s.add_argument('--plot', default='out/fig10_spars.png', help='PNG path')
     s.add_argument('--json', action='store_true')
     s.set_defaults(func=cmd_compare_spars)

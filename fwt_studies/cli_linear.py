@@ -133,6 +133,14 @@ def cmd_stability(args) -> int:
     import control
     from .freqplot import boundary_plot, combi_poles, pole_zero_map
     from .linear import closed_loop, name_modes
+    from fwt_sim.schema import ConfigError
+    if args.ti_max < args.ti_min:
+        raise ConfigError(f'--ti-max {args.ti_max:g} s is below --ti-min {args.ti_min:g} s')
+    if args.kp_max < args.kp_min:
+        raise ConfigError(f'--kp-max {args.kp_max:g} s is below --kp-min {args.kp_min:g} s')
+    if (args.ti_max - args.ti_min) / args.ti_step > 1000:
+        raise ConfigError(f'--ti-step {args.ti_step:g} s gives more than 1000 values of T_i between '
+                          f'{args.ti_min:g} and {args.ti_max:g} s; expected at most 1000')
     Ti_values = np.arange(args.ti_min, args.ti_max + 1e-9, args.ti_step)
     kp_values = np.linspace(args.kp_min, args.kp_max, args.kp_count)
     out = {'wind': args.wind, 'schedule': args.schedule, 'added_mass': args.added_mass, 'platforms': {}}
@@ -233,17 +241,22 @@ def _float(lo, hi, unit):
     return float_arg(lo, hi, unit)
 
 
+def _int(lo, hi):
+    from .cliargs import int_arg
+    return int_arg(lo, hi)
+
+
 def register(sub) -> None:
-    from .cliargs import add_variant_args
+    from .cliargs import add_variant_args, named_arg, output_arg, output_dir_arg
     s = sub.add_parser('linearize', help='linearized open-loop model: modes, poles/zeros, Bode (Fig. 4)',
                        description='Linearize the nonlinear model about its steady state (eq. 8-13); '
                        'print the named modes beside the paper\'s values, the poles and zeros of '
                        'wind -> absolute tower-top displacement, and write the Bode plot.')
-    s.add_argument('--platforms', nargs='+', default=['spar1', 'spar2', 'spar3'],
+    s.add_argument('--platforms', nargs='+', default=['spar1', 'spar2', 'spar3'], type=named_arg('platforms', 'platform'),
                    help='platform names or YAMLs (default: the three spars of Table 1)')
     s.add_argument('--wind', type=_float(12.0, 25.0, 'm/s (above rated)'), default=16.0,
                    help='wind speed of the operating point, m/s (default %(default)s)')
-    s.add_argument('--plot', default='out/bode_wind_tower_top.png', help='Bode PNG path')
+    s.add_argument('--plot', type=output_arg('.png'), default='out/bode_wind_tower_top.png', help='Bode PNG path')
     s.add_argument('--interpolation', choices=('linear', 'cubic'),
                    help="rotor-table interpolation (default: the turbine file's, linear as the paper)")
     s.add_argument('--json', action='store_true', help='JSON output incl. A, B, C, D (SI)')
@@ -256,14 +269,14 @@ def register(sub) -> None:
                        description='Close the loop with the gain-scheduled PI (eq. 14); pole-zero map '
                        'over k_p, combi-mode pole paths over k_p for several T_i, and the (k_p, T_i) '
                        'stability boundary by root finding.')
-    s.add_argument('--platforms', nargs='+', default=['spar1', 'spar2', 'spar3'])
+    s.add_argument('--platforms', nargs='+', default=['spar1', 'spar2', 'spar3'], type=named_arg('platforms', 'platform'))
     s.add_argument('--wind', type=_float(12.0, 25.0, 'm/s (above rated)'), default=16.0)
     s.add_argument('--ti-min', type=_float(1.0, 1000.0, 's'), default=15.0, help='smallest T_i, s')
     s.add_argument('--ti-max', type=_float(1.0, 1000.0, 's'), default=115.0, help='largest T_i, s')
     s.add_argument('--ti-step', type=_float(0.1, 1000.0, 's'), default=10.0, help='T_i step, s')
     s.add_argument('--kp-min', type=_float(1e-5, 1.0, 's'), default=0.004, help='smallest k_p, s')
     s.add_argument('--kp-max', type=_float(1e-5, 1.0, 's'), default=0.05, help='largest k_p, s')
-    s.add_argument('--kp-count', type=int, default=24, help='number of k_p values')
+    s.add_argument('--kp-count', type=_int(1, 1000), default=24, help='number of k_p values, 1 to 1000')
     s.add_argument('--ti-pz', type=_float(1.0, 1000.0, 's'), default=10.0,
                    help='T_i of the pole-zero map, s (paper Fig. 6: 10 s)')
     s.add_argument('--kp', type=_float(1e-5, 1.0, 's'), default=0.006275604,
@@ -274,7 +287,7 @@ def register(sub) -> None:
                    help="gain-schedule factor: eq. 14 f_gain (paper) or DISCON's effective one")
     s.add_argument('--interpolation', choices=('linear', 'cubic'),
                    help="rotor-table interpolation (default: the turbine file's, linear as the paper)")
-    s.add_argument('--plot-dir', default='out', help='directory of the PNG plots')
+    s.add_argument('--plot-dir', type=output_dir_arg(), default='out', help='directory of the PNG plots')
     s.add_argument('--json', action='store_true')
     add_variant_args(s)
     s.set_defaults(func=cmd_stability)
@@ -288,12 +301,12 @@ def register(sub) -> None:
     s.add_argument('--omega', type=_float(0.001, 10.0, 'rad/s'), default=0.6,
                    help='drivetrain closed-loop natural frequency, rad/s (default %(default)s)')
     s.add_argument('--zeta', type=_float(0.01, 10.0, '-'), default=0.7, help='damping ratio')
-    s.add_argument('--dpdtheta', type=float, default=None,
+    s.add_argument('--dpdtheta', type=_float(-1e10, -1.0, 'W/rad (negative)'), default=None,
                    help='dP/dtheta at zero pitch in W/rad, negative, written --dpdtheta=-25.52e6; '
                    'default: from the linearized model at --wind')
     s.add_argument('--rotor-speed', type=_float(0.1, 5.0, 'rad/s'), default=1.26711,
                    help='rotor speed for --dpdtheta, rad/s (default 12.1 rpm)')
-    s.add_argument('--platform', default='spar1')
+    s.add_argument('--platform', type=named_arg('platforms', 'platform'), default='spar1')
     s.add_argument('--wind', type=_float(12.0, 25.0, 'm/s (above rated)'), default=16.0)
     s.add_argument('--interpolation', choices=('linear', 'cubic'))
     s.add_argument('--json', action='store_true')

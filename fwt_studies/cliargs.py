@@ -5,6 +5,15 @@ import argparse
 import math
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """argparse with one-line errors: ``fwt CMD: error: argument --x: ... (fwt CMD --help)``."""
+
+    def error(self, message):
+        import sys
+        sys.stderr.write(f'{self.prog}: error: {message} (see {self.prog} --help)\n')
+        sys.exit(2)
+
+
 def float_arg(lo: float, hi: float, unit: str = ''):
     """argparse type: a finite number in [lo, hi]; the error names the range and unit."""
     tail = f' {unit}' if unit else ''
@@ -17,6 +26,7 @@ def float_arg(lo: float, hi: float, unit: str = ''):
         if not (lo <= v <= hi) or not math.isfinite(v):
             raise argparse.ArgumentTypeError(f'{v:g} is out of range; expected [{lo:g}, {hi:g}]{tail}')
         return v
+    parse.lo, parse.hi = lo, hi          # for the bad-input tests, which generate values outside
     return parse
 
 
@@ -30,6 +40,7 @@ def int_arg(lo: int, hi: int):
         if not lo <= v <= hi:
             raise argparse.ArgumentTypeError(f'{v} is out of range; expected [{lo}, {hi}]')
         return v
+    parse.lo, parse.hi, parse.integer = lo, hi, True
     return parse
 
 
@@ -39,3 +50,69 @@ def add_variant_args(s) -> None:
     s.add_argument('--added-mass', choices=('platform', 'strip_theory', *added_mass_sets()), default=None,
                    help="added-mass variant for every platform: as each platform file says (default), "
                    "strip theory, or a published set of config/added_mass/ (table1: the paper's Table 1)")
+
+
+def _strip(exc, what='@') -> str:
+    msg = str(exc)
+    return msg[len(what) + 2:] if msg.startswith(what + ': ') else msg
+
+
+def text_arg(what: str = 'a value'):
+    """argparse type: a non-empty string."""
+    def parse(text: str) -> str:
+        if not text.strip():
+            raise argparse.ArgumentTypeError(f'an empty string; expected {what}')
+        return text
+    return parse
+
+
+def named_arg(subdir: str, kind: str):
+    """argparse type: a shipped name of config/<subdir>/ or a path to an existing YAML file."""
+    import os
+
+    from fwt_sim.schema import ConfigError, resolve_named
+
+    def parse(text: str) -> str:
+        if not text.strip():
+            raise argparse.ArgumentTypeError(f'an empty string; expected a shipped {kind} name or a YAML path')
+        try:
+            path = resolve_named(text, subdir, kind)
+        except ConfigError as exc:
+            raise argparse.ArgumentTypeError(str(exc)) from None
+        if not os.path.isfile(path):
+            raise argparse.ArgumentTypeError(f'{text}: no such file; expected a shipped {kind} name or a YAML path')
+        return text
+    return parse
+
+
+def output_arg(*suffixes: str):
+    """argparse type: an output file path that passes fwt_sim.files.check_output (rule 1, README)."""
+    from fwt_sim.files import check_output
+    from fwt_sim.schema import ConfigError
+
+    def parse(text: str) -> str:
+        try:
+            check_output(text, '@', suffixes=suffixes or None)
+        except ConfigError as exc:
+            raise argparse.ArgumentTypeError(_strip(exc)) from None
+        return text
+    return parse
+
+
+def output_dir_arg():
+    """argparse type: a directory for output files: not empty, not a file, creatable."""
+    from fwt_sim.files import check_output
+    from fwt_sim.schema import ConfigError
+    import os
+
+    def parse(text: str) -> str:
+        if not text.strip():
+            raise argparse.ArgumentTypeError('an empty string; expected a directory path')
+        if os.path.exists(text) and not os.path.isdir(text):
+            raise argparse.ArgumentTypeError(f'{text} exists and is not a directory')
+        try:
+            check_output(os.path.join(text, 'probe.png'), '@')
+        except ConfigError as exc:
+            raise argparse.ArgumentTypeError(_strip(exc).replace(os.sep + 'probe.png', '')) from None
+        return text
+    return parse

@@ -28,7 +28,7 @@ def _fwt(*args, cwd):
 
 @pytest.mark.parametrize('output,needle', [
     ('out/result.png', 'expected a file ending in .csv or .npz'),
-    ('', 'is not a non-empty string'),
+    ('', 'is an empty path'),
     ('README.txt/x.csv', 'which is a regular file, not a directory'),
     ('bag/x.csv', 'inside the bag directory'),
     ('adir', 'expected a file ending'),

@@ -1,0 +1,109 @@
+"""Systematic bad command-line input (issue 11), generated from the live argparse tree.
+
+1. Every numeric option (the range-checked types of fwt_studies/cliargs.py carry their bounds) gets
+   values below and above its range, NaN, infinity, a word, an empty string, and a fraction for
+   integers; every option with choices gets an unknown choice.  Each must exit with status 2 and ONE
+   line on stderr naming the option, before any work (run in-process: argparse fails while parsing).
+2. Every path-like option of the commands gets an empty string, a missing file and a directory where a
+   file is expected, in a subprocess: a non-zero status, a last stderr line naming the option or the
+   path, no traceback, and no file created or changed in the working directory except where named.
+"""
+from __future__ import annotations
+
+import argparse
+import contextlib
+import io
+import os
+import subprocess
+import sys
+
+import pytest
+
+from fwt_studies.cli import build_parser, main
+
+FWT = [sys.executable, '-m', 'fwt_studies.cli']
+
+
+def _subcommands():
+    p = build_parser()
+    sub = [a for a in p._actions if isinstance(a, argparse._SubParsersAction)][0]
+    return sub.choices
+
+
+def _numeric_cases():
+    for cmd, sp in _subcommands().items():
+        for a in sp._actions:
+            if not a.option_strings:
+                continue
+            opt = max(a.option_strings, key=len)
+            t = a.type
+            if hasattr(t, 'lo'):
+                lo, hi = t.lo, t.hi
+                vals = [repr(lo - max(1, abs(lo))), repr(hi + max(1, abs(hi))), 'nan', 'inf', '-inf', 'abc', '']
+                if getattr(t, 'integer', False):
+                    vals.append('2.5')
+                for v in vals:
+                    yield pytest.param(cmd, opt, v, id=f'{cmd}{opt}={v}')
+            elif a.choices and a.nargs is None:
+                yield pytest.param(cmd, opt, 'no-such-choice', id=f'{cmd}{opt}=bad-choice')
+            elif t is int:
+                for v in ('-1', 'abc', '2.5'):
+                    yield pytest.param(cmd, opt, v, id=f'{cmd}{opt}={v}')
+
+
+@pytest.mark.parametrize('cmd,opt,value', list(_numeric_cases()))
+def test_bad_number_or_choice(cmd, opt, value):
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        try:
+            rc = main([cmd, f'{opt}={value}'] + (['x'] if cmd in ('analyze', 'recover-bag') else [])
+                      + (['x', 'y'] if cmd == 'compare' else []))
+        except SystemExit as exc:
+            rc = exc.code
+    lines = err.getvalue().strip().splitlines()
+    assert rc == 2, (rc, err.getvalue())
+    assert len(lines) == 1 and opt in lines[0] and 'Traceback' not in lines[0], err.getvalue()
+
+
+#: (command line, what the one error line must contain); run in a fresh directory
+PATH_CASES = [
+    (['design-space', '--plot', ''], "--plot"),
+    (['design-space', '--plot', 'adir'], 'adir'),
+    (['design-space', '--config', ''], "--config"),
+    (['design-space', '--config', 'missing.yaml'], 'missing.yaml'),
+    (['oppoint', '--wind', '16', '--platform', ''], '--platform'),
+    (['oppoint', '--wind', '16', '--platform', 'missing.yaml'], 'missing.yaml'),
+    (['oppoint', '--wind', '16', '--turbine', ''], '--turbine'),
+    (['oppoint', '--wind', '16', '--controller', ''], '--controller'),
+    (['oppoint', '--wind', '16', '--controller', 'adir'], 'adir'),
+    (['simulate', ''], 'scenario'),
+    (['simulate', 'missing.yaml'], 'missing.yaml'),
+    (['simulate', 'adir'], 'adir'),
+    (['simulate', '--duration', '1', '--platform', ''], '--platform'),
+    (['linearize', '--platforms', '', '--plot', 'b.png'], '--platforms'),
+    (['linearize', '--plot', ''], '--plot'),
+    (['linearize', '--platforms', 'spar1', '--plot', 'adir'], '--plot'),
+    (['stability', '--platforms', 'spar1', '--plot-dir', ''], '--plot-dir'),
+    (['stability', '--platforms', 'spar1', '--plot-dir', 'afile'], '--plot-dir'),
+    (['tune', '--platform', ''], '--platform'),
+    (['analyze', ''], 'bag'),
+    (['analyze', 'missing'], 'missing'),
+    (['analyze', 'afile'], 'afile'),
+    (['compare', 'missing', 'afile'], 'missing'),
+    (['recover-bag', ''], 'bag'),
+    (['recover-bag', 'missing'], 'missing'),
+]
+
+
+@pytest.mark.parametrize('argv,needle', PATH_CASES, ids=[' '.join(c[0]) or 'empty' for c in PATH_CASES])
+def test_bad_path(tmp_path, argv, needle):
+    (tmp_path / 'adir').mkdir()
+    (tmp_path / 'afile').write_text('not a bag, not a directory\n')
+    before = sorted(os.listdir(tmp_path))
+    r = subprocess.run([*FWT, *argv], capture_output=True, text=True, cwd=tmp_path, timeout=120)
+    lines = r.stderr.strip().splitlines()
+    assert r.returncode != 0, (r.stdout, r.stderr)
+    assert lines and 'Traceback' not in r.stderr, r.stderr
+    assert len(lines) == 1, r.stderr
+    assert needle in lines[-1], r.stderr
+    assert sorted(os.listdir(tmp_path)) == before, 'a failed command left files behind'
