@@ -324,21 +324,23 @@ def _apply_overrides(data: Any, overrides: Mapping, path: str, source: str) -> d
     return out
 
 
-def load_controller_params(path: str, overrides: Mapping | None = None) -> BaselineParams:
+def load_controller_params(path: str, overrides: Mapping | None = None,
+                           override_source: str | None = None) -> BaselineParams:
     """Load a controller YAML file (config/controller/*.yaml) and validate it.
 
     overrides: top-level keys replacing the file's values, validated with the same ranges, e.g.
     ``{'dt': 0.1}``, ``{'kp': 0.01, 'Ti': 20.0}``, ``{'KP': .., 'KI': ..}`` or ``{'k_nv': 0.0}``.
     A complete gain pair replaces the file's ``gains:`` block. A single gain keeps the other member of
     its own pair, taken from the file: ``{'Ti': 20.0}`` keeps kp, and ``{'KI': ..}`` keeps KP.
-    Errors raise ConfigError naming the file, the key and the accepted range.
+    Errors raise ConfigError naming the file, the key and the accepted range; errors in the overrides
+    name ``override_source`` (e.g. the scenario that overrides the file) instead of the file.
     """
     data = load_yaml(path)
-    source = path
-    if overrides:
-        source = f"{path} (with overrides {', '.join(sorted(overrides))})"
-        data = _apply_overrides(data, overrides, path, source)
-    return BaselineParams.from_dict(data, source)
+    params = BaselineParams.from_dict(data, path)   # the file itself must be valid, whatever overrides it
+    if not overrides:
+        return params
+    source = override_source or f"{path} (with overrides {', '.join(sorted(overrides))})"
+    return BaselineParams.from_dict(_apply_overrides(data, overrides, path, source), source)
 
 
 class BaselineController:

@@ -257,7 +257,7 @@ def _gamma_field(value, source, key, base_dir):
     return check_value(source, key, value, Field('float', 1.0, 7.0))
 
 
-_DEPTH = Field('float', 1.0, 10000.0, 'm', 'water depth', default=320.0)
+_DEPTH = Field('float', 1.0, 10000.0, 'm', 'water depth (default: the site, i.e. the turbine file)', default=None)
 _SPECS = {
     'none': {'type': Field('choice', choices=WAVE_TYPES)},
     'jonswap': {
@@ -280,10 +280,14 @@ _SPECS = {
 }
 
 
-def waves_from_config(section: Any, source: str, key: str = 'waves', base_dir: str = '.') -> WaveInput:
+def waves_from_config(section: Any, source: str, key: str = 'waves', base_dir: str = '.',
+                      site_depth: float | None = None, site: str = '') -> WaveInput:
     """Build a WaveInput from a scenario block ``{type: none | jonswap | regular, ...}``.
 
-    A bad block raises ConfigError naming `source`, the key and the accepted range.
+    site_depth (m): the water depth of the site (the turbine file's ``environment.water_depth``,
+    named by ``site``); a block without ``depth`` uses it, one with another depth is refused: the
+    waves and the hull must see the same sea.  A bad block raises ConfigError naming `source`, the key
+    and the accepted range.
     """
     if section is None:
         section = {'type': 'none'}
@@ -297,6 +301,13 @@ def waves_from_config(section: Any, source: str, key: str = 'waves', base_dir: s
     cfg = validate(section, _SPECS[kind], source, prefix=f'{key}.', base_dir=base_dir)
     if kind == 'none':
         return NoWaves()
+    if cfg['depth'] is None:
+        if site_depth is None:
+            raise ConfigError(f"{source}: key '{key}.depth': missing; expected {_DEPTH.describe()}")
+        cfg['depth'] = float(site_depth)
+    elif site_depth is not None and abs(cfg['depth'] - site_depth) > 1e-9 * site_depth:
+        raise ConfigError(f"{source}: key '{key}.depth': {cfg['depth']:g} m differs from the water depth "
+                          f"{site_depth:g} m of {site or 'the site'}; leave it out or give the same depth")
     if kind == 'regular':
         k = float(wave_number(2.0 * math.pi / cfg['T'], cfg['depth']))
         h_max = 0.142 * (2.0 * math.pi / k) * math.tanh(k * cfg['depth'])

@@ -76,6 +76,12 @@ def refined(table: RotorTable, factor: int) -> RotorTable:
     return RotorTable(tsr, pitch, out[0], out[1], source=f'{table.source} (bicubic x{factor})')
 
 
+#: accepted ranges of rotor-table entries (plausibility, see read_rotor_table)
+CP_RANGE = (-100.0, 16 / 27)
+CT_RANGE = (-20.0, 5.0)
+TSR_RANGE = (0.0, 30.0)
+
+
 def _numbers(line: str, path: str, lineno: int) -> list[float]:
     try:
         return [float(x) for x in line.split()]
@@ -143,6 +149,17 @@ def read_rotor_table(path: str) -> RotorTable:
     if np.any(cp > 16 / 27 + 1e-9):
         raise ConfigError(f'{path}: Power coefficient exceeds the Betz limit 16/27 = 0.593; '
                           'expected values in [-inf, 0.593]')
+    # Plausibility bounds, loose enough for any real rotor (the NREL 5-MW table spans Cp -11.9 .. 0.466 and
+    # Ct -2.8 .. 1.66 over lambda 2-14.5 and pitch -5..30 deg): a 1e30 is a corrupted file, not physics.
+    for name, v, lo, hi, unit in (('Power coefficient', cp, CP_RANGE[0], CP_RANGE[1], ''),
+                                  ('Thrust coefficient', ct, CT_RANGE[0], CT_RANGE[1], ''),
+                                  ('TSR vector', tsr_arr, TSR_RANGE[0], TSR_RANGE[1], ''),
+                                  ('pitch angle vector', np.rad2deg(pitch), -90.0, 90.0, ' deg')):
+        bad = np.argwhere((v < lo) | (v > hi))
+        if bad.size:
+            idx = tuple(int(i) for i in bad[0])
+            raise ConfigError(f'{path}: {name} value {float(v[idx]):g}{unit} at index {list(idx)} is out of range; '
+                              f'expected values in [{lo:g}, {hi:g}]{unit}')
     return RotorTable(tsr_arr, pitch, cp, ct, source=path)
 
 

@@ -168,17 +168,35 @@ def build_waves(scn: Scenario):
     if w is None:
         return None
     from fwt_env.waves import waves_from_config
-    return waves_from_config(w['_raw'], w['_source'], w['_key'], w['_base_dir'])
+    from .turbine import load_turbine
+    turbine = load_turbine(scn.data['turbine'])
+    return waves_from_config(w['_raw'], w['_source'], w['_key'], w['_base_dir'],
+                             site_depth=turbine.env['water_depth'],
+                             site=f"{turbine.source} (environment.water_depth)")
 
 
 def build_controller(scn: Scenario):
-    """The controller object of a scenario (baseline or nacelle feedback)."""
+    """The controller object of a scenario (baseline or nacelle feedback).
+
+    The scenario's ``controller`` block overrides the controller file's sample time and gains; a bad
+    override is reported against the scenario's key (controller.gains.kp, ...), not the file."""
     from fwt_controller.baseline import BaselineController, load_controller_params
     c = scn.data['controller']
     path = resolve_named(c['file'], 'controller', 'controller')
     gains = c['gains']['_raw'] if c['gains'] else None
     overrides = {'dt': c['dt'], **(gains or {})}
-    params = load_controller_params(path, overrides)
+    tag = '<controller overrides>'
+    try:
+        params = load_controller_params(path, overrides, tag)
+    except ConfigError as exc:
+        msg = str(exc)
+        if msg.startswith(tag):
+            msg = msg[len(tag):]
+            for k in ('kp', 'Ti', 'KP', 'KI'):
+                msg = msg.replace(f"key 'gains.{k}'", f"key 'controller.gains.{k}'")
+            msg = msg.replace("key 'gains'", "key 'controller.gains'").replace("key 'dt'", "key 'controller.dt'")
+            raise ConfigError(f'{scn.source}{msg} (over {path})') from None
+        raise
     if c['kind'] == 'nacelle_feedback':
         from fwt_controller.floating_feedback import NacelleFeedbackController
         return NacelleFeedbackController(params, k_nv=c['k_nv'])

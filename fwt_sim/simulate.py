@@ -69,6 +69,9 @@ def make_plant(scn: Scenario, model=None, controller=None, wind=None, sea=None):
     v0 = scn.data['initial_wind'] or float(wind.speed(np.array([0.0]))[0])
     where = f"{scn.source}: key '{'initial_wind' if scn.data['initial_wind'] else 'wind'}'"
     x0, p0, t0 = initial_state(model, controller, v0, scn.data['initial'], where)
+    from .stepsize import check_step
+    check_step(model, x0, v0, p0, t0, scn.dt / scn.data['substeps'],
+               f"{scn.source}: keys 'controller.dt', 'substeps'")
     controller.reset(gen_speed=x0[7] * model.gearbox_ratio, pitch=p0, gen_torque=t0)
     sea = sea if sea is not None else build_waves(scn)
     plant = Plant(model, scn.dt, scn.data['substeps'], x0, p0, t0, sea=sea)

@@ -217,3 +217,38 @@ def test_turbsim_wind_out_of_range(tmp_path):
     with pytest.raises(ConfigError, match=r'w.bts: the rotor-averaged wind spans 150 .. 150 m/s; expected '
                                           r'values in \[0, 70\] m/s'):
         build_wind(load_scenario(str(p)))
+
+
+@pytest.mark.parametrize('block,old,new,needle', [
+    ('Power coefficient', None, '-1e30', r'Power coefficient value -1e\+30 at index \[0, 3\]'),
+    ('Thrust coefficient', None, '1e30', r'Thrust coefficient value 1e\+30 at index \[0, 3\]'),
+])
+def test_rotor_table_out_of_physical_bounds(tmp_path, block, old, new, needle):
+    """A corrupted entry (1e30) in a rotor table is refused with its block and index, not simulated."""
+    src = open(config_path('rotor', 'Cp_Ct_Cq.NREL5MW.txt')).read().splitlines()
+    i = next(n for n, line in enumerate(src) if block.lower() in line.lower())
+    j = next(n for n in range(i + 1, len(src)) if src[n].strip())
+    row = src[j].split()
+    row[3] = new
+    src[j] = '   '.join(row)
+    p = tmp_path / 'table.txt'
+    p.write_text('\n'.join(src) + '\n')
+    with pytest.raises(ConfigError, match=needle):
+        read_rotor_table(str(p))
+
+
+def test_controller_override_errors_name_the_scenario(tmp_path):
+    """A bad gain in a scenario's controller block blames the scenario's key, not the controller file it
+    overrides; a bad controller file (dt: 0) is refused even when the scenario overrides dt."""
+    from fwt_sim.scenario import build_controller
+    p = tmp_path / 's.yaml'
+    p.write_text('platform: spar1\nwind: {type: constant, speed: 16.0}\nduration: 1.0\n'
+                 'controller: {gains: {kp: 50.0, Ti: 7.0}}\n')
+    with pytest.raises(ConfigError, match=r"s.yaml: key 'controller.gains.kp': 50 is out of range"):
+        build_controller(load_scenario(str(p)))
+    ctl = open(config_path('controller', 'nrel5mw_oc3.yaml')).read().replace('dt: 0.05 ', 'dt: 0.0  ')
+    (tmp_path / 'c.yaml').write_text(ctl)
+    p.write_text('platform: spar1\nwind: {type: constant, speed: 16.0}\nduration: 1.0\n'
+                 'controller: {file: c.yaml, dt: 0.05}\n')
+    with pytest.raises(ConfigError, match=r"c.yaml: key 'dt': 0 is out of range"):
+        build_controller(load_scenario(str(p)))

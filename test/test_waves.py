@@ -189,6 +189,13 @@ def test_waves_from_config():
     # H/2 amplitude at t = 0, x = 0; exact
     assert reg.elevation(0.0) == pytest.approx(1.0, abs=1e-15)
     assert np.all(W.NoWaves().kinematics(np.zeros(2), np.zeros(3))[0] == 0)
+    # the site's depth is the default; another depth is refused (one sea for waves and hull)
+    assert W.waves_from_config({'type': 'regular', 'H': 2, 'T': 10}, SRC, site_depth=200.0).depth == 200.0
+    with pytest.raises(ConfigError, match=r"key 'waves.depth': 100 m differs from the water depth 320 m of t.yaml"):
+        W.waves_from_config({'type': 'regular', 'H': 2, 'T': 10, 'depth': 100}, SRC, site_depth=320.0,
+                            site='t.yaml')
+    with pytest.raises(ConfigError, match=r"key 'waves.depth': missing"):
+        W.waves_from_config({'type': 'regular', 'H': 2, 'T': 10}, SRC)
 
 
 @pytest.mark.parametrize('block, key, words', [
@@ -204,6 +211,6 @@ def test_waves_from_config():
 ])
 def test_waves_config_errors(block, key, words):
     with pytest.raises(ConfigError) as e:
-        W.waves_from_config(block, SRC)
+        W.waves_from_config(block, SRC, site_depth=320.0)
     msg = str(e.value)
     assert msg.startswith(f"{SRC}: key '{key}'") and words in msg, msg

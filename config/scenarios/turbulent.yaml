@@ -4,6 +4,6 @@ description: "Spar 1, IEC class A turbulence at 16 m/s, JONSWAP Hs 4.3 m Tp 13.5
 platform: spar1
 controller: {file: nrel5mw_oc3, kind: baseline, dt: 0.05}
 wind: {type: turbulent, mean: 16.0, class: A, seed: 1, duration: 3660.0, dt: 0.05}
-waves: {type: jonswap, Hs: 4.3, Tp: 13.5, seed: 1, depth: 320.0}
+waves: {type: jonswap, Hs: 4.3, Tp: 13.5, seed: 1}   # water depth: the turbine file's (320 m)
 duration: 3600.0
 output: out/{name}.csv
