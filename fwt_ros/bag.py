@@ -4,7 +4,7 @@
   sorted by stamp, duplicates (same stamp on the same topic) dropped;
 * :func:`read_raw`: the raw CDR messages of some topics (the player replays them);
 * :func:`recover_bag`: rebuild a bag left without metadata.yaml by a killed recorder
-  (mcap: salvage every complete record and add a footer; sqlite3: read the committed rows);
+  (mcap: every complete record, also those inside a chunk cut short; sqlite3: the committed rows);
 * CDR decoding is lenient: trailing slack bytes (rclpy's serialize_message can leave some)
   are ignored.
 
@@ -75,7 +75,8 @@ def _open_reader(path):
         r = Reader(p)
         r.open()
     except Exception as exc:  # rosbags raises several types
-        raise BagError(f'{path}: cannot be read as a rosbag2 bag: {exc}') from None
+        raise BagError(f'{path}: cannot be read as a rosbag2 bag ({" ".join(str(exc).split())}); if the '
+                       f'recording was cut short, rebuild it with: fwt recover-bag {path}') from None
     return r
 
 
@@ -89,15 +90,23 @@ def read_raw(path, topics=None):
             for c, t, raw in r.messages(connections=conns):
                 out.append((c.topic, c.msgtype, int(t), bytes(raw)))
         except Exception as exc:
-            raise BagError(f'{path}: damaged bag ({exc}); try: fwt recover-bag {path}') from None
+            raise BagError(f'{path}: damaged bag ({" ".join(str(exc).split())}); try: fwt recover-bag {path}') \
+                from None
         return out
     finally:
         r.close()
 
 
 def _f64_multiarray(raw) -> np.ndarray | None:
-    """Fast decode of std_msgs/Float64MultiArray data (little-endian CDR); None if unusual."""
-    if raw[1] != 1:
+    """Fast decode of std_msgs/Float64MultiArray data (little-endian CDR); None if unusual or damaged."""
+    try:
+        return _f64_multiarray_le(raw)
+    except (struct.error, IndexError, ValueError):
+        return None
+
+
+def _f64_multiarray_le(raw) -> np.ndarray | None:
+    if len(raw) < 4 or raw[1] != 1:
         return None
     b = memoryview(raw)[4:]
     pos = 0
@@ -151,6 +160,10 @@ def read_bag(path) -> BagData:
     bd = BagData(path=str(path))
     by_topic: dict[str, list] = {}
     for topic, typ, t, raw in msgs:
+        want = T.TYPES.get(topic)
+        if want is not None and typ != want:
+            raise BagError(f'{path}: topic {topic} holds {typ} messages; the fwt contract (docs/interfaces.md) '
+                           f'has {want}: not an fwt bag, or from an incompatible version')
         by_topic.setdefault(topic, []).append((t, typ, raw))
 
     def decoded(topic, dedupe=True):
@@ -175,7 +188,7 @@ def read_bag(path) -> BagData:
     units = {c[0]: c[1] for c in CHANNELS}
     nm = decoded(T.OUTPUT_NAMES, dedupe=False)
     if nm:
-        hdr = nm[-1][1].data.split(',')
+        hdr = str(getattr(nm[-1][1], 'data', '')).split(',')
         names = [h.split('[')[0] for h in hdr]
         units = {h.split('[')[0]: h.split('[')[1].rstrip(']') if '[' in h else '' for h in hdr}
     rows = []
@@ -183,7 +196,11 @@ def read_bag(path) -> BagData:
     for t, typ, raw in by_topic.get(T.OUTPUTS, []):
         a = _f64_multiarray(raw)
         if a is None:
-            a = np.asarray(deserialize(raw, typ).data, dtype=float)
+            try:
+                a = np.asarray(deserialize(raw, typ).data, dtype=float)
+            except Exception as exc:  # noqa: BLE001 - rosbags raises several types for damaged CDR
+                raise BagError(f'{path}: a {typ} message on {T.OUTPUTS} at t = {t / NS:.3f} s does not decode: '
+                               f'{" ".join(str(exc).split())}') from None
         if a.size != len(names):
             raise BagError(f'{path}: {T.OUTPUTS} message at t = {t / NS:.3f} s has {a.size} values; '
                            f'{T.OUTPUT_NAMES} lists {len(names)} channels')
@@ -200,31 +217,54 @@ def read_bag(path) -> BagData:
     bd.outputs = {nme: data[:, i] for i, nme in enumerate(names)}
     bd.units = units
 
+    def fields(topic, rows, get):
+        """get(msg) for every row; a message without the fields of the contract is a BagError."""
+        out = []
+        for t, m in rows:
+            try:
+                out.append(get(m))
+            except (ValueError, IndexError, AttributeError, TypeError) as exc:
+                raise BagError(f'{path}: {topic} message at t = {t / NS:.3f} s does not have the layout of '
+                               f'docs/interfaces.md ({type(exc).__name__}: {exc})') from None
+        return out
+
+    def joint(m, name, attr):
+        names = list(m.name)
+        if name not in names:
+            raise ValueError(f'no joint {name!r} in {names}')
+        return getattr(m, attr)[names.index(name)]
+
     w = decoded(T.WIND)
-    bd.wind = (np.array([t for t, _ in w]) / NS, np.array([m.vector.x for _, m in w]))
+    bd.wind = (np.array([t for t, _ in w]) / NS, np.array(fields(T.WIND, w, lambda m: m.vector.x), dtype=float))
     we = decoded(T.WAVE_ELEVATION)
-    bd.wave_elevation = (np.array([t for t, _ in we]) / NS, np.array([m.point.z for _, m in we]))
+    bd.wave_elevation = (np.array([t for t, _ in we]) / NS,
+                         np.array(fields(T.WAVE_ELEVATION, we, lambda m: m.point.z), dtype=float))
     c = decoded(T.COMMAND)
     bd.command = {'t': np.array([t for t, _ in c]) / NS,
-                  'pitch': np.array([m.position[list(m.name).index('blade_pitch')] for _, m in c]),
-                  'gen_torque': np.array([m.effort[list(m.name).index('generator')] for _, m in c])}
+                  'pitch': np.array(fields(T.COMMAND, c, lambda m: joint(m, 'blade_pitch', 'position')), dtype=float),
+                  'gen_torque': np.array(fields(T.COMMAND, c, lambda m: joint(m, 'generator', 'effort')),
+                                         dtype=float)}
     me = decoded(T.MEASUREMENT)
-    bd.measurement = {'t': np.array([t for t, _ in me]) / NS,
-                      'gen_speed': np.array([m.velocity[0] for _, m in me]),
-                      'pitch': np.array([m.position[1] for _, m in me]),
-                      'nacelle_velocity': np.array([m.velocity[2] for _, m in me]),
-                      'nacelle_displacement': np.array([m.position[2] for _, m in me]),
-                      'gen_torque': np.array([m.effort[0] for _, m in me])}
+    meas = fields(T.MEASUREMENT, me, lambda m: (m.velocity[0], m.position[1], m.velocity[2], m.position[2],
+                                                m.effort[0]))
+    meas = np.array(meas, dtype=float).reshape(-1, 5)
+    bd.measurement = {'t': np.array([t for t, _ in me]) / NS, 'gen_speed': meas[:, 0], 'pitch': meas[:, 1],
+                      'nacelle_velocity': meas[:, 2], 'nacelle_displacement': meas[:, 3],
+                      'gen_torque': meas[:, 4]}
     st = decoded(T.STATE)
-    bd.state = {'t': np.array([t for t, _ in st]) / NS,
-                'q': np.array([np.asarray(m.position) for _, m in st]).reshape(-1, 4),
-                'qd': np.array([np.asarray(m.velocity) for _, m in st]).reshape(-1, 4)}
+    n_dof = len(st[0][1].name) if st else 0
+    sv = fields(T.STATE, st, lambda m: (np.asarray(m.position, dtype=float).reshape(n_dof),
+                                        np.asarray(m.velocity, dtype=float).reshape(n_dof)))
+    bd.state = {'t': np.array([t for t, _ in st]) / NS, 'names': list(st[0][1].name) if st else [],
+                'q': np.array([a for a, _ in sv]).reshape(len(sv), n_dof),
+                'qd': np.array([b for _, b in sv]).reshape(len(sv), n_dof)}
     rl = decoded(T.ROTOR_LOADS)
     tl = decoded(T.TOWER_BASE_LOADS)
+    rot = np.array(fields(T.ROTOR_LOADS, rl, lambda m: (m.wrench.force.x, m.wrench.torque.x)), dtype=float)
     bd.loads = {'t': np.array([t for t, _ in rl]) / NS,
-                'thrust': np.array([m.wrench.force.x for _, m in rl]),
-                'aero_torque': np.array([m.wrench.torque.x for _, m in rl]),
-                'tower_base_moment': np.array([m.wrench.torque.y for _, m in tl])}
+                'thrust': rot.reshape(-1, 2)[:, 0], 'aero_torque': rot.reshape(-1, 2)[:, 1],
+                'tower_base_moment': np.array(fields(T.TOWER_BASE_LOADS, tl, lambda m: m.wrench.torque.y),
+                                              dtype=float)}
     bd.clock = np.array([t for t, _ in decoded(T.CLOCK)]) / NS
     for _, m in decoded(T.SEA_STATE, dedupe=False):
         try:
@@ -233,50 +273,34 @@ def read_bag(path) -> BagData:
             bd.sea_state = {'description': m.data}
     for _, m in decoded(T.STATUS, dedupe=False):
         try:
-            bd.status.append(json.loads(m.data))
+            st_ = json.loads(m.data)
         except ValueError:
-            bd.status.append({'state': 'unknown', 'message': m.data})
+            st_ = None
+        bd.status.append(st_ if isinstance(st_, dict) else {'state': 'unknown', 'message': m.data})
     return bd
 
 
 # --- recovery -------------------------------------------------------------------------------------------
-def salvage_mcap(src, dst) -> int:
-    """Copy every complete record of a footer-less mcap file and close it with DataEnd + Footer.
-
-    Returns the number of bytes kept. The result is readable by rosbags (it scans the chunks).
-    """
-    buf = Path(src).read_bytes()
-    if not buf.startswith(MCAP_MAGIC):
-        raise BagError(f'{src}: not an mcap file (bad magic)')
-    pos = good = len(MCAP_MAGIC)
-    while pos + 9 <= len(buf):
-        op = buf[pos]
-        (ln,) = struct.unpack_from('<Q', buf, pos + 1)
-        end = pos + 9 + ln
-        if end > len(buf) or op in (0x0F, 0x02) or op == 0:
-            break
-        pos = good = end
-    out = bytearray(buf[:good])
-    out += b'\x0f' + struct.pack('<Q', 4) + struct.pack('<I', 0)
-    out += b'\x02' + struct.pack('<Q', 20) + struct.pack('<QQI', 0, 0, 0)
-    out += MCAP_MAGIC
-    Path(dst).write_bytes(bytes(out))
-    return good
-
-
 def _mcap_messages(path):
     """(schemas {id: (name, data)}, channels {id: (topic, schema_id)}, [(log_time, channel_id, data)]) of
-    every complete record of an (uncompressed-chunk) mcap file, footer or not."""
+    every complete record of an (uncompressed-chunk) mcap file, footer or not.
+
+    A chunk cut short by a killed writer is read as far as its records are complete (the records of a
+    chunk follow its 40-byte header back to back), so a bag cut anywhere keeps every message before
+    the cut.  A record that does not parse (damaged bytes) ends the salvage at that point."""
     buf = Path(path).read_bytes()
     if not buf.startswith(MCAP_MAGIC):
         raise BagError(f'{path}: not an mcap file (bad magic)')
     schemas, channels, msgs = {}, {}, []
 
-    def string(b, p):
+    def string(b, p, end):
         (n,) = struct.unpack_from('<I', b, p)
+        if p + 4 + n > end:
+            raise ValueError('string runs past its record')
         return bytes(b[p + 4:p + 4 + n]).decode('utf-8'), p + 4 + n
 
     def records(b, p, end):
+        """(op, body start, body end) of each complete record in b[p:end]."""
         while p + 9 <= end:
             op = b[p]
             (ln,) = struct.unpack_from('<Q', b, p + 1)
@@ -289,35 +313,64 @@ def _mcap_messages(path):
     def handle(b, op, a, z):
         if op == 0x03:
             (sid,) = struct.unpack_from('<H', b, a)
-            name, q = string(b, a + 2)
-            _enc, q = string(b, q)
+            name, q = string(b, a + 2, z)
+            _enc, q = string(b, q, z)
             (n,) = struct.unpack_from('<I', b, q)
             schemas[sid] = (name, bytes(b[q + 4:q + 4 + n]).decode('utf-8'))
         elif op == 0x04:
             cid, sid = struct.unpack_from('<HH', b, a)
-            topic, _q = string(b, a + 4)
+            topic, _q = string(b, a + 4, z)
             channels[cid] = (topic, sid)
         elif op == 0x05:
+            if z < a + 22:
+                raise ValueError('message record shorter than its header')
             (cid,) = struct.unpack_from('<H', b, a)
             (log_time,) = struct.unpack_from('<Q', b, a + 6)
             msgs.append((log_time, cid, bytes(b[a + 22:z])))
 
     mv = memoryview(buf)
-    for op, a, z in records(mv, len(MCAP_MAGIC), len(buf)):
-        if op == 0x06:
-            q = a + 8 + 8 + 8 + 4
-            comp, q = string(mv, q)
-            (n,) = struct.unpack_from('<Q', mv, q)
-            q += 8
-            if comp:
-                raise BagError(f'{path}: compressed chunks ({comp}) cannot be salvaged')
-            for op2, a2, z2 in records(mv, q, min(q + n, z)):
-                handle(mv, op2, a2, z2)
-        elif op in (0x0F, 0x02):
-            break
-        else:
-            handle(mv, op, a, z)
+    pos, end = len(MCAP_MAGIC), len(buf)
+    try:
+        while pos + 9 <= end:
+            op = mv[pos]
+            (ln,) = struct.unpack_from('<Q', mv, pos + 1)
+            a = pos + 9
+            z = a + ln
+            if op in (0x0F, 0x02):                    # DataEnd, Footer: the summary follows
+                break
+            if op == 0x06:                            # Chunk, complete or cut short
+                q = a + 8 + 8 + 8 + 4
+                if q + 4 > end:
+                    break
+                comp, q = string(mv, q, end)
+                if q + 8 > end:
+                    break
+                (n,) = struct.unpack_from('<Q', mv, q)
+                q += 8
+                if comp:
+                    raise BagError(f'{path}: compressed chunks ({comp}) cannot be salvaged')
+                for op2, a2, z2 in records(mv, q, min(q + n, end)):
+                    handle(mv, op2, a2, z2)
+                if z > end:
+                    break
+            elif z > end:
+                break
+            else:
+                handle(mv, op, a, z)
+            pos = z
+    except (struct.error, ValueError, UnicodeDecodeError, IndexError):
+        pass                                          # damaged from here on: keep what came before
     return schemas, channels, msgs
+
+
+def _bag_root(p: Path) -> Path | None:
+    """The bag directory that ``p`` (a directory or a storage file) belongs to, if it is inside one."""
+    for d in [p] + list(p.parents):
+        if d.is_dir() and ((d / 'metadata.yaml').exists() or _storage_files(d)):
+            return d
+        if d != p:
+            break
+    return None
 
 
 def recover_bag(path, out=None) -> tuple[str, int]:
@@ -339,10 +392,22 @@ def recover_bag(path, out=None) -> tuple[str, int]:
     if len(files) > 1:
         raise BagError(f'{path}: several storage files ({", ".join(f.name for f in files)}); give one of them')
     src = files[0]
-    base = p if p.is_dir() else p.parent / p.stem
-    dst = Path(out) if out else base.parent / (base.name + '-recovered')
+    root = _bag_root(p) or (p if p.is_dir() else p.parent / p.stem)
+    if out is not None and not str(out).strip():
+        raise BagError(f'-o/--output: {out!r} is an empty path; expected a new bag directory')
+    dst = Path(out).absolute() if out else root.parent / (root.name + '-recovered')
     if dst.exists():
         raise BagError(f'{dst}: exists already; choose another output with -o')
+    rr = os.path.realpath(root)
+    if os.path.realpath(dst) == rr or os.path.realpath(dst).startswith(rr + os.sep):
+        raise BagError(f'{dst}: lies inside the bag being recovered ({root}); choose an output outside it')
+    for d in [dst.parent] + list(dst.parent.parents):
+        if d.exists():
+            if not d.is_dir():
+                raise BagError(f'{dst}: {d} is a regular file, not a directory')
+            if not os.access(d, os.W_OK | os.X_OK):
+                raise BagError(f'{dst}: cannot write under {d} (permission denied)')
+            break
     dst.parent.mkdir(parents=True, exist_ok=True)
     tmpdir = Path(tempfile.mkdtemp(prefix='.fwt-recover-', dir=str(dst.parent)))
     ts = typestore()
