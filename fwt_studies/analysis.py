@@ -43,6 +43,10 @@ def key_figures(outputs: dict, t_from: float = 0.0) -> dict:
         raise ConfigError(f'--from {t_from:g} s: no samples from that time on (the record ends at {last})')
 
     def g(name):
+        if name not in outputs:
+            from fwt_sim.schema import ConfigError
+            raise ConfigError(f"/fwt/outputs has no '{name}' channel (it lists {', '.join(sorted(outputs))}); "
+                              'not a bag of an fwt plant?')
         return np.asarray(outputs[name])[sel]
     w = g('rotor_speed')
     tt = g('tower_top')
