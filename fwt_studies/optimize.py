@@ -45,6 +45,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from fwt_sim.schema import ConfigError, Field, load_mapping, resolve_named, validate
+from fwt_sim.variant import validate_variant
 
 __all__ = ['OPTIMIZE_SPEC', 'COLUMNS', 'KEY', 'load_config', 'cost', 'run_stats', 'build_grid',
            'make_tasks', 'evaluate', 'evaluate_batch', 'sweep', 'read_rows', 'summarize', 'optimal_gains',
@@ -108,6 +109,7 @@ OPTIMIZE_SPEC = {
         'boundary_points': _schedules,
     },
     'output': Field('str', default='out/optimize.csv'),
+    'variant': validate_variant,
     'gust': {
         'mean': Field('float', 3.0, 25.0, 'm/s', default=16.0),
         'class': Field('choice', choices=('A+', 'A', 'B', 'C'), default='A'),
@@ -165,7 +167,8 @@ def settings_signature(cfg: dict) -> dict:
             'substeps': cfg['substeps'], 'wind_mean': cfg['wind']['mean'],
             'wind_class': cfg['wind']['class'], 'duration': cfg['duration'],
             'transient': cfg['transient'], 'k_phi': cfg['cost']['k_phi'],
-            'k_xt': cfg['cost']['k_xt']}
+            'k_xt': cfg['cost']['k_xt'], 'model': cfg['variant']['model'],
+            'added_mass': cfg['variant']['added_mass']}
 
 
 def _controller_path(cfg: dict) -> str:
@@ -242,15 +245,15 @@ def _round_sig(x: float, digits: int = 4) -> float:
     return float(f'{x:.{digits - 1}e}')
 
 
-def _model(turbine: str, platform: str):
-    key = (turbine, platform)
+def _model(turbine: str, platform: str, added_mass: str = 'platform'):
+    key = (turbine, platform, added_mass)
     m = _MODELS.get(key)
     if m is None:
         from fwt_sim.model import build_model
         from fwt_sim.platform import load_platform
         from fwt_sim.turbine import load_turbine
         t = load_turbine(turbine)
-        m = build_model(t, load_platform(platform, t))
+        m = build_model(t, load_platform(platform, t, added_mass))
         _MODELS[key] = m
     return m
 
@@ -285,7 +288,7 @@ def boundary_curve(cfg: dict, spar: str, Ti_values, schedule: str | None = None)
     from .linear import linearize, stability_boundary
     params = load_controller_params(_controller_path(cfg), {'dt': cfg['dt']})
     ctl = BaselineController(params)
-    lin = linearize(_model(cfg['turbine'], spar), ctl, cfg['wind']['mean'])
+    lin = linearize(_model(cfg['turbine'], spar, cfg['variant']['added_mass']), ctl, cfg['wind']['mean'])
     return stability_boundary(lin, list(Ti_values), params.gain_corner_pitch,
                               schedule=schedule or cfg['grid']['schedule'])
 
@@ -347,7 +350,8 @@ def _scenario(spar: str, kp: float, Ti: float, wind_block: dict, s: dict, durati
            'controller': {'file': s['controller'], 'kind': 'baseline',
                           'gains': {'kp': kp, 'Ti': Ti}, 'dt': s['dt']},
            'wind': wind_block, 'duration': duration, 'substeps': s['substeps'],
-           'initial': 'steady', 'initial_wind': wind_block['mean'], 'output': os.devnull}
+           'initial': 'steady', 'initial_wind': wind_block['mean'], 'output': os.devnull,
+           'variant': {'model': s['model'], 'added_mass': s['added_mass']}}
     return Scenario(validate(raw, SCENARIO_SPEC, '<fwt optimize>', base_dir='.'),
                     '<fwt optimize>', '.')
 
@@ -392,7 +396,8 @@ def _initial(s: dict, spar: str, controller, v0: float):
     hit = _INITIAL.get(key)
     if hit is None:
         from fwt_sim.simulate import initial_state
-        hit = _INITIAL[key] = initial_state(_model(s['turbine'], spar), controller, v0, 'steady')
+        hit = _INITIAL[key] = initial_state(_model(s['turbine'], spar, s['added_mass']), controller, v0,
+                                            'steady')
     return hit
 
 
@@ -400,7 +405,7 @@ _INITIAL: dict = {}
 
 
 def _initial_key(s: dict, spar: str, v0: float) -> tuple:
-    return (s['turbine'], spar, s['controller'], s['dt'], float(v0))
+    return (s['turbine'], spar, s['added_mass'], s['controller'], s['dt'], float(v0))
 
 
 def _simulate(spar: str, kp: float, Ti: float, wind_block: dict, s: dict, duration: float,
@@ -412,7 +417,7 @@ def _simulate(spar: str, kp: float, Ti: float, wind_block: dict, s: dict, durati
     scn = _scenario(spar, kp, Ti, wind_block, s, duration)
     wind = wind if wind is not None else _wind(wind_block)
     controller = build_controller(scn)
-    return run(scn, model=_model(s['turbine'], spar), controller=controller, wind=wind,
+    return run(scn, model=_model(s['turbine'], spar, s['added_mass']), controller=controller, wind=wind,
                initial=_initial(s, spar, controller, initial_wind(scn, wind)))
 
 
@@ -438,7 +443,7 @@ def evaluate_batch(tasks: list[dict], wind=None, model=None, initial=None) -> li
     if tasks:
         s, spar = tasks[0]['settings'], tasks[0]['spar']
         if model is not None:
-            _MODELS.setdefault((s['turbine'], spar), model)
+            _MODELS.setdefault((s['turbine'], spar, s['added_mass']), model)
         if initial is not None:
             _INITIAL.setdefault(_initial_key(s, spar, _wind_block(s, tasks[0]['seed'])['mean']), initial)
     return [evaluate(t, wind) for t in tasks]
@@ -452,7 +457,8 @@ def batch_context(batch: list[dict], wind) -> tuple:
     s = t['settings']
     wb = _wind_block(s, t['seed'])
     scn = _scenario(t['spar'], t['kp'], t['Ti'], wb, s, s['duration'])
-    return _model(s['turbine'], t['spar']), _initial(s, t['spar'], build_controller(scn), initial_wind(scn, wind))
+    return (_model(s['turbine'], t['spar'], s['added_mass']),
+            _initial(s, t['spar'], build_controller(scn), initial_wind(scn, wind)))
 
 
 #: Runs per worker call: a few seconds of work, so that the pool or cluster stays busy and an interrupt loses

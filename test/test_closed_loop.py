@@ -130,7 +130,7 @@ def test_controller_object_and_kernel_are_one_law():
 
 def test_sigint_stops_a_long_fwt_simulate_and_keeps_what_was_computed(tmp_path):
     """Ctrl-C (SIGINT) on a 1e5 s `fwt simulate`: it stops within a block, says so, exits 1 and writes the rows
-    computed, which equal a run of that length."""
+    computed (as the partial result), which equal a run of that length."""
     out = tmp_path / 'long.npz'
     env = dict(os.environ, PYTHONPATH=ROOT)
     p = subprocess.Popen([sys.executable, '-m', 'fwt_studies.cli', 'simulate', 'default', '--duration', '100000',
@@ -153,7 +153,10 @@ def test_sigint_stops_a_long_fwt_simulate_and_keeps_what_was_computed(tmp_path):
             p.wait()
     assert p.returncode == 1, stderr[-2000:]
     assert 'stopped early: interrupted at t = ' in stdout
-    d = read_result(str(out))
+    from fwt_sim.files import partial_path
+    part = partial_path(str(out))                   # a stopped run never writes the complete-result path
+    assert f'partial result: {part}' in stdout and not out.exists()
+    d = read_result(part)
     t_end = float(d['time'][-1])
     assert 1.0 < t_end < 1e5 and 'Traceback' not in stderr
     ref = run(load_scenario('default', {'duration': round(t_end, 6)}))
