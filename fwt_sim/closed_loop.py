@@ -159,8 +159,9 @@ def simulate(plant: Plant, controller, v, n: int, progress=None, block: int = BL
     """Run the n control intervals of ``plant`` (at its step 0) under ``controller`` with wind samples v[0..n].
 
     The plant and the controller objects are left in the state the run ended with, as the step-at-a-time loop
-    leaves them. progress: callable(sim_time) called after every block. Returns (data, stopped): the rows
-    computed and '' or the reason the run stopped early (the PlantError message, or 'interrupted at ...').
+    leaves them. progress: callable(sim_time) called after every block but the last. Returns (data, stopped):
+    the rows computed and '' or the reason the run stopped early (the PlantError message, or 'interrupted at
+    ...').
     """
     if plant.k != 0:
         raise ValueError('the compiled loop starts at step 0 of a plant')
@@ -196,7 +197,7 @@ def simulate(plant: Plant, controller, v, n: int, progress=None, block: int = BL
             plant.x = x.copy()
             plant.k = min(k, n)
             plant.pitch, plant.gen_torque = float(act[0]), float(act[1])
-            if progress is not None:
+            if progress is not None and k <= n:     # the caller reports the end itself
                 progress(plant.time)
     except KeyboardInterrupt:
         return data[:k], f'interrupted at t = {plant.time:.2f} s'

@@ -91,7 +91,7 @@ def test_blocks_do_not_change_the_numbers_and_the_objects_end_in_the_same_state(
         seen = []
         data, stopped = closed_loop.simulate(plant, ctl, v, n, progress=seen.append, block=block)
         assert stopped == '' and np.array_equal(data, ref.data), block
-        assert len(seen) == math.ceil((n + 1) / block)
+        assert len(seen) == math.ceil((n + 1) / block) - 1
         assert np.array_equal(plant.x, plant_s.x) and plant.k == plant_s.k == n
         assert (plant.pitch, plant.gen_torque) == (plant_s.pitch, plant_s.gen_torque)
         assert ctl.state == ctl_s.state
