@@ -157,11 +157,15 @@ def main() -> int:
         print(f'    rotor-speed std {np.std(r["rotor_speed"]) * 30 / np.pi:.3f} rpm')
     if args.memory:
         with tempfile.TemporaryDirectory() as tmp:
-            for ext in ('csv', 'npz'):
-                mib = peak_rss_of_fwt(['simulate', 'turbulent', '--quiet', '--no-plot', '--output',
+            # the first child may compile (after a code change) and LLVM's memory would count; the second not
+            cases = [('1 s', ['--duration', '1'], 'csv'), ('1 s', ['--duration', '1'], 'csv'),
+                     ('1 h', [], 'csv'), ('1 h', [], 'npz'), ('1 h, with the PNG plot', [], 'plot.csv')]
+            for label, extra, ext in cases:
+                plot = [] if ext.startswith('plot') else ['--no-plot']
+                mib = peak_rss_of_fwt(['simulate', 'turbulent', '--quiet', *plot, *extra, '--output',
                                        os.path.join(tmp, f'run.{ext}')])
-                print(f'peak resident memory of `fwt simulate turbulent` (1 h with waves, .{ext} output): '
-                      f'{mib:.0f} MiB')
+                print(f'peak resident memory of `fwt simulate turbulent` ({label} with waves, '
+                      f'.{ext.split(".")[-1]} output): {mib:.0f} MiB')
     print(f'load average at end: {os.getloadavg()}')
     return 0
 

@@ -102,10 +102,10 @@ def main() -> int:
         # single-core cost per run, in this process (models, steady states, wind warm)
         sample = tasks[:max(1, args.serial_sample)]
         opt.evaluate(sample[0], winds[sample[0]['seed']])
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         for t in sample:
             opt.evaluate(t, winds[t['seed']])
-        per_run = (time.perf_counter() - t0) / len(sample)
+        per_run = (time.process_time() - t0) / len(sample)     # CPU time: other work does not count
         best = opt.optimal_gains(rows, cfg['spars'])
         dask_wall = None
         if args.dask:
@@ -131,7 +131,7 @@ def main() -> int:
     print(f'CPU time of the sweep, all processes: {cpu:.1f} s (median; {", ".join(f"{c:.1f}" for c in cpus)}), '
           f'i.e. {cpu / workers:.1f} s of wall time on {workers} otherwise idle cores; on this shared machine '
           f'the sweep got {cpu / wall:.2f} cores on average')
-    print(f'single core: {per_run * 1e3:.1f} ms per {cfg["duration"]:g} s run '
+    print(f'single core: {per_run * 1e3:.1f} ms CPU per {cfg["duration"]:g} s run '
           f'({cfg["duration"] / per_run:.0f}x real time); ideal {workers}-core wall {ideal:.1f} s; '
           f'parallel efficiency {ideal / wall:.2f}')
     print(f'fixed costs in the submitting process: grids (linearization + boundaries) {t_grid:.2f} s, '

@@ -159,9 +159,10 @@ def main() -> int:
     @numba.njit
     def t_rotor(m, x, p, ap_, strips, pitch, trq, z):
         s = 0.0
+        a, b, c, d = borrow(strips[0]), borrow(strips[1]), borrow(strips[2]), borrow(strips[3])
         for i in range(m):
-            th, tq, pw, ts, cp, ct = rotor_loads(11.0 + 1e-9 * i, x[7], pitch, ap_[0], ap_[1],
-                                                 strips[0], strips[1], strips[2], strips[3])
+            th, tq, pw, ts, cp, ct = rotor_loads(11.0 + 1e-4 * (i % 1000), x[7], pitch + 1e-5 * (i % 101),
+                                                 ap_[0], ap_[1], a, b, c, d)
             s += th
         return s
 
@@ -266,7 +267,7 @@ def main() -> int:
         ('  eom.mass_matrix', t_mass),
         ('  eom.forcing', t_forcing),
         ('  eom.kinematics', t_kin),
-        ('  rotor_loads (2 bilinear table lookups)', t_rotor),
+        ('  rotor_loads (c_P and c_T at one (tsr, pitch) lookup; borrowed tables)', t_rotor),
         ('  _solve_into (4x4 Gauss with copies into work arrays)', t_solve),
         (f'  Morison strip loop ({ns} strips)', t_morison),
         ('  np.empty(4) inside njit (one allocation + free)', t_empty),
