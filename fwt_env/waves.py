@@ -9,7 +9,9 @@ with the default peak enhancement (OpenFAST HydroDyn WaveGamma = DEFAULT, IEC 61
 g = 5 for Tp/sqrt(Hs) <= 3.6, exp(5.75 - 1.15 Tp/sqrt(Hs)) below 5, 1 from 5 on.
 Source: /work/shared/reference/model_data.md section 5.3.
 
-Waves travel in +x (the wind direction).  Free surface and kinematics are linear
+Waves travel along the heading chi (``heading``, rad from +x toward +y; default 0: +x, the wind
+direction); x below is the distance along the heading and u the velocity along it.  Free surface
+and kinematics are linear
 superpositions of Airy components a cos(k x - w t + phi) with the finite-depth
 dispersion w^2 = g k tanh(k h).  Kinematics are given for -h <= z <= 0 only and are
 zero above the mean sea level (no stretching, like HydroDyn WaveStMod = 0) and below
@@ -121,6 +123,7 @@ class WaveInput:
 
     description: str = ''
     Hs: float = 0.0          # significant wave height (m), 4 sqrt(m0); for a regular wave H / sqrt(2)
+    heading: float = 0.0     # direction of propagation, rad from +x toward +y
 
     def elevation(self, t, x: float = 0.0) -> np.ndarray:
         raise NotImplementedError
@@ -269,6 +272,8 @@ _SPECS = {
         'depth': _DEPTH,
         'n_components': Field('int', 1, 100000, default=500),
         'omega_max': Field('float', 0.0, 50.0, 'rad/s', lo_open=True, default=None),
+        'heading': Field('float', -2 * math.pi, 2 * math.pi, 'rad', 'direction of propagation from +x',
+                         default=0.0),
     },
     'regular': {
         'type': Field('choice', choices=WAVE_TYPES),
@@ -276,6 +281,8 @@ _SPECS = {
         'T': Field('float', 1.0, 40.0, 's', 'wave period'),
         'phase': Field('float', -10.0, 10.0, 'rad', default=0.0),
         'depth': _DEPTH,
+        'heading': Field('float', -2 * math.pi, 2 * math.pi, 'rad', 'direction of propagation from +x',
+                         default=0.0),
     },
 }
 
@@ -305,11 +312,15 @@ def waves_from_config(section: Any, source: str, key: str = 'waves', base_dir: s
             raise ConfigError(f"{source}: key '{key}.H': {cfg['H']:g} m exceeds the breaking "
                               f"limit {h_max:.3g} m (Miche) for T = {cfg['T']:g} s in "
                               f"{cfg['depth']:g} m of water")
-        return RegularWave(cfg['H'], cfg['T'], cfg['depth'], cfg['phase'])
+        sea = RegularWave(cfg['H'], cfg['T'], cfg['depth'], cfg['phase'])
+        sea.heading = cfg['heading']
+        return sea
     wp = 2.0 * math.pi / cfg['Tp']
     if cfg['omega_max'] is not None and cfg['omega_max'] <= 0.5 * wp:
         raise ConfigError(f"{source}: key '{key}.omega_max': {cfg['omega_max']:g} rad/s is below "
                           f"the band start wp/2 = {0.5 * wp:.3g} rad/s; expected a number in "
                           f"({0.5 * wp:.3g}, 50] rad/s")
-    return IrregularSea(cfg['Hs'], cfg['Tp'], cfg['depth'], cfg['seed'], cfg['n_components'],
-                        cfg['omega_max'], cfg['gamma'])
+    sea = IrregularSea(cfg['Hs'], cfg['Tp'], cfg['depth'], cfg['seed'], cfg['n_components'],
+                       cfg['omega_max'], cfg['gamma'])
+    sea.heading = cfg['heading']
+    return sea

@@ -41,7 +41,6 @@ def main(argv=None) -> int:
 
 
 def _plant(rt) -> None:
-    from fwt_sim.model import CHANNEL_INDEX, CHANNELS
     from fwt_sim.plant import PlantError
     from fwt_sim.scenario import build_controller, build_model_for
     from fwt_sim.simulate import make_plant
@@ -81,7 +80,7 @@ def _plant(rt) -> None:
     sub_wind = rt.subscription(T.WIND)
     sub_cmd = rt.subscription(T.COMMAND)
     sub_ready = rt.subscription(T.RECORDER_READY) if wait_rec else None
-    pub_names.publish(pk.string(','.join(f'{c}[{u}]' for c, u, _ in CHANNELS)))
+    pub_names.publish(pk.string(','.join(f'{c}[{u}]' for c, u, _ in model.channels)))
     pub_status.publish(pk.string(status_text('starting', 0.0, 0)))
 
     controller = build_controller(scn)
@@ -155,16 +154,17 @@ def _plant(rt) -> None:
              mode='real_time' if rtf > 0 else 'lockstep')
         raise
 
-    ix_thrust = CHANNEL_INDEX['thrust']
-    ix_aero = CHANNEL_INDEX['aero_torque']
-    ix_tbm = CHANNEL_INDEX['tower_base_moment']
+    ix_thrust = model.channel_index['thrust']
+    ix_aero = model.channel_index['aero_torque']
+    ix_tbm = model.channel_index['tower_base_moment']
     N = model.gearbox_ratio
+    i_az = model.dof('rotor_azimuth')
 
     def publish_measure(k):
         t_ns = T.stamp_ns(plant.time)
         m = plant.measure()
         x = plant.x
-        pub_meas.publish(pk.measurement(t_ns, x[3] * N, m['pitch'], m['nacelle_position'], m['gen_speed'],
+        pub_meas.publish(pk.measurement(t_ns, x[i_az] * N, m['pitch'], m['nacelle_position'], m['gen_speed'],
                                         m['nacelle_velocity'], plant.gen_torque))
         pub_clock.publish(pk.clock(t_ns))
         pub_state.publish(pk.state(t_ns, x))

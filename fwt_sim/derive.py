@@ -1,210 +1,365 @@
-"""Symbolic derivation of the reduced multibody equations of motion (paper eq. 4-7).
+"""Symbolic derivation of the multibody equations of motion (paper eq. 4-7), for any subset of nine coordinates.
 
-The paper sets up the Newton-Euler equations of the bodies platform, tower and
-rotor-nacelle assembly (RNA) in a symbolic environment and projects them on the
-generalized coordinates (eq. 4-6).  For a scleronomic holonomic system this is
-the same as Lagrange's equations of the second kind, which is what is done here
-with sympy:
+One derivation, two models: the paper's 9-DOF model and its planar 4-DOF model are the same code
+below with different sets of active coordinates; the inactive ones are locked at zero *before*
+differentiation, so the 4-DOF equations are exactly the 9-DOF ones restricted to q_4 (a principal
+sub-block of M and the matching entries of f).  The coordinates (all SI, z up from MSL):
 
-    M(q) q̈ = f(q, q̇) + Q_nc,      M = ∂²T/∂q̇²,
-    f_i = ∂T/∂q_i − Σ_j ∂²T/∂q̇_i∂q_j q̇_j − ∂V/∂q_i        (eq. 7: q̈ = M⁻¹(p − k))
+    0 platform_surge  x   } position of the platform reference point O, the point of the
+    1 platform_sway   y   } platform axis at MSL in the undisplaced position (world frame)
+    2 platform_heave  z   }
+    3 platform_roll   φ   } exact 3-D rotation of the platform, R = Rz(ψ) Ry(θ) Rx(φ)
+    4 platform_pitch  θ   } (Tait-Bryan z-y-x; pitch positive tilting the top downwind, +x)
+    5 platform_yaw    ψ   }
+    6 tower_top_fore_aft   x_t } tower-top displacement normal to the platform axis, in platform
+    7 tower_top_side_side  y_t } axes.  The tower is a rigid body hinged at its base: its axis is
+                                 e_t = (x_t/L, y_t/L, c), c = √(1 − (x_t² + y_t²)/L²), so x_t, y_t are
+                                 exactly the lateral tip displacements (the planar model's
+                                 α = asin(x_t/L) generalized); the tower frame is the minimal rotation
+                                 R_t that turns e_z into e_t (no twist), R_t = I + K + K²/(1 + c),
+                                 K = [e_z × e_t]×.  The rotor-nacelle assembly (RNA) is fixed to it.
+    8 rotor_azimuth φ_r   rotor spin about the shaft axis e_s = (cos τ, 0, −sin τ) in the tower-top
+                          frame (shaft tilt τ, positive spin clockwise seen from upwind)
 
-with q = [x_p, β_p, x_t, φ] (eq. 5):
+Bodies and kinetic energy.  Platform (mass, CM on the axis, roll = pitch inertia, yaw inertia),
+tower (mass, CM on its axis, bending and polar inertia), RNA (mass, CM offset, full inertia tensor
+with the rotor included as a rigid body), the spinning drivetrain
 
-* x_p: surge of the platform reference point, the point of the spar axis at
-  mean sea level (MSL) in the undisplaced position; no heave: it stays at z = 0.
-* β_p: platform pitch, positive tilting the top downwind (+x), rotation about +y.
-* x_t: tower-top displacement in platform coordinates.  The tower is a rigid
-  body hinged at the tower base; its angle α relative to the platform is
-  α = asin(x_t / L_t), so x_t is exactly the tower-top displacement normal to
-  the platform axis.  The RNA is rigidly attached to the tower top.
-* φ: rotor azimuth.  In the planar model the spin axis lies in the x-z plane and
-  the rotor's spin kinetic energy is ½ J φ̇² (no gyroscopic coupling in 2-D).
+    T_spin = ½ J φ̇_r² + J_x φ̇_r (ω_top · e_s),   J = J_R + N² J_G,  J_x = J_R + N J_G,
 
-Nothing is linearized: the sines and cosines of β_p and α stay exact.
+whose second term is the gyroscopic coupling of the rotor (and generator) spin with the rotation of
+the tower top (the rotor's own ½ I_p (ω_top·e_s)² is in the RNA tensor), and the hull added mass
+as a Kirchhoff kinetic energy in body axes about O, for an axisymmetric hull
+T_add = ½ [A11 (v₁² + v₂²) + A33 v₃² + 2 A15 (v₁ω₂ − v₂ω₁) + A55 (ω₁² + ω₂²) + A66 ω₃²]
+(v, ω: body-axis velocity of O and angular velocity of the platform).
 
-Conservative forces enter through the potential V: gravity of every body,
-the tower spring, buoyancy (a constant vertical force ρgV at the body-fixed
-centre of buoyancy), the waterplane moment, the surge mooring spring at its
-body-fixed attachment point and the constant vertical mooring pretension at the
-fairlead.  The added mass of the hull is a kinetic-energy term (Kirchhoff form):
-T_add = ½ (A11 u_n² + 2 A15 u_n β̇ + A55 β̇²), u_n = ẋ_p cos β_p the velocity of the
-reference point normal to the hull axis.  Non-conservative forces (aerodynamic
-thrust and torque, Morison drag, tower damping, generator torque) are applied
-numerically through the Jacobians generated here.
+The equations are those of Kane's method (the paper's projected Newton-Euler equations, eq. 4-6):
+M = Σ m J_Tᵀ J_T + J_Rᵀ I J_R, f = −Σ [m J_Tᵀ a_b + J_Rᵀ (I α_b + ω × I ω)] − ∂V/∂q, with J_T, J_R
+the partial velocities and a_b, α_b the velocity-dependent ("local") accelerations; the added mass
+enters through Kirchhoff's fluid force −(Ṗ + ω × P), −(L̇ + ω × L + v × P), and T_spin through
+Lagrange's equations.  Nothing is linearized: the sines and cosines stay exact.
 
-Run ``python -m fwt_sim.derive`` to regenerate ``fwt_sim/_eom4.py``; the test
-suite checks that the generated file is up to date.
+Potential V: gravity of every body; the tower springs ½ k_t x_t² + ½ k_ts y_t²; hydrostatics, exact
+for a hull whose waterline lies in a straight cylindrical part (any heave and tilt until the
+waterline leaves it): with the body-fixed buoyancy F_b = ρgV₀ at the centre of buoyancy z_b of the
+volume below the body plane z' = 0, and the signed slice between that plane and the water plane,
+
+    V_h = −F_b (ζ + z_b a₃z) + [C33 ζ² + C_wp (1 − a₃z²)] / (2 a₃z),   C33 = ρgA_wp, C_wp = ρgI_wp,
+
+(ζ: heave of O, a₃z = cos φ cos θ the vertical component of the platform axis), whose second
+derivatives at rest are C33, C44 = C55 = ρg(V z_b + I_wp) − weight terms (eq. 1); the mooring: a
+constant vertical pretension F_v at a point P on the axis (z_P) and a linear 6 × 6 stiffness about
+P, ½ δᵀ K δ, δ = [r_P − r_P0; φ, θ, ψ].  Non-conservative loads (aerodynamic thrust and torque,
+Morison drag and inertia, the keel Froude-Krylov force, linear hydrodynamic damping, tower
+dampers, generator torque) are applied numerically in fwt_sim/model.py through the kinematic
+quantities generated here (KIN_LAYOUT).
+
+Run ``python -m fwt_sim.derive`` to regenerate ``fwt_sim/_eom4.py`` and ``fwt_sim/_eom9.py``
+(about a minute); the test suite checks that the generated files are up to date.
 """
 from __future__ import annotations
 
 import os
 import sys
+import time
 
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
-#: Parameter vector of the generated code, in order.  Lengths in m (z up from
-#: MSL along the platform axis, or in the tower-top frame), masses in kg,
-#: inertias in kg·m² about the body's own CM, forces in N.
+#: The nine generalized coordinates, in the state order of the 9-DOF model.
+COORDINATES = ('platform_surge', 'platform_sway', 'platform_heave', 'platform_roll', 'platform_pitch',
+               'platform_yaw', 'tower_top_fore_aft', 'tower_top_side_side', 'rotor_azimuth')
+
+#: The models: their active coordinates, in state order (the others are locked at zero).
+MODELS = {
+    '4dof': ('platform_surge', 'platform_pitch', 'tower_top_fore_aft', 'rotor_azimuth'),
+    '9dof': COORDINATES,
+}
+
+#: Mooring stiffness entries (upper triangle of the symmetric 6 × 6 K about P), in PARAM_NAMES order.
+K_NAMES = tuple(f'K{i + 1}{j + 1}' for i in range(6) for j in range(i, 6))
+
+#: Parameter vector of the generated code, in order (the same for every model).  Lengths in m
+#: (platform axis z up from MSL, or tower-top frame), masses in kg, inertias in kg m² about the
+#: body's own CM in its own axes, forces in N, stiffnesses in N/m, N m/rad, N/rad.
 PARAM_NAMES = (
-    'g',            # gravity, m/s²
-    'm_p', 'zc_p', 'I_p',          # platform mass, CM on the axis, pitch inertia
-    'A11', 'A15', 'A55',           # hull added mass about the MSL reference, body axes
-    'F_b', 'z_b', 'C_wp',          # buoyancy ρgV, centre of buoyancy, waterplane ρgI_wp
-    'c_m', 'z_m', 'F_v', 'z_v',    # mooring surge stiffness & attachment, vertical pretension & fairlead
-    'z_tb', 'L_t', 'd_t', 'm_t', 'I_t',   # tower base, length, CM from base, mass, inertia
-    'k_t',                         # tower equivalent stiffness on x_t, N/m
-    'm_n', 'x_n', 'z_n', 'I_n',    # RNA mass, CM offset in the tower-top frame, pitch inertia
-    'x_h', 'z_h',                  # hub (rotor apex) offset in the tower-top frame
-    'J_r',                         # drivetrain inertia on the low-speed shaft
+    'g',                                   # gravity, m/s²
+    'm_p', 'zc_p', 'I_p', 'I_pz',          # platform mass, CM, roll/pitch and yaw inertia
+    'A11', 'A15', 'A55', 'A33', 'A66',     # hull added mass about O, body axes
+    'F_b', 'z_b', 'C33', 'C_wp',           # buoyancy ρgV₀, centre of buoyancy, ρgA_wp, ρgI_wp
+    'z_P', 'F_v', *K_NAMES,                # mooring point, vertical pretension, 6 × 6 stiffness about P
+    'z_tb', 'L_t', 'd_t', 'm_t', 'I_t', 'I_tz',   # tower base, length, CM from base, mass, inertias
+    'k_t', 'k_ts',                         # tower springs on x_t and y_t, N/m
+    'm_n', 'x_n', 'z_n', 'I_n', 'I_nx', 'I_nz', 'I_nxz',   # RNA mass, CM, inertia (pitch, roll, yaw, xz)
+    'x_h', 'z_h',                          # hub (rotor apex) in the tower-top frame
+    'J_r', 'J_x', 'cos_tilt', 'sin_tilt',  # drivetrain inertia (LSS), spin-coupling inertia, shaft tilt
 )
 
-N_DOF = 4
-KIN_NAMES = ('G0', 'G1', 'G2', 'G3',   # generalized-force coefficients of a thrust along the rotor axis
-             'v_ax',                   # hub velocity along the rotor axis, m/s
-             'x_top', 'xd_top',        # absolute x of the tower top and its velocity
-             'x_hub', 'z_hub', 'xd_hub',
-             'cos_axis')               # cos of the rotor-axis inclination (β_p + α)
+#: Layout of the kinematics vector k (scalars first, then per-DOF blocks of length n).
+KIN_SCALARS = (
+    'a1x', 'a1y', 'a1z', 'a2x', 'a2y', 'a2z', 'a3x', 'a3y', 'a3z',   # platform axes (columns of R), world
+    'vOx', 'vOy', 'vOz',          # velocity of O, world
+    'wx', 'wy', 'wz',             # platform angular velocity, world
+    'enx', 'eny', 'enz',          # rotor axis (tower-top x axis: thrust direction), world
+    'v_ax',                       # hub velocity along the rotor axis
+    'x_top', 'y_top', 'z_top',    # tower top (hinge axis point at L), world
+    'xd_top', 'yd_top', 'zd_top',
+    'x_hub', 'y_hub', 'z_hub',
+    'xd_hub', 'yd_hub', 'zd_hub',
+)
+#: Per-DOF blocks: G thrust coefficients en·∂r_hub/∂q_i; H rotor-torque coefficients
+#: e_s·∂ω_rotor/∂u_i; JO (3 rows) ∂v_O/∂u; JW (3 rows) ∂ω/∂u (world).
+KIN_BLOCKS = ('G', 'H', 'JOx', 'JOy', 'JOz', 'JWx', 'JWy', 'JWz')
 
 
-def derive():
-    """Return the sympy expressions (M, f, kin, T, V) and the symbols."""
-    q = sp.symbols('q0:4', real=True)
-    u = sp.symbols('u0:4', real=True)
-    P = {n: sp.Symbol(n, real=True) for n in PARAM_NAMES}
-    x, b, xt, phi = q
-    xd, bd, xtd, phid = u
-    t = sp.Symbol('t')
-    # Time-dependent stand-ins so that velocities follow from positions by differentiation.
-    qf = [sp.Function(f'Q{i}')(t) for i in range(4)]
-    sub_q = {qf[i]: q[i] for i in range(4)}
-    sub_u = {sp.Derivative(qf[i], t): u[i] for i in range(4)}
-
-    X, B, XT = qf[0], qf[1], qf[2]
-    a = sp.asin(XT / P['L_t'])                       # tower angle relative to the platform
-    ea = sp.Matrix([sp.sin(B), sp.cos(B)])           # platform axis (x, z)
-    gam = B + a
-    et = sp.Matrix([sp.sin(gam), sp.cos(gam)])        # tower axis
-    en = sp.Matrix([sp.cos(gam), -sp.sin(gam)])       # rotor axis (downwind normal to the tower)
-    O = sp.Matrix([X, 0])
-
-    r_p = O + P['zc_p'] * ea
-    r_tb = O + P['z_tb'] * ea
-    r_t = r_tb + P['d_t'] * et
-    r_top = r_tb + P['L_t'] * et
-    r_n = r_top + P['x_n'] * en + P['z_n'] * et
-    r_hub = r_top + P['x_h'] * en + P['z_h'] * et
-
-    def vel(r):
-        return r.diff(t)
-
-    def to_qu(e):
-        return e.subs(sub_u).subs(sub_q)
-
-    def ke_point(m, r):
-        v = vel(r)
-        return sp.Rational(1, 2) * m * (v.T * v)[0]
-
-    bdot = sp.Derivative(B, t)
-    gdot = sp.diff(gam, t)
-    un = sp.Derivative(X, t) * sp.cos(B)
-    T = (ke_point(P['m_p'], r_p) + sp.Rational(1, 2) * P['I_p'] * bdot**2
-         + sp.Rational(1, 2) * (P['A11'] * un**2 + 2 * P['A15'] * un * bdot + P['A55'] * bdot**2)
-         + ke_point(P['m_t'], r_t) + sp.Rational(1, 2) * P['I_t'] * gdot**2
-         + ke_point(P['m_n'], r_n) + sp.Rational(1, 2) * P['I_n'] * gdot**2
-         + sp.Rational(1, 2) * P['J_r'] * sp.Derivative(qf[3], t)**2)
-    V = (P['g'] * (P['m_p'] * r_p[1] + P['m_t'] * r_t[1] + P['m_n'] * r_n[1])
-         + sp.Rational(1, 2) * P['k_t'] * XT**2
-         - P['F_b'] * P['z_b'] * sp.cos(B)                       # buoyancy at the body-fixed CB
-         + P['C_wp'] * (1 - sp.cos(B))                           # waterplane restoring
-         + sp.Rational(1, 2) * P['c_m'] * (X + P['z_m'] * sp.sin(B))**2   # surge spring
-         + P['F_v'] * P['z_v'] * sp.cos(B))                      # downward pretension at the fairlead
-    T = to_qu(T)
-    V = to_qu(V)
-
-    M = sp.zeros(4, 4)
-    dT_du = [sp.diff(T, ui) for ui in u]
-    for i in range(4):
-        for j in range(4):
-            M[i, j] = sp.diff(dT_du[i], u[j])
-    f = sp.zeros(4, 1)
-    for i in range(4):
-        f[i] = (sp.diff(T, q[i]) - sum(sp.diff(dT_du[i], q[j]) * u[j] for j in range(4))
-                - sp.diff(V, q[i]))
-
-    r_hub_q = r_hub.subs(sub_q)
-    en_q = en.subs(sub_q)
-    G = [(r_hub_q.diff(q[i]).T * en_q)[0] for i in range(4)]
-    v_hub = to_qu(vel(r_hub))
-    v_top = to_qu(vel(r_top))
-    kin = G + [sum(G[i] * u[i] for i in range(4)),
-               r_top.subs(sub_q)[0], v_top[0],
-               r_hub_q[0], r_hub_q[1], v_hub[0],
-               sp.cos(gam.subs(sub_q))]
-    return dict(q=q, u=u, P=P, M=M, f=f, kin=kin, T=T, V=V)
+def kin_index(name: str, n: int, i: int = 0) -> int:
+    """Index in k of a scalar (``name``) or of entry i of a per-DOF block."""
+    if name in KIN_SCALARS:
+        return KIN_SCALARS.index(name)
+    return len(KIN_SCALARS) + KIN_BLOCKS.index(name) * n + i
 
 
-HEADER = '''"""Equations of motion of the 4-DOF model, generated by ``python -m fwt_sim.derive``.
+class TowerCos(sp.Function):
+    """c(a, b) = √(1 − a² − b²), the axial component of the tower axis; one symbol with its own
+    derivative, so the generated code takes one square root per evaluation."""
+
+    nargs = 2
+
+    def fdiff(self, argindex=1):
+        return -self.args[argindex - 1] / self
+
+
+def _cross(a, b):
+    return sp.Matrix([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+def derive(model: str = '9dof'):
+    """Sympy expressions of one model: M (n×n), f (n), kin (KIN layout), V, and the symbols."""
+    active = MODELS[model]
+    n = len(active)
+    q = sp.symbols(f'q0:{n}', real=True)
+    u = sp.symbols(f'u0:{n}', real=True)
+    P = {name: sp.Symbol(name, real=True) for name in PARAM_NAMES}
+    full_q = {c: (q[active.index(c)] if c in active else sp.S.Zero) for c in COORDINATES}
+    full_u = {c: (u[active.index(c)] if c in active else sp.S.Zero) for c in COORDINATES}
+    X, Y, Z, ph, th, ps, xt, yt, _az = (full_q[c] for c in COORDINATES)
+    phd, thd, psd = (full_u[c] for c in COORDINATES[3:6])
+    azd = full_u['rotor_azimuth']
+
+    def jac(vec):
+        """∂vec/∂q (rows: components, columns: coordinates)."""
+        return sp.Matrix([[sp.diff(e, qi) for qi in q] for e in vec])
+
+    def dot(vec):
+        """Time derivative of an expression of q along u: Σ ∂/∂q_i u_i."""
+        return vec.applyfunc(lambda e: sum(sp.diff(e, qi) * ui for qi, ui in zip(q, u)))
+
+    # --- platform ----------------------------------------------------------------------------------
+    cph, sph, cth, sth, cps, sps = sp.cos(ph), sp.sin(ph), sp.cos(th), sp.sin(th), sp.cos(ps), sp.sin(ps)
+    Rz = sp.Matrix([[cps, -sps, 0], [sps, cps, 0], [0, 0, 1]])
+    Ry = sp.Matrix([[cth, 0, sth], [0, 1, 0], [-sth, 0, cth]])
+    Rx = sp.Matrix([[1, 0, 0], [0, cph, -sph], [0, sph, cph]])
+    R = Rz * Ry * Rx
+    a3 = R[:, 2]
+    O = sp.Matrix([X, Y, Z])
+    vO = sp.Matrix([full_u['platform_surge'], full_u['platform_sway'], full_u['platform_heave']])
+    w_p = sp.Matrix([phd - sth * psd, cph * thd + sph * cth * psd, -sph * thd + cph * cth * psd])  # body axes
+    w_world = R * w_p
+
+    # --- tower: minimal rotation e_z -> e_t ----------------------------------------------------------
+    L = P['L_t']
+    a, b = xt / L, yt / L
+    c = TowerCos(a, b)
+    Kt = sp.Matrix([[0, 0, a], [0, 0, b], [-a, -b, 0]])
+    Rt = sp.eye(3) + Kt + Kt * Kt / (1 + c)
+    et = Rt[:, 2]
+    # Angular velocity of the swing rotation relative to the platform, platform axes (closed form of
+    # vee(Ṙ_t R_tᵀ)): with the tilt direction μ and angle β of e_t, ω = β̇ k̂ + μ̇ (e_z − e_t).
+    ad, bd = full_u['tower_top_fore_aft'] / L, full_u['tower_top_side_side'] / L
+    wt = a * bd - b * ad
+    w_rel = sp.Matrix([-bd / c + a * wt / (c * (1 + c)), ad / c + b * wt / (c * (1 + c)), wt / (1 + c)])
+    w_top = Rt.T * (w_p + w_rel)                # tower-frame components
+    RT = R * Rt
+
+    r_tb = O + P['z_tb'] * a3
+    r_pcm = O + P['zc_p'] * a3
+    r_tcm = r_tb + P['d_t'] * (R * et)
+    r_top = r_tb + L * (R * et)
+    r_ncm = r_top + RT * sp.Matrix([P['x_n'], 0, P['z_n']])
+    r_hub = r_top + RT * sp.Matrix([P['x_h'], 0, P['z_h']])
+    en = RT[:, 0]
+    es = sp.Matrix([P['cos_tilt'], 0, -P['sin_tilt']])
+
+    M = sp.zeros(n, n)
+    f = sp.zeros(n, 1)
+    uvec = sp.Matrix(u)
+
+    def add_rigid(m, r, w_b, I_b):
+        nonlocal M, f
+        JT = jac(r)
+        v = JT * uvec
+        acc = dot(v)                               # velocity-dependent part of the CM acceleration
+        JR = sp.Matrix([[sp.diff(e, ui) for ui in u] for e in w_b])
+        alpha = dot(w_b)                           # w_b is linear in u: dot() gives its bias
+        M += m * (JT.T * JT) + JR.T * I_b * JR
+        f -= m * (JT.T * acc) + JR.T * (I_b * alpha + _cross(w_b, I_b * w_b))
+
+    add_rigid(P['m_p'], r_pcm, w_p, sp.diag(P['I_p'], P['I_p'], P['I_pz']))
+    add_rigid(P['m_t'], r_tcm, w_top, sp.diag(P['I_t'], P['I_t'], P['I_tz']))
+    I_n = sp.Matrix([[P['I_nx'], 0, P['I_nxz']], [0, P['I_n'], 0], [P['I_nxz'], 0, P['I_nz']]])
+    add_rigid(P['m_n'], r_ncm, w_top, I_n)
+
+    # Added mass (Kirchhoff): ν = [Rᵀ v_O; ω_p] in body axes.
+    v_b = R.T * vO
+    nu = sp.Matrix([*v_b, *w_p])
+    Jn = sp.Matrix([[sp.diff(e, ui) for ui in u] for e in nu])
+    A = sp.zeros(6, 6)
+    A[0, 0] = A[1, 1] = P['A11']
+    A[2, 2] = P['A33']
+    A[3, 3] = A[4, 4] = P['A55']
+    A[5, 5] = P['A66']
+    A[0, 4] = A[4, 0] = P['A15']
+    A[1, 3] = A[3, 1] = -P['A15']
+    mom = A * nu
+    Pm, Lm = mom[:3, 0], mom[3:, 0]
+    vb, wb = nu[:3, 0], nu[3:, 0]
+    kirch = sp.Matrix([*_cross(wb, Pm), *(_cross(wb, Lm) + _cross(vb, Pm))])
+    M += Jn.T * A * Jn
+    f -= Jn.T * (A * dot(nu) + kirch)
+
+    # Spinning drivetrain: T = ½ J φ̇² + J_x φ̇ (ω_top·e_s), ω_top·e_s = h·u.
+    if 'rotor_azimuth' in active:
+        ia = active.index('rotor_azimuth')
+        we = (w_top.T * es)[0]
+        h = [sp.diff(we, ui) for ui in u]
+        M[ia, ia] += P['J_r']
+        for i in range(n):
+            if i != ia:
+                M[i, ia] += P['J_x'] * h[i]
+                M[ia, i] += P['J_x'] * h[i]
+                f[i] -= P['J_x'] * azd * sum((sp.diff(h[i], q[j]) - sp.diff(h[j], q[i])) * u[j]
+                                             for j in range(n))
+        f[ia] -= P['J_x'] * sum(sp.diff(h[j], q[k]) * u[k] * u[j] for j in range(n) for k in range(n))
+        H = list(h)
+        H[ia] = sp.S.One
+    else:
+        H = [sp.S.Zero] * n
+
+    # --- potential ----------------------------------------------------------------------------------
+    a3z = a3[2]
+    Kmat = sp.zeros(6, 6)
+    for i in range(6):
+        for j in range(i, 6):
+            Kmat[i, j] = Kmat[j, i] = P[f'K{i + 1}{j + 1}']
+    rP = O + P['z_P'] * a3
+    delta = sp.Matrix([rP[0], rP[1], rP[2] - P['z_P'], ph, th, ps])
+    V = (P['g'] * (P['m_p'] * r_pcm[2] + P['m_t'] * r_tcm[2] + P['m_n'] * r_ncm[2])
+         + sp.Rational(1, 2) * (P['k_t'] * xt**2 + P['k_ts'] * yt**2)
+         - P['F_b'] * (Z + P['z_b'] * a3z)
+         + (P['C33'] * Z**2 + P['C_wp'] * (1 - a3z**2)) / (2 * a3z)
+         + sp.Rational(1, 2) * (delta.T * Kmat * delta)[0]
+         + P['F_v'] * rP[2])
+    for i in range(n):
+        f[i] -= sp.diff(V, q[i])
+
+    # --- kinematics for the applied loads and outputs ----------------------------------------------
+    JO = jac(O)
+    JW = sp.Matrix([[sp.diff(e, ui) for ui in u] for e in w_world])
+    v_top = jac(r_top) * uvec
+    JH = jac(r_hub)
+    v_hub = JH * uvec
+    G = list(JH.T * en)
+    kin = ([*R[:, 0], *R[:, 1], *R[:, 2]] + list(vO) + list(w_world) + list(en)
+           + [(v_hub.T * en)[0]] + list(r_top) + list(v_top) + list(r_hub) + list(v_hub)
+           + G + H + list(JO.row(0)) + list(JO.row(1)) + list(JO.row(2))
+           + list(JW.row(0)) + list(JW.row(1)) + list(JW.row(2)))
+    assert len(kin) == len(KIN_SCALARS) + len(KIN_BLOCKS) * n
+    return dict(q=q, u=u, P=P, M=M, f=f, kin=kin, V=V, n=n, active=active)
+
+
+HEADER = '''"""Equations of motion of the {model} model, generated by ``python -m fwt_sim.derive``.
 
 Do not edit: the derivation is in fwt_sim/derive.py (paper eq. 4-7).
+Coordinates (state order): {coords}.
 """
 # flake8: noqa
 import math
 
 import numba
 
+MODEL = {model!r}
+DOF_NAMES = {coords!r}
+N_DOF = {n}
 PARAM_NAMES = {params!r}
-KIN_NAMES = {kin!r}
+KIN_SCALARS = {kin_scalars!r}
+KIN_BLOCKS = {kin_blocks!r}
+N_KIN = {nkin}
 '''
 
 
-def _emit(name, args, outputs, out_name, scalar=False):
-    """Python source of an njit function computing ``outputs`` with common subexpressions."""
+def _emit(name, args, unpack, outputs, targets, doc, tc_line=''):
+    """Python source of an njit function computing ``outputs`` into ``targets`` with common subexpressions."""
+    tc = sp.Symbol('tc', real=True)
+    outputs = [sp.sympify(e).replace(lambda x: isinstance(x, TowerCos), lambda x: tc) for e in outputs]
     repl, reduced = sp.cse(outputs, symbols=sp.numbered_symbols('c'), optimizations='basic')
-    printer = PythonCodePrinter({'fully_qualified_modules': True,
-                                                    'standard': 'python3'})
-    lines = ['', '', '@numba.njit(cache=True, fastmath=False)', f'def {name}({", ".join(args)}):']
-    lines.append('    q0, q1, q2, q3 = q[0], q[1], q[2], q[3]')
-    if 'u' in args:
-        lines.append('    u0, u1, u2, u3 = u[0], u[1], u[2], u[3]')
-    for k, n in enumerate(PARAM_NAMES):
-        lines.append(f'    {n} = p[{k}]')
+    printer = PythonCodePrinter({'fully_qualified_modules': True, 'standard': 'python3'})
+    lines = ['', '', '@numba.njit(cache=True, fastmath=False)', f'def {name}({", ".join(args)}):',
+             f'    """{doc}"""']
+    lines += unpack
+    if any(tc in e.free_symbols for e in [*(x for _, x in repl), *reduced]):
+        lines.append(tc_line)
     for sym, expr in repl:
         lines.append(f'    {sym} = {printer.doprint(expr)}')
-    if scalar:
+    if targets is None:
         lines.append('    return ' + ', '.join(printer.doprint(e) for e in reduced))
     else:
-        for idx, e in zip(out_name, reduced):
-            lines.append(f'    {idx} = {printer.doprint(e)}')
+        for tgt, e in zip(targets, reduced):
+            lines.append(f'    {tgt} = {printer.doprint(e)}')
     return '\n'.join(lines) + '\n'
 
 
-def generate() -> str:
-    """Source text of the generated module."""
-    d = derive()
-    M, f, kin = d['M'], d['f'], d['kin']
-    parts = [HEADER.format(params=PARAM_NAMES, kin=KIN_NAMES)]
-    m_entries = [M[i, j] for i in range(4) for j in range(i, 4)]
-    m_idx = [f'M[{i}, {j}]' for i in range(4) for j in range(i, 4)]
-    src = _emit('mass_matrix', ['q', 'p', 'M'], m_entries, m_idx)
+def generate(model: str = '4dof') -> str:
+    """Source text of the generated module of one model."""
+    d = derive(model)
+    n, M, f, kin, V = d['n'], d['M'], d['f'], d['kin'], d['V']
+    unpack_q = [f'    {", ".join(f"q{i}" for i in range(n))} = {", ".join(f"q[{i}]" for i in range(n))}']
+    unpack_u = [f'    {", ".join(f"u{i}" for i in range(n))} = {", ".join(f"u[{i}]" for i in range(n))}']
+    unpack_p = [f'    {nm} = p[{k}]' for k, nm in enumerate(PARAM_NAMES)]
+    lat = [f'(q{d["active"].index(c)}/L_t)**2' for c in ('tower_top_fore_aft', 'tower_top_side_side')
+           if c in d['active']]
+    tc_line = f'    tc = math.sqrt(1 - {" - ".join(lat)})' if lat else '    tc = 1.0'
+    parts = [HEADER.format(model=model, coords=d['active'], n=n, params=PARAM_NAMES, nkin=len(kin),
+                           kin_scalars=KIN_SCALARS, kin_blocks=KIN_BLOCKS)]
+    m_entries = [M[i, j] for i in range(n) for j in range(i, n)]
+    m_idx = [f'M[{i}, {j}]' for i in range(n) for j in range(i, n)]
+    src = _emit('evaluate', ['q', 'u', 'p', 'M', 'f', 'k'], unpack_q + unpack_u + unpack_p,
+                m_entries + list(f) + kin, m_idx + [f'f[{i}]' for i in range(n)]
+                + [f'k[{i}]' for i in range(len(kin))],
+                'Mass matrix M, forcing f (M q̈ = f + Q) and kinematics k at (q, u); one pass, shared '
+                'subexpressions.', tc_line)
     src = src.rstrip('\n') + '\n' + ''.join(
-        f'    M[{j}, {i}] = M[{i}, {j}]\n' for i in range(4) for j in range(i + 1, 4))
+        f'    M[{j}, {i}] = M[{i}, {j}]\n' for i in range(n) for j in range(i + 1, n))
     parts.append(src)
-    parts.append(_emit('forcing', ['q', 'u', 'p', 'f'], list(f), [f'f[{i}]' for i in range(4)]))
-    parts.append(_emit('kinematics', ['q', 'u', 'p', 'k'], kin, [f'k[{i}]' for i in range(len(kin))]))
-    parts.append(_emit('energy', ['q', 'u', 'p'], [d['T'], d['V']], None, scalar=True))
+    parts.append(_emit('kinematics', ['q', 'u', 'p', 'k'], unpack_q + unpack_u + unpack_p, kin,
+                       [f'k[{i}]' for i in range(len(kin))], 'Kinematics k at (q, u) (no M, f).', tc_line))
+    parts.append(_emit('potential', ['q', 'p'], unpack_q + unpack_p, [V], None,
+                       'Potential energy V (J) of gravity, springs, hydrostatics and mooring.', tc_line))
     return '\n'.join(parts)
 
 
-GENERATED_PATH = os.path.join(os.path.dirname(os.path.abspath(__file__)), '_eom4.py')
+def generated_path(model: str) -> str:
+    return os.path.join(os.path.dirname(os.path.abspath(__file__)), f'_eom{model[0]}.py')
 
 
 def main(argv=None) -> int:
-    src = generate()
-    with open(GENERATED_PATH, 'w', encoding='utf-8') as fh:
-        fh.write(src)
-    print(f'wrote {GENERATED_PATH} ({len(src.splitlines())} lines)')
+    models = list(argv) if argv else list(MODELS)
+    for model in models:
+        t0 = time.perf_counter()
+        src = generate(model)
+        path = generated_path(model)
+        with open(path, 'w', encoding='utf-8') as fh:
+            fh.write(src)
+        print(f'wrote {path} ({len(src.splitlines())} lines, {time.perf_counter() - t0:.1f} s)')
     return 0
 
 

@@ -53,12 +53,14 @@ DESIGN_SPACE_SPEC = {
 
 @dataclass(frozen=True)
 class MassPart:
-    """A rigid mass on the vertical axis: mass kg, CM height z above MSL m, own pitch inertia kg m²."""
+    """A rigid mass on the vertical axis: mass kg, CM height z above MSL m, own pitch (= roll) inertia
+    and yaw (polar) inertia about its CM, kg m²."""
 
     name: str
     mass: float
     z: float
     inertia: float
+    yaw_inertia: float = 0.0
 
 
 def combine(parts) -> tuple[float, float, float]:
@@ -86,10 +88,10 @@ def hull_parts(radius: float, draft: float, top_z: float, model: dict, payload_m
     shell = MassPart('shell', rs * math.pi * (R**2 - r_in**2) * length, (top_z - draft) / 2,
                      0.0)
     shell = MassPart('shell', shell.mass, shell.z,
-                     shell.mass * ((R**2 + r_in**2) / 4 + length**2 / 12))
+                     shell.mass * ((R**2 + r_in**2) / 4 + length**2 / 12), shell.mass * (R**2 + r_in**2) / 2)
     cap_m = rs * math.pi * R**2 * t
-    caps = [MassPart('keel cap', cap_m, -draft + t / 2, cap_m * R**2 / 4),
-            MassPart('top cap', cap_m, top_z - t / 2, cap_m * R**2 / 4)]
+    caps = [MassPart('keel cap', cap_m, -draft + t / 2, cap_m * R**2 / 4, cap_m * R**2 / 2),
+            MassPart('top cap', cap_m, top_z - t / 2, cap_m * R**2 / 4, cap_m * R**2 / 2)]
     displaced = water_density * math.pi * R**2 * draft
     ballast_m = displaced - shell.mass - 2 * cap_m - payload_mass
     if ballast_m <= 0:
@@ -100,7 +102,7 @@ def hull_parts(radius: float, draft: float, top_z: float, model: dict, payload_m
         raise ValueError(f'ballast of {ballast_m:.4g} kg does not fit inside the hull '
                          f'(needs {h:.1f} m of {length - 2 * t:.1f} m)')
     ballast = MassPart('ballast', ballast_m, -draft + t + h / 2,
-                       ballast_m * (r_in**2 / 4 + h**2 / 12))
+                       ballast_m * (r_in**2 / 4 + h**2 / 12), ballast_m * r_in**2 / 2)
     return [shell, *caps, ballast], h
 
 

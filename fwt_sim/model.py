@@ -1,126 +1,305 @@
-"""The reduced nonlinear 4-DOF floating wind turbine (paper eq. 3-7, 11-12).
+"""The reduced nonlinear floating wind turbine: the paper's 4-DOF and 9-DOF models (eq. 3-7, 11-12).
 
-State x = [q, q̇], q = [x_p, β_p, x_t, φ] (see fwt_sim/derive.py for the coordinates).
-Inputs: rotor-effective wind speed v (m/s), collective blade pitch θ (rad) and
-generator torque T_g (N m, high-speed shaft).  Forces:
+State x = [q, q̇]; q are the coordinates of fwt_sim/derive.py (4-DOF: surge, pitch, tower-top
+fore-aft, rotor azimuth; 9-DOF: surge, sway, heave, roll, pitch, yaw, tower-top fore-aft and
+side-side, rotor azimuth).  Inputs: rotor-effective wind speed v (m/s, along +x), collective
+blade pitch θ (rad) and generator torque T_g (N m, high-speed shaft).
 
-* multibody inertia, gravity, buoyancy, waterplane, mooring spring and tower spring:
-  generated from the symbolic derivation (fwt_sim/_eom4.py);
-* aerodynamic thrust along the rotor axis at the hub and torque on the rotor,
-  at the relative wind v_rel = v·cos(β_p + α) − (hub velocity along the rotor axis),
-  λ = R Ω / v_rel (eq. 11-12, nonlinear form; fwt_sim/aero.py);
-* Morison drag, velocity term, strip-integrated over the submerged hull with the
-  velocity of each strip normal to the hull axis (eq. 3):
-  dF = ½ ρ C_D D dz |u_r| u_r, u_r = u_water,n − (ẋ_p cos β_p + z β̇_p);
-  in waves also the Morison inertia term of the water acceleration (Froude-Krylov plus
-  diffraction), dF = ρ (1 + C_a) A dz u̇_water,n; the body's own added mass is in M.
-  Wave kinematics are those of the undisplaced strip (slender-body, linear waves);
-* tower damping c_t ẋ_t; drivetrain: rigid, J φ̈ = M_a − N T_g.
+The equations of motion M(q) q̈ = f(q, q̇) + Q are generated from one symbolic derivation
+(fwt_sim/_eom4.py, fwt_sim/_eom9.py: inertia incl. gyroscopic terms, gravity, tower springs,
+hydrostatics, mooring).  The applied loads Q are written here once, in 3-D, for both models
+(the 4-DOF model is the 3-D force model with the other coordinates locked at zero):
 
-The numeric kernels are compiled with numba; :class:`Model` packs the parameters
-and exposes them to Python (simulation, steady state, linearization, ROS nodes).
+* aerodynamic thrust along the rotor axis e_n (tower-top x axis) at the hub and torque M_a on the
+  rotor about the shaft axis e_s, at the relative wind v_rel = v (e_n·e_x) − (hub velocity along
+  e_n), λ = R Ω / v_rel (eq. 11-12, nonlinear; fwt_sim/aero.py).  The torque acts on the rotor;
+  the generator torque N T_g is an internal pair between rotor and nacelle, so the nacelle feels
+  the reaction of the drivetrain (it excites roll and side-side) unless ``torque_reaction = 0``;
+* Morison drag at the relative velocity normal to the hull axis (cross-flow principle) and the
+  Morison inertia of the water acceleration normal to the axis, strip-integrated (eq. 3):
+  dF = ½ ρ C_D D dz |u_r,n| u_r,n + ρ (1 + C_a) A dz u̇_w,n; the body's own added mass is in M.
+  Water kinematics are horizontal, along the wave heading, at the undisplaced strip;
+* the vertical Froude-Krylov force of the incident wave, Σ p_dyn ΔA over the horizontal faces of
+  the hull (keel, tapers), along the hull axis;
+* linear hydrodynamic damping, a 6 × 6 matrix B in platform axes about a point on the axis;
+* tower dampers c_t ẋ_t, c_ts ẏ_t; drivetrain: rigid.
+
+Kernel entry points (numba; all arrays float64; the compiled closed loop points at these):
+
+``advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, gen_torque, w0, w1) -> x_new``
+    n_sub classical RK4 steps over one control interval dt; wind and the wave vector vary
+    linearly from (v0, w0) to (v1, w1), pitch and torque are held.
+``outputs(t, x, p, ap, strips, v_wind, pitch, gen_torque, w, out)``
+    every output channel (Model.channels) at state x into ``out``.
+``nacelle_motion(x, p, k) -> (x_top, xd_top)``
+    absolute fore-aft tower-top position and velocity, kinematics only (k: work, N_KIN floats).
+
+``p`` is the EOM parameter vector (derive.PARAM_NAMES), ``ap`` = AP_NAMES, ``strips`` the tuple
+STRIPS_FIELDS, ``w`` the wave vector [cos χ, sin χ, u (n_strips), u̇ (n_strips), p_dyn
+(n_pressure)] (χ: wave heading from +x; u, u̇: horizontal water velocity and acceleration along
+the heading at the strips; p_dyn: dynamic pressure at the pressure points, Pa).  The model is
+chosen by the length of x (8: 4-DOF, 18: 9-DOF).  No allocation happens inside the right-hand
+side: advance allocates one work buffer per call.
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numba
 import numpy as np
 
-from . import _eom4 as eom
+from . import _eom4, _eom9
 from .aero import rotor_loads
 from .hydrostatics import combine, turbine_parts
 
-N_DOF = 4
+MODEL_NAMES = ('4dof', '9dof')
+N_DOF = 4            # of the 4-DOF model (module-level constants kept for the planar model)
 N_STATE = 8
-#: Names of the generalized coordinates, in state order (the joint names of /fwt/state).
-DOF_NAMES = ('platform_surge', 'platform_pitch', 'tower_top_fore_aft', 'rotor_azimuth')
+#: Names of the generalized coordinates of the 4-DOF model (Model.dof_names gives each model's).
+DOF_NAMES = _eom4.DOF_NAMES
 
-#: Output channels recorded at every control step: (name, unit, description).
+_NK = len(_eom4.KIN_SCALARS)
+_K = {name: i for i, name in enumerate(_eom4.KIN_SCALARS)}
+
+#: ap vector: rotor radius, air density, gearbox ratio, tower fore-aft damping, generator efficiency,
+#: tower side-side damping, torque-reaction switch (1: the drivetrain reacts on the nacelle),
+#: linear-damping reference height z_B, any-linear-damping flag, any-locked-DOF flag.
+AP_NAMES = ('R', 'rho_air', 'N_gear', 'c_t', 'eta_gen', 'c_ts', 'torque_reaction', 'z_B', 'has_B',
+            'has_locked')
+#: strips tuple: rotor table (tsr grid, pitch grid, cp, ct), Morison strips (z, drag factor
+#: ½ρC_D D dz, inertia factor ρ(1+C_a)A dz), Froude-Krylov pressure points (z, signed area),
+#: linear damping matrix B (6 × 6, platform axes about z_B), free-DOF mask (1 free, 0 locked),
+#: layout (int64: n, fore-aft, side-side and azimuth index, number of channels, then the channel of
+#: each state entry).
+STRIPS_FIELDS = ('tsr', 'pitch', 'cp', 'ct', 'strip_z', 'strip_kd', 'strip_ki', 'pressure_z',
+                 'pressure_area', 'B', 'free', 'layout')
+
+
+def _ch(name, unit, desc):
+    return (name, unit, desc)
+
+
+#: Output channels of the 4-DOF model: (name, unit, description).  The 9-DOF model has these,
+#: in the same order and meaning, followed by CHANNELS_9DOF_EXTRA.
 CHANNELS = (
-    ('time', 's', 'simulation time'),
-    ('wind', 'm/s', 'rotor-effective wind speed'),
-    ('surge', 'm', 'platform surge x_p (MSL reference point)'),
-    ('pitch', 'rad', 'platform pitch beta_p'),
-    ('tower_top', 'm', 'tower-top displacement x_t in platform coordinates'),
-    ('azimuth', 'rad', 'rotor azimuth phi'),
-    ('surge_velocity', 'm/s', 'd x_p / dt'),
-    ('pitch_velocity', 'rad/s', 'd beta_p / dt'),
-    ('tower_top_velocity', 'm/s', 'd x_t / dt'),
-    ('rotor_speed', 'rad/s', 'rotor speed d phi / dt'),
-    ('gen_speed', 'rad/s', 'generator speed (HSS)'),
-    ('blade_pitch', 'rad', 'collective blade pitch (applied)'),
-    ('gen_torque', 'N m', 'generator torque (HSS, applied)'),
-    ('thrust', 'N', 'aerodynamic thrust'),
-    ('aero_torque', 'N m', 'aerodynamic torque (LSS)'),
-    ('aero_power', 'W', 'aerodynamic power'),
-    ('gen_power', 'W', 'electrical power (generator efficiency applied)'),
-    ('tower_base_moment', 'N m', 'tower-base fore-aft bending moment'),
-    ('v_rel', 'm/s', 'relative rotor-effective wind speed'),
-    ('tsr', '-', 'tip-speed ratio'),
-    ('cp', '-', 'power coefficient'),
-    ('ct', '-', 'thrust coefficient'),
-    ('tower_top_abs', 'm', 'absolute tower-top displacement x_t,isys (eq. 13)'),
-    ('nacelle_velocity', 'm/s', 'absolute fore-aft velocity of the tower top'),
+    _ch('time', 's', 'simulation time'),
+    _ch('wind', 'm/s', 'rotor-effective wind speed'),
+    _ch('surge', 'm', 'platform surge x_p (MSL reference point)'),
+    _ch('pitch', 'rad', 'platform pitch beta_p'),
+    _ch('tower_top', 'm', 'tower-top displacement x_t in platform coordinates'),
+    _ch('azimuth', 'rad', 'rotor azimuth phi'),
+    _ch('surge_velocity', 'm/s', 'd x_p / dt'),
+    _ch('pitch_velocity', 'rad/s', 'd beta_p / dt'),
+    _ch('tower_top_velocity', 'm/s', 'd x_t / dt'),
+    _ch('rotor_speed', 'rad/s', 'rotor speed d phi / dt'),
+    _ch('gen_speed', 'rad/s', 'generator speed (HSS)'),
+    _ch('blade_pitch', 'rad', 'collective blade pitch (applied)'),
+    _ch('gen_torque', 'N m', 'generator torque (HSS, applied)'),
+    _ch('thrust', 'N', 'aerodynamic thrust'),
+    _ch('aero_torque', 'N m', 'aerodynamic torque (LSS)'),
+    _ch('aero_power', 'W', 'aerodynamic power'),
+    _ch('gen_power', 'W', 'electrical power (generator efficiency applied)'),
+    _ch('tower_base_moment', 'N m', 'tower-base fore-aft bending moment'),
+    _ch('v_rel', 'm/s', 'relative rotor-effective wind speed'),
+    _ch('tsr', '-', 'tip-speed ratio'),
+    _ch('cp', '-', 'power coefficient'),
+    _ch('ct', '-', 'thrust coefficient'),
+    _ch('tower_top_abs', 'm', 'absolute tower-top displacement x_t,isys (eq. 13)'),
+    _ch('nacelle_velocity', 'm/s', 'absolute fore-aft velocity of the tower top'),
+)
+CHANNELS_9DOF_EXTRA = (
+    _ch('sway', 'm', 'platform sway (MSL reference point)'),
+    _ch('heave', 'm', 'platform heave (MSL reference point)'),
+    _ch('roll', 'rad', 'platform roll'),
+    _ch('yaw', 'rad', 'platform yaw'),
+    _ch('tower_top_ss', 'm', 'tower-top side-side displacement y_t in platform coordinates'),
+    _ch('sway_velocity', 'm/s', 'd sway / dt'),
+    _ch('heave_velocity', 'm/s', 'd heave / dt'),
+    _ch('roll_velocity', 'rad/s', 'd roll / dt'),
+    _ch('yaw_velocity', 'rad/s', 'd yaw / dt'),
+    _ch('tower_top_ss_velocity', 'm/s', 'd y_t / dt'),
+    _ch('tower_base_moment_ss', 'N m', 'tower-base side-side bending moment'),
+    _ch('keel_fk_force', 'N', 'vertical Froude-Krylov force of the incident wave on the hull (keel, tapers)'),
+    _ch('tower_top_abs_y', 'm', 'absolute side-side (y) position of the tower top'),
+    _ch('nacelle_velocity_y', 'm/s', 'absolute side-side (y) velocity of the tower top'),
 )
 CHANNEL_INDEX = {name: i for i, (name, _, _) in enumerate(CHANNELS)}
+CHANNELS_9DOF = CHANNELS + CHANNELS_9DOF_EXTRA
+MODEL_CHANNELS = {'4dof': CHANNELS, '9dof': CHANNELS_9DOF}
+
+#: Output channel of each coordinate (position, velocity), by coordinate name.
+_STATE_CHANNELS = {
+    'platform_surge': ('surge', 'surge_velocity'), 'platform_sway': ('sway', 'sway_velocity'),
+    'platform_heave': ('heave', 'heave_velocity'), 'platform_roll': ('roll', 'roll_velocity'),
+    'platform_pitch': ('pitch', 'pitch_velocity'), 'platform_yaw': ('yaw', 'yaw_velocity'),
+    'tower_top_fore_aft': ('tower_top', 'tower_top_velocity'),
+    'tower_top_side_side': ('tower_top_ss', 'tower_top_ss_velocity'),
+    'rotor_azimuth': ('azimuth', 'rotor_speed'),
+}
+_N_AUX = 8   # thrust, torque, power, v_rel, tsr, cp, ct, Froude-Krylov force
 
 
 @numba.njit(cache=True)
-def _solve_spd(M, b, out):
-    """Solve M out = b for a small symmetric positive-definite M (Gauss, no pivoting)."""
-    n = b.shape[0]
-    A = M.copy()
-    y = b.copy()
-    for k in range(n):
-        piv = A[k, k]
-        for i in range(k + 1, n):
-            if A[i, k] != 0.0:
-                fct = A[i, k] / piv
-                for j in range(k, n):
-                    A[i, j] -= fct * A[k, j]
-                y[i] -= fct * y[k]
-    for i in range(n - 1, -1, -1):
-        s = y[i]
-        for j in range(i + 1, n):
-            s -= A[i, j] * out[j]
-        out[i] = s / A[i, i]
+def _eval(q, u, p, M, f, k):
+    if q.shape[0] == 4:
+        _eom4.evaluate(q, u, p, M, f, k)
+    else:
+        _eom9.evaluate(q, u, p, M, f, k)
 
 
 @numba.njit(cache=True)
-def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, uw, aw, Q, aux):
-    """Generalized forces Q (4) and auxiliary outputs aux at state x.
+def _kin(q, u, p, k):
+    if q.shape[0] == 4:
+        _eom4.kinematics(q, u, p, k)
+    else:
+        _eom9.kinematics(q, u, p, k)
 
-    ap = [R, rho_air, N_gear, c_t, generator efficiency]; strips = (tsr grid, pitch grid,
-    cp, ct, strip z, drag factor ½ρC_D D dz, inertia factor ρ(1+C_a)A dz).
-    uw, aw: horizontal water velocity (m/s) and acceleration (m/s²) at each strip.
-    aux = [thrust, aero_torque, aero_power, v_rel, tsr, cp, ct, x_top, xd_top]
+
+@numba.njit(cache=True)
+def _solve(M, b, free, locked, out):
+    """Solve M out = b in place of M and b (symmetric positive definite, Gauss without pivoting).
+
+    Locked coordinates (free[i] == 0, when ``locked``) get zero acceleration: their rows and
+    columns are replaced by the identity, which leaves the principal sub-block of the free ones.
     """
-    q = x[:4]
-    u = x[4:]
-    f = np.empty(4)
-    eom.forcing(q, u, p, f)
-    k = np.empty(11)
-    eom.kinematics(q, u, p, k)
-    v_rel = v_wind * k[10] - k[4]
-    tsr_grid, pitch_grid, cp_tab, ct_tab, sz, kd, ki = strips
-    thrust, torque, power, tsr, cp, ct = rotor_loads(v_rel, u[3], pitch, ap[0], ap[1],
+    n = b.shape[0]
+    if locked:
+        for i in range(n):
+            if free[i] == 0.0:
+                for j in range(n):
+                    M[i, j] = 0.0
+                    M[j, i] = 0.0
+                M[i, i] = 1.0
+                b[i] = 0.0
+    for kk in range(n):
+        piv = M[kk, kk]
+        for i in range(kk + 1, n):
+            if M[i, kk] != 0.0:
+                fct = M[i, kk] / piv
+                for j in range(kk, n):
+                    M[i, j] -= fct * M[kk, j]
+                b[i] -= fct * b[kk]
+    for i in range(n - 1, -1, -1):
+        s = b[i]
+        for j in range(i + 1, n):
+            s -= M[i, j] * out[j]
+        out[i] = s / M[i, i]
+
+
+@numba.njit(cache=True)
+def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w0, w1, alpha, M, f, k, Q, aux):
+    """M, and the total generalized force Q = f + applied loads at state x (aux: see _N_AUX).
+
+    The wave vector is w0 + alpha (w1 − w0) (linear in time over the control interval).
+    """
+    tsr_grid, pitch_grid, cp_tab, ct_tab, sz, kd, ki, pz, pa, B, free, lay = strips
+    n = lay[0]
+    q = x[:n]
+    u = x[n:]
+    _eval(q, u, p, M, f, k)
+    i_fa, i_ss, i_az = lay[1], lay[2], lay[3]
+    # --- rotor -------------------------------------------------------------------------------
+    v_rel = v_wind * k[15] - k[18]
+    thrust, torque, power, tsr, cp, ct = rotor_loads(v_rel, u[i_az], pitch, ap[0], ap[1],
                                                      tsr_grid, pitch_grid, cp_tab, ct_tab)
-    for i in range(4):
-        Q[i] = f[i] + thrust * k[i]
-    Q[3] += torque - ap[2] * gen_torque
-    Q[2] -= ap[3] * u[2]
-    cb = math.cos(q[1])
-    q0 = 0.0
-    q1 = 0.0
-    for j in range(sz.shape[0]):
-        ur = uw[j] * cb - (u[0] * cb + sz[j] * u[1])
-        dF = kd[j] * abs(ur) * ur + ki[j] * aw[j] * cb
-        q0 += dF
-        q1 += dF * sz[j]
-    Q[0] += q0 * cb
-    Q[1] += q1
+    react = ap[6]
+    g0 = _NK
+    h0 = _NK + n
+    for i in range(n):
+        h = k[h0 + i] if i == i_az else react * k[h0 + i]
+        Q[i] = f[i] + thrust * k[g0 + i] + torque * h
+    Q[i_az] -= ap[2] * gen_torque
+    Q[i_fa] -= ap[3] * u[i_fa]
+    if i_ss >= 0:
+        Q[i_ss] -= ap[5] * u[i_ss]
+    # --- hydrodynamics: a wrench (F, Mo) at O, world axes --------------------------------------
+    a1x, a1y, a1z = k[0], k[1], k[2]
+    a2x, a2y, a2z = k[3], k[4], k[5]
+    a3x, a3y, a3z = k[6], k[7], k[8]
+    vx, vy, vz = k[9], k[10], k[11]
+    wx, wy, wz = k[12], k[13], k[14]
+    # velocity of the axis point at height z: v_O + z (ω × a3)
+    bx = wy * a3z - wz * a3y
+    by = wz * a3x - wx * a3z
+    bz = wx * a3y - wy * a3x
+    ns = sz.shape[0]
+    ch = w0[0] + alpha * (w1[0] - w0[0])
+    sh = w0[1] + alpha * (w1[1] - w0[1])
+    ha = ch * a3x + sh * a3y
+    hnx = ch - ha * a3x
+    hny = sh - ha * a3y
+    hnz = -ha * a3z
+    Fx = 0.0
+    Fy = 0.0
+    Fz = 0.0
+    Sx = 0.0
+    Sy = 0.0
+    Sz = 0.0
+    for j in range(ns):
+        z = sz[j]
+        uw = w0[2 + j] + alpha * (w1[2 + j] - w0[2 + j])
+        aw = w0[2 + ns + j] + alpha * (w1[2 + ns + j] - w0[2 + ns + j])
+        rx = uw * ch - (vx + z * bx)
+        ry = uw * sh - (vy + z * by)
+        rz = -(vz + z * bz)
+        ra = rx * a3x + ry * a3y + rz * a3z
+        rx -= ra * a3x
+        ry -= ra * a3y
+        rz -= ra * a3z
+        d = kd[j] * math.sqrt(rx * rx + ry * ry + rz * rz)
+        c = ki[j] * aw
+        dx = d * rx + c * hnx
+        dy = d * ry + c * hny
+        dz = d * rz + c * hnz
+        Fx += dx
+        Fy += dy
+        Fz += dz
+        Sx += z * dx
+        Sy += z * dy
+        Sz += z * dz
+    # moment about O of the strip forces: a3 × Σ z dF
+    Mx = a3y * Sz - a3z * Sy
+    My = a3z * Sx - a3x * Sz
+    Mz = a3x * Sy - a3y * Sx
+    # vertical Froude-Krylov force along the hull axis (no moment about O)
+    o = 2 + 2 * ns
+    fk = 0.0
+    for j in range(pz.shape[0]):
+        fk += pa[j] * (w0[o + j] + alpha * (w1[o + j] - w0[o + j]))
+    Fx += fk * a3x
+    Fy += fk * a3y
+    Fz += fk * a3z
+    if ap[8] != 0.0:
+        # linear damping about z_B in platform axes
+        zb = ap[7]
+        px = vx + zb * bx
+        py = vy + zb * by
+        pz_ = vz + zb * bz
+        nu0 = a1x * px + a1y * py + a1z * pz_
+        nu1 = a2x * px + a2y * py + a2z * pz_
+        nu2 = a3x * px + a3y * py + a3z * pz_
+        nu3 = a1x * wx + a1y * wy + a1z * wz
+        nu4 = a2x * wx + a2y * wy + a2z * wz
+        nu5 = a3x * wx + a3y * wy + a3z * wz
+        fb = aux[_N_AUX:_N_AUX + 6]
+        for r in range(6):
+            fb[r] = -(B[r, 0] * nu0 + B[r, 1] * nu1 + B[r, 2] * nu2 + B[r, 3] * nu3 + B[r, 4] * nu4
+                      + B[r, 5] * nu5)
+        gx = a1x * fb[0] + a2x * fb[1] + a3x * fb[2]
+        gy = a1y * fb[0] + a2y * fb[1] + a3y * fb[2]
+        gz = a1z * fb[0] + a2z * fb[1] + a3z * fb[2]
+        Fx += gx
+        Fy += gy
+        Fz += gz
+        Mx += a1x * fb[3] + a2x * fb[4] + a3x * fb[5] + zb * (a3y * gz - a3z * gy)
+        My += a1y * fb[3] + a2y * fb[4] + a3y * fb[5] + zb * (a3z * gx - a3x * gz)
+        Mz += a1z * fb[3] + a2z * fb[4] + a3z * fb[5] + zb * (a3x * gy - a3y * gx)
+    jo = _NK + 2 * n
+    jw = _NK + 5 * n
+    for i in range(n):
+        Q[i] += (k[jo + i] * Fx + k[jo + n + i] * Fy + k[jo + 2 * n + i] * Fz
+                 + k[jw + i] * Mx + k[jw + n + i] * My + k[jw + 2 * n + i] * Mz)
     aux[0] = thrust
     aux[1] = torque
     aux[2] = power
@@ -128,48 +307,62 @@ def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, uw, aw, Q, aux):
     aux[4] = tsr
     aux[5] = cp
     aux[6] = ct
-    aux[7] = k[5]
-    aux[8] = k[6]
+    aux[7] = fk
 
 
 @numba.njit(cache=True)
-def derivatives(x, p, ap, strips, v_wind, pitch, gen_torque, uw, aw, dx):
-    """State derivative dx = [q̇, q̈] (eq. 7)."""
-    Q = np.empty(4)
-    aux = np.empty(9)
-    _loads(x, p, ap, strips, v_wind, pitch, gen_torque, uw, aw, Q, aux)
-    M = np.empty((4, 4))
-    eom.mass_matrix(x[:4], p, M)
-    acc = np.empty(4)
-    _solve_spd(M, Q, acc)
-    for i in range(4):
-        dx[i] = x[4 + i]
-        dx[4 + i] = acc[i]
+def _rhs(x, p, ap, strips, v_wind, pitch, gen_torque, w0, w1, alpha, work, dx):
+    """State derivative dx = [q̇, q̈] (eq. 7) into dx; ``work`` holds the scratch arrays."""
+    lay = strips[11]
+    n = lay[0]
+    M = work[:n * n].reshape((n, n))
+    o = n * n
+    f = work[o:o + n]
+    Q = work[o + n:o + 2 * n]
+    acc = work[o + 2 * n:o + 3 * n]
+    aux = work[o + 3 * n:o + 3 * n + _N_AUX + 6]
+    k = work[o + 3 * n + _N_AUX + 6:]
+    _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w0, w1, alpha, M, f, k, Q, aux)
+    _solve(M, Q, strips[10], ap[9] != 0.0, acc)
+    for i in range(n):
+        dx[i] = x[n + i]
+        dx[n + i] = acc[i]
+
+
+def _work_size(n):
+    return n * n + 3 * n + _N_AUX + 6 + _NK + 8 * n
 
 
 @numba.njit(cache=True)
-def advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, gen_torque, uw0, uw1, aw0, aw1):
+def derivatives(x, p, ap, strips, v_wind, pitch, gen_torque, w, dx):
+    """State derivative dx = [q̇, q̈] (eq. 7) with the wave vector w."""
+    n = strips[11][0]
+    work = np.empty(n * n + 3 * n + _N_AUX + 6 + _NK + 8 * n)
+    _rhs(x, p, ap, strips, v_wind, pitch, gen_torque, w, w, 0.0, work, dx)
+
+
+@numba.njit(cache=True)
+def advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, gen_torque, w0, w1):
     """Integrate over one control interval of length dt with n_sub classical RK4 steps.
 
-    The wind (and the wave kinematics at the strips) vary linearly from their values at
-    the start (v0, uw0, aw0) to those at the end (v1, uw1, aw1) of the interval; pitch
-    and generator torque are held (zero-order hold of the controller output).
-    Returns the new state.
+    The wind and the wave vector vary linearly from their values at the start (v0, w0) to those
+    at the end (v1, w1) of the interval; pitch and generator torque are held (zero-order hold of
+    the controller output).  Returns the new state.
     """
-    ns = uw0.shape[0]
-    uwa = np.empty(ns)
-    awa = np.empty(ns)
-    uwm = np.empty(ns)
-    awm = np.empty(ns)
-    uwb = np.empty(ns)
-    awb = np.empty(ns)
+    ns = x.shape[0]
+    n = ns // 2
+    nw = n * n + 3 * n + _N_AUX + 6 + _NK + 8 * n
+    buf = np.empty(nw + 6 * ns)
+    work = buf[:nw]
+    xs = buf[nw:nw + ns]
+    k1 = buf[nw + ns:nw + 2 * ns]
+    k2 = buf[nw + 2 * ns:nw + 3 * ns]
+    k3 = buf[nw + 3 * ns:nw + 4 * ns]
+    k4 = buf[nw + 4 * ns:nw + 5 * ns]
+    tmp = buf[nw + 5 * ns:nw + 6 * ns]
+    for i in range(ns):
+        xs[i] = x[i]
     h = dt / n_sub
-    xs = x.copy()
-    k1 = np.empty(8)
-    k2 = np.empty(8)
-    k3 = np.empty(8)
-    k4 = np.empty(8)
-    tmp = np.empty(8)
     for s in range(n_sub):
         a0 = s / n_sub
         am = (s + 0.5) / n_sub
@@ -177,56 +370,84 @@ def advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, gen_torque, uw0, uw1, aw
         va = v0 + (v1 - v0) * a0
         vm = v0 + (v1 - v0) * am
         vb = v0 + (v1 - v0) * a1
-        for j in range(ns):
-            uwa[j] = uw0[j] + (uw1[j] - uw0[j]) * a0
-            uwm[j] = uw0[j] + (uw1[j] - uw0[j]) * am
-            uwb[j] = uw0[j] + (uw1[j] - uw0[j]) * a1
-            awa[j] = aw0[j] + (aw1[j] - aw0[j]) * a0
-            awm[j] = aw0[j] + (aw1[j] - aw0[j]) * am
-            awb[j] = aw0[j] + (aw1[j] - aw0[j]) * a1
-        derivatives(xs, p, ap, strips, va, pitch, gen_torque, uwa, awa, k1)
-        for i in range(8):
+        _rhs(xs, p, ap, strips, va, pitch, gen_torque, w0, w1, a0, work, k1)
+        for i in range(ns):
             tmp[i] = xs[i] + 0.5 * h * k1[i]
-        derivatives(tmp, p, ap, strips, vm, pitch, gen_torque, uwm, awm, k2)
-        for i in range(8):
+        _rhs(tmp, p, ap, strips, vm, pitch, gen_torque, w0, w1, am, work, k2)
+        for i in range(ns):
             tmp[i] = xs[i] + 0.5 * h * k2[i]
-        derivatives(tmp, p, ap, strips, vm, pitch, gen_torque, uwm, awm, k3)
-        for i in range(8):
+        _rhs(tmp, p, ap, strips, vm, pitch, gen_torque, w0, w1, am, work, k3)
+        for i in range(ns):
             tmp[i] = xs[i] + h * k3[i]
-        derivatives(tmp, p, ap, strips, vb, pitch, gen_torque, uwb, awb, k4)
-        for i in range(8):
+        _rhs(tmp, p, ap, strips, vb, pitch, gen_torque, w0, w1, a1, work, k4)
+        for i in range(ns):
             xs[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-    return xs
+    return buf[nw:nw + ns].copy()
 
 
 @numba.njit(cache=True)
-def outputs(t, x, p, ap, strips, v_wind, pitch, gen_torque, uw, aw, out):
-    """Fill the CHANNELS vector ``out`` at state x."""
-    Q = np.empty(4)
-    aux = np.empty(9)
-    _loads(x, p, ap, strips, v_wind, pitch, gen_torque, uw, aw, Q, aux)
-    L = p[15]
-    kt = p[19]
-    s = x[2] / L
-    cos_a = math.sqrt(1.0 - s * s)
+def outputs(t, x, p, ap, strips, v_wind, pitch, gen_torque, w, out):
+    """Fill the channel vector ``out`` (Model.channels) at state x."""
+    lay = strips[11]
+    n = lay[0]
+    work = np.empty(n * n + 3 * n + _N_AUX + 6 + _NK + 8 * n)
+    M = work[:n * n].reshape((n, n))
+    o = n * n
+    f = work[o:o + n]
+    Q = work[o + n:o + 2 * n]
+    aux = work[o + 3 * n:o + 3 * n + _N_AUX + 6]
+    k = work[o + 3 * n + _N_AUX + 6:]
+    _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w, w, 0.0, M, f, k, Q, aux)
+    i_fa, i_ss, i_az = lay[1], lay[2], lay[3]
+    L = p[_P_L]
+    s = x[i_fa] / L
+    sy = x[i_ss] / L if i_ss >= 0 else 0.0
+    cos_a = math.sqrt(1.0 - s * s - sy * sy)
     out[0] = t
     out[1] = v_wind
-    for i in range(8):
-        out[2 + i] = x[i]
-    out[10] = x[7] * ap[2]
+    for i in range(2 * n):
+        out[lay[5 + i]] = x[i]
+    omega = x[n + i_az]
+    out[10] = omega * ap[2]
     out[11] = pitch
     out[12] = gen_torque
     out[13] = aux[0]
     out[14] = aux[1]
     out[15] = aux[2]
-    out[16] = gen_torque * x[7] * ap[2] * ap[4]
-    out[17] = L * cos_a * (kt * x[2] + ap[3] * x[6])
+    out[16] = gen_torque * omega * ap[2] * ap[4]
+    out[17] = L * cos_a * (p[_P_KT] * x[i_fa] + ap[3] * x[n + i_fa])
     out[18] = aux[3]
     out[19] = aux[4]
     out[20] = aux[5]
     out[21] = aux[6]
-    out[22] = aux[7]
-    out[23] = aux[8]
+    out[22] = k[_K_XTOP]
+    out[23] = k[_K_XDTOP]
+    if lay[4] > 24:
+        out[34] = L * cos_a * (p[_P_KTS] * x[i_ss] + ap[5] * x[n + i_ss])
+        out[35] = aux[7]
+        out[36] = k[_K_YTOP]
+        out[37] = k[_K_YDTOP]
+
+
+@numba.njit(cache=True)
+def nacelle_motion(x, p, k):
+    """(absolute fore-aft tower-top position m, velocity m/s), kinematics only; k: N_KIN work floats."""
+    n = x.shape[0] // 2
+    _kin(x[:n], x[n:], p, k)
+    return k[_K_XTOP], k[_K_XDTOP]
+
+
+_P_L = _eom4.PARAM_NAMES.index('L_t')
+_P_KT = _eom4.PARAM_NAMES.index('k_t')
+_P_KTS = _eom4.PARAM_NAMES.index('k_ts')
+_K_XTOP = _K['x_top']
+_K_XDTOP = _K['xd_top']
+_K_YTOP = _K['y_top']
+_K_YDTOP = _K['yd_top']
+
+
+def _eom_module(model: str):
+    return {'4dof': _eom4, '9dof': _eom9}[model]
 
 
 @dataclass
@@ -238,30 +459,57 @@ class Model:
 
     turbine: object
     platform: object
-    p: np.ndarray            # EOM parameter vector, order eom.PARAM_NAMES
-    ap: np.ndarray           # [R, rho_air, gearbox ratio, tower damping c_t, generator efficiency]
-    strips: tuple            # (tsr grid, pitch grid, cp, ct, strip z, strip drag factor)
+    p: np.ndarray            # EOM parameter vector, order derive.PARAM_NAMES
+    ap: np.ndarray           # AP_NAMES
+    strips: tuple            # STRIPS_FIELDS
     system_mass: float
     system_cm_z: float
     tower_damping: float
     tower_fixed_base_omega: float
+    model: str = '4dof'
+    tower_damping_ss: float = 0.0
+    tower_fixed_base_omega_ss: float = 0.0
+    locked: tuple = ()
+    water_rho_g: float = 1025.0 * 9.80665
+    _cache: dict = field(default_factory=dict, repr=False)
 
     @property
     def variant(self) -> dict:
         """The model variant really used (fwt_sim.variant): degrees of freedom and added-mass model."""
-        return {'model': '4dof', 'added_mass': self.platform.added_mass_model}
+        return {'model': self.model, 'added_mass': self.platform.added_mass_model}
 
     @property
     def dof_names(self) -> tuple:
         """Names of the generalized coordinates q, in state order (x = [q, q̇])."""
-        return DOF_NAMES
+        return _eom_module(self.model).DOF_NAMES
 
     @property
     def n_dof(self) -> int:
         return len(self.dof_names)
 
+    @property
+    def n_state(self) -> int:
+        return 2 * self.n_dof
+
+    def dof(self, name: str) -> int:
+        """State index of the coordinate ``name`` (its velocity is at n_dof + index)."""
+        return self.dof_names.index(name)
+
+    @property
+    def channels(self) -> tuple:
+        """Output channels (name, unit, description) of this model, in order."""
+        return MODEL_CHANNELS[self.model]
+
+    @property
+    def channel_index(self) -> dict:
+        return self._channel_index
+
+    @property
+    def channel_names(self) -> list:
+        return [c[0] for c in self.channels]
+
     def param(self, name: str) -> float:
-        return float(self.p[eom.PARAM_NAMES.index(name)])
+        return float(self.p[_eom4.PARAM_NAMES.index(name)])
 
     @property
     def gearbox_ratio(self) -> float:
@@ -272,41 +520,69 @@ class Model:
         return self.strips[4].shape[0]
 
     @property
+    def strip_z(self) -> np.ndarray:
+        return self.strips[4]
+
+    @property
+    def pressure_z(self) -> np.ndarray:
+        return self.strips[7]
+
+    @property
+    def wave_size(self) -> int:
+        """Length of the wave vector w (see the module docstring)."""
+        return 2 + 2 * self.n_strips + self.strips[7].shape[0]
+
+    @property
     def still_water(self) -> np.ndarray:
-        """Zero water velocity/acceleration at every strip."""
-        return self._zeros
+        """The wave vector of still water (heading along +x)."""
+        return self._still
 
     def __post_init__(self):
-        self._zeros = np.zeros(self.strips[4].shape[0])
-        self._kin = np.empty(len(eom.KIN_NAMES))
+        self._still = np.zeros(2 + 2 * self.strips[4].shape[0] + self.strips[7].shape[0])
+        self._still[0] = 1.0
+        self._kin = np.empty(_eom_module(self.model).N_KIN)
+        self._channel_index = {name: i for i, (name, _, _) in enumerate(self.channels)}
+
+    def wave_vector(self, uw=None, aw=None, pk=None, heading: float = 0.0) -> np.ndarray:
+        """Pack water velocity/acceleration at the strips and dynamic pressure (default zero)."""
+        w = self._still.copy()
+        w[0], w[1] = math.cos(heading), math.sin(heading)
+        ns = self.n_strips
+        if uw is not None:
+            w[2:2 + ns] = uw
+        if aw is not None:
+            w[2 + ns:2 + 2 * ns] = aw
+        if pk is not None:
+            w[2 + 2 * ns:] = pk
+        return w
 
     def derivatives(self, x, wind: float, pitch: float, gen_torque: float,
-                    uw=None, aw=None) -> np.ndarray:
-        """State derivative; uw, aw: water velocity and acceleration at the strips (default still water)."""
-        dx = np.empty(N_STATE)
-        z = self._zeros
+                    uw=None, aw=None, pk=None, heading: float = 0.0) -> np.ndarray:
+        """State derivative; uw, aw: water velocity and acceleration at the strips along the heading,
+        pk: dynamic pressure at the pressure points (default still water)."""
+        dx = np.empty(self.n_state)
+        w = self._still if uw is None and aw is None and pk is None and heading == 0.0 else \
+            self.wave_vector(uw, aw, pk, heading)
         derivatives(np.asarray(x, dtype=float), self.p, self.ap, self.strips, float(wind),
-                    float(pitch), float(gen_torque), z if uw is None else uw,
-                    z if aw is None else aw, dx)
+                    float(pitch), float(gen_torque), w, dx)
         return dx
 
     def advance(self, x, dt: float, n_sub: int, v0: float, v1: float, pitch: float,
                 gen_torque: float, waves=None) -> np.ndarray:
-        """One control interval; waves = (uw0, uw1, aw0, aw1) at the strips, or None (still water)."""
+        """One control interval; waves = (w0, w1) wave vectors at its ends, or None (still water)."""
         if waves is None:
-            z = self._zeros
-            return advance(x, self.p, self.ap, self.strips, dt, n_sub, v0, v1, pitch, gen_torque,
-                           z, z, z, z)
-        return advance(x, self.p, self.ap, self.strips, dt, n_sub, v0, v1, pitch, gen_torque,
-                       *waves)
+            w = self._still
+            return advance(x, self.p, self.ap, self.strips, dt, n_sub, v0, v1, pitch, gen_torque, w, w)
+        return advance(x, self.p, self.ap, self.strips, dt, n_sub, v0, v1, pitch, gen_torque, *waves)
 
     def outputs(self, t: float, x, wind: float, pitch: float, gen_torque: float,
-                out: np.ndarray | None = None, uw=None, aw=None) -> np.ndarray:
+                out: np.ndarray | None = None, w=None, uw=None, aw=None, pk=None) -> np.ndarray:
+        """Every channel at state x; w: the wave vector (or uw, aw, pk to pack one)."""
         if out is None:
-            out = np.empty(len(CHANNELS))
-        z = self._zeros
-        outputs(t, x, self.p, self.ap, self.strips, wind, pitch, gen_torque,
-                z if uw is None else uw, z if aw is None else aw, out)
+            out = np.empty(len(self.channels))
+        if w is None:
+            w = self._still if uw is None and aw is None and pk is None else self.wave_vector(uw, aw, pk)
+        outputs(t, np.asarray(x, dtype=float), self.p, self.ap, self.strips, wind, pitch, gen_torque, w, out)
         return out
 
     def nacelle_motion(self, x) -> tuple[float, float]:
@@ -314,74 +590,165 @@ class Model:
 
         Kinematics only: no loads are evaluated.
         """
-        k = self._kin
+        pos, vel = nacelle_motion(np.asarray(x, dtype=float), self.p, self._kin)
+        return float(pos), float(vel)
+
+    def kinematics(self, x) -> dict:
+        """The kinematic quantities of derive.KIN_SCALARS at state x, by name."""
         x = np.asarray(x, dtype=float)
-        eom.kinematics(x[:4], x[4:], self.p, k)
-        return float(k[5]), float(k[6])
+        n = self.n_dof
+        k = np.empty(_eom_module(self.model).N_KIN)
+        _eom_module(self.model).kinematics(x[:n], x[n:], self.p, k)
+        return {name: float(k[i]) for i, name in enumerate(_eom4.KIN_SCALARS)}
+
+    def rotor_coefficients(self, x) -> tuple[np.ndarray, np.ndarray]:
+        """(G, H): generalized forces per unit thrust (e_n·∂r_hub/∂q_i) and per unit rotor torque
+        (e_s·∂ω_rotor/∂q̇_i) at state x."""
+        x = np.asarray(x, dtype=float)
+        n = self.n_dof
+        mod = _eom_module(self.model)
+        k = np.empty(mod.N_KIN)
+        mod.kinematics(x[:n], x[n:], self.p, k)
+        return k[_NK:_NK + n].copy(), k[_NK + n:_NK + 2 * n].copy()
 
     def energy(self, x) -> tuple[float, float]:
-        """(kinetic, potential) energy in J of the conservative multibody part."""
+        """(kinetic, potential) energy in J of the conservative multibody part (T = ½ q̇ᵀ M q̇)."""
         x = np.asarray(x, dtype=float)
-        return eom.energy(x[:4], x[4:], self.p)
+        n = self.n_dof
+        mod = _eom_module(self.model)
+        M = np.empty((n, n))
+        f = np.empty(n)
+        k = np.empty(mod.N_KIN)
+        mod.evaluate(x[:n], x[n:], self.p, M, f, k)
+        u = x[n:]
+        return 0.5 * float(u @ M @ u), float(mod.potential(x[:n], self.p))
 
     def mass_matrix(self, q) -> np.ndarray:
-        M = np.empty((4, 4))
-        eom.mass_matrix(np.asarray(q, dtype=float), self.p, M)
+        n = self.n_dof
+        mod = _eom_module(self.model)
+        M = np.empty((n, n))
+        mod.evaluate(np.asarray(q, dtype=float), np.zeros(n), self.p, M, np.empty(n), np.empty(mod.N_KIN))
         return M
 
+    def static_forces(self, q) -> np.ndarray:
+        """f(q, 0): the conservative generalized forces (gravity, hydrostatics, mooring, springs) at rest."""
+        n = self.n_dof
+        mod = _eom_module(self.model)
+        f = np.empty(n)
+        mod.evaluate(np.asarray(q, dtype=float), np.zeros(n), self.p, np.empty((n, n)), f, np.empty(mod.N_KIN))
+        return f
 
-def build_model(turbine, platform, overrides: dict | None = None) -> Model:
-    """Pack turbine and platform into the parameter vector of the generated EOM.
 
-    overrides: optional {param name: value} applied last (used by tests, e.g. to
-    switch off damping or the tower spring).  Extra keys: 'drag_coefficient',
-    'tower_damping', 'air_density' (0 switches the aerodynamics off).
+def _fixed_base_tower(mod, p, i_t, n):
+    """(equivalent mass, stiffness incl. gravity) of tower coordinate i_t with everything else clamped."""
+    M = np.empty((n, n))
+    f_plus, f_minus = np.empty(n), np.empty(n)
+    k = np.empty(mod.N_KIN)
+    mod.evaluate(np.zeros(n), np.zeros(n), p, M, np.empty(n), k)
+    h = 1e-4
+    q = np.zeros(n)
+    q[i_t] = h
+    mod.evaluate(q, np.zeros(n), p, np.empty((n, n)), f_plus, k)
+    q[i_t] = -h
+    mod.evaluate(q, np.zeros(n), p, np.empty((n, n)), f_minus, k)
+    return M[i_t, i_t], -(f_plus[i_t] - f_minus[i_t]) / (2 * h)
+
+
+def build_model(turbine, platform, overrides: dict | None = None, model: str = '4dof',
+                locked=()) -> Model:
+    """Pack turbine and platform into the parameters of the generated EOM and the force model.
+
+    model: '4dof' or '9dof'.  locked: coordinate names held at zero (their acceleration is
+    zero; with all five extra coordinates locked the 9-DOF model integrates the 4-DOF one).
+    overrides: optional {param name: value} applied last (used by tests, e.g. to switch off
+    damping or the tower spring).  Extra keys: 'drag_coefficient', 'tower_damping',
+    'tower_damping_ss', 'air_density' (0 switches the aerodynamics off), 'torque_reaction' (0: the
+    drivetrain torque is reacted by the ground, not by the nacelle), 'gyroscopic' (0: no spin
+    coupling, J_x = 0), 'froude_krylov' (0: no vertical Froude-Krylov force), 'morison_inertia'
+    (0: no Morison inertia term), 'linear_damping' (a 6 × 6 matrix about 'linear_damping_z', in
+    place of the platform's).
     """
+    if model not in MODEL_NAMES:
+        raise ValueError(f"model {model!r}: expected one of {', '.join(MODEL_NAMES)}")
+    mod = _eom_module(model)
     overrides = dict(overrides or {})
-    env, rna, tw = turbine.env, turbine.rna, turbine.tower
+    env, rna, tw, rot = turbine.env, turbine.rna, turbine.tower, turbine.rotor
     g, rho = env['gravity'], env['water_density']
     parts = list(platform.parts) + turbine_parts(turbine)
     m_sys, z_sys, _ = combine(parts)
-    attach = z_sys if platform.mooring_attachment == 'system_cm' else platform.mooring_attachment
+    zP = z_sys if platform.mooring_reference == 'system_cm' else platform.mooring_reference
+    N = rot['gearbox_ratio']
+    J_G = rot['generator_inertia']
+    J = rot['drivetrain_inertia']
+    J_R = J - N * N * J_G
+    tilt = rna['shaft_tilt']
+    a11, a15, a55 = platform.added_mass
     vals = dict(
-        g=g, m_p=platform.mass, zc_p=platform.cm_z, I_p=platform.pitch_inertia,
-        A11=platform.added_mass[0], A15=platform.added_mass[1], A55=platform.added_mass[2],
-        F_b=rho * g * platform.volume, z_b=platform.cb_z, C_wp=rho * g * platform.waterplane_inertia,
-        c_m=platform.mooring_stiffness, z_m=attach, F_v=platform.mooring_pretension,
-        z_v=platform.fairlead_z,
+        g=g, m_p=platform.mass, zc_p=platform.cm_z, I_p=platform.pitch_inertia, I_pz=platform.yaw_inertia,
+        A11=a11, A15=a15, A55=a55, A33=platform.heave_added_mass, A66=0.0,
+        F_b=rho * g * platform.volume, z_b=platform.cb_z, C33=rho * g * platform.waterplane_area,
+        C_wp=rho * g * platform.waterplane_inertia,
+        z_P=zP, F_v=platform.mooring_pretension,
         z_tb=tw.base_z, L_t=tw.length, d_t=tw.cm_from_base, m_t=tw.mass, I_t=tw.inertia_cm,
-        k_t=tw.tip_stiffness,
+        I_tz=tw.polar_inertia, k_t=tw.tip_stiffness, k_ts=tw.tip_stiffness,
         m_n=rna['mass'], x_n=rna['cm_x'], z_n=rna['cm_z'], I_n=rna['pitch_inertia'],
-        x_h=rna['hub_x'], z_h=rna['hub_z'], J_r=turbine.rotor['drivetrain_inertia'],
+        I_nx=rna['roll_inertia'], I_nz=rna['yaw_inertia'], I_nxz=rna['product_xz'],
+        x_h=rna['hub_x'], z_h=rna['hub_z'],
+        J_r=J, J_x=J_R + N * J_G, cos_tilt=math.cos(tilt), sin_tilt=math.sin(tilt),
     )
-    for k in list(overrides):
-        if k in vals:
-            vals[k] = float(overrides.pop(k))
-    p = np.array([vals[n] for n in eom.PARAM_NAMES], dtype=float)
-    # Fixed-base tower: mass and stiffness of x_t alone, gravity (P-delta) included.
-    M = np.empty((4, 4))
-    eom.mass_matrix(np.zeros(4), p, M)
-    m_eq = M[2, 2]
-    f_plus, f_minus = np.empty(4), np.empty(4)
-    h = 1e-4
-    eom.forcing(np.array([0, 0, h, 0.0]), np.zeros(4), p, f_plus)
-    eom.forcing(np.array([0, 0, -h, 0.0]), np.zeros(4), p, f_minus)
-    k_eff = -(f_plus[2] - f_minus[2]) / (2 * h)
+    Kmat = np.asarray(platform.mooring_matrix, dtype=float)
+    for i in range(6):
+        for j in range(i, 6):
+            vals[f'K{i + 1}{j + 1}'] = float(Kmat[i, j])
+    if 'gyroscopic' in overrides:
+        vals['J_x'] *= float(overrides.pop('gyroscopic'))
+    for key in list(overrides):
+        if key in vals:
+            vals[key] = float(overrides.pop(key))
+    p = np.array([vals[nm] for nm in mod.PARAM_NAMES], dtype=float)
+    names = mod.DOF_NAMES
+    n = len(names)
+    i_fa = names.index('tower_top_fore_aft')
+    i_ss = names.index('tower_top_side_side') if 'tower_top_side_side' in names else -1
+    i_az = names.index('rotor_azimuth')
+    # Fixed-base tower: mass and stiffness of x_t (y_t) alone, gravity (P-delta) included.
+    m_eq, k_eff = _fixed_base_tower(mod, p, i_fa, n)
     omega_fixed = math.sqrt(max(k_eff, 0.0) / m_eq)
-    c_t = overrides.pop('tower_damping', 2 * tw.damping_ratio * math.sqrt(k_eff * m_eq))
+    c_t = overrides.pop('tower_damping', 2 * tw.damping_ratio * math.sqrt(max(k_eff, 0.0) * m_eq))
+    c_ts, omega_ss = 0.0, 0.0
+    if i_ss >= 0:
+        m_ss, k_ss = _fixed_base_tower(mod, p, i_ss, n)
+        omega_ss = math.sqrt(max(k_ss, 0.0) / m_ss)
+        c_ts = 2 * tw.damping_ratio * math.sqrt(max(k_ss, 0.0) * m_ss)
+    c_ts = overrides.pop('tower_damping_ss', c_ts)
     cd = overrides.pop('drag_coefficient', platform.drag_coefficient)
     rho_air = overrides.pop('air_density', env['air_density'])
+    react = float(overrides.pop('torque_reaction', 1.0))
+    fk_on = float(overrides.pop('froude_krylov', 1.0))
+    mi_on = float(overrides.pop('morison_inertia', 1.0))
+    B = np.array(overrides.pop('linear_damping', platform.linear_damping), dtype=float).reshape(6, 6)
+    zB = float(overrides.pop('linear_damping_z', platform.linear_damping_z))
     if overrides:
         raise KeyError(f'unknown model overrides: {sorted(overrides)}')
-    ap = np.array([turbine.rotor['radius'], rho_air, turbine.rotor['gearbox_ratio'],
-                   c_t, turbine.rotor['generator_efficiency']], dtype=float)
+    unknown = [c for c in locked if c not in names]
+    if unknown:
+        raise ValueError(f"cannot lock {unknown}: the {model} model's coordinates are {', '.join(names)}")
+    free = np.array([0.0 if c in locked else 1.0 for c in names])
+    ap = np.array([rot['radius'], rho_air, N, c_t, rot['generator_efficiency'], c_ts, react, zB,
+                   1.0 if np.any(B != 0.0) else 0.0, 1.0 if locked else 0.0], dtype=float)
     kd = 0.5 * rho * cd * platform.strip_d * platform.strip_dz
-    ki = rho * (1.0 + platform.added_mass_coefficient) * math.pi / 4 * platform.strip_d**2 * \
+    ki = mi_on * rho * (1.0 + platform.added_mass_coefficient) * math.pi / 4 * platform.strip_d**2 * \
         platform.strip_dz
+    chans = MODEL_CHANNELS[model]
+    cidx = {c[0]: i for i, c in enumerate(chans)}
+    state_ch = [cidx[_STATE_CHANNELS[c][0]] for c in names] + [cidx[_STATE_CHANNELS[c][1]] for c in names]
+    lay = np.array([n, i_fa, i_ss, i_az, len(chans), *state_ch], dtype=np.int64)
     tab = turbine.table
     strips = (tab.tsr.copy(), tab.pitch.copy(), np.ascontiguousarray(tab.cp),
               np.ascontiguousarray(tab.ct), platform.strip_z.astype(float).copy(), kd.astype(float),
-              ki.astype(float))
+              ki.astype(float), np.asarray(platform.pressure_z, dtype=float).copy(),
+              fk_on * np.asarray(platform.pressure_area, dtype=float), np.ascontiguousarray(B), free, lay)
     return Model(turbine=turbine, platform=platform, p=p, ap=ap, strips=strips,
                  system_mass=m_sys, system_cm_z=z_sys, tower_damping=float(c_t),
-                 tower_fixed_base_omega=omega_fixed)
+                 tower_fixed_base_omega=omega_fixed, model=model, tower_damping_ss=float(c_ts),
+                 tower_fixed_base_omega_ss=omega_ss, locked=tuple(locked), water_rho_g=rho * g)

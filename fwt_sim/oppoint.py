@@ -4,9 +4,10 @@ The steady state solves q̈ = 0 and q̇ = 0 (rotor speed constant) together with
 controller's steady law:
 
 * below rated: blade pitch at its minimum and generator torque from the torque
-  law T_g(Ω_g) (regions 1-2½); unknowns x_p, β_p, x_t, Ω;
+  law T_g(Ω_g) (regions 1-2½); unknowns: the structural coordinates (4-DOF: x_p, β_p, x_t;
+  9-DOF: all but the azimuth) and Ω;
 * above rated: the PI integrator forces the generator speed to its reference, the
-  torque is the region-3 torque; unknowns x_p, β_p, x_t, θ.
+  torque is the region-3 torque; unknowns: the structural coordinates and θ.
 
 The region is chosen by solving below rated first: if that needs a generator speed
 above the reference, the turbine is above rated.
@@ -19,7 +20,12 @@ from dataclasses import asdict, dataclass
 import numpy as np
 from scipy.optimize import brentq, fsolve
 
-from .model import CHANNEL_INDEX, N_STATE, Model
+from .model import Model
+
+#: (scale of the unknown, scale of its residual) by coordinate: m or rad, N or N m
+_SCALES = {'platform_surge': (10.0, 1e6), 'platform_sway': (10.0, 1e6), 'platform_heave': (1.0, 1e6),
+           'platform_roll': (0.1, 1e8), 'platform_pitch': (0.1, 1e8), 'platform_yaw': (0.1, 1e8),
+           'tower_top_fore_aft': (1.0, 1e5), 'tower_top_side_side': (1.0, 1e5)}
 
 
 @dataclass(frozen=True)
@@ -53,22 +59,30 @@ class SteadyStateError(RuntimeError):
     pass
 
 
-def _structure_guess(model: Model, thrust: float) -> np.ndarray:
-    """Small-angle estimate of (x_p, β_p, x_t) under a thrust at hub height."""
-    x = np.zeros(N_STATE)
-    # Stiffnesses from finite differences of the static forces.
-    K = np.zeros((3, 3))
-    h = [1e-3, 1e-5, 1e-4]
+def _structural(model: Model) -> list[int]:
+    """Indices of the coordinates a steady state solves for (all but the azimuth and locked ones)."""
+    return [i for i, c in enumerate(model.dof_names) if c != 'rotor_azimuth' and c not in model.locked]
+
+
+def _structure_guess(model: Model, thrust: float, torque: float) -> np.ndarray:
+    """Small-angle estimate of the structural coordinates under the rotor thrust and torque."""
+    idx = _structural(model)
+    n = model.n_dof
+    x = np.zeros(model.n_state)
+    K = np.zeros((len(idx), len(idx)))
     base = model.derivatives(x, 0.0, 0.0, 0.0)
-    M = model.mass_matrix(np.zeros(4))[:3, :3]
-    for j in range(3):
+    M = model.mass_matrix(np.zeros(n))
+    Ms = M[np.ix_(idx, idx)]
+    for jj, j in enumerate(idx):
+        h = 1e-5 if model.dof_names[j] in ('platform_roll', 'platform_pitch', 'platform_yaw') else 1e-4
         xp = x.copy()
-        xp[j] = h[j]
+        xp[j] = h
         d = model.derivatives(xp, 0.0, 0.0, 0.0)
-        K[:, j] = -M @ (d[4:7] - base[4:7]) / h[j]
-    f0 = M @ base[4:7]
-    hub = model.param('z_tb') + model.param('L_t') + model.param('z_h')
-    load = np.array([thrust, thrust * hub, thrust]) + f0
+        K[:, jj] = -Ms @ (d[n:][idx] - base[n:][idx]) / h
+    f0 = Ms @ base[n:][idx]
+    G, H = model.rotor_coefficients(x)
+    H = H * model.ap[6]                      # the torque reaction on the structure (AP 'torque_reaction')
+    load = thrust * G[idx] + torque * H[idx] + f0
     return np.linalg.solve(K, load)
 
 
@@ -88,31 +102,35 @@ def operating_point(model: Model, controller, wind: float) -> OperatingPoint:
     pitch_min = params.min_pitch
     R = model.ap[0]
     table = model.turbine.table
-    scale = np.array([10.0, 0.1, 1.0])
+    n = model.n_dof
+    sidx = _structural(model)
+    i_w = n + model.dof('rotor_azimuth')
+    scale = np.array([_SCALES[model.dof_names[i]][0] for i in sidx])
+    rscale = np.array([_SCALES[model.dof_names[i]][1] for i in sidx])
     cache = {'z': None}
 
     def structure(omega, pitch, tg):
         """(state, residual rotor torque N m) at the structural equilibrium."""
-        x = np.zeros(N_STATE)
-        x[7] = omega
+        x = np.zeros(model.n_state)
+        x[i_w] = omega
 
         def res(z):
-            x[0:3] = z * scale
+            x[sidx] = z * scale
             d = model.derivatives(x, wind, pitch, tg)
-            M = model.mass_matrix(x[:4])
-            return (M @ d[4:])[:3] / np.array([1e6, 1e8, 1e5])
+            M = model.mass_matrix(x[:n])
+            return (M @ d[n:])[sidx] / rscale
 
         if cache['z'] is None:
             cp, ct = table.coefficients(omega * R / wind, pitch)
-            thr = 0.5 * model.ap[1] * math.pi * R**2 * wind**2 * ct
-            cache['z'] = _structure_guess(model, thr) / scale
+            q_dyn = 0.5 * model.ap[1] * math.pi * R**2 * wind**2
+            cache['z'] = _structure_guess(model, q_dyn * ct, q_dyn * wind * cp / max(omega, 1e-3)) / scale
         z, info, ier, msg = fsolve(res, cache['z'], full_output=True, xtol=1e-13)
         if np.max(np.abs(res(z))) > 1e-7:
             raise SteadyStateError(f'no structural equilibrium at {wind:g} m/s: {msg}')
         cache['z'] = z
-        x[0:3] = z * scale
+        x[sidx] = z * scale
         d = model.derivatives(x, wind, pitch, tg)
-        return x, d[7] * model.param('J_r')
+        return x, (model.mass_matrix(x[:n]) @ d[n:])[i_w - n]
 
     def torque_below(omega):
         return structure(omega, pitch_min, controller.steady_torque(omega * N))[1]
@@ -144,12 +162,13 @@ def operating_point(model: Model, controller, wind: float) -> OperatingPoint:
         pitch = brentq(torque_above, pitch_min, hi_p, xtol=1e-14, rtol=1e-15)
     x, _ = structure(omega, pitch, tg)
     out = model.outputs(0.0, x, wind, pitch, tg)
-    c = CHANNEL_INDEX
+    c = model.channel_index
     return OperatingPoint(
         wind=wind, region='above rated' if mode == 'above' else 'below rated',
         blade_pitch=float(pitch), rotor_speed=float(omega), gen_speed=float(omega * N),
         gen_torque=float(tg), thrust=float(out[c['thrust']]), aero_torque=float(out[c['aero_torque']]),
         aero_power=float(out[c['aero_power']]), gen_power=float(out[c['gen_power']]),
-        surge=float(x[0]), platform_pitch=float(x[1]), tower_top=float(x[2]),
+        surge=float(x[model.dof('platform_surge')]), platform_pitch=float(x[model.dof('platform_pitch')]),
+        tower_top=float(x[model.dof('tower_top_fore_aft')]),
         tower_base_moment=float(out[c['tower_base_moment']]), tsr=float(out[c['tsr']]),
         state=tuple(float(v) for v in x))

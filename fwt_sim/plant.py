@@ -19,7 +19,7 @@ import math
 import numba
 import numpy as np
 
-from .model import N_STATE, Model
+from .model import Model
 
 
 class PlantError(RuntimeError):
@@ -27,63 +27,86 @@ class PlantError(RuntimeError):
 
 
 @numba.njit(cache=True)
-def _airy_u_and_a(t, omega, phase, cu, ca, u, a):
-    """u[i, j] = Σ_n cu[n, j] cos(φ_n − ω_n t_i), a[i, j] = Σ_n ca[n, j] sin(φ_n − ω_n t_i).
+def _airy_wave_vectors(t, omega, phase, coef, ns, out):
+    """Wave vectors of a linear Airy sea at times t: out[i, 2 + j] = Σ_n coef[n, j] trig(φ_n − ω_n t_i).
 
-    Plain loops in a fixed order: the result does not depend on BLAS threads, so the plant
-    node and the in-process run compute the same bits.
+    coef holds the velocity factors (columns 0..ns−1, with cos), the acceleration factors (ns..2ns−1,
+    with sin) and the dynamic-pressure factors (2ns.., with cos).  Plain loops in a fixed order: the
+    result does not depend on BLAS threads, so the plant node and the in-process run compute the
+    same bits.  Columns 0 and 1 (the heading) are left to the caller.
     """
-    nt, nc, nz = t.shape[0], omega.shape[0], cu.shape[1]
+    nt, nc, nz = t.shape[0], omega.shape[0], coef.shape[1]
     for i in range(nt):
+        row = out[i]
         for j in range(nz):
-            u[i, j] = 0.0
-            a[i, j] = 0.0
+            row[2 + j] = 0.0
         for n in range(nc):
             th = phase[n] - omega[n] * t[i]
             c = math.cos(th)
             s = math.sin(th)
-            for j in range(nz):
-                u[i, j] += cu[n, j] * c
-                a[i, j] += ca[n, j] * s
+            cn = coef[n]
+            for j in range(ns):
+                row[2 + j] += cn[j] * c
+            for j in range(ns, 2 * ns):
+                row[2 + j] += cn[j] * s
+            for j in range(2 * ns, nz):
+                row[2 + j] += cn[j] * c
 
 
 class StripKinematics:
-    """Horizontal water velocity and acceleration at the Morison strips on the control grid.
+    """The wave vector of the model (fwt_sim.model: heading, horizontal water velocity and acceleration
+    at the Morison strips, dynamic pressure at the Froude-Krylov pressure points) on the control grid.
 
-    Evaluated from a fwt_env sea state (linear Airy waves at x = 0, the undisplaced hull)
-    in chunks of ``chunk`` steps, so that a long run never holds more than one chunk.
+    Evaluated from a fwt_env sea state (linear Airy waves at x = 0, the undisplaced hull; the sea's
+    ``heading``, rad from +x, default 0) in chunks of ``chunk`` steps, so that a long run never
+    holds more than one chunk.  rho_g: ρ g of the water, for the dynamic pressure ρ g Σ a cosh(k(z+h))/cosh(kh) cos θ.
     """
 
-    def __init__(self, sea, strip_z, t0: float, dt: float, chunk: int = 1200):
+    def __init__(self, sea, strip_z, t0: float, dt: float, chunk: int = 1200, pressure_z=(),
+                 rho_g: float = 1025.0 * 9.80665):
         self.sea, self.z = sea, np.asarray(strip_z, dtype=float)
+        self.zp = np.asarray(pressure_z, dtype=float)
         self.t0, self.dt, self.chunk = float(t0), float(dt), int(chunk)
+        self.heading = float(getattr(sea, 'heading', 0.0))
+        self.rho_g = float(rho_g)
         self._k0 = None
-        self._u = self._a = None
+        self._w = None
         self._airy = None
         if all(hasattr(sea, n) for n in ('amplitude', 'omega', 'phase', 'k', 'depth')):
             # Linear Airy sea at x = 0 (fwt_env.waves.LinearSea): u = Σ a ω C cos θ and
-            # du/dt = Σ a ω² C sin θ, θ = φ − ω t, C = cosh(k(z+h))/sinh(kh) (depth_factors).
+            # du/dt = Σ a ω² C sin θ, θ = φ − ω t, C = cosh(k(z+h))/sinh(kh) (depth_factors);
+            # p = ρ g Σ a C tanh(kh) cos θ.
             from fwt_env.waves import depth_factors
             c, _ = depth_factors(sea.k, self.z, sea.depth)
+            cp, _ = depth_factors(sea.k, self.zp, sea.depth)
             a, w = sea.amplitude[:, None], sea.omega[:, None]
+            kh = sea.k[:, None] * sea.depth
+            th = np.tanh(kh) if math.isfinite(sea.depth) else np.ones_like(kh)
+            coef = np.concatenate([a * w * c, a * w**2 * c, self.rho_g * a * cp * th], axis=1)
             self._airy = (np.ascontiguousarray(sea.omega, dtype=float),
-                          np.ascontiguousarray(sea.phase, dtype=float),
-                          np.ascontiguousarray(a * w * c), np.ascontiguousarray(a * w**2 * c))
+                          np.ascontiguousarray(sea.phase, dtype=float), np.ascontiguousarray(coef))
 
-    def at(self, k: int):
-        """(u, du/dt) at the strips at t0 + k·dt, m/s and m/s²."""
+    @property
+    def size(self) -> int:
+        return 2 + 2 * self.z.size + self.zp.size
+
+    def at(self, k: int) -> np.ndarray:
+        """The wave vector at t0 + k·dt (see fwt_sim.model)."""
         if self._k0 is None or not (self._k0 <= k < self._k0 + self.chunk):
             self._k0 = k
             t = self.t0 + (k + np.arange(self.chunk)) * self.dt
+            self._w = np.empty((t.size, self.size))
+            self._w[:, 0] = math.cos(self.heading)
+            self._w[:, 1] = math.sin(self.heading)
             if self._airy is not None:
-                self._u = np.empty((t.size, self.z.size))
-                self._a = np.empty((t.size, self.z.size))
-                _airy_u_and_a(t, *self._airy, self._u, self._a)
+                _airy_wave_vectors(t, *self._airy, self.z.size, self._w)
             else:
                 u, _, a, _ = self.sea.kinematics(t, self.z)
-                self._u, self._a = np.ascontiguousarray(u), np.ascontiguousarray(a)
-        i = k - self._k0
-        return self._u[i], self._a[i]
+                ns = self.z.size
+                self._w[:, 2:2 + ns] = u
+                self._w[:, 2 + ns:2 + 2 * ns] = a
+                self._w[:, 2 + 2 * ns:] = 0.0   # no pressure model for a non-Airy sea
+        return self._w[k - self._k0]
 
 
 class Plant:
@@ -100,14 +123,24 @@ class Plant:
         self.dt = float(dt)
         self.substeps = int(substeps)
         self.x = np.array(x0, dtype=float)
-        if self.x.shape != (N_STATE,):
-            raise ValueError(f'initial state must have {N_STATE} entries')
+        if self.x.shape != (model.n_state,):
+            raise ValueError(f'initial state must have {model.n_state} entries ({model.model} model)')
         self.t0 = float(t0)
         self.k = 0
         self.pitch = float(pitch0)
         self.gen_torque = float(torque0)
         still = sea is None or getattr(sea, 'Hs', 0.0) == 0.0
-        self.waves = None if still else StripKinematics(sea, model.strips[4], self.t0, self.dt)
+        self.waves = None if still else StripKinematics(sea, model.strip_z, self.t0, self.dt,
+                                                        pressure_z=model.pressure_z, rho_g=model.water_rho_g)
+        n = model.n_dof
+        self._i_speed = n + model.dof('rotor_azimuth')
+        names = model.dof_names
+        # (state index, limit, label) of the range checks: platform tilt, tower top, heave
+        self._checks = [(names.index(c), lim, lab) for c, lim, lab in (
+            ('platform_pitch', 1.2, 'platform pitch'), ('platform_roll', 1.2, 'platform roll'),
+            ('tower_top_fore_aft', 0.5 * model.param('L_t'), 'tower top fore-aft'),
+            ('tower_top_side_side', 0.5 * model.param('L_t'), 'tower top side-side'),
+            ('platform_heave', 0.5 * model.platform.draft, 'platform heave')) if c in names]
 
     @property
     def time(self) -> float:
@@ -119,16 +152,16 @@ class Plant:
         and velocity (m/s), rotor speed (rad/s)."""
         m = self.model
         pos, vel = m.nacelle_motion(self.x)
-        return {'time': self.time, 'gen_speed': float(self.x[7] * m.gearbox_ratio),
+        w = float(self.x[self._i_speed])
+        return {'time': self.time, 'gen_speed': float(w * m.gearbox_ratio),
                 'pitch': self.pitch, 'nacelle_position': pos, 'nacelle_velocity': vel,
-                'rotor_speed': float(self.x[7])}
+                'rotor_speed': w}
 
     def record(self, wind: float, pitch: float, gen_torque: float) -> np.ndarray:
         """All output channels at t_k with command (pitch, gen_torque) and wind ``wind``."""
         if self.waves is None:
             return self.model.outputs(self.time, self.x, wind, pitch, gen_torque)
-        uw, aw = self.waves.at(self.k)
-        return self.model.outputs(self.time, self.x, wind, pitch, gen_torque, uw=uw, aw=aw)
+        return self.model.outputs(self.time, self.x, wind, pitch, gen_torque, w=self.waves.at(self.k))
 
     def step(self, wind_now: float, wind_next: float, pitch: float, gen_torque: float) -> None:
         """Integrate from t_k to t_{k+1} with the command held."""
@@ -137,17 +170,19 @@ class Plant:
                              f'torque {gen_torque}')
         waves = None
         if self.waves is not None:
-            uw0, aw0 = self.waves.at(self.k)
-            uw1, aw1 = self.waves.at(self.k + 1)
-            waves = (uw0, uw1, aw0, aw1)
+            w0 = self.waves.at(self.k)
+            waves = (w0, self.waves.at(self.k + 1))
         x = self.model.advance(self.x, self.dt, self.substeps, wind_now, wind_next, pitch,
                                gen_torque, waves)
         if not np.all(np.isfinite(x)):
             raise PlantError(f'the state became non-finite after t = {self.time:.3f} s')
-        if abs(x[1]) > 1.2 or abs(x[2]) > 0.5 * self.model.param('L_t') or x[7] < -1.0 or x[7] > 5.0:
-            raise PlantError(f'the system left its physical range after t = {self.time:.3f} s '
-                             f'(platform pitch {math.degrees(x[1]):.1f} deg, tower top {x[2]:.2f} m, '
-                             f'rotor speed {x[7] * 30 / math.pi:.1f} rpm)')
+        w = x[self._i_speed]
+        bad = [(i, lim, lab) for i, lim, lab in self._checks if abs(x[i]) > lim]
+        if bad or w < -1.0 or w > 5.0:
+            what = ', '.join(f'{lab} {x[i]:.3g} (limit {lim:.3g})' for i, lim, lab in bad) or \
+                f'rotor speed {w * 30 / math.pi:.1f} rpm (range -9.5 to 47.7)'
+            raise PlantError(f'the system left its physical range after t = {self.time:.3f} s ({what}; '
+                             f'm and rad)')
         self.x = x
         self.k += 1
         self.pitch = float(pitch)

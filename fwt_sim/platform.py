@@ -1,18 +1,26 @@
-"""Floating platforms: hull geometry, mass properties, added mass, Morison strips, mooring.
+"""Floating platforms: hull geometry, mass properties, added mass, Morison strips, mooring, damping.
 
 A platform file (config/platforms/*.yaml) describes a vertical axisymmetric hull by
 either a straight cylinder (``radius``, ``draft``, ``top_z``) or a list of conical
 ``sections`` [z_bottom, z_top, d_bottom, d_top] (m, z up from MSL), and its mass
-properties either explicitly (``mass_model: {mass, cm_z, pitch_inertia}``) or by the
+properties either explicitly (``mass_model: {mass, cm_z, pitch_inertia, yaw_inertia}``) or by the
 hull mass model of config/design_space.yaml (``mass_model: hull``, ballast sized so that
 buoyancy equals weight).
 
-Added mass (surge/pitch, body axes) is either given (``added_mass: {A11, A15, A55,
-about}``, ``about`` = msl, platform_cm or a height in m) or computed by strip theory
-with the added-mass coefficient C_M (``added_mass: strip_theory``):
-A11 = ∫ρπr²C_M dz, A15 = ∫ρπr²C_M z dz, A55 = ∫ρπr²C_M z² dz over the submerged hull,
-about MSL.  Given values are moved to the MSL reference point with the rigid-body
-transformation A15' = A15 + d·A11, A55' = A55 + 2d·A15 + d²·A11 (d = z_about).
+Added mass (body axes about MSL, axisymmetric hull: A22 = A11, A44 = A55, A24 = −A15) is either
+given (``added_mass: {A11, A15, A55, about[, A33]}``, ``about`` = msl, platform_cm or a height in
+m) or computed by strip theory with the added-mass coefficient C_M (``added_mass:
+strip_theory``): A11 = ∫ρπr²C_M dz, A15 = ∫ρπr²C_M z dz, A55 = ∫ρπr²C_M z² dz over the
+submerged hull, about MSL.  Given values are moved to the MSL reference point with the
+rigid-body transformation A15' = A15 + d·A11, A55' = A55 + 2d·A15 + d²·A11 (d = z_about).
+Heave added mass A33: given, or the circular-disc value (8/3) ρ a³ of the keel (DNV-RP-C205
+Table A-2, a the keel radius); yaw added inertia A66 = 0 (axisymmetric hull in potential flow).
+
+Mooring (``mooring``): a vertical pretension F_v and a linear 6 × 6 stiffness K about a point P on
+the platform axis (``reference_z``: a height in m or ``system_cm``), entries ``K11`` ... ``K66`` by
+name (i ≤ j, symmetric, missing ones zero; order surge, sway, heave, roll, pitch, yaw; N/m, N/rad,
+N m/rad).  Linear hydrodynamic damping (``hydrodynamics.linear_damping``): a 6 × 6 matrix B about
+its own ``reference_z``, in platform axes, entries ``B11`` ... ``B66`` the same way.
 """
 from __future__ import annotations
 
@@ -65,10 +73,11 @@ def _mass_spec(value, source, key, base_dir):
         from .schema import validate
         return validate(value, {'mass': Field('float', 1.0, 1e10, 'kg'),
                                 'cm_z': Field('float', -3000.0, 200.0, 'm'),
-                                'pitch_inertia': Field('float', 0.0, 1e14, 'kg m^2')},
+                                'pitch_inertia': Field('float', 0.0, 1e14, 'kg m^2'),
+                                'yaw_inertia': Field('float', 0.0, 1e14, 'kg m^2')},
                         source, key + '.', base_dir)
     raise ConfigError(f"{source}: key '{key}': expected 'hull' or a mapping "
-                      '{mass, cm_z, pitch_inertia}')
+                      '{mass, cm_z, pitch_inertia, yaw_inertia}')
 
 
 def _added_mass_spec(value, source, key, base_dir):
@@ -79,6 +88,7 @@ def _added_mass_spec(value, source, key, base_dir):
         v = validate(value, {'A11': Field('float', 0.0, 1e10, 'kg'),
                              'A15': Field('float', -1e13, 1e13, 'kg m'),
                              'A55': Field('float', 0.0, 1e15, 'kg m^2'),
+                             'A33': Field('float', 0.0, 1e10, 'kg', default=None),
                              'about': Field('any')}, source, key + '.', base_dir)
         if v['about'] not in ('msl', 'platform_cm'):
             v['about'] = check_value(source, key + '.about', v['about'],
@@ -94,6 +104,48 @@ def _attach_spec(value, source, key, base_dir):
     return check_value(source, key, value, Field('float', -3000.0, 200.0, 'm'))
 
 
+DOF6 = ('surge', 'sway', 'heave', 'roll', 'pitch', 'yaw')
+_UNITS6 = ('m', 'm', 'm', 'rad', 'rad', 'rad')
+
+
+def _matrix6_spec(letter: str, what: str, force_units: tuple, hi: float, required_ref: bool = True):
+    """Spec callable of a symmetric 6 × 6 matrix given by its named entries (K11 ... K66, i <= j)."""
+    names = [f'{letter}{i + 1}{j + 1}' for i in range(6) for j in range(i, 6)]
+
+    def spec(value, source, key, base_dir):
+        if value is None:
+            return np.zeros((6, 6))
+        if not isinstance(value, dict):
+            raise ConfigError(f"{source}: key '{key}': expected a mapping of {what} entries "
+                              f"{letter}11 ... {letter}66 (i <= j; surge, sway, heave, roll, pitch, yaw)")
+        out = np.zeros((6, 6))
+        for name, v in value.items():
+            if name not in names:
+                raise ConfigError(f"{source}: key '{key}.{name}': unknown entry; expected {letter}ij with "
+                                  f'1 <= i <= j <= 6 (1 surge, 2 sway, 3 heave, 4 roll, 5 pitch, 6 yaw)')
+            i, j = int(name[1]) - 1, int(name[2]) - 1
+            unit = f'{force_units[i]}/{_UNITS6[j]}' if i == j else f'{force_units[i]}/{_UNITS6[j]}'
+            lo = 0.0 if i == j else -hi
+            out[i, j] = out[j, i] = check_value(source, f'{key}.{name}', v, Field('float', lo, hi, unit))
+        return out
+    return spec
+
+
+def _linear_damping_spec(value, source, key, base_dir):
+    if value is None:
+        return {'reference_z': 0.0, 'matrix': np.zeros((6, 6))}
+    if not isinstance(value, dict):
+        raise ConfigError(f"{source}: key '{key}': expected a mapping {{reference_z, B11, ..., B66}}")
+    rest = {k: v for k, v in value.items() if k != 'reference_z'}
+    if 'reference_z' not in value:
+        raise ConfigError(f"{source}: key '{key}.reference_z': missing; expected a number in "
+                          '[-3000, 200] m (the point on the platform axis the matrix is about)')
+    ref = check_value(source, key + '.reference_z', value['reference_z'], Field('float', -3000.0, 200.0, 'm'))
+    mat = _matrix6_spec('B', 'linear damping', ('N', 'N', 'N', 'N m', 'N m', 'N m'), 1e12)(
+        rest, source, key, base_dir)
+    return {'reference_z': ref, 'matrix': mat}
+
+
 PLATFORM_SPEC = {
     'name': Field('str'),
     'description': Field('str', default=''),
@@ -104,12 +156,12 @@ PLATFORM_SPEC = {
         'drag_coefficient': Field('float', 0.0, 5.0, '-'),
         'added_mass_coefficient': Field('float', 0.0, 5.0, '-'),
         'strips': Field('int', 2, 2000),
+        'linear_damping': _linear_damping_spec,
     },
     'mooring': {
-        'surge_stiffness': Field('float', 0.0, 1e9, 'N/m'),
-        'attachment_z': _attach_spec,
+        'reference_z': _attach_spec,
+        'stiffness': _matrix6_spec('K', 'stiffness', ('N', 'N', 'N', 'N m', 'N m', 'N m'), 1e13),
         'vertical_pretension': Field('float', 0.0, 1e9, 'N'),
-        'fairlead_z': Field('float', -3000.0, 200.0, 'm', default=0.0),
     },
 }
 
@@ -137,11 +189,23 @@ class Platform:
     strip_z: np.ndarray = field(repr=False)   # Morison strip centres, m
     strip_d: np.ndarray = field(repr=False)   # strip diameters, m
     strip_dz: np.ndarray = field(repr=False)  # strip lengths, m
-    mooring_stiffness: float = 0.0
-    mooring_attachment: object = 'system_cm'
-    mooring_pretension: float = 0.0
-    fairlead_z: float = 0.0
+    yaw_inertia: float = 0.0                  # platform about its axis, kg m²
+    waterplane_area: float = 0.0              # m²
+    heave_added_mass: float = 0.0             # A33, kg
+    heave_added_mass_origin: str = ''
+    mooring_reference: object = 'system_cm'   # P: a height on the axis (m) or 'system_cm'
+    mooring_matrix: np.ndarray = field(default_factory=lambda: np.zeros((6, 6)), repr=False)
+    mooring_pretension: float = 0.0           # N, downward at P
+    linear_damping: np.ndarray = field(default_factory=lambda: np.zeros((6, 6)), repr=False)
+    linear_damping_z: float = 0.0             # m, reference point of linear_damping
+    pressure_z: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)     # m
+    pressure_area: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)  # m², signed
     parts: tuple = ()
+
+    @property
+    def mooring_stiffness(self) -> float:
+        """Surge stiffness K11 about the mooring reference point, N/m."""
+        return float(self.mooring_matrix[0, 0])
 
     @property
     def draft(self) -> float:
@@ -170,6 +234,36 @@ def submerged_geometry(sections, n: int = 4000):
     cb = simpson(a * z, x=z) / vol
     d0 = _diameter_at(sections, 0.0)
     return vol, cb, math.pi * d0**4 / 64
+
+
+def pressure_points(sections, n_taper: int = 4):
+    """Horizontal faces of the submerged hull for the vertical Froude-Krylov force: (z m, signed area m²).
+
+    The keel faces down (+area: the pressure pushes up along the axis); every change of the
+    cross-section A(z) below MSL adds A_above − A_below (a taper that narrows upward faces up and
+    gets a negative area), a conical section split into ``n_taper`` equal parts at their midpoints.
+    """
+    zs, areas = [], []
+    zb, _, db, _ = sections[0]
+    zs.append(zb)
+    areas.append(math.pi * db**2 / 4)
+    prev_top_d = sections[0][2]
+    for z0, z1, d0, d1 in sections:
+        if z0 >= 0.0:
+            break
+        if abs(d0 - prev_top_d) > 1e-12 and z0 > zb:
+            zs.append(z0)
+            areas.append(math.pi * (d0**2 - prev_top_d**2) / 4)
+        zt = min(z1, 0.0)
+        dt = d0 + (zt - z0) / (z1 - z0) * (d1 - d0)
+        if abs(dt - d0) > 1e-12:
+            edges = np.linspace(z0, zt, n_taper + 1)
+            dd = d0 + (edges - z0) / (z1 - z0) * (d1 - d0)
+            for i in range(n_taper):
+                zs.append(0.5 * (edges[i] + edges[i + 1]))
+                areas.append(math.pi * (dd[i + 1]**2 - dd[i]**2) / 4)
+        prev_top_d = d1
+    return np.array(zs), np.array(areas)
 
 
 def morison_strips(sections, n: int):
@@ -221,6 +315,8 @@ def load_platform(name_or_path: str, turbine, added_mass: str | None = None) -> 
         raise ConfigError(f"{path}: key 'hull.top_z': {secs[-1][1]:g} m must equal the tower base "
                           f"height tower.base_z = {turbine.tower_cfg['base_z']:g} m of {turbine.source}")
     vol, cb, iwp = submerged_geometry(secs)
+    d0 = _diameter_at(secs, 0.0)
+    awp = math.pi * d0**2 / 4
     rho = env['water_density']
     hyd = cfg['hydrodynamics']
     mm = cfg['mass_model']
@@ -238,9 +334,10 @@ def load_platform(name_or_path: str, turbine, added_mass: str | None = None) -> 
                 from None
         from .hydrostatics import combine
         m, zc, ip = combine(parts)
+        iz = sum(pt.yaw_inertia for pt in parts)
     else:
-        m, zc, ip = mm['mass'], mm['cm_z'], mm['pitch_inertia']
-        parts = [MassPart('platform', m, zc, ip)]
+        m, zc, ip, iz = mm['mass'], mm['cm_z'], mm['pitch_inertia'], mm['yaw_inertia']
+        parts = [MassPart('platform', m, zc, ip, iz)]
     zs, ds_, dzs = morison_strips(secs, hyd['strips'])
     am, am_model, am_source = cfg['added_mass'], 'file', path
     if added_mass not in (None, 'platform'):
@@ -249,6 +346,9 @@ def load_platform(name_or_path: str, turbine, added_mass: str | None = None) -> 
         else:
             am, am_source = _added_mass_set(added_mass)
             am_model = added_mass
+    a_keel = secs[0][2] / 2
+    a33 = 8.0 / 3.0 * rho * a_keel**3
+    a33_origin = f'circular disc (8/3) rho a^3 of the keel, a = {a_keel:g} m (DNV-RP-C205 Table A-2)'
     if am == 'strip_theory':
         added = strip_added_mass(zs, ds_, dzs, rho, hyd['added_mass_coefficient'])
         origin = f"strip theory, C_M = {hyd['added_mass_coefficient']:g}"
@@ -258,7 +358,11 @@ def load_platform(name_or_path: str, turbine, added_mass: str | None = None) -> 
         a11, a15, a55 = am['A11'], am['A15'], am['A55']
         added = (a11, a15 + about * a11, a55 + 2 * about * a15 + about**2 * a11)
         origin = f"given in {am_source} about z = {about:.3f} m"
+        if am.get('A33') is not None:
+            a33, a33_origin = am['A33'], f'given in {am_source}'
     moor = cfg['mooring']
+    lin = hyd['linear_damping']
+    pzs, pas = pressure_points(secs)
     return Platform(name=cfg['name'], source=path, description=cfg['description'],
                     sections=tuple(secs), mass=m, cm_z=zc, pitch_inertia=ip, volume=vol,
                     cb_z=cb, waterplane_inertia=iwp, added_mass=added, added_mass_origin=origin,
@@ -266,7 +370,9 @@ def load_platform(name_or_path: str, turbine, added_mass: str | None = None) -> 
                     drag_coefficient=hyd['drag_coefficient'],
                     added_mass_coefficient=hyd['added_mass_coefficient'],
                     strip_z=zs, strip_d=ds_, strip_dz=dzs,
-                    mooring_stiffness=moor['surge_stiffness'],
-                    mooring_attachment=moor['attachment_z'],
-                    mooring_pretension=moor['vertical_pretension'], fairlead_z=moor['fairlead_z'],
-                    parts=tuple(parts))
+                    yaw_inertia=iz, waterplane_area=awp, heave_added_mass=a33,
+                    heave_added_mass_origin=a33_origin,
+                    mooring_reference=moor['reference_z'], mooring_matrix=moor['stiffness'],
+                    mooring_pretension=moor['vertical_pretension'],
+                    linear_damping=lin['matrix'], linear_damping_z=lin['reference_z'],
+                    pressure_z=pzs, pressure_area=pas, parts=tuple(parts))

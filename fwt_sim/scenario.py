@@ -127,4 +127,4 @@ def build_model_for(scn: Scenario):
     from .turbine import load_turbine
     turbine = load_turbine(scn.data['turbine'])
     platform = load_platform(scn.data['platform'], turbine, scn.data['variant']['added_mass'])
-    return build_model(turbine, platform)
+    return build_model(turbine, platform, model=scn.data['variant']['model'])

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .model import CHANNEL_INDEX, CHANNELS
+from .model import CHANNELS
 from .oppoint import operating_point
 from .plant import Plant
 from .scenario import Scenario, build_controller, build_model_for, build_waves, build_wind
@@ -24,19 +24,24 @@ from .scenario import Scenario, build_controller, build_model_for, build_waves, 
 
 @dataclass
 class Result:
-    """Time series of every channel: data[k, i] is channel CHANNELS[i] at step k."""
+    """Time series of every channel: data[k, i] is channel channels[i] (the model's, Model.channels) at step k."""
 
     data: np.ndarray
     scenario: Scenario | None = None
     wall_time: float = 0.0
     stopped_early: str = ''
+    channels: tuple = CHANNELS
 
     def __getitem__(self, name: str) -> np.ndarray:
-        return self.data[:, CHANNEL_INDEX[name]]
+        try:
+            i = self.names.index(name)
+        except ValueError:
+            raise KeyError(f'no channel {name!r} in this result; channels: {", ".join(self.names)}') from None
+        return self.data[:, i]
 
     @property
     def names(self):
-        return [c[0] for c in CHANNELS]
+        return [c[0] for c in self.channels]
 
 
 def initial_state(model, controller, wind0: float, mode: str):
@@ -44,8 +49,8 @@ def initial_state(model, controller, wind0: float, mode: str):
     if mode == 'steady':
         op = operating_point(model, controller, wind0)
         return np.array(op.state), op.blade_pitch, op.gen_torque
-    x0 = np.zeros(8)
-    x0[7] = controller.params.rated_gen_speed / model.gearbox_ratio
+    x0 = np.zeros(model.n_state)
+    x0[model.n_dof + model.dof('rotor_azimuth')] = controller.params.rated_gen_speed / model.gearbox_ratio
     return x0, 0.0, 0.0
 
 
@@ -59,7 +64,8 @@ def make_plant(scn: Scenario, model=None, controller=None, wind=None, sea=None):
     wind = wind or build_wind(scn)
     v0 = scn.data['initial_wind'] or float(wind.speed(np.array([0.0]))[0])
     x0, p0, t0 = initial_state(model, controller, v0, scn.data['initial'])
-    controller.reset(gen_speed=x0[7] * model.gearbox_ratio, pitch=p0, gen_torque=t0)
+    controller.reset(gen_speed=x0[model.n_dof + model.dof('rotor_azimuth')] * model.gearbox_ratio, pitch=p0,
+                     gen_torque=t0)
     sea = sea if sea is not None else build_waves(scn)
     plant = Plant(model, scn.dt, scn.data['substeps'], x0, p0, t0, sea=sea)
     return model, controller, wind, plant
@@ -96,7 +102,7 @@ def run(scn: Scenario, progress: bool = False, model=None, controller=None, wind
     n = int(round(scn.duration / scn.dt))
     times = plant.t0 + np.arange(n + 1) * scn.dt
     v = np.asarray(wind.speed(times), dtype=float)
-    data = np.empty((n + 1, len(CHANNELS)))
+    data = np.empty((n + 1, len(model.channels)))
     prog = Progress(scn.duration, f'{scn.name}: ') if progress else None
     t_wall = _time.perf_counter()
     stopped = ''
@@ -121,7 +127,7 @@ def run(scn: Scenario, progress: bool = False, model=None, controller=None, wind
     if prog is not None:
         prog.update(plant.time, force=True)
     return Result(data=data, scenario=scn, wall_time=_time.perf_counter() - t_wall,
-                  stopped_early=stopped)
+                  stopped_early=stopped, channels=model.channels)
 
 
 def write_result(result: Result, path: str) -> str:
@@ -137,11 +143,11 @@ def write_result(result: Result, path: str) -> str:
     os.close(fd)
     try:
         if path.endswith('.npz'):
-            np.savez(tmp, **{name: result.data[:, i] for i, (name, _, _) in enumerate(CHANNELS)})
+            np.savez(tmp, **{name: result.data[:, i] for i, (name, _, _) in enumerate(result.channels)})
             if not tmp.endswith('.npz'):
                 tmp += '.npz'
         else:
-            header = ','.join(f'{name}[{unit}]' for name, unit, _ in CHANNELS)
+            header = ','.join(f'{name}[{unit}]' for name, unit, _ in result.channels)
             np.savetxt(tmp, result.data, delimiter=',', header=header, comments='', fmt='%.17g')
         os.replace(tmp, path)
     except BaseException:

@@ -57,6 +57,7 @@ class TowerProperties:
     inertia_cm: float
     tip_stiffness: float
     damping_ratio: float
+    polar_inertia: float = 0.0   # about the tower axis, kg m²
 
 
 def tower_properties(cfg: dict, n: int = 2001) -> TowerProperties:
@@ -74,6 +75,8 @@ def tower_properties(cfg: dict, n: int = 2001) -> TowerProperties:
     # Thin rings: the cross-section's own pitch inertia is ½ m' r² per unit length.
     i_base = simpson(mu * (s**2 + (D - t)**2 / 8.0), x=s)
     flex = simpson((L - s)**2 / EI, x=s)
+    # Thin rings: polar inertia m' r² per unit length, r the mean radius.
+    i_polar = simpson(mu * (D - t)**2 / 4.0, x=s)
     return TowerProperties(base_z=cfg['base_z'], length=L, mass=mass, cm_from_base=cm,
                            inertia_cm=i_base - mass * cm**2, tip_stiffness=1.0 / flex,
-                           damping_ratio=cfg['damping_ratio'])
+                           damping_ratio=cfg['damping_ratio'], polar_inertia=i_polar)

@@ -18,6 +18,7 @@ TURBINE_SPEC = {
         'radius': Field('float', 1.0, 200.0, 'm'),
         'table': Field('path'),
         'drivetrain_inertia': Field('float', 1.0, 1e10, 'kg m^2', lo_open=True),
+        'generator_inertia': Field('float', 0.0, 1e8, 'kg m^2'),
         'gearbox_ratio': Field('float', 1.0, 1000.0, '-'),
         'generator_efficiency': Field('float', 0.1, 1.0, '-', lo_open=True),
         'interpolation': Field('choice', choices=('linear', 'cubic'), default='linear'),
@@ -28,6 +29,10 @@ TURBINE_SPEC = {
         'cm_x': Field('float', -50.0, 50.0, 'm'),
         'cm_z': Field('float', -50.0, 50.0, 'm'),
         'pitch_inertia': Field('float', 0.0, 1e10, 'kg m^2'),
+        'roll_inertia': Field('float', 0.0, 1e10, 'kg m^2'),
+        'yaw_inertia': Field('float', 0.0, 1e10, 'kg m^2'),
+        'product_xz': Field('float', -1e10, 1e10, 'kg m^2'),
+        'shaft_tilt': Field('float', -0.5, 0.5, 'rad'),
         'hub_x': Field('float', -50.0, 50.0, 'm'),
         'hub_z': Field('float', -50.0, 50.0, 'm'),
     },
@@ -72,6 +77,11 @@ def load_turbine(name_or_path: str = 'nrel5mw', interpolation: str | None = None
         if 2 * tw[f'{end}_thickness'] >= tw[f'{end}_diameter']:
             raise ConfigError(f"{path}: key 'tower.{end}_thickness': must be below half of "
                               f"tower.{end}_diameter = {tw[f'{end}_diameter'] / 2:g} m")
+    rot = cfg['rotor']
+    if rot['gearbox_ratio']**2 * rot['generator_inertia'] >= rot['drivetrain_inertia']:
+        raise ConfigError(f"{path}: key 'rotor.generator_inertia': {rot['generator_inertia']:g} kg m^2 on the "
+                          f"HSS is more than the whole drivetrain inertia {rot['drivetrain_inertia']:g} kg m^2 "
+                          f"on the LSS allows (N^2 J_G < J, N = {rot['gearbox_ratio']:g})")
     table = read_rotor_table(cfg['rotor']['table'])
     if cfg['rotor']['interpolation'] == 'cubic':
         table = refined(table, cfg['rotor']['refine'])

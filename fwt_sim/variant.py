@@ -3,7 +3,9 @@
 A scenario or study file selects them in one block, applied to every platform of the run at once::
 
     variant:
-      model: 4dof            # the degrees of freedom of the equations of motion
+      model: 4dof            # the degrees of freedom of the equations of motion: 4dof (the paper's planar
+                             # model: surge, pitch, tower fore-aft, rotor) or 9dof (the paper's full model:
+                             # + sway, heave, roll, yaw, tower side-side)
       added_mass: platform   # 'platform': as each platform file says; 'strip_theory': strip theory with
                              # the platform's C_M for every platform; or the name of a published set in
                              # config/added_mass/ (e.g. 'table1', the paper's Table 1), for every platform
@@ -19,7 +21,7 @@ import os
 
 from .schema import ConfigError, Field, check_value, config_path, validate
 
-MODELS = ('4dof',)
+MODELS = ('4dof', '9dof')
 DEFAULT = {'model': '4dof', 'added_mass': 'platform'}
 
 

@@ -74,13 +74,13 @@ def cmd_oppoint(args) -> int:
     from fwt_sim.model import build_model
     from fwt_sim.oppoint import operating_point
     turbine, platform = _turbine_platform(args)
-    model = build_model(turbine, platform)
+    model = build_model(turbine, platform, model=args.model or '4dof')
     op = operating_point(model, _controller_for(args), args.wind)
     if args.json:
         print(json.dumps(op.as_dict(), indent=2))
         return 0
     rpm = 30 / math.pi
-    print(f'Steady state of {platform.name} at {args.wind:g} m/s ({op.region})')
+    print(f'Steady state of {platform.name} at {args.wind:g} m/s ({op.region}, {model.model} model)')
     rows = [
         ('blade pitch', math.degrees(op.blade_pitch), 'deg'),
         ('rotor speed', op.rotor_speed * rpm, 'rpm'),
@@ -95,6 +95,15 @@ def cmd_oppoint(args) -> int:
         ('tower-top deflection', op.tower_top, 'm'),
         ('tower-base moment', op.tower_base_moment / 1e6, 'MN m'),
     ]
+    if model.model == '9dof':
+        x = op.state
+        out = model.outputs(0.0, x, args.wind, op.blade_pitch, op.gen_torque)
+        ci = model.channel_index
+        rows += [('platform sway', out[ci['sway']], 'm'), ('platform heave', out[ci['heave']], 'm'),
+                 ('platform roll', math.degrees(out[ci['roll']]), 'deg'),
+                 ('platform yaw', math.degrees(out[ci['yaw']]), 'deg'),
+                 ('tower-top side-side', out[ci['tower_top_ss']], 'm'),
+                 ('tower-base moment s-s', out[ci['tower_base_moment_ss']] / 1e6, 'MN m')]
     for label, v, unit in rows:
         print(f'  {label:22s} {v:12.4f} {unit}')
     return 0
@@ -111,7 +120,9 @@ def _scenario_overrides(args) -> dict:
     if getattr(args, 'output', None):
         o['output'] = args.output
     if getattr(args, 'added_mass', None):
-        o['variant'] = {'added_mass': args.added_mass}
+        o.setdefault('variant', {})['added_mass'] = args.added_mass
+    if getattr(args, 'model', None):
+        o.setdefault('variant', {})['model'] = args.model
     return o
 
 

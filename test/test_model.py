@@ -1,4 +1,4 @@
-"""The 4-DOF nonlinear model: derivation, energy, tower, aerodynamics, free decay."""
+"""The 4-DOF nonlinear model: derivation, energy, tower, aerodynamics, free decay (9-DOF: test_model9.py)."""
 import math
 
 import numpy as np
@@ -10,11 +10,13 @@ from fwt_sim.platform import load_platform
 from fwt_sim.schema import config_path
 
 
-def test_generated_equations_are_up_to_date():
-    """fwt_sim/_eom4.py is exactly what the symbolic derivation produces today."""
+@pytest.mark.parametrize('model', ['4dof', '9dof'])
+def test_generated_equations_are_up_to_date(model):
+    """fwt_sim/_eom4.py and _eom9.py are exactly what the one symbolic derivation produces today
+    (``python -m fwt_sim.derive`` regenerates them; the 9-DOF one takes about half a minute)."""
     from fwt_sim import derive
-    with open(derive.GENERATED_PATH, encoding='utf-8') as fh:
-        assert fh.read() == derive.generate()
+    with open(derive.generated_path(model), encoding='utf-8') as fh:
+        assert fh.read() == derive.generate(model)
 
 
 def test_energy_is_conserved_without_damping_and_external_forces(turbine):
@@ -41,12 +43,26 @@ def test_energy_is_conserved_without_damping_and_external_forces(turbine):
     assert drift / e0 < 1e-6
 
 
-def test_mass_matrix_symmetric_positive_definite(models):
+def test_mass_matrix_symmetric_positive_definite(models, turbine):
+    """Both models: M is symmetric (written from one triangle) and positive definite at rest and at
+    large displacements; the 4-DOF M is exactly the sub-block of the 9-DOF M with the other
+    coordinates at zero (one derivation, coordinates locked before differentiation; 1e-12 relative
+    covers the different operation order of the two generated codes)."""
     for m in models.values():
+        m9 = build_model(turbine, m.platform, model='9dof')
+        sub = [m9.dof(c) for c in m.dof_names]
         for q in ([0, 0, 0, 0], [5.0, 0.1, 0.5, 1.0], [-3.0, -0.2, -1.0, 4.0]):
             M = m.mass_matrix(q)
             assert np.allclose(M, M.T, rtol=0, atol=1e-6 * abs(M).max())
             assert np.all(np.linalg.eigvalsh(M) > 0)
+            q9 = np.zeros(9)
+            q9[sub] = q
+            M9 = m9.mass_matrix(q9)
+            assert np.max(np.abs(M9[np.ix_(sub, sub)] - M)) <= 1e-12 * abs(M).max()
+        for q9 in ([5.0, -3.0, 0.5, 0.1, -0.2, 0.3, 0.5, -0.4, 1.0], [-3.0, 2.0, -1.0, -0.3, 0.1, 2.0, -1.0, 1.0, 4.0]):
+            M9 = m9.mass_matrix(q9)
+            assert np.array_equal(M9, M9.T)
+            assert np.all(np.linalg.eigvalsh(M9) > 0)
 
 
 def test_tower_equivalent_properties(turbine):
@@ -112,8 +128,9 @@ def _decay_period(model, idx, amplitude, duration):
 @pytest.mark.parametrize('name', ['spar1', 'spar2', 'spar3', 'oc3_hywind'])
 def test_free_decay_periods_match_hydrostatic_and_mooring_estimates(turbine, name, capsys):
     """Surge: T = 2π√((m + A11)/c11). Pitch: T = 2π√((I + A55)/C55) about the point the
-    mooring leaves free (the system CM for the paper's spars, where c11 acts), with C55 of
-    eq. 1 plus the mooring moment about that point.
+    mooring leaves free, z* = K15/K11 (the system CM for the paper's spars, where c11 acts;
+    −68.4 m for OC3-Hywind), with C55 of eq. 1 plus the mooring stiffness about that point,
+    K55 − K15²/K11 (K about MSL).
 
     The one-DOF estimates ignore the surge-pitch inertia coupling and the tower; 4 %
     is the size of those couplings here (the coupled eigenvalues differ from the
@@ -128,13 +145,15 @@ def test_free_decay_periods_match_hydrostatic_and_mooring_estimates(turbine, nam
     env = turbine.env
     c55 = restoring_c55(p.volume, p.cb_z, p.waterplane_inertia, parts, env['gravity'],
                         env['water_density'])
-    c55 += p.mooring_pretension * (-p.fairlead_z)  # downward pretension below MSL restores
     a11, a15, a55 = p.added_mass
-    zm = m.param('z_m')
-    # Pitch about the mooring point zm: inertia and mooring leverage moved there.
+    K, zP = p.mooring_matrix, m.param('z_P')
+    k11, k15, k55 = K[0, 0], K[0, 4] + zP * K[0, 0], K[4, 4] + 2 * zP * K[0, 4] + zP**2 * K[0, 0]  # about MSL
+    zm = k15 / k11
+    # Pitch about zm: inertia moved there; the hydrostatic restoring is a couple (buoyancy = weight +
+    # pretension), the same about any point.
     i_zm = i_cm + mass * (zg - zm)**2 + a55 - 2 * zm * a15 + zm**2 * a11
-    c_zm = c55 + mass * env['gravity'] * 0.0  # the couple is point-independent (B = W + F_v)
-    T_surge = 2 * math.pi * math.sqrt((mass + a11) / p.mooring_stiffness)
+    c_zm = c55 + k55 - k15**2 / k11
+    T_surge = 2 * math.pi * math.sqrt((mass + a11) / k11)
     T_pitch = 2 * math.pi * math.sqrt(i_zm / c_zm)
     ts = _decay_period(m, 0, 4.0, 900.0)
     tp = _decay_period(m, 1, 0.04, 300.0)
@@ -189,15 +208,22 @@ def test_irregular_waves_excite_the_platform(tmp_path):
 def test_strip_kinematics_equal_the_airy_sea():
     """The plant's own Airy sum (fixed summation order, no BLAS) equals fwt_env's kinematics:
     both add the same 500 components; 1e-10 of the amplitude covers the different rounding of
-    cos(φ − ωt) against exp(i(kx − ωt + φ)) at t up to an hour (ωt ~ 1e4 rad)."""
+    cos(φ − ωt) against exp(i(kx − ωt + φ)) at t up to an hour (ωt ~ 1e4 rad).  The dynamic
+    pressure at the Froude-Krylov points is ρ g Σ a cosh(k(z+h))/cosh(kh) cos θ: at the surface
+    (z = 0) it is ρ g η, checked against fwt_env's elevation to the same 1e-10."""
     from fwt_env.waves import IrregularSea
     from fwt_sim.plant import StripKinematics
     sea = IrregularSea(4.3, 13.5, 320.0, seed=4)
     z = np.linspace(-120.0, -1.0, 40)
-    sk = StripKinematics(sea, z, 0.0, 0.05, chunk=500)
+    rho_g = 1025.0 * 9.80665
+    sk = StripKinematics(sea, z, 0.0, 0.05, chunk=500, pressure_z=[-120.0, 0.0], rho_g=rho_g)
     ks = np.array([0, 1, 499, 500, 12345, 71999])
     u, _, a, _ = sea.kinematics(ks * 0.05, z)
+    eta = sea.elevation(ks * 0.05)
     for i, k in enumerate(ks):
-        uu, aa = sk.at(int(k))
+        w = sk.at(int(k))
+        uu, aa, pp = w[2:42], w[42:82], w[82:]
+        assert (w[0], w[1]) == (1.0, 0.0)   # heading along +x
         assert np.max(np.abs(uu - u[i])) < 1e-10 * np.max(np.abs(u))
         assert np.max(np.abs(aa - a[i])) < 1e-10 * np.max(np.abs(a))
+        assert abs(pp[1] - rho_g * eta[i]) < 1e-10 * rho_g * np.max(np.abs(eta))

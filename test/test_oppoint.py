@@ -50,7 +50,7 @@ def test_static_offsets_agree_with_hand_equilibrium(models, oc3_controller, turb
     parts = list(p.parts) + turbine_parts(turbine)
     c55 = restoring_c55(p.volume, p.cb_z, p.waterplane_inertia, parts, turbine.env['gravity'],
                         turbine.env['water_density'])
-    z_m = m.param('z_m')
+    z_m = m.param('z_P')
     z_hub = turbine.hub_height
     m_n, g = turbine.rna['mass'], turbine.env['gravity']
     beta = (F * (z_hub - z_m) + m_n * g * (turbine.rna['cm_x'] + op.tower_top)) / c55

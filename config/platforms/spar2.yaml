@@ -14,7 +14,15 @@ hydrodynamics:
   drag_coefficient: 0.6     # Morison C_D, Table 1
   added_mass_coefficient: 1.0   # C_M, paper
   strips: 40                # number of Morison strips along the draft
-mooring:
-  surge_stiffness: 41180.0  # N/m, Table 1 (= OC3 K11)
-  attachment_z: system_cm   # the paper applies it at the system CM
+mooring:                    # linear 6x6 stiffness about the system CM (fwt_sim/platform.py; docs/model.md §6)
+  reference_z: system_cm    # the paper applies c11 at the system CM
+  stiffness:
+    K11: 41180.0            # N/m, surge, Table 1 (= OC3 K11)
+    K22: 41180.0            # N/m, sway: axisymmetric mooring, as surge
+    # K33 = 0: no heave mooring stiffness, as the paper (its mooring is the surge spring c11); the OC3
+    # lines give 11,940 N/m [BMI], 2-4 % of these spars' waterplane stiffness rho g A_wp = 0.51-1.14 MN/m
+    K66: 1.0994e+8          # N m/rad, yaw: the OC3 lines' K66 1.156e7 [BMI] plus the delta-line yaw
+                            # stiffness 9.834e7 [HD-OC3] AddCLin(6,6); a spar has no hydrostatic yaw restoring
+    # K44 = K55 = 0: no rotational mooring stiffness about the system CM (the paper's pitch restoring is
+    # hydrostatic only, eq. 1-2; roll the same by axisymmetry)
   vertical_pretension: 0.0  # N; buoyancy equals weight for the paper's spars

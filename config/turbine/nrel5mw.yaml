@@ -9,6 +9,8 @@ rotor:
   radius: 63.0              # m, TipRad [ED-OC3]
   table: ../rotor/Cp_Ct_Cq.NREL5MW.txt   # ROSCO rotor table [ROSCO-Cp22]
   drivetrain_inertia: 4.3784e7  # kg m^2 on the low-speed shaft, J_R + 97^2 J_G [SWE-NMPC]
+  generator_inertia: 534.116    # kg m^2 on the HSS, GenIner [ED-OC3]; the rotor's own J_R follows as
+                                # drivetrain_inertia - 97^2 J_G = 3.8759e7 kg m^2 (report value, [SWE-SLOW])
   gearbox_ratio: 97.0       # GBRatio [ED-OC3]
   generator_efficiency: 0.944   # GenEff [SrvD-OC3]
   interpolation: linear     # bilinear on the table, as the paper; 'cubic' = bicubic spline sampled
@@ -18,6 +20,11 @@ rna:
   cm_x: -0.414              # m, RNA CM upwind of the tower axis [BMI] cm_loc
   cm_z: 1.967               # m, RNA CM above the tower top [BMI] cm_axial
   pitch_inertia: 2.353e7    # kg m^2 about the RNA CM [BMI] Iyy
+  roll_inertia: 4.370e7     # kg m^2 about the RNA CM [BMI] Ixx (the rotor's spin inertia included, as a rigid body)
+  yaw_inertia: 2.542e7      # kg m^2 about the RNA CM [BMI] Izz
+  product_xz: -1.169e6      # kg m^2, inertia-tensor entry I_xz (x downwind, z up): |I_zx| [BMI]; the sign from
+                            # the 5-deg tilted rotor, (I_polar - I_diam) e_x e_z = -1.7e6, hand estimate
+  shaft_tilt: 0.0872665     # rad, 5 deg, rotor axis tilted up toward the (upwind) hub [ED-OC3] ShftTilt
   hub_x: -5.0000            # m, rotor apex: -OverHang*cos(5 deg) = -5.0191*0.99619 [ED-OC3]
   hub_z: 2.4000             # m, above tower top: Twr2Shft + OverHang*sin(5 deg) = 1.96256 + 0.43745 [ED-OC3]
 tower:
