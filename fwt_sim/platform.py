@@ -282,6 +282,25 @@ def strip_added_mass(zc, d, dz, rho, cm):
     return float(a.sum()), float((a * zc).sum()), float((a * (zc**2 + dz**2 / 12)).sum())
 
 
+def equivalent_linear_damping(platform, water_density: float, velocity_amplitude: float) -> np.ndarray:
+    """Linear damping matrix (6 × 6, platform axes about MSL) equivalent to the strips' quadratic drag.
+
+    For a harmonic relative velocity of amplitude U_a, ½ρC_D D dz |u|u dissipates per cycle what a
+    linear damper b = (8/3π) ½ρC_D D dz U_a does (Borgman's equivalent linearization); summed over
+    the strips with the strip velocity v + z ω normal to the axis: B11 = B22 = Σ b, B15 = Σ b z,
+    B24 = −Σ b z, B44 = B55 = Σ b z².  velocity_amplitude: U_a in m/s.
+    """
+    b = 8.0 / (3.0 * math.pi) * 0.5 * water_density * platform.drag_coefficient * platform.strip_d \
+        * platform.strip_dz * velocity_amplitude
+    z = platform.strip_z
+    B = np.zeros((6, 6))
+    B[0, 0] = B[1, 1] = float(b.sum())
+    B[0, 4] = B[4, 0] = float((b * z).sum())
+    B[1, 3] = B[3, 1] = -float((b * z).sum())
+    B[3, 3] = B[4, 4] = float((b * (z**2 + platform.strip_dz**2 / 12)).sum())
+    return B
+
+
 def _added_mass_set(name: str) -> tuple[dict, str]:
     """A published added-mass set of config/added_mass/ (validated like a platform's own values)."""
     from .schema import config_path, load_yaml

@@ -13,7 +13,7 @@ PAPER = {  # Table 2 and text of Sandner et al. 2014
 }
 
 
-def _setup(platform, wind, controller='nrel5mw_oc3', interpolation=None, added_mass=None):
+def _setup(platform, wind, controller='nrel5mw_oc3', interpolation=None, added_mass=None, model=None):
     from fwt_controller.baseline import BaselineController, load_controller_params
     from .linear import linearize
     from fwt_sim.model import build_model
@@ -21,17 +21,21 @@ def _setup(platform, wind, controller='nrel5mw_oc3', interpolation=None, added_m
     from fwt_sim.schema import resolve_named
     from fwt_sim.turbine import load_turbine
     turbine = load_turbine('nrel5mw', interpolation)
-    model = build_model(turbine, load_platform(platform, turbine, added_mass))
+    mdl = build_model(turbine, load_platform(platform, turbine, added_mass), model=model or '4dof')
     ctl = BaselineController(load_controller_params(resolve_named(controller, 'controller',
                                                                   'controller')))
-    return model, ctl, linearize(model, ctl, wind)
+    return mdl, ctl, linearize(mdl, ctl, wind)
 
 
-def linear_report(platform: str, wind: float, interpolation=None, added_mass=None) -> dict:
-    """Modes, wind→x_t,isys poles and zeros, and the RHP zero of one platform."""
+def linear_report(platform: str, wind: float, interpolation=None, added_mass=None, model=None,
+                  kp: float = 0.006275604, Ti: float = 7.0) -> dict:
+    """Modes, wind→x_t,isys poles and zeros, the RHP zero and the surge pole of one platform.
+
+    The surge pole is given in open loop and with the PI closed at (kp, Ti) (default: the OC3 gains):
+    with quadratic Morison drag alone its real part is positive in closed loop (issue 8 §2)."""
     import control
-    from .linear import name_modes
-    model, ctl, lin = _setup(platform, wind, interpolation=interpolation, added_mass=added_mass)
+    from .linear import closed_loop, lin_modes, surge_pole
+    model, ctl, lin = _setup(platform, wind, interpolation=interpolation, added_mass=added_mass, model=model)
     g = lin.ss(['wind'], ['tower_top_abs'])
     zeros = control.zeros(g)
     poles = control.poles(g)
@@ -39,12 +43,16 @@ def linear_report(platform: str, wind: float, interpolation=None, added_mass=Non
     # Fig. 6; the pair in the right half plane near the combi mode is the floating-turbine problem.
     loop_zeros = control.zeros(lin.ss(['blade_pitch'], ['rotor_speed']))
     modes = [dict(name=m.name, eigenvalue=[m.eigenvalue.real, m.eigenvalue.imag],
-                  omega=m.omega, zeta=m.zeta) for m in name_modes(lin.A)]
+                  omega=m.omega, zeta=m.zeta) for m in lin_modes(lin)]
     N = lin.gearbox_ratio
     J = model.param('J_r')
-    dP_dtheta = lin.op.rotor_speed * J * lin.B[6, 1]
+    dP_dtheta = lin.op.rotor_speed * J * lin.B[lin.rotor_speed_index, 1]
+    s_ol = surge_pole(lin)
+    A_cl, _, _ = closed_loop(lin, kp, Ti, ctl.params.gain_corner_pitch)
+    s_cl = surge_pole(lin, A_cl)
     return dict(platform=platform, wind=wind, pitch0=lin.op.blade_pitch, variant=model.variant,
-                modes=modes,
+                modes=modes, surge_pole_open_loop=[s_ol.real, s_ol.imag],
+                surge_pole_closed_loop=dict(kp=kp, Ti=Ti, eigenvalue=[s_cl.real, s_cl.imag]),
                 poles=[[p.real, p.imag] for p in poles],
                 zeros=[[z.real, z.imag] for z in zeros if abs(z) < 1e3],
                 loop_zeros=[[z.real, z.imag] for z in loop_zeros if abs(z) < 1e3],
@@ -55,18 +63,19 @@ def linear_report(platform: str, wind: float, interpolation=None, added_mass=Non
 
 def cmd_linearize(args) -> int:
     from .freqplot import bode_wind_to_tower_top
-    reports = [linear_report(p, args.wind, args.interpolation, args.added_mass) for p in args.platforms]
+    reports = [linear_report(p, args.wind, args.interpolation, args.added_mass, args.model) for p in args.platforms]
     systems = []
     for p in args.platforms:
-        _, _, lin = _setup(p, args.wind, interpolation=args.interpolation, added_mass=args.added_mass)
+        _, _, lin = _setup(p, args.wind, interpolation=args.interpolation, added_mass=args.added_mass,
+                           model=args.model)
         systems.append((p, lin.ss(['wind'], ['tower_top_abs'])))
     png = bode_wind_to_tower_top(systems, args.plot)
     if args.json:
         print(json.dumps({'reports': reports, 'plot': png}, indent=1))
         return 0
     for r in reports:
-        print(f"{r['platform']} at {r['wind']:g} m/s (blade pitch {math.degrees(r['pitch0']):.2f} deg): "
-              'open-loop modes')
+        print(f"{r['platform']} at {r['wind']:g} m/s (blade pitch {math.degrees(r['pitch0']):.2f} deg, "
+              f"{r['variant']['model']} model): open-loop modes")
         print(f"  {'mode':8s} {'omega [rad/s]':>14} {'zeta [-]':>9} {'paper omega':>12} {'paper zeta':>11}")
         for m in r['modes']:
             ref_w, ref_z = '', ''
@@ -85,11 +94,16 @@ def cmd_linearize(args) -> int:
         print(f"  right-half-plane zeros of that loop: {rhp or 'none'} (the thrust falls as the "
               'blades pitch to feather: with the speed held, dF_a/dv < 0 above rated)')
         print(f"  dP/dtheta = {r['dP_dtheta'] / 1e6:.2f} MW/rad")
+        sc = r['surge_pole_closed_loop']
+        print(f"  surge pole: Re = {r['surge_pole_open_loop'][0]:+.5f} 1/s open loop, "
+              f"{sc['eigenvalue'][0]:+.5f} 1/s with the PI at k_p = {sc['kp']:g} s, T_i = {sc['Ti']:g} s"
+              + (' (negatively damped: only quadratic drag, no linear hydrodynamic damping)'
+                 if sc['eigenvalue'][0] > 0 else ''))
     if args.schedule_table:
         from fwt_controller.gains import pole_placement_gains
         from .linear import implied_schedule
         model, ctl, lin = _setup(args.platforms[0], args.wind, interpolation=args.interpolation,
-                                 added_mass=args.added_mass)
+                                 added_mass=args.added_mass, model=args.model)
         rows, dp0, tk = implied_schedule(model, ctl)
         J, om, N = model.param('J_r'), ctl.params.rated_gen_speed / 97.0, lin.gearbox_ratio
         print('Gain schedule implied by the rotor table (bandwidth view, zeta = 0.7):')
@@ -113,9 +127,9 @@ def cmd_linearize(args) -> int:
 
 
 def stability_report(platform: str, wind: float, Ti_values, kp_values, Ti_pz: float,
-                     schedule: str, interpolation=None, added_mass=None):
+                     schedule: str, interpolation=None, added_mass=None, model=None):
     from .linear import closed_loop, combi_pole, mode, stability_boundary
-    model, ctl, lin = _setup(platform, wind, interpolation=interpolation, added_mass=added_mass)
+    model, ctl, lin = _setup(platform, wind, interpolation=interpolation, added_mass=added_mass, model=model)
     tk = ctl.params.gain_corner_pitch
     boundary = stability_boundary(lin, Ti_values, tk, schedule=schedule)
     pz = {}
@@ -125,23 +139,24 @@ def stability_report(platform: str, wind: float, Ti_values, kp_values, Ti_pz: fl
     curves = []
     for Ti in Ti_values:
         curves.append((Ti, [combi_pole(lin, kp, Ti, tk, schedule) for kp in kp_values]))
-    ol = mode(lin.A, 'combi')
+    ol = mode(lin.A, 'combi', lin.coordinates)
     return lin, boundary, pz, curves, ol, tk
 
 
 def cmd_stability(args) -> int:
     import control
     from .freqplot import boundary_plot, combi_poles, pole_zero_map
-    from .linear import closed_loop, name_modes
+    from .linear import closed_loop, lin_modes, surge_pole
     Ti_values = np.arange(args.ti_min, args.ti_max + 1e-9, args.ti_step)
     kp_values = np.linspace(args.kp_min, args.kp_max, args.kp_count)
-    out = {'wind': args.wind, 'schedule': args.schedule, 'added_mass': args.added_mass, 'platforms': {}}
+    out = {'wind': args.wind, 'schedule': args.schedule, 'added_mass': args.added_mass,
+           'model': args.model or '4dof', 'platforms': {}}
     boundaries = []
     plots = []
     for p in args.platforms:
         lin, boundary, pz, curves, ol, tk = stability_report(p, args.wind, Ti_values, kp_values,
                                                              args.ti_pz, args.schedule,
-                                                             args.interpolation, args.added_mass)
+                                                             args.interpolation, args.added_mass, args.model)
         zeros = control.zeros(lin.ss(['blade_pitch'], ['rotor_speed']))
         stem = f'{args.plot_dir}/{p}'
         plots.append(pole_zero_map(pz, zeros, f'{stem}_pzmap.png',  # zeros of the PI loop
@@ -152,9 +167,11 @@ def cmd_stability(args) -> int:
         boundaries.append((p, boundary))
         # Table 2: closed-loop drivetrain (real or complex) poles for the chosen gains.
         A, _, _ = closed_loop(lin, args.kp, args.ti, tk, args.schedule)
-        cl = name_modes(A)
+        cl = lin_modes(lin, A)
+        s_ol, s_cl = surge_pole(lin), surge_pole(lin, A)
         out['platforms'][p] = dict(
             open_loop_combi=dict(omega=ol.omega, zeta=ol.zeta),
+            surge_pole_open_loop=[s_ol.real, s_ol.imag], surge_pole_closed_loop=[s_cl.real, s_cl.imag],
             boundary=[dict(Ti=a, kp=b) for a, b in boundary],
             closed_loop_modes=[dict(name=m.name, omega=m.omega, zeta=m.zeta,
                                     eigenvalue=[m.eigenvalue.real, m.eigenvalue.imag]) for m in cl])
@@ -177,6 +194,9 @@ def cmd_stability(args) -> int:
         cl = ', '.join(f"{m['name']} {m['omega']:.3f} rad/s zeta {m['zeta']:.3f}"
                        for m in d['closed_loop_modes'] if m['name'] in ('combi', 'rotor', 'real'))
         print(f"  {p}: open-loop combi {ol['omega']:.3f} rad/s zeta {ol['zeta']:.3f} | closed loop: {cl}")
+        print(f"  {p}: surge pole Re = {d['surge_pole_open_loop'][0]:+.5f} 1/s open loop, "
+              f"{d['surge_pole_closed_loop'][0]:+.5f} 1/s closed loop"
+              + (' (negatively damped)' if d['surge_pole_closed_loop'][0] > 0 else ''))
     for png in plots:
         print(f'plot: {png}')
     return 0
@@ -185,16 +205,16 @@ def cmd_stability(args) -> int:
 def cmd_tune(args) -> int:
     """Bandwidth (pole-placement) design, ROSCO/NREL style, checked on the coupled linear model."""
     from fwt_controller.gains import closed_loop_drivetrain, kp_ki_to_kp_ti, pole_placement_gains
-    from .linear import closed_loop, name_modes
+    from .linear import closed_loop, lin_modes
     model, ctl, lin = _setup(args.platform, args.wind, interpolation=args.interpolation,
-                             added_mass=args.added_mass)
+                             added_mass=args.added_mass, model=args.model)
     J = model.param('J_r')
     N = lin.gearbox_ratio
     if args.dpdtheta is not None:
         dp, om, basis = args.dpdtheta, args.rotor_speed, 'given'
         pitch_k = 0.0
     else:
-        dp, om, basis = lin.op.rotor_speed * J * lin.B[6, 1], lin.op.rotor_speed, \
+        dp, om, basis = lin.op.rotor_speed * J * lin.B[lin.rotor_speed_index, 1], lin.op.rotor_speed, \
             f'linearized model at {args.wind:g} m/s'
         pitch_k = lin.op.blade_pitch
     KP, KI = pole_placement_gains(args.omega, args.zeta, dp, J, om, N)
@@ -209,7 +229,7 @@ def cmd_tune(args) -> int:
         out['KP_zero_pitch'], out['KI_zero_pitch'] = KP / g, KI / g
     # The coupled closed loop at the operating point, zero-pitch gains scheduled by eq. 14.
     A, _, _ = closed_loop(lin, kp_zero, Ti, ctl.params.gain_corner_pitch)
-    modes = name_modes(A)
+    modes = lin_modes(lin, A)
     out['coupled_modes'] = [dict(name=m.name, omega=m.omega, zeta=m.zeta) for m in modes]
     w_dt, z_dt = closed_loop_drivetrain(KP, KI, dp, J, om, N)
     out['drivetrain'] = dict(omega=w_dt, zeta=z_dt)

@@ -3,12 +3,14 @@
 The nonlinear model is linearized about its steady state at wind v0 (eq. 8-9):
 x = x0 + Δx, u = u0 + Δu with inputs u = [v, θ, T_g] (wind, blade pitch, generator
 torque).  The rotor azimuth φ is cyclic (nothing depends on it), so the linear state
-is the 7-vector of eq. 13,
+is, for the 4-DOF model, the 7-vector of eq. 13,
 
     Δx = [Δx_p, Δβ_p, Δx_t, Δẋ_p, Δβ̇_p, Δẋ_t, Δφ̇],
 
-and Δẋ = A Δx + B Δu (eq. 10), Δy = C Δx + D Δu with outputs
-y = [x_t,isys (absolute tower-top displacement, eq. 13), φ̇, β_p, M_yT (tower-base moment)].
+and for the 9-DOF model the 17 positions and velocities of all coordinates but the azimuth
+(positions first, the rotor speed last: LinearModel.state_names), and Δẋ = A Δx + B Δu (eq. 10),
+Δy = C Δx + D Δu with outputs y = [x_t,isys (absolute tower-top displacement, eq. 13), φ̇, β_p,
+M_yT (tower-base moment)] (9-DOF: + side-side moment, roll, absolute side-side tower-top position).
 
 A, B, C and D are central differences of the nonlinear right-hand side and outputs
 (the full nonlinear model: structure, Morison drag, mooring and the aerodynamics
@@ -35,16 +37,42 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fwt_sim.model import CHANNEL_INDEX, Model
+from fwt_sim.model import Model
 from fwt_sim.oppoint import OperatingPoint, operating_point
 
+#: Linear state of the 4-DOF model (the 9-DOF one: LinearModel.state_names).
 STATE_NAMES = ('surge', 'pitch', 'tower_top', 'surge_velocity', 'pitch_velocity',
                'tower_top_velocity', 'rotor_speed')
 INPUT_NAMES = ('wind', 'blade_pitch', 'gen_torque')
 OUTPUT_NAMES = ('tower_top_abs', 'rotor_speed', 'pitch', 'tower_base_moment')
-_FULL = [0, 1, 2, 4, 5, 6, 7]          # indices of the 7 linear states in the 8-state model
-_STEPS_X = np.array([1e-3, 1e-5, 1e-4, 1e-4, 1e-6, 1e-5, 1e-5])
+OUTPUT_NAMES_9DOF = OUTPUT_NAMES + ('tower_base_moment_ss', 'roll', 'tower_top_abs_y')
 _STEPS_U = np.array([1e-3, 1e-5, 1.0])
+#: central-difference steps by coordinate (position, velocity), m or rad
+_STEPS = {'platform_surge': (1e-3, 1e-4), 'platform_sway': (1e-3, 1e-4), 'platform_heave': (1e-4, 1e-4),
+          'platform_roll': (1e-5, 1e-6), 'platform_pitch': (1e-5, 1e-6), 'platform_yaw': (1e-5, 1e-6),
+          'tower_top_fore_aft': (1e-4, 1e-5), 'tower_top_side_side': (1e-4, 1e-5), 'rotor_azimuth': (None, 1e-5)}
+#: typical amplitudes of each coordinate (m, rad; rotor: rad/s) to compare their shares in a mode
+_SCALE = {'platform_surge': 10.0, 'platform_sway': 10.0, 'platform_heave': 1.0, 'platform_roll': 0.05,
+          'platform_pitch': 0.05, 'platform_yaw': 0.05, 'tower_top_fore_aft': 0.3,
+          'tower_top_side_side': 0.3, 'rotor_azimuth': 0.1}
+#: mode names by dominant coordinate (9-DOF model)
+MODE_NAMES = {'platform_surge': 'surge', 'platform_sway': 'sway', 'platform_heave': 'heave',
+              'platform_roll': 'roll', 'platform_pitch': 'combi', 'platform_yaw': 'yaw',
+              'tower_top_fore_aft': 'tower', 'tower_top_side_side': 'tower_ss', 'rotor_azimuth': 'rotor'}
+
+
+def linear_states(model: Model) -> tuple[list[int], list[str], list[str]]:
+    """(indices in the full state, state names, coordinate of each) of the linear model: every position
+    but the azimuth's, then every velocity; locked coordinates are left out."""
+    n = model.n_dof
+    free = [c for c in model.dof_names if c not in model.locked]
+    pos = [c for c in free if c != 'rotor_azimuth']
+    idx = [model.dof(c) for c in pos] + [n + model.dof(c) for c in free]
+    ch = model.channel_index
+    from fwt_sim.model import _STATE_CHANNELS
+    names = [_STATE_CHANNELS[c][0] for c in pos] + [_STATE_CHANNELS[c][1] for c in free]
+    assert all(nm in ch for nm in names)
+    return idx, names, pos + free
 
 
 @dataclass
@@ -58,12 +86,21 @@ class LinearModel:
     op: OperatingPoint
     gearbox_ratio: float
     platform: str
+    state_names: tuple = STATE_NAMES
+    coordinates: tuple = ('platform_surge', 'platform_pitch', 'tower_top_fore_aft', 'platform_surge',
+                          'platform_pitch', 'tower_top_fore_aft', 'rotor_azimuth')
+    output_names: tuple = OUTPUT_NAMES
+    model: str = '4dof'
+
+    @property
+    def rotor_speed_index(self) -> int:
+        return self.state_names.index('rotor_speed')
 
     def ss(self, inputs=None, outputs=None):
         """A python-control StateSpace, optionally restricted to some inputs/outputs (names)."""
         import control
         iu = [INPUT_NAMES.index(n) for n in (inputs or INPUT_NAMES)]
-        iy = [OUTPUT_NAMES.index(n) for n in (outputs or OUTPUT_NAMES)]
+        iy = [self.output_names.index(n) for n in (outputs or self.output_names)]
         return control.ss(self.A, self.B[:, iu], self.C[iy], self.D[np.ix_(iy, iu)])
 
 
@@ -72,35 +109,42 @@ def linearize(model: Model, controller, wind: float, op: OperatingPoint | None =
     op = op or operating_point(model, controller, wind)
     x0 = np.array(op.state)
     u0 = np.array([wind, op.blade_pitch, op.gen_torque])
+    full, names, coords = linear_states(model)
+    npos = len(coords) - len(set(coords))       # positions: every coordinate but the azimuth
+    steps = np.array([_STEPS[c][0] for c in coords[:npos]] + [_STEPS[c][1] for c in coords[npos:]])
+    outs = OUTPUT_NAMES if model.model == '4dof' else OUTPUT_NAMES_9DOF
+    iy = [model.channel_index[nm] for nm in outs]
+    nx, ny = len(full), len(outs)
 
-    def f(x7, u):
+    def f(xl, u):
         x = x0.copy()
-        x[_FULL] = x7
+        x[full] = xl
         d = model.derivatives(x, u[0], u[1], u[2])
-        return d[_FULL]
+        return d[full]
 
-    def y(x7, u):
+    def y(xl, u):
         x = x0.copy()
-        x[_FULL] = x7
+        x[full] = xl
         o = model.outputs(0.0, x, u[0], u[1], u[2])
-        return np.array([o[CHANNEL_INDEX[n]] for n in OUTPUT_NAMES])
+        return o[iy]
 
-    x7 = x0[_FULL]
-    A = np.empty((7, 7))
-    C = np.empty((4, 7))
-    for j, h in enumerate(_STEPS_X):
-        e = np.zeros(7)
+    xl0 = x0[full]
+    A = np.empty((nx, nx))
+    C = np.empty((ny, nx))
+    for j, h in enumerate(steps):
+        e = np.zeros(nx)
         e[j] = h
-        A[:, j] = (f(x7 + e, u0) - f(x7 - e, u0)) / (2 * h)
-        C[:, j] = (y(x7 + e, u0) - y(x7 - e, u0)) / (2 * h)
-    B = np.empty((7, 3))
-    D = np.empty((4, 3))
+        A[:, j] = (f(xl0 + e, u0) - f(xl0 - e, u0)) / (2 * h)
+        C[:, j] = (y(xl0 + e, u0) - y(xl0 - e, u0)) / (2 * h)
+    B = np.empty((nx, 3))
+    D = np.empty((ny, 3))
     for j, h in enumerate(_STEPS_U):
         e = np.zeros(3)
         e[j] = h
-        B[:, j] = (f(x7, u0 + e) - f(x7, u0 - e)) / (2 * h)
-        D[:, j] = (y(x7, u0 + e) - y(x7, u0 - e)) / (2 * h)
-    return LinearModel(A, B, C, D, op, model.gearbox_ratio, model.platform.name)
+        B[:, j] = (f(xl0, u0 + e) - f(xl0, u0 - e)) / (2 * h)
+        D[:, j] = (y(xl0, u0 + e) - y(xl0, u0 - e)) / (2 * h)
+    return LinearModel(A, B, C, D, op, model.gearbox_ratio, model.platform.name, tuple(names), tuple(coords),
+                       tuple(outs), model.model)
 
 
 def aero_partials(table, tsr: float, pitch: float, h_tsr: float = 1e-4, h_pitch: float = 1e-6,
@@ -149,17 +193,19 @@ def closed_loop(lin: LinearModel, kp: float, Ti: float, theta_k: float,
     """(A_cl, B_cl_wind, C_cl) of the PI closed loop (eq. 14) with state [Δx, ψ]."""
     N = lin.gearbox_ratio
     g = schedule_factor(lin.op.blade_pitch, theta_k, schedule)
-    K = np.zeros(8)
-    K[6] = g * kp * N            # on Δφ̇
-    K[7] = g * kp / Ti           # on ψ, the integral of the generator-speed error
-    A = np.zeros((8, 8))
-    A[:7, :7] = lin.A
-    A[:7, :] += np.outer(lin.B[:, 1], K)
-    A[7, 6] = N
-    B = np.zeros((8, 1))
-    B[:7, 0] = lin.B[:, 0]
-    C = np.zeros((lin.C.shape[0], 8))
-    C[:, :7] = lin.C
+    nx = lin.A.shape[0]
+    iw = lin.rotor_speed_index
+    K = np.zeros(nx + 1)
+    K[iw] = g * kp * N           # on Δφ̇
+    K[nx] = g * kp / Ti          # on ψ, the integral of the generator-speed error
+    A = np.zeros((nx + 1, nx + 1))
+    A[:nx, :nx] = lin.A
+    A[:nx, :] += np.outer(lin.B[:, 1], K)
+    A[nx, iw] = N
+    B = np.zeros((nx + 1, 1))
+    B[:nx, 0] = lin.B[:, 0]
+    C = np.zeros((lin.C.shape[0], nx + 1))
+    C[:, :nx] = lin.C
     C[:, :] += np.outer(lin.D[:, 1], K)
     return A, B, C
 
@@ -175,7 +221,7 @@ class Mode:
 
 
 def _participation(vec):
-    """Share of each coordinate (surge, pitch, tower, rotor) in an eigenvector.
+    """Share of each coordinate (surge, pitch, tower, rotor) in an eigenvector of the 4-DOF model.
 
     Position and velocity parts are combined; each coordinate is scaled by a
     typical amplitude (m, rad, m, rad/s) so that the shares are comparable.
@@ -186,12 +232,8 @@ def _participation(vec):
     return s / s.sum()
 
 
-def name_modes(A: np.ndarray) -> list[Mode]:
-    """Eigenvalues of A with names: surge, combi (platform pitch/tower/rotor), tower, rotor, integrator.
-
-    One name per oscillatory pair (the member with positive imaginary part is listed);
-    real eigenvalues are named by their dominant coordinate.
-    """
+def _name_modes_planar(A: np.ndarray) -> list[Mode]:
+    """The 4-DOF model's modes: surge, combi (platform pitch/tower/rotor), tower, rotor, integrator."""
     w, V = np.linalg.eig(A)
     modes = []
     osc = [(i, w[i]) for i in range(len(w)) if w[i].imag > 1e-9]
@@ -220,11 +262,98 @@ def name_modes(A: np.ndarray) -> list[Mode]:
     return modes
 
 
-def mode(A: np.ndarray, name: str) -> Mode:
-    for m in name_modes(A):
+def _name_modes_by_participation(A: np.ndarray, coords) -> list[Mode]:
+    """Modes named by their dominant coordinate (MODE_NAMES), each name given once: the pairs (mode,
+    coordinate) are taken in the order of falling share.  coords: the coordinate of each linear
+    state (positions, then velocities); a closed-loop A has one more state, the integrator."""
+    w, V = np.linalg.eig(A)
+    nx = len(coords)
+    cset = list(dict.fromkeys(coords))
+    npos = nx - len(cset)
+    pos_of = {coords[k]: k for k in range(npos)}
+    vel_of = {coords[k]: k for k in range(npos, nx)}
+    cand = [i for i in range(len(w)) if w[i].imag > -1e-9]     # one of each complex pair
+    shares, names = {}, {}
+    for i in cand:
+        lam, v = w[i], V[:, i]
+        s = np.array([(abs(v[vel_of[c]]) if c == 'rotor_azimuth' else
+                       max(abs(v[pos_of[c]]), abs(v[vel_of[c]]) / max(abs(lam), 1e-12))) / _SCALE[c]
+                      for c in cset])
+        s = s / s.sum()
+        if abs(lam.imag) <= 1e-9:      # real: rotor, the integrator of a closed loop, or another
+            if cset[int(np.argmax(s))] == 'rotor_azimuth':
+                names[i] = 'rotor'
+            elif A.shape[0] > nx and abs(v[nx]) > 0.9 * np.max(np.abs(v)):
+                names[i] = 'integrator'
+            else:
+                names[i] = 'real'
+        else:
+            shares[i] = s
+    taken = set()
+    for _, i, k in sorted(((shares[i][k], i, k) for i in shares for k in range(len(cset))), reverse=True):
+        if i in names:
+            continue
+        nm = MODE_NAMES[cset[k]]
+        if nm == 'rotor' or nm in taken:
+            continue     # the rotor is a first-order mode; an oscillation it dominates is named by the next coordinate
+        names[i] = nm
+        taken.add(nm)
+    modes = []
+    for i in cand:
+        lam = w[i]
+        nm = names.get(i, 'other')
+        if lam.imag > 1e-9:
+            om = abs(lam)
+            modes.append(Mode(nm, complex(lam), om, -lam.real / om))
+        else:
+            modes.append(Mode(nm, complex(lam), abs(lam.real), 1.0 if lam.real < 0 else -1.0))
+    order = {nm: k for k, nm in enumerate(('surge', 'sway', 'heave', 'roll', 'combi', 'yaw', 'tower',
+                                           'tower_ss', 'rotor'))}
+    modes.sort(key=lambda m: (order.get(m.name, 99), m.omega))
+    return modes
+
+
+def name_modes(A: np.ndarray, coords=None) -> list[Mode]:
+    """Eigenvalues of A with names.
+
+    4-DOF model (coords None or its 7 states): surge, combi (platform pitch/tower/rotor), tower, rotor,
+    integrator, by frequency order (one name per oscillatory pair: the member with positive imaginary
+    part is listed; real eigenvalues are named by their dominant coordinate).  9-DOF model (coords =
+    LinearModel.coordinates): each mode by its dominant coordinate, surge, sway, heave, roll, combi
+    (platform pitch), yaw, tower (fore-aft), tower_ss (side-side), rotor, integrator.
+    """
+    if coords is None or len(set(coords)) <= 4:
+        return _name_modes_planar(A)
+    return _name_modes_by_participation(A, coords)
+
+
+def lin_modes(lin: LinearModel, A: np.ndarray | None = None) -> list[Mode]:
+    """Named modes of lin.A (or of a closed-loop A of the same model)."""
+    return name_modes(lin.A if A is None else A, lin.coordinates)
+
+
+def surge_pole(lin: LinearModel, A: np.ndarray | None = None) -> complex:
+    """The surge eigenvalue (positive imaginary part) of lin.A or of a closed-loop A: Re > 0 is the negatively
+    damped surge of issue 8 §2."""
+    for m in lin_modes(lin, A):
+        if m.name == 'surge':
+            return m.eigenvalue
+    raise KeyError('surge')
+
+
+def mode(A: np.ndarray, name: str, coords=None) -> Mode:
+    for m in name_modes(A, coords):
         if m.name == name:
             return m
     raise KeyError(name)
+
+
+def _combi_omega(lin: LinearModel) -> float:
+    c = getattr(lin, '_combi_omega', None)
+    if c is None:
+        c = mode(lin.A, 'combi', lin.coordinates).omega
+        lin._combi_omega = c
+    return c
 
 
 def combi_pole(lin: LinearModel, kp: float, Ti: float, theta_k: float, schedule='paper') -> complex:
@@ -235,7 +364,7 @@ def combi_pole(lin: LinearModel, kp: float, Ti: float, theta_k: float, schedule=
     """
     A, _, _ = closed_loop(lin, kp, Ti, theta_k, schedule)
     w = np.linalg.eigvals(A)
-    ol = mode(lin.A, 'combi').omega
+    ol = _combi_omega(lin)
     cand = [x for x in w if x.imag > 1e-6 and 0.3 * ol < abs(x) < 3.0 * ol]
     if not cand:
         raise RuntimeError('combi mode not found')
@@ -278,7 +407,7 @@ def implied_schedule(model: Model, controller, winds=None):
     J = model.param('J_r')
     for v in winds:
         lin = linearize(model, controller, float(v))
-        rows.append((float(v), lin.op.blade_pitch, lin.op.rotor_speed * J * lin.B[6, 1]))
+        rows.append((float(v), lin.op.blade_pitch, lin.op.rotor_speed * J * lin.B[lin.rotor_speed_index, 1]))
     # The fit skips the points within 5 deg of fine pitch, where region 2.5 and the
     # table's steep low-pitch slope distort the line (the report fits 5-25 deg as well).
     sel = [r for r in rows if r[1] >= math.radians(5.0)] or rows

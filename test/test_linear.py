@@ -194,3 +194,93 @@ def test_cli_tune_reproduces_nrel_and_oc3_gains():
         out = json.loads(r.stdout)
         assert out['KP'] == pytest.approx(KP, rel=1e-4) and out['KI'] == pytest.approx(KI, rel=1e-4)
         assert out['drivetrain']['omega'] == pytest.approx(omega, rel=1e-12)
+
+
+@pytest.fixture(scope='module')
+def lins9(turbine, oc3_controller):
+    from fwt_sim.model import build_model
+    from fwt_sim.platform import load_platform
+    return {n: linearize(build_model(turbine, load_platform(n, turbine), model='9dof'), oc3_controller, 16.0)
+            for n in ('spar1', 'oc3_hywind')}
+
+
+def test_9dof_linearization_names_every_mode_and_keeps_the_planar_ones(lins, lins9):
+    """The 9-DOF linear model (17 states) has one mode of each name: surge, sway, heave, roll, combi
+    (pitch), yaw, tower (fore-aft), tower_ss, rotor.  Its planar modes are those of the 4-DOF model
+    within 1 % (measured: surge, rotor 0.01 %, combi 0.1 %, tower 0.2 %: the rest is the coupling
+    with heave and the gyroscopic terms); the out-of-plane modes of an axisymmetric spar sit next to
+    their planar twins (sway within 2 % of surge, roll within 10 % of the aerodynamically loaded combi
+    mode, tower side-side within 1 % of fore-aft)."""
+    from fwt_studies.linear import lin_modes
+    lin9 = lins9['spar1']
+    assert lin9.A.shape == (17, 17)
+    ms9 = {m.name: m for m in lin_modes(lin9)}
+    assert set(ms9) >= {'surge', 'sway', 'heave', 'roll', 'combi', 'yaw', 'tower', 'tower_ss', 'rotor'}
+    ms4 = {m.name: m for m in name_modes(lins['spar1'].A)}
+    for name in ('surge', 'combi', 'tower', 'rotor'):
+        assert ms9[name].omega == pytest.approx(ms4[name].omega, rel=0.01), name
+    assert ms9['combi'].zeta == pytest.approx(ms4['combi'].zeta, rel=0.02)
+    assert ms9['sway'].omega == pytest.approx(ms9['surge'].omega, rel=0.02)
+    assert ms9['roll'].omega == pytest.approx(ms9['combi'].omega, rel=0.10)
+    assert ms9['tower_ss'].omega == pytest.approx(ms9['tower'].omega, rel=0.01)
+    # heave: ω = √(ρ g A_wp / (m + A33)) (no heave mooring stiffness for the spars); 1 % covers the
+    # coupling with pitch at the tilted operating point
+    from fwt_sim.model import build_model
+    from fwt_sim.platform import load_platform
+    from fwt_sim.turbine import load_turbine
+    t = load_turbine()
+    p = load_platform('spar1', t)
+    m = build_model(t, p, model='9dof')
+    w33 = (1025.0 * 9.80665 * p.waterplane_area / (m.system_mass + p.heave_added_mass)) ** 0.5
+    assert ms9['heave'].omega == pytest.approx(w33, rel=0.01)
+
+
+def test_surge_pole_real_part_with_and_without_linear_damping(lins, lins9, turbine, oc3_controller):
+    """Issue 8 §2: with quadratic Morison drag alone (the paper's spars) the closed-loop surge pole is
+    negatively damped with the OC3 gains, Re ≈ +0.001 1/s, in both models; OC3-Hywind's published
+    linear damping (AddBLin, B11 = 1e5 N s/m) makes it stable, and without AddBLin OC3-Hywind is
+    negatively damped too.  An equivalent linearized drag at U_a = 0.3 m/s stabilizes spar 1."""
+    from fwt_sim.model import build_model
+    from fwt_sim.platform import equivalent_linear_damping, load_platform
+    from fwt_studies.linear import surge_pole
+    kp, Ti = 0.006275604, 7.0
+    for lin in (lins['spar1'], lins9['spar1']):
+        A, _, _ = closed_loop(lin, kp, Ti, THETA_K)
+        assert 5e-4 < surge_pole(lin, A).real < 2e-3
+        assert surge_pole(lin).real < 0          # open loop: aerodynamic damping
+    lin = lins9['oc3_hywind']
+    A, _, _ = closed_loop(lin, kp, Ti, THETA_K)
+    assert surge_pole(lin, A).real < -1e-3
+    p = load_platform('oc3_hywind', turbine)
+    lin0 = linearize(build_model(turbine, p, {'linear_damping': np.zeros((6, 6))}), oc3_controller, 16.0)
+    A, _, _ = closed_loop(lin0, kp, Ti, THETA_K)
+    assert surge_pole(lin0, A).real > 0
+    p1 = load_platform('spar1', turbine)
+    B = equivalent_linear_damping(p1, turbine.env['water_density'], 0.3)
+    lin1 = linearize(build_model(turbine, p1, {'linear_damping': B, 'linear_damping_z': 0.0}), oc3_controller, 16.0)
+    A, _, _ = closed_loop(lin1, kp, Ti, THETA_K)
+    assert surge_pole(lin1, A).real < -1e-3
+
+
+def test_cli_linearize_and_stability_9dof_json(tmp_path):
+    """`fwt linearize --model 9dof` and `fwt stability --model 9dof` run, name the nine modes and report
+    the surge pole's real part (open and closed loop)."""
+    import json
+    import subprocess
+    import sys
+    r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'linearize', '--platforms', 'spar2', '--model',
+                        '9dof', '--json', '--plot', str(tmp_path / 'bode.png')], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    rep = json.loads(r.stdout)['reports'][0]
+    assert rep['variant']['model'] == '9dof'
+    assert {m['name'] for m in rep['modes']} >= {'surge', 'sway', 'heave', 'roll', 'combi', 'yaw', 'tower',
+                                                 'tower_ss', 'rotor'}
+    assert rep['surge_pole_open_loop'][0] < 0 < rep['surge_pole_closed_loop']['eigenvalue'][0]
+    r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'stability', '--platforms', 'spar2', '--model',
+                        '9dof', '--ti-min', '20', '--ti-max', '60', '--ti-step', '40', '--kp-count', '4',
+                        '--plot-dir', str(tmp_path), '--json'], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    d = out['platforms']['spar2']
+    assert out['model'] == '9dof' and d['surge_pole_closed_loop'][0] > 0
+    assert all(0.005 < b['kp'] < 0.03 for b in d['boundary'])
