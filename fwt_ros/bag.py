@@ -128,7 +128,7 @@ class BagData:
     wind: tuple = (np.empty(0), np.empty(0))            # (t, v m/s)
     command: dict = field(default_factory=dict)         # t, pitch (rad), gen_torque (N m)
     measurement: dict = field(default_factory=dict)     # t, gen_speed, pitch, nacelle_velocity, gen_torque, ...
-    state: dict = field(default_factory=dict)           # t, q (n,4), qd (n,4)
+    state: dict = field(default_factory=dict)           # t, names (the coordinates), q (n, n_dof), qd (n, n_dof)
     loads: dict = field(default_factory=dict)           # t, thrust, aero_torque, tower_base_moment
     clock: np.ndarray = field(default_factory=lambda: np.empty(0))
     status: list = field(default_factory=list)          # decoded JSON of /fwt/status, in order
@@ -216,9 +216,11 @@ def read_bag(path) -> BagData:
                       'nacelle_displacement': np.array([m.position[2] for _, m in me]),
                       'gen_torque': np.array([m.effort[0] for _, m in me])}
     st = decoded(T.STATE)
-    bd.state = {'t': np.array([t for t, _ in st]) / NS,
-                'q': np.array([np.asarray(m.position) for _, m in st]).reshape(-1, 4),
-                'qd': np.array([np.asarray(m.velocity) for _, m in st]).reshape(-1, 4)}
+    joints = list(st[0][1].name) if st else []   # the model's coordinates (4-DOF: 4, 9-DOF: 9)
+    nq = len(joints) or 4
+    bd.state = {'t': np.array([t for t, _ in st]) / NS, 'names': joints,
+                'q': np.array([np.asarray(m.position) for _, m in st]).reshape(-1, nq),
+                'qd': np.array([np.asarray(m.velocity) for _, m in st]).reshape(-1, nq)}
     rl = decoded(T.ROTOR_LOADS)
     tl = decoded(T.TOWER_BASE_LOADS)
     bd.loads = {'t': np.array([t for t, _ in rl]) / NS,
