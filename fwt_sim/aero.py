@@ -185,8 +185,13 @@ def rotor_loads(v_rel, omega, pitch, radius, rho_air, tsr_grid, pitch_grid, cp_t
     area = math.pi * radius * radius
     v = v_rel if v_rel > 0.1 else 0.1  # keep λ finite in a (non-physical) reverse flow
     tsr = omega * radius / v
-    cp = interp2(tsr_grid, pitch_grid, cp_tab, tsr, pitch)
-    ct = interp2(tsr_grid, pitch_grid, ct_tab, tsr, pitch)
+    # interp2 on both tables, the cell located once (same arithmetic, same bits)
+    i, wx = _locate(tsr_grid, tsr)
+    j, wy = _locate(pitch_grid, pitch)
+    cp = ((1.0 - wx) * ((1.0 - wy) * cp_tab[i, j] + wy * cp_tab[i, j + 1])
+          + wx * ((1.0 - wy) * cp_tab[i + 1, j] + wy * cp_tab[i + 1, j + 1]))
+    ct = ((1.0 - wx) * ((1.0 - wy) * ct_tab[i, j] + wy * ct_tab[i, j + 1])
+          + wx * ((1.0 - wy) * ct_tab[i + 1, j] + wy * ct_tab[i + 1, j + 1]))
     q = 0.5 * rho_air * area
     thrust = q * v_rel * abs(v_rel) * ct
     power = q * v * v * v * cp

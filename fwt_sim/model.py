@@ -35,7 +35,7 @@ Kernel entry points (numba; all arrays float64; the compiled closed loop points 
     absolute fore-aft tower-top position and velocity, kinematics only (k: work, N_KIN floats).
 
 ``p`` is the EOM parameter vector (derive.PARAM_NAMES), ``ap`` = AP_NAMES, ``strips`` the tuple
-STRIPS_FIELDS, ``w`` the wave vector [cos χ, sin χ, u (n_strips), u̇ (n_strips), p_dyn
+STRIPS_FIELDS (its ``hydro`` array laid out as HYDRO_FIELDS), ``w`` the wave vector [cos χ, sin χ, u (n_strips), u̇ (n_strips), p_dyn
 (n_pressure)] (χ: wave heading from +x; u, u̇: horizontal water velocity and acceleration along
 the heading at the strips; p_dyn: dynamic pressure at the pressure points, Pa).  The model is
 chosen by the length of x (8: 4-DOF, 18: 9-DOF).  No allocation happens inside the right-hand
@@ -67,13 +67,15 @@ _K = {name: i for i, name in enumerate(_eom4.KIN_SCALARS)}
 #: linear-damping reference height z_B, any-linear-damping flag, any-locked-DOF flag.
 AP_NAMES = ('R', 'rho_air', 'N_gear', 'c_t', 'eta_gen', 'c_ts', 'torque_reaction', 'z_B', 'has_B',
             'has_locked')
-#: strips tuple: rotor table (tsr grid, pitch grid, cp, ct), Morison strips (z, drag factor
-#: ½ρC_D D dz, inertia factor ρ(1+C_a)A dz), Froude-Krylov pressure points (z, signed area),
-#: linear damping matrix B (6 × 6, platform axes about z_B), free-DOF mask (1 free, 0 locked),
-#: layout (int64: n, fore-aft, side-side and azimuth index, number of channels, then the channel of
-#: each state entry).
-STRIPS_FIELDS = ('tsr', 'pitch', 'cp', 'ct', 'strip_z', 'strip_kd', 'strip_ki', 'pressure_z',
-                 'pressure_area', 'B', 'free', 'layout')
+#: strips tuple: rotor table (tsr grid, pitch grid, cp, ct), the hydrodynamic arrays in one float
+#: vector ``hydro`` (HYDRO_FIELDS) and the integer ``layout`` (LAYOUT_FIELDS, then the output channel
+#: of each state entry).  Few arrays: each costs time when Python calls a kernel.
+STRIPS_FIELDS = ('tsr', 'pitch', 'cp', 'ct', 'hydro', 'layout')
+#: hydro = [Morison strips: z (n_s), drag factor ½ρC_D D dz (n_s), inertia factor ρ(1+C_a)A dz (n_s);
+#: Froude-Krylov pressure points: z (n_p), signed area (n_p); linear damping matrix B (36, row major,
+#: platform axes about z_B); free-DOF mask (n: 1 free, 0 locked)]
+HYDRO_FIELDS = ('strip_z', 'strip_kd', 'strip_ki', 'pressure_z', 'pressure_area', 'B', 'free')
+LAYOUT_FIELDS = ('n_dof', 'i_fore_aft', 'i_side_side', 'i_azimuth', 'n_channels', 'n_strips', 'n_pressure')
 
 
 def _ch(name, unit, desc):
@@ -157,44 +159,63 @@ def _kin(q, u, p, k):
 
 
 @numba.njit(cache=True)
-def _solve(M, b, free, locked, out):
-    """Solve M out = b in place of M and b (symmetric positive definite, Gauss without pivoting).
+def _solve(M, b, hy, ofree, locked, out):
+    """Solve M out = b for the symmetric positive-definite M (LDLᵀ, the lower triangle of M is
+    overwritten with L and D; b is overwritten).
 
-    Locked coordinates (free[i] == 0, when ``locked``) get zero acceleration: their rows and
+    Locked coordinates (hy[ofree + i] == 0, when ``locked``) get zero acceleration: their rows and
     columns are replaced by the identity, which leaves the principal sub-block of the free ones.
     """
     n = b.shape[0]
     if locked:
         for i in range(n):
-            if free[i] == 0.0:
+            if hy[ofree + i] == 0.0:
                 for j in range(n):
                     M[i, j] = 0.0
                     M[j, i] = 0.0
                 M[i, i] = 1.0
                 b[i] = 0.0
-    for kk in range(n):
-        piv = M[kk, kk]
-        for i in range(kk + 1, n):
-            if M[i, kk] != 0.0:
-                fct = M[i, kk] / piv
-                for j in range(kk, n):
-                    M[i, j] -= fct * M[kk, j]
-                b[i] -= fct * b[kk]
-    for i in range(n - 1, -1, -1):
+    # M = L D Lᵀ: L strictly lower in M[i, j] (i > j), D on the diagonal; out used as scratch
+    for j in range(n):
+        d = M[j, j]
+        for k in range(j):
+            out[k] = M[j, k] * M[k, k]          # L[j, k] d_k
+            d -= M[j, k] * out[k]
+        M[j, j] = d
+        inv = 1.0 / d
+        for i in range(j + 1, n):
+            s = M[i, j]
+            for k in range(j):
+                s -= M[i, k] * out[k]
+            M[i, j] = s * inv
+    for i in range(n):                           # L y = b
         s = b[i]
-        for j in range(i + 1, n):
-            s -= M[i, j] * out[j]
-        out[i] = s / M[i, i]
+        for k in range(i):
+            s -= M[i, k] * b[k]
+        b[i] = s
+    for i in range(n - 1, -1, -1):               # D Lᵀ x = y
+        s = b[i] / M[i, i]
+        for k in range(i + 1, n):
+            s -= M[k, i] * out[k]
+        out[i] = s
 
 
 @numba.njit(cache=True)
-def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w0, w1, alpha, M, f, k, Q, aux):
-    """M, and the total generalized force Q = f + applied loads at state x (aux: see _N_AUX).
+def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w0, w1, alpha, M, f, k, Q, aux, fs):
+    """M, and the total generalized force Q = f + applied loads at state x (aux: see _N_AUX; fs: scratch
+    of 3 n_strips floats).
 
     The wave vector is w0 + alpha (w1 − w0) (linear in time over the control interval).
     """
-    tsr_grid, pitch_grid, cp_tab, ct_tab, sz, kd, ki, pz, pa, B, free, lay = strips
+    tsr_grid, pitch_grid, cp_tab, ct_tab, hy, lay = strips
     n = lay[0]
+    ns = lay[5]
+    npk = lay[6]
+    # offsets in hy (HYDRO_FIELDS); indexing instead of slicing: a view costs reference counting
+    okd = ns
+    oki = 2 * ns
+    opa = 3 * ns + npk
+    ob = 3 * ns + 2 * npk
     q = x[:n]
     u = x[n:]
     _eval(q, u, p, M, f, k)
@@ -219,17 +240,36 @@ def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w0, w1, alpha, M, f, k, 
     a3x, a3y, a3z = k[6], k[7], k[8]
     vx, vy, vz = k[9], k[10], k[11]
     wx, wy, wz = k[12], k[13], k[14]
-    # velocity of the axis point at height z: v_O + z (ω × a3)
+    # velocity of the axis point at height z: v_O + z (ω × a3); ω × a3 is normal to the axis, so
+    # the normal relative velocity is u hn − vn − z b with hn, vn the normal parts of the heading
+    # and of v_O
     bx = wy * a3z - wz * a3y
     by = wz * a3x - wx * a3z
     bz = wx * a3y - wy * a3x
-    ns = sz.shape[0]
     ch = w0[0] + alpha * (w1[0] - w0[0])
     sh = w0[1] + alpha * (w1[1] - w0[1])
     ha = ch * a3x + sh * a3y
     hnx = ch - ha * a3x
     hny = sh - ha * a3y
     hnz = -ha * a3z
+    va = vx * a3x + vy * a3y + vz * a3z
+    vnx = vx - va * a3x
+    vny = vy - va * a3y
+    vnz = vz - va * a3z
+    # pass 1, per strip (vectorizable): the strip force, into fs = [fx, fy, fz]
+    for j in range(ns):
+        z = hy[j]
+        uw = w0[2 + j] + alpha * (w1[2 + j] - w0[2 + j])
+        aw = w0[2 + ns + j] + alpha * (w1[2 + ns + j] - w0[2 + ns + j])
+        rx = uw * hnx - vnx - z * bx
+        ry = uw * hny - vny - z * by
+        rz = uw * hnz - vnz - z * bz
+        d = hy[okd + j] * math.sqrt(rx * rx + ry * ry + rz * rz)
+        c = hy[oki + j] * aw
+        fs[j] = d * rx + c * hnx
+        fs[ns + j] = d * ry + c * hny
+        fs[2 * ns + j] = d * rz + c * hnz
+    # pass 2: the sums, in a fixed order
     Fx = 0.0
     Fy = 0.0
     Fz = 0.0
@@ -237,27 +277,16 @@ def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w0, w1, alpha, M, f, k, 
     Sy = 0.0
     Sz = 0.0
     for j in range(ns):
-        z = sz[j]
-        uw = w0[2 + j] + alpha * (w1[2 + j] - w0[2 + j])
-        aw = w0[2 + ns + j] + alpha * (w1[2 + ns + j] - w0[2 + ns + j])
-        rx = uw * ch - (vx + z * bx)
-        ry = uw * sh - (vy + z * by)
-        rz = -(vz + z * bz)
-        ra = rx * a3x + ry * a3y + rz * a3z
-        rx -= ra * a3x
-        ry -= ra * a3y
-        rz -= ra * a3z
-        d = kd[j] * math.sqrt(rx * rx + ry * ry + rz * rz)
-        c = ki[j] * aw
-        dx = d * rx + c * hnx
-        dy = d * ry + c * hny
-        dz = d * rz + c * hnz
-        Fx += dx
-        Fy += dy
-        Fz += dz
-        Sx += z * dx
-        Sy += z * dy
-        Sz += z * dz
+        z = hy[j]
+        fx = fs[j]
+        fy = fs[ns + j]
+        fz = fs[2 * ns + j]
+        Fx += fx
+        Fy += fy
+        Fz += fz
+        Sx += z * fx
+        Sy += z * fy
+        Sz += z * fz
     # moment about O of the strip forces: a3 × Σ z dF
     Mx = a3y * Sz - a3z * Sy
     My = a3z * Sx - a3x * Sz
@@ -265,8 +294,8 @@ def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w0, w1, alpha, M, f, k, 
     # vertical Froude-Krylov force along the hull axis (no moment about O)
     o = 2 + 2 * ns
     fk = 0.0
-    for j in range(pz.shape[0]):
-        fk += pa[j] * (w0[o + j] + alpha * (w1[o + j] - w0[o + j]))
+    for j in range(npk):
+        fk += hy[opa + j] * (w0[o + j] + alpha * (w1[o + j] - w0[o + j]))
     Fx += fk * a3x
     Fy += fk * a3y
     Fz += fk * a3z
@@ -282,19 +311,21 @@ def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w0, w1, alpha, M, f, k, 
         nu3 = a1x * wx + a1y * wy + a1z * wz
         nu4 = a2x * wx + a2y * wy + a2z * wz
         nu5 = a3x * wx + a3y * wy + a3z * wz
-        fb = aux[_N_AUX:_N_AUX + 6]
         for r in range(6):
-            fb[r] = -(B[r, 0] * nu0 + B[r, 1] * nu1 + B[r, 2] * nu2 + B[r, 3] * nu3 + B[r, 4] * nu4
-                      + B[r, 5] * nu5)
-        gx = a1x * fb[0] + a2x * fb[1] + a3x * fb[2]
-        gy = a1y * fb[0] + a2y * fb[1] + a3y * fb[2]
-        gz = a1z * fb[0] + a2z * fb[1] + a3z * fb[2]
+            o6 = ob + 6 * r
+            aux[_N_AUX + r] = -(hy[o6] * nu0 + hy[o6 + 1] * nu1 + hy[o6 + 2] * nu2 + hy[o6 + 3] * nu3
+                                + hy[o6 + 4] * nu4 + hy[o6 + 5] * nu5)
+        b0, b1, b2 = aux[_N_AUX], aux[_N_AUX + 1], aux[_N_AUX + 2]
+        b3, b4, b5 = aux[_N_AUX + 3], aux[_N_AUX + 4], aux[_N_AUX + 5]
+        gx = a1x * b0 + a2x * b1 + a3x * b2
+        gy = a1y * b0 + a2y * b1 + a3y * b2
+        gz = a1z * b0 + a2z * b1 + a3z * b2
         Fx += gx
         Fy += gy
         Fz += gz
-        Mx += a1x * fb[3] + a2x * fb[4] + a3x * fb[5] + zb * (a3y * gz - a3z * gy)
-        My += a1y * fb[3] + a2y * fb[4] + a3y * fb[5] + zb * (a3z * gx - a3x * gz)
-        Mz += a1z * fb[3] + a2z * fb[4] + a3z * fb[5] + zb * (a3x * gy - a3y * gx)
+        Mx += a1x * b3 + a2x * b4 + a3x * b5 + zb * (a3y * gz - a3z * gy)
+        My += a1y * b3 + a2y * b4 + a3y * b5 + zb * (a3z * gx - a3x * gz)
+        Mz += a1z * b3 + a2z * b4 + a3z * b5 + zb * (a3x * gy - a3y * gx)
     jo = _NK + 2 * n
     jw = _NK + 5 * n
     for i in range(n):
@@ -311,34 +342,30 @@ def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w0, w1, alpha, M, f, k, 
 
 
 @numba.njit(cache=True)
-def _rhs(x, p, ap, strips, v_wind, pitch, gen_torque, w0, w1, alpha, work, dx):
-    """State derivative dx = [q̇, q̈] (eq. 7) into dx; ``work`` holds the scratch arrays."""
-    lay = strips[11]
+def _scratch(n, ns):
+    """The scratch arrays of a right-hand side: M, f, k, Q, aux, fs (3 n_strips), acc."""
+    return (np.empty((n, n)), np.empty(n), np.empty(_NK + 8 * n), np.empty(n), np.empty(_N_AUX + 6),
+            np.empty(3 * ns), np.empty(n))
+
+
+@numba.njit(cache=True)
+def _rhs(x, p, ap, strips, v_wind, pitch, gen_torque, w0, w1, alpha, M, f, k, Q, aux, fs, acc, dx):
+    """State derivative dx = [q̇, q̈] (eq. 7) into dx; M ... acc: scratch from _scratch (no allocation here)."""
+    lay = strips[5]
     n = lay[0]
-    M = work[:n * n].reshape((n, n))
-    o = n * n
-    f = work[o:o + n]
-    Q = work[o + n:o + 2 * n]
-    acc = work[o + 2 * n:o + 3 * n]
-    aux = work[o + 3 * n:o + 3 * n + _N_AUX + 6]
-    k = work[o + 3 * n + _N_AUX + 6:]
-    _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w0, w1, alpha, M, f, k, Q, aux)
-    _solve(M, Q, strips[10], ap[9] != 0.0, acc)
+    _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w0, w1, alpha, M, f, k, Q, aux, fs)
+    _solve(M, Q, strips[4], 3 * lay[5] + 2 * lay[6] + 36, ap[9] != 0.0, acc)
     for i in range(n):
         dx[i] = x[n + i]
         dx[n + i] = acc[i]
 
 
-def _work_size(n):
-    return n * n + 3 * n + _N_AUX + 6 + _NK + 8 * n
-
-
 @numba.njit(cache=True)
 def derivatives(x, p, ap, strips, v_wind, pitch, gen_torque, w, dx):
     """State derivative dx = [q̇, q̈] (eq. 7) with the wave vector w."""
-    n = strips[11][0]
-    work = np.empty(n * n + 3 * n + _N_AUX + 6 + _NK + 8 * n)
-    _rhs(x, p, ap, strips, v_wind, pitch, gen_torque, w, w, 0.0, work, dx)
+    lay = strips[5]
+    M, f, k, Q, aux, fs, acc = _scratch(lay[0], lay[5])
+    _rhs(x, p, ap, strips, v_wind, pitch, gen_torque, w, w, 0.0, M, f, k, Q, aux, fs, acc, dx)
 
 
 @numba.njit(cache=True)
@@ -350,16 +377,9 @@ def advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, gen_torque, w0, w1):
     the controller output).  Returns the new state.
     """
     ns = x.shape[0]
-    n = ns // 2
-    nw = n * n + 3 * n + _N_AUX + 6 + _NK + 8 * n
-    buf = np.empty(nw + 6 * ns)
-    work = buf[:nw]
-    xs = buf[nw:nw + ns]
-    k1 = buf[nw + ns:nw + 2 * ns]
-    k2 = buf[nw + 2 * ns:nw + 3 * ns]
-    k3 = buf[nw + 3 * ns:nw + 4 * ns]
-    k4 = buf[nw + 4 * ns:nw + 5 * ns]
-    tmp = buf[nw + 5 * ns:nw + 6 * ns]
+    M, f, k, Q, aux, fs, acc = _scratch(ns // 2, strips[5][5])
+    buf = np.empty(5 * ns)
+    xs = np.empty(ns)
     for i in range(ns):
         xs[i] = x[i]
     h = dt / n_sub
@@ -370,34 +390,28 @@ def advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, gen_torque, w0, w1):
         va = v0 + (v1 - v0) * a0
         vm = v0 + (v1 - v0) * am
         vb = v0 + (v1 - v0) * a1
-        _rhs(xs, p, ap, strips, va, pitch, gen_torque, w0, w1, a0, work, k1)
+        _rhs(xs, p, ap, strips, va, pitch, gen_torque, w0, w1, a0, M, f, k, Q, aux, fs, acc, buf[:ns])
         for i in range(ns):
-            tmp[i] = xs[i] + 0.5 * h * k1[i]
-        _rhs(tmp, p, ap, strips, vm, pitch, gen_torque, w0, w1, am, work, k2)
+            buf[4 * ns + i] = xs[i] + 0.5 * h * buf[i]
+        _rhs(buf[4 * ns:], p, ap, strips, vm, pitch, gen_torque, w0, w1, am, M, f, k, Q, aux, fs, acc, buf[ns:2 * ns])
         for i in range(ns):
-            tmp[i] = xs[i] + 0.5 * h * k2[i]
-        _rhs(tmp, p, ap, strips, vm, pitch, gen_torque, w0, w1, am, work, k3)
+            buf[4 * ns + i] = xs[i] + 0.5 * h * buf[ns + i]
+        _rhs(buf[4 * ns:], p, ap, strips, vm, pitch, gen_torque, w0, w1, am, M, f, k, Q, aux, fs, acc, buf[2 * ns:3 * ns])
         for i in range(ns):
-            tmp[i] = xs[i] + h * k3[i]
-        _rhs(tmp, p, ap, strips, vb, pitch, gen_torque, w0, w1, a1, work, k4)
+            buf[4 * ns + i] = xs[i] + h * buf[2 * ns + i]
+        _rhs(buf[4 * ns:], p, ap, strips, vb, pitch, gen_torque, w0, w1, a1, M, f, k, Q, aux, fs, acc, buf[3 * ns:4 * ns])
         for i in range(ns):
-            xs[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-    return buf[nw:nw + ns].copy()
+            xs[i] += h / 6.0 * (buf[i] + 2.0 * buf[ns + i] + 2.0 * buf[2 * ns + i] + buf[3 * ns + i])
+    return xs
 
 
 @numba.njit(cache=True)
 def outputs(t, x, p, ap, strips, v_wind, pitch, gen_torque, w, out):
     """Fill the channel vector ``out`` (Model.channels) at state x."""
-    lay = strips[11]
+    lay = strips[5]
     n = lay[0]
-    work = np.empty(n * n + 3 * n + _N_AUX + 6 + _NK + 8 * n)
-    M = work[:n * n].reshape((n, n))
-    o = n * n
-    f = work[o:o + n]
-    Q = work[o + n:o + 2 * n]
-    aux = work[o + 3 * n:o + 3 * n + _N_AUX + 6]
-    k = work[o + 3 * n + _N_AUX + 6:]
-    _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w, w, 0.0, M, f, k, Q, aux)
+    M, f, k, Q, aux, fs, acc = _scratch(n, lay[5])
+    _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w, w, 0.0, M, f, k, Q, aux, fs)
     i_fa, i_ss, i_az = lay[1], lay[2], lay[3]
     L = p[_P_L]
     s = x[i_fa] / L
@@ -406,7 +420,7 @@ def outputs(t, x, p, ap, strips, v_wind, pitch, gen_torque, w, out):
     out[0] = t
     out[1] = v_wind
     for i in range(2 * n):
-        out[lay[5 + i]] = x[i]
+        out[lay[7 + i]] = x[i]
     omega = x[n + i_az]
     out[10] = omega * ap[2]
     out[11] = pitch
@@ -517,20 +531,36 @@ class Model:
 
     @property
     def n_strips(self) -> int:
-        return self.strips[4].shape[0]
+        return int(self.strips[5][5])
+
+    @property
+    def n_pressure(self) -> int:
+        return int(self.strips[5][6])
+
+    def hydro(self, name: str) -> np.ndarray:
+        """A field of the hydro array (HYDRO_FIELDS) of the kernels, as a view."""
+        ns, npk, n = self.n_strips, self.n_pressure, self.n_dof
+        sizes = {'strip_z': ns, 'strip_kd': ns, 'strip_ki': ns, 'pressure_z': npk, 'pressure_area': npk,
+                 'B': 36, 'free': n}
+        o = 0
+        for f in HYDRO_FIELDS:
+            if f == name:
+                return self.strips[4][o:o + sizes[f]]
+            o += sizes[f]
+        raise KeyError(name)
 
     @property
     def strip_z(self) -> np.ndarray:
-        return self.strips[4]
+        return self.hydro('strip_z')
 
     @property
     def pressure_z(self) -> np.ndarray:
-        return self.strips[7]
+        return self.hydro('pressure_z')
 
     @property
     def wave_size(self) -> int:
         """Length of the wave vector w (see the module docstring)."""
-        return 2 + 2 * self.n_strips + self.strips[7].shape[0]
+        return 2 + 2 * self.n_strips + self.n_pressure
 
     @property
     def still_water(self) -> np.ndarray:
@@ -538,7 +568,7 @@ class Model:
         return self._still
 
     def __post_init__(self):
-        self._still = np.zeros(2 + 2 * self.strips[4].shape[0] + self.strips[7].shape[0])
+        self._still = np.zeros(2 + 2 * self.n_strips + self.n_pressure)
         self._still[0] = 1.0
         self._kin = np.empty(_eom_module(self.model).N_KIN)
         self._channel_index = {name: i for i, (name, _, _) in enumerate(self.channels)}
@@ -742,12 +772,13 @@ def build_model(turbine, platform, overrides: dict | None = None, model: str = '
     chans = MODEL_CHANNELS[model]
     cidx = {c[0]: i for i, c in enumerate(chans)}
     state_ch = [cidx[_STATE_CHANNELS[c][0]] for c in names] + [cidx[_STATE_CHANNELS[c][1]] for c in names]
-    lay = np.array([n, i_fa, i_ss, i_az, len(chans), *state_ch], dtype=np.int64)
+    pz = np.asarray(platform.pressure_z, dtype=float)
+    lay = np.array([n, i_fa, i_ss, i_az, len(chans), len(platform.strip_z), len(pz), *state_ch], dtype=np.int64)
+    hydro = np.concatenate([platform.strip_z.astype(float), kd.astype(float), ki.astype(float), pz,
+                            fk_on * np.asarray(platform.pressure_area, dtype=float), B.ravel(), free])
     tab = turbine.table
     strips = (tab.tsr.copy(), tab.pitch.copy(), np.ascontiguousarray(tab.cp),
-              np.ascontiguousarray(tab.ct), platform.strip_z.astype(float).copy(), kd.astype(float),
-              ki.astype(float), np.asarray(platform.pressure_z, dtype=float).copy(),
-              fk_on * np.asarray(platform.pressure_area, dtype=float), np.ascontiguousarray(B), free, lay)
+              np.ascontiguousarray(tab.ct), hydro, lay)
     return Model(turbine=turbine, platform=platform, p=p, ap=ap, strips=strips,
                  system_mass=m_sys, system_cm_z=z_sys, tower_damping=float(c_t),
                  tower_fixed_base_omega=omega_fixed, model=model, tower_damping_ss=float(c_ts),

@@ -19,7 +19,22 @@ import math
 import numba
 import numpy as np
 
-from .model import Model
+from .model import Model, advance, nacelle_motion, outputs
+
+
+@numba.njit(cache=True)
+def _state_ok(x, idx, lim, i_speed):
+    """0: the state is finite and inside its range; 1: not finite; 2: out of range (PlantError)."""
+    for i in range(x.shape[0]):
+        if not math.isfinite(x[i]):
+            return 1
+    for j in range(idx.shape[0]):
+        if abs(x[idx[j]]) > lim[j]:
+            return 2
+    w = x[i_speed]
+    if w < -1.0 or w > 5.0:
+        return 2
+    return 0
 
 
 class PlantError(RuntimeError):
@@ -27,30 +42,67 @@ class PlantError(RuntimeError):
 
 
 @numba.njit(cache=True)
-def _airy_wave_vectors(t, omega, phase, coef, ns, out):
-    """Wave vectors of a linear Airy sea at times t: out[i, 2 + j] = Σ_n coef[n, j] trig(φ_n − ω_n t_i).
+def _airy_wave_vectors(t0, dt, omega, phase, coef_c, coef_s, out):
+    """Wave vectors of a linear Airy sea at t_i = t0 + i dt (i < out.shape[0]), columns 2.. of ``out``.
 
-    coef holds the velocity factors (columns 0..ns−1, with cos), the acceleration factors (ns..2ns−1,
-    with sin) and the dynamic-pressure factors (2ns.., with cos).  Plain loops in a fixed order: the
+    With θ_n(t) = φ_n − ω_n t: velocity u_j = Σ_n coef_c[n, j] cos θ_n (j < n_s), dynamic pressure
+    p_k = Σ_n coef_c[n, n_s + k] cos θ_n, acceleration a_j = Σ_n coef_s[n, j] sin θ_n.  cos and sin of
+    θ_n are computed once at t0 and then advanced by the rotation through −ω_n dt (angle addition;
+    over a chunk of 1200 steps the rounding stays below 1e-13), the sums run in blocks of 16 times,
+    each over n in increasing order, vectorized across the columns.  Plain loops in a fixed order: the
     result does not depend on BLAS threads, so the plant node and the in-process run compute the
     same bits.  Columns 0 and 1 (the heading) are left to the caller.
     """
-    nt, nc, nz = t.shape[0], omega.shape[0], coef.shape[1]
-    for i in range(nt):
-        row = out[i]
-        for j in range(nz):
-            row[2 + j] = 0.0
-        for n in range(nc):
-            th = phase[n] - omega[n] * t[i]
-            c = math.cos(th)
-            s = math.sin(th)
-            cn = coef[n]
+    nt, nc = out.shape[0], omega.shape[0]
+    nzc, ns = coef_c.shape[1], coef_s.shape[1]
+    npk = nzc - ns
+    c = np.empty(nc)
+    s = np.empty(nc)
+    cd = np.empty(nc)
+    sd = np.empty(nc)
+    for n in range(nc):
+        th = phase[n] - omega[n] * t0
+        c[n] = math.cos(th)
+        s[n] = math.sin(th)
+        cd[n] = math.cos(omega[n] * dt)
+        sd[n] = math.sin(omega[n] * dt)
+    B = 16
+    tc = np.empty((B, nc))
+    ts = np.empty((B, nc))
+    accc = np.empty((B, nzc))
+    accs = np.empty((B, ns))
+    for i0 in range(0, nt, B):
+        nb = min(B, nt - i0)
+        for i in range(nb):
+            for n in range(nc):
+                tc[i, n] = c[n]
+                ts[i, n] = s[n]
+                cn = c[n] * cd[n] + s[n] * sd[n]          # cos(θ − ω dt)
+                s[n] = s[n] * cd[n] - c[n] * sd[n]        # sin(θ − ω dt)
+                c[n] = cn
+            for j in range(nzc):
+                accc[i, j] = 0.0
             for j in range(ns):
-                row[2 + j] += cn[j] * c
-            for j in range(ns, 2 * ns):
-                row[2 + j] += cn[j] * s
-            for j in range(2 * ns, nz):
-                row[2 + j] += cn[j] * c
+                accs[i, j] = 0.0
+        for n in range(nc):
+            cc = coef_c[n]
+            cs = coef_s[n]
+            for i in range(nb):
+                t = tc[i, n]
+                row = accc[i]
+                for j in range(nzc):
+                    row[j] += cc[j] * t
+                t = ts[i, n]
+                row = accs[i]
+                for j in range(ns):
+                    row[j] += cs[j] * t
+        for i in range(nb):
+            w = out[i0 + i]
+            for j in range(ns):
+                w[2 + j] = accc[i, j]
+                w[2 + ns + j] = accs[i, j]
+            for j in range(npk):
+                w[2 + 2 * ns + j] = accc[i, ns + j]
 
 
 class StripKinematics:
@@ -82,9 +134,10 @@ class StripKinematics:
             a, w = sea.amplitude[:, None], sea.omega[:, None]
             kh = sea.k[:, None] * sea.depth
             th = np.tanh(kh) if math.isfinite(sea.depth) else np.ones_like(kh)
-            coef = np.concatenate([a * w * c, a * w**2 * c, self.rho_g * a * cp * th], axis=1)
+            coef_c = np.concatenate([a * w * c, self.rho_g * a * cp * th], axis=1)
             self._airy = (np.ascontiguousarray(sea.omega, dtype=float),
-                          np.ascontiguousarray(sea.phase, dtype=float), np.ascontiguousarray(coef))
+                          np.ascontiguousarray(sea.phase, dtype=float), np.ascontiguousarray(coef_c),
+                          np.ascontiguousarray(a * w**2 * c))
 
     @property
     def size(self) -> int:
@@ -99,7 +152,7 @@ class StripKinematics:
             self._w[:, 0] = math.cos(self.heading)
             self._w[:, 1] = math.sin(self.heading)
             if self._airy is not None:
-                _airy_wave_vectors(t, *self._airy, self.z.size, self._w)
+                _airy_wave_vectors(self.t0 + k * self.dt, self.dt, *self._airy, self._w)
             else:
                 u, _, a, _ = self.sea.kinematics(t, self.z)
                 ns = self.z.size
@@ -141,6 +194,12 @@ class Plant:
             ('tower_top_fore_aft', 0.5 * model.param('L_t'), 'tower top fore-aft'),
             ('tower_top_side_side', 0.5 * model.param('L_t'), 'tower top side-side'),
             ('platform_heave', 0.5 * model.platform.draft, 'platform heave')) if c in names]
+        self._check_idx = np.array([c[0] for c in self._checks], dtype=np.int64)
+        self._check_lim = np.array([c[1] for c in self._checks], dtype=float)
+        # the kernels are called directly (fwt_sim.model): one dispatch per call, nothing repacked
+        self._args = (model.p, model.ap, model.strips)
+        self._nout = len(model.channels)
+        self._kin = np.empty(model._kin.shape[0])
 
     @property
     def time(self) -> float:
@@ -150,35 +209,39 @@ class Plant:
     def measure(self) -> dict:
         """Sensor values at t_k: generator speed (rad/s), applied pitch (rad), nacelle position (m)
         and velocity (m/s), rotor speed (rad/s)."""
-        m = self.model
-        pos, vel = m.nacelle_motion(self.x)
+        pos, vel = nacelle_motion(self.x, self._args[0], self._kin)
         w = float(self.x[self._i_speed])
-        return {'time': self.time, 'gen_speed': float(w * m.gearbox_ratio),
-                'pitch': self.pitch, 'nacelle_position': pos, 'nacelle_velocity': vel,
+        return {'time': self.time, 'gen_speed': float(w * self.model.gearbox_ratio),
+                'pitch': self.pitch, 'nacelle_position': float(pos), 'nacelle_velocity': float(vel),
                 'rotor_speed': w}
 
     def record(self, wind: float, pitch: float, gen_torque: float) -> np.ndarray:
         """All output channels at t_k with command (pitch, gen_torque) and wind ``wind``."""
-        if self.waves is None:
-            return self.model.outputs(self.time, self.x, wind, pitch, gen_torque)
-        return self.model.outputs(self.time, self.x, wind, pitch, gen_torque, w=self.waves.at(self.k))
+        out = np.empty(self._nout)
+        w = self.model.still_water if self.waves is None else self.waves.at(self.k)
+        p, ap, strips = self._args
+        outputs(self.time, self.x, p, ap, strips, float(wind), float(pitch), float(gen_torque), w, out)
+        return out
 
     def step(self, wind_now: float, wind_next: float, pitch: float, gen_torque: float) -> None:
         """Integrate from t_k to t_{k+1} with the command held."""
         if not (math.isfinite(pitch) and math.isfinite(gen_torque)):
             raise PlantError(f'non-finite command at t = {self.time:.3f} s: pitch {pitch}, '
                              f'torque {gen_torque}')
-        waves = None
-        if self.waves is not None:
+        if self.waves is None:
+            w0 = w1 = self.model.still_water
+        else:
             w0 = self.waves.at(self.k)
-            waves = (w0, self.waves.at(self.k + 1))
-        x = self.model.advance(self.x, self.dt, self.substeps, wind_now, wind_next, pitch,
-                               gen_torque, waves)
-        if not np.all(np.isfinite(x)):
+            w1 = self.waves.at(self.k + 1)
+        p, ap, strips = self._args
+        x = advance(self.x, p, ap, strips, self.dt, self.substeps, float(wind_now), float(wind_next),
+                    float(pitch), float(gen_torque), w0, w1)
+        ok = _state_ok(x, self._check_idx, self._check_lim, self._i_speed)
+        if ok == 1:
             raise PlantError(f'the state became non-finite after t = {self.time:.3f} s')
-        w = x[self._i_speed]
-        bad = [(i, lim, lab) for i, lim, lab in self._checks if abs(x[i]) > lim]
-        if bad or w < -1.0 or w > 5.0:
+        if ok == 2:
+            w = x[self._i_speed]
+            bad = [(i, lim, lab) for i, lim, lab in self._checks if abs(x[i]) > lim]
             what = ', '.join(f'{lab} {x[i]:.3g} (limit {lim:.3g})' for i, lim, lab in bad) or \
                 f'rotor speed {w * 30 / math.pi:.1f} rpm (range -9.5 to 47.7)'
             raise PlantError(f'the system left its physical range after t = {self.time:.3f} s ({what}; '
