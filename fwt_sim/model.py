@@ -35,11 +35,13 @@ Kernel entry points (numba; all arrays float64; the compiled closed loop points 
     absolute fore-aft tower-top position and velocity, kinematics only (k: work, N_KIN floats).
 
 ``p`` is the EOM parameter vector (derive.PARAM_NAMES), ``ap`` = AP_NAMES, ``strips`` the tuple
-STRIPS_FIELDS (its ``hydro`` array laid out as HYDRO_FIELDS), ``w`` the wave vector [cos χ, sin χ, u (n_strips), u̇ (n_strips), p_dyn
-(n_pressure)] (χ: wave heading from +x; u, u̇: horizontal water velocity and acceleration along
-the heading at the strips; p_dyn: dynamic pressure at the pressure points, Pa).  The model is
-chosen by the length of x (8: 4-DOF, 18: 9-DOF).  No allocation happens inside the right-hand
-side: advance allocates one work buffer per call.
+STRIPS_FIELDS (its ``hydro`` array laid out as HYDRO_FIELDS), ``w`` the wave vector
+[cos χ, sin χ, u (n_strips), u̇ (n_strips), p_dyn (n_pressure)] (χ: wave heading from +x; u, u̇:
+horizontal water velocity and acceleration along the heading at the strips; p_dyn: dynamic
+pressure at the pressure points, Pa; still water: Model.still_water; waves:
+fwt_sim.plant.StripKinematics.at).  Model.p, Model.ap, Model.strips hold the packed arguments;
+the model is chosen by the length of x (8: 4-DOF, 18: 9-DOF).  No allocation happens inside the
+right-hand side: advance allocates its scratch once per call.
 """
 from __future__ import annotations
 
