@@ -137,7 +137,7 @@ class BagData:
     wind: tuple = (np.empty(0), np.empty(0))            # (t, v m/s)
     command: dict = field(default_factory=dict)         # t, pitch (rad), gen_torque (N m)
     measurement: dict = field(default_factory=dict)     # t, gen_speed, pitch, nacelle_velocity, gen_torque, ...
-    state: dict = field(default_factory=dict)           # t, q (n,4), qd (n,4)
+    state: dict = field(default_factory=dict)           # t, names (the coordinates), q (n, n_dof), qd (n, n_dof)
     loads: dict = field(default_factory=dict)           # t, thrust, aero_torque, tower_base_moment
     clock: np.ndarray = field(default_factory=lambda: np.empty(0))
     status: list = field(default_factory=list)          # decoded JSON of /fwt/status, in order
