@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Real-time factor of the in-process simulation (issue 12 target: >= 10,000x for the 4-DOF model).
+"""Real-time factor of the in-process simulation (issue 12: >= 10,000x for the 4-DOF model; 9-DOF >= 2,000x with waves).
 
 1 h of IEC class A turbulence at a 16 m/s mean (the shipped `turbulent` scenario: spar 1, seed 1) with the
 OC3 baseline controller at 20 Hz and RK4 at 25 ms, in still water and with the Table 3 sea state (JONSWAP
@@ -12,7 +12,8 @@ time (less sensitive to other work on a shared machine), and the cost per contro
 compiled kernels. --memory also runs `fwt simulate turbulent` (1 h with waves) in a child process and reports
 its peak resident memory.
 
-    .venv/bin/python bench/bench_inprocess.py [--platform spar1] [--repeat 5] [--duration 3600] [--memory]
+    .venv/bin/python bench/bench_inprocess.py [--model 4dof|9dof] [--platform spar1] [--repeat 5] [--duration 3600]
+                                              [--memory]
 """
 import argparse
 import os
@@ -34,7 +35,7 @@ def _time_run(run, scn, **kw):
 
 
 def _kernel_breakdown(scn, n: int = 20000, repeat: int = 5) -> dict:
-    """ns per control step of each compiled part of the loop, timed inside compiled loops."""
+    """ns per control step of each compiled part of the loop, timed inside compiled loops (as run_steps calls them)."""
     import numba
     import numpy as np
 
@@ -44,46 +45,45 @@ def _kernel_breakdown(scn, n: int = 20000, repeat: int = 5) -> dict:
 
     model, ctl, wind, plant = make_plant(scn)
     p, ap, strips = cl.model_arrays(model)
+    i_speed, cidx, clim = cl.plant_checks(plant)
     x = plant.x.copy()
     cc, cs = ctl.kernel_constants, ctl.kernel_state.copy()
-    ns = model.n_strips
     if plant.waves is not None:
-        uw, aw = plant.waves.block(0, n + 1)
+        w = np.array([plant.waves.at(k) for k in range(n + 1)])
     else:
-        uw = aw = np.zeros((n + 1, ns))
+        w = np.repeat(model.still_water[None, :], n + 1, axis=0)
+    kin0 = np.empty(plant._kin.shape[0])
+    out0 = np.empty(len(model.channels))
     B = cl.borrow
 
     @numba.njit
-    def t_advance(m, x, p, ap, strips, uw, aw):
+    def t_advance(m, x, p, ap, strips, w):
         s = 0.0
-        xb, pb, apb, uwb, awb = B(x), B(p), B(ap), B(uw), B(aw)
+        xb, pb, apb, wb = B(x), B(p), B(ap), B(w)
         sb = cl._borrow_strips(strips)
         for k in range(m):
-            y = cl._advance(xb, pb, apb, sb, 0.05, 2, 16.0, 16.01, 0.2, 43093.55, uwb[k], uwb[k + 1], awb[k],
-                            awb[k + 1])
+            y = cl._advance(xb, pb, apb, sb, 0.05, 2, 16.0, 16.01, 0.2, 43093.55, wb[k], wb[k + 1])
             s += y[1]
         return s
 
     @numba.njit
-    def t_outputs(m, x, p, ap, strips, uw, aw):
-        out = np.empty(cl.N_CHANNELS)
-        xb, pb, apb, uwb, awb = B(x), B(p), B(ap), B(uw), B(aw)
+    def t_outputs(m, x, p, ap, strips, w, out):
+        xb, pb, apb, wb, ob = B(x), B(p), B(ap), B(w), B(out)
         sb = cl._borrow_strips(strips)
         s = 0.0
         for k in range(m):
-            cl._record(k * 0.05, xb, pb, apb, sb, 16.0, 0.2, 43093.55, uwb[k], awb[k], out)
-            s += out[13]
+            cl._record(k * 0.05, xb, pb, apb, sb, 16.0, 0.2, 43093.55, wb[k], ob)
+            s += ob[13]
         return s
 
     @numba.njit
-    def t_sensors_controller_check(m, x, p, ap, cc, cs):
-        kin = np.empty(cl.N_KIN)
+    def t_sensors_controller_check(m, x, p, ap, cc, cs, kin, i_speed, cidx, clim):
         s = 0.0
-        xb, pb, apb = B(x), B(p), B(ap)
+        xb, pb, apb, kb = B(x), B(p), B(ap), B(kin)
         for k in range(m):
-            g, nv = cl._sensors(xb, pb, apb, kin)
+            g, nv = cl._sensors(xb, pb, apb, kb, i_speed)
             pitch, trq = controller_step(cc, cs, g + 1e-9 * (k % 5), 0.2, nv)
-            s += pitch + cl._check(xb, pb)
+            s += pitch + cl._check(xb, cidx, clim, i_speed)
         return s
 
     def med(fn, *args):
@@ -94,9 +94,23 @@ def _kernel_breakdown(scn, n: int = 20000, repeat: int = 5) -> dict:
             fn(n, *args)
             ts.append(time.process_time() - t0)
         return statistics.median(ts) / n * 1e9
-    return {'advance (2 RK4 steps = 8 right-hand sides)': med(t_advance, x, p, ap, strips, uw, aw),
-            'outputs (1 load evaluation + 24 channels)': med(t_outputs, x, p, ap, strips, uw, aw),
-            'sensors + controller + state check': med(t_sensors_controller_check, x, p, ap, cc, cs)}
+    out = {'advance (2 RK4 steps = 8 right-hand sides)': med(t_advance, x, p, ap, strips, w),
+           f'outputs (1 load evaluation + {len(model.channels)} channels)': med(t_outputs, x, p, ap, strips, w,
+                                                                                 out0),
+           'sensors + controller + state check': med(t_sensors_controller_check, x, p, ap, cc, cs, kin0, i_speed,
+                                                     cidx, clim)}
+    if plant.waves is not None:
+        from fwt_sim.plant import StripKinematics
+        sk = StripKinematics(plant.waves.sea, model.strip_z, 0.0, scn.dt, pressure_z=model.pressure_z,
+                             rho_g=model.water_rho_g)
+        ts = []
+        for i in range(repeat):
+            t0 = time.process_time()
+            for c in range(10):
+                sk.rows((i * 10 + c) * sk.chunk)
+            ts.append(time.process_time() - t0)
+        out['wave vectors (StripKinematics, per step)'] = statistics.median(ts) / (10 * sk.chunk) * 1e9
+    return out
 
 
 _RSS_WRAPPER = (
@@ -120,6 +134,7 @@ def peak_rss_of_fwt(argv) -> float:
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument('--platform', default='spar1')
+    ap.add_argument('--model', choices=('4dof', '9dof'), default='4dof')
     ap.add_argument('--repeat', type=int, default=5)
     ap.add_argument('--duration', type=float, default=3600.0)
     ap.add_argument('--no-stepwise', action='store_true', help='skip the step-at-a-time comparison run')
@@ -131,9 +146,11 @@ def main() -> int:
     from fwt_sim.simulate import run
 
     print(f'load average at start: {os.getloadavg()}')
-    run(load_scenario('turbulent', {'duration': 10.0}))       # compile or load the numba cache
+    variant = {'variant': {'model': args.model}}
+    run(load_scenario('turbulent', {'duration': 10.0, **variant}))       # compile or load the numba cache
     for label, over in (('still water', {'waves': None}), ('Table 3 waves (Hs 4.3 m, Tp 13.5 s)', {})):
-        scn = load_scenario('turbulent', {'platform': args.platform, 'duration': args.duration, **over})
+        scn = load_scenario('turbulent', {'platform': args.platform, 'duration': args.duration, **variant,
+                                          **over})
         n = int(round(args.duration / scn.dt))
         walls, cpus = [], []
         for _ in range(args.repeat):
@@ -141,7 +158,8 @@ def main() -> int:
             walls.append(w)
             cpus.append(c)
         wall, cpu = statistics.median(walls), statistics.median(cpus)
-        print(f'{label}: {args.platform}, {args.duration:.0f} s turbulent 16 m/s, 20 Hz, RK4 25 ms, compiled loop: '
+        print(f'{label}: {args.model}, {args.platform}, {args.duration:.0f} s turbulent 16 m/s, 20 Hz, RK4 25 ms, '
+              f'compiled loop: '
               f'{args.duration / wall:.0f}x real time (wall, median of {args.repeat}: '
               f'{", ".join(f"{args.duration / x:.0f}" for x in walls)}), {args.duration / cpu:.0f}x per CPU second; '
               f'{cpu / n * 1e6:.2f} us CPU per control step')
@@ -162,9 +180,9 @@ def main() -> int:
                      ('1 h', [], 'csv'), ('1 h', [], 'npz'), ('1 h, with the PNG plot', [], 'plot.csv')]
             for label, extra, ext in cases:
                 plot = [] if ext.startswith('plot') else ['--no-plot']
-                mib = peak_rss_of_fwt(['simulate', 'turbulent', '--quiet', *plot, *extra, '--output',
-                                       os.path.join(tmp, f'run.{ext}')])
-                print(f'peak resident memory of `fwt simulate turbulent` ({label} with waves, '
+                mib = peak_rss_of_fwt(['simulate', 'turbulent', '--model', args.model, '--quiet', *plot, *extra,
+                                       '--output', os.path.join(tmp, f'run.{ext}')])
+                print(f'peak resident memory of `fwt simulate turbulent --model {args.model}` ({label} with waves, '
                       f'.{ext.split(".")[-1]} output): {mib:.0f} MiB')
     print(f'load average at end: {os.getloadavg()}')
     return 0

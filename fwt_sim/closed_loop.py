@@ -2,29 +2,30 @@
 
 ``fwt simulate`` and the studies run here; the ROS 2 node graph steps :class:`fwt_sim.plant.Plant` and the
 Python controller object one control interval at a time. Both paths call the SAME compiled kernels in the same
-order, so they give the same numbers bit for bit (test/test_closed_loop.py):
+order, so they give the same numbers bit for bit, for the 4-DOF and the 9-DOF model (test/test_closed_loop.py):
 
 * the model: :func:`fwt_sim.model.advance` (RK4 over one control interval), :func:`fwt_sim.model.outputs`
-  (the CHANNELS vector) and the kinematics of the generated equations of motion (nacelle velocity);
+  (the model's channel vector), :func:`fwt_sim.model.nacelle_motion` (the nacelle velocity the controller
+  sees) and the state check of :meth:`Plant.step` (``fwt_sim.plant._state_ok`` with the plant's own limits);
 * the controller: :func:`fwt_controller.baseline.controller_step` over the controller object's own constants
   and state arrays (both controller kinds, both region-3 laws, both pitch-rate references);
 * the wind: the samples ``wind.speed(t_k)`` on the control grid, from the same vectorised call as the
   step-at-a-time run and the environment node (a linear interpolation of a wind record per sample point,
-  evaluated once per run or, in a sweep, once per seed);
-* the waves: the strip kinematics of :meth:`fwt_sim.plant.StripKinematics.block`.
+  evaluated once per run);
+* the waves: the wave vectors of the plant's :class:`fwt_sim.plant.StripKinematics`, chunk by chunk as
+  :meth:`~fwt_sim.plant.StripKinematics.at` gives them.
 
 One control step k is the sequence of fwt_sim.plant: measure at t_k (generator speed, applied pitch, nacelle
 velocity), controller, record every channel with the new command and v_k, integrate to t_k+1 with the command
-held and the wind linear from v_k to v_k+1, check the new state (the conditions of :meth:`Plant.step`).
+held and the wind linear from v_k to v_k+1, check the new state.
 
-The compiled loop runs in blocks of ``block`` steps: between blocks Python gets control back, so Ctrl-C stops a
-long run and keeps what was computed, a progress line can be printed, and the wave kinematics are evaluated
-one block at a time (memory independent of the duration). A step that leaves the physical range stops the loop
-at that step; the message is the one of :class:`fwt_sim.plant.PlantError`, obtained by replaying that one step
-through :meth:`Plant.step` (which must fail the same way: checked).
+The compiled loop runs in blocks (4096 steps in still water, one wave chunk with waves): between blocks Python
+gets control back, so Ctrl-C stops a long run and keeps what was computed, a progress line can be printed, and
+the wave kinematics are evaluated one chunk at a time (memory independent of the duration). A step that leaves
+the physical range stops the loop at that step; the message is the one of :class:`fwt_sim.plant.PlantError`,
+obtained by replaying that one step through :meth:`Plant.step` (which must fail the same way: checked).
 
-The model adapter below is the only place that knows the model's kernels and state layout: re-point it there
-when the model changes (issue 9).
+The model adapter below is the only place that knows the model's kernels: re-point it there when they change.
 """
 from __future__ import annotations
 
@@ -35,18 +36,15 @@ import numpy as np
 
 from fwt_controller.baseline import controller_step
 
-from . import _eom4 as eom
 from .borrowed import borrow
-from .model import CHANNEL_INDEX, CHANNELS, DOF_NAMES, N_DOF, advance, outputs
-from .plant import Plant, PlantError
+from .model import advance, nacelle_motion, outputs
+from .plant import Plant, PlantError, _state_ok
 
-#: Steps per compiled block (about 15 ms of work in still water: Ctrl-C and progress stay responsive).
+#: Steps per compiled block in still water (about 15 ms of work: Ctrl-C and progress stay responsive).
 BLOCK = 4096
 
 #: Status codes of :func:`run_steps`.
 OK, BAD_COMMAND, NON_FINITE, OUT_OF_RANGE = 0, 1, 2, 3
-
-N_CHANNELS = len(CHANNELS)
 
 
 # ------------------------------------------------------------------------------------------ model adapter
@@ -58,89 +56,77 @@ def model_arrays(model) -> tuple:
     return model.p, model.ap, model.strips
 
 
-N_KIN = len(eom.KIN_NAMES)
-# Where the loop finds what it needs in the state x = [q, q̇], the kinematics and the parameters.
-_PITCH = DOF_NAMES.index('platform_pitch')
-_TOWER = DOF_NAMES.index('tower_top_fore_aft')
-_ROTOR_SPEED = N_DOF + DOF_NAMES.index('rotor_azimuth')
-_Q = N_DOF
-_NACELLE_VELOCITY = eom.KIN_NAMES.index('xd_top')
-_L_T = eom.PARAM_NAMES.index('L_t')
-_GEARBOX = 2                     # model.ap = [R, rho_air, gearbox ratio, c_t, generator efficiency]
+def plant_checks(plant: Plant) -> tuple:
+    """(rotor-speed state index, state indices and limits of the range check): what Plant.step checks."""
+    return plant._i_speed, plant._check_idx, plant._check_lim
 
 
 @numba.njit(cache=True)
 def _borrow_strips(strips):
-    """The model's strip and table arrays as borrowed views (fwt_sim.borrowed)."""
+    """The model's table and hydrodynamic arrays (model.STRIPS_FIELDS) as borrowed views (fwt_sim.borrowed)."""
     return (borrow(strips[0]), borrow(strips[1]), borrow(strips[2]), borrow(strips[3]), borrow(strips[4]),
-            borrow(strips[5]), borrow(strips[6]))
+            borrow(strips[5]))
 
 
 @numba.njit(cache=True)
-def _advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, torque, uw0, uw1, aw0, aw1):
-    """The state one control interval later (Plant.step: Model.advance)."""
-    return advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, torque, uw0, uw1, aw0, aw1)
+def _advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, torque, w0, w1):
+    """The state one control interval later (Plant.step)."""
+    return advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, torque, w0, w1)
 
 
 @numba.njit(cache=True)
-def _record(t, x, p, ap, strips, v, pitch, torque, uw, aw, out):
-    """Every output channel into ``out`` (Plant.record: Model.outputs)."""
-    outputs(t, x, p, ap, strips, v, pitch, torque, uw, aw, out)
+def _record(t, x, p, ap, strips, v, pitch, torque, w, out):
+    """Every output channel into ``out`` (Plant.record)."""
+    outputs(t, x, p, ap, strips, v, pitch, torque, w, out)
 
 
 @numba.njit(cache=True)
-def _sensors(x, p, ap, kin):
-    """(generator speed rad/s, nacelle fore-aft velocity m/s): Plant.measure() (Model.nacelle_motion)."""
-    eom.kinematics(x[:_Q], x[_Q:], p, kin)
-    return x[_ROTOR_SPEED] * ap[_GEARBOX], kin[_NACELLE_VELOCITY]
+def _sensors(x, p, ap, kin, i_speed):
+    """(generator speed rad/s, nacelle fore-aft velocity m/s): Plant.measure()."""
+    pos, vel = nacelle_motion(x, p, kin)
+    return x[i_speed] * ap[2], vel
 
 
 @numba.njit(cache=True)
-def _check(x, p):
-    """OK, NON_FINITE or OUT_OF_RANGE for a new state: the conditions of Plant.step, in its order."""
-    for i in range(x.shape[0]):
-        if not math.isfinite(x[i]):
-            return NON_FINITE
-    if (abs(x[_PITCH]) > 1.2 or abs(x[_TOWER]) > 0.5 * p[_L_T] or x[_ROTOR_SPEED] < -1.0
-            or x[_ROTOR_SPEED] > 5.0):
-        return OUT_OF_RANGE
-    return OK
+def _check(x, idx, lim, i_speed):
+    """OK, NON_FINITE or OUT_OF_RANGE for a new state: Plant.step's own check."""
+    r = _state_ok(x, idx, lim, i_speed)
+    return OK if r == 0 else (NON_FINITE if r == 1 else OUT_OF_RANGE)
 
 
 # ------------------------------------------------------------------------------------------ the loop
 
 @numba.njit(cache=True)
-def run_steps(k_start, k_stop, n, t0, dt, n_sub, x, act, cc, cs, v, uw, aw, wave_k0, p, ap, strips, data,
-              kin):
+def run_steps(k_start, k_stop, n, t0, dt, n_sub, x, act, cc, cs, v, w, wave_k0, p, ap, strips, data, kin,
+              i_speed, check_idx, check_lim):
     """Control steps k = k_start .. k_stop-1 of a run of n intervals (rows k = 0 .. n).
 
     x: state at t_k_start, updated in place to the state of the last completed step; act: [pitch, torque] applied
     during the previous interval (the measured pitch), updated likewise; cc, cs: controller constants and state
-    (cs updated); v: wind at every t_k of the run, m/s; uw, aw: strip water velocity and acceleration, row
-    k - wave_k0 for step k, or wave_k0 < 0 for still water (row 0, zeros, for every k); data: (n + 1, channels)
-    output rows; kin: work array of the kinematics.
+    (cs updated); v: wind at every t_k of the run, m/s; w: wave vectors, row k - wave_k0 for step k, or
+    wave_k0 < 0 for still water (row 0 for every k); data: (n + 1, channels) output rows; kin: work array of
+    the kinematics; i_speed, check_idx, check_lim: see plant_checks.
 
     Returns (status, k): (OK, k_stop) when every step ran; otherwise the step k whose integration failed (row k
     is recorded, x is still the state at t_k) and the reason (BAD_COMMAND, NON_FINITE, OUT_OF_RANGE).
     """
-    x, act, cc, cs, v, uw, aw, p, ap, data, kin = (
-        borrow(x), borrow(act), borrow(cc), borrow(cs), borrow(v), borrow(uw), borrow(aw), borrow(p),
-        borrow(ap), borrow(data), borrow(kin))
+    x, act, cc, cs, v, w, p, ap, data, kin, check_idx, check_lim = (
+        borrow(x), borrow(act), borrow(cc), borrow(cs), borrow(v), borrow(w), borrow(p), borrow(ap),
+        borrow(data), borrow(kin), borrow(check_idx), borrow(check_lim))
     strips = _borrow_strips(strips)
     still = wave_k0 < 0
     for k in range(k_start, k_stop):
-        gen_speed, nacelle_velocity = _sensors(x, p, ap, kin)
+        gen_speed, nacelle_velocity = _sensors(x, p, ap, kin, i_speed)
         pitch, torque = controller_step(cc, cs, gen_speed, act[0], nacelle_velocity)
         i0 = 0 if still else k - wave_k0
-        _record(t0 + k * dt, x, p, ap, strips, v[k], pitch, torque, uw[i0], aw[i0], data[k])
+        _record(t0 + k * dt, x, p, ap, strips, v[k], pitch, torque, w[i0], data[k])
         if k == n:
             return OK, k + 1
         if not (math.isfinite(pitch) and math.isfinite(torque)):
             return BAD_COMMAND, k
         i1 = 0 if still else i0 + 1
-        xn = _advance(x, p, ap, strips, dt, n_sub, v[k], v[k + 1], pitch, torque, uw[i0], uw[i1], aw[i0],
-                      aw[i1])
-        code = _check(xn, p)
+        xn = _advance(x, p, ap, strips, dt, n_sub, v[k], v[k + 1], pitch, torque, w[i0], w[i1])
+        code = _check(xn, check_idx, check_lim, i_speed)
         if code != OK:
             return code, k
         for i in range(x.shape[0]):
@@ -155,13 +141,26 @@ def supports(controller) -> bool:
     return hasattr(controller, 'kernel_constants') and hasattr(controller, 'kernel_state')
 
 
+def _wave_block(plant: Plant, k: int, n: int):
+    """(w, k_stop): the wave vectors of steps k .. k_stop (k_stop: the end of the plant's wave chunk that holds
+    k, at most n + 1), each as StripKinematics.at gives it, the row of k_stop included."""
+    sk = plant.waves
+    rows = sk.rows(k)
+    stop = min(k + rows.shape[0], n + 1)
+    m = stop - k
+    w = np.empty((m + 1, rows.shape[1]))
+    w[:m] = rows[:m]
+    w[m] = sk.at(stop) if stop <= n else rows[m - 1]    # the row after the last step of the run is never used
+    return w, stop
+
+
 def simulate(plant: Plant, controller, v, n: int, progress=None, block: int = BLOCK):
     """Run the n control intervals of ``plant`` (at its step 0) under ``controller`` with wind samples v[0..n].
 
     The plant and the controller objects are left in the state the run ended with, as the step-at-a-time loop
-    leaves them. progress: callable(sim_time) called after every block but the last. Returns (data, stopped):
-    the rows computed and '' or the reason the run stopped early (the PlantError message, or 'interrupted at
-    ...').
+    leaves them. progress: callable(sim_time) called after every block but the last. block: steps per block in
+    still water (with waves a block is one wave chunk of the plant). Returns (data, stopped): the rows computed
+    and '' or the reason the run stopped early (the PlantError message, or 'interrupted at ...').
     """
     if plant.k != 0:
         raise ValueError('the compiled loop starts at step 0 of a plant')
@@ -171,26 +170,24 @@ def simulate(plant: Plant, controller, v, n: int, progress=None, block: int = BL
     v = np.ascontiguousarray(v, dtype=float)
     if v.shape != (n + 1,):
         raise ValueError(f'expected {n + 1} wind samples, got {v.shape}')
-    p, ap, strips = model_arrays(plant.model)
-    data = np.empty((n + 1, N_CHANNELS))
+    model = plant.model
+    p, ap, strips = model_arrays(model)
+    i_speed, check_idx, check_lim = plant_checks(plant)
+    data = np.empty((n + 1, len(model.channels)))
     x = plant.x.copy()
     act = np.array([plant.pitch, plant.gen_torque])
     cc, cs = controller.kernel_constants, controller.kernel_state
-    kin = np.empty(N_KIN)
-    ns = plant.model.n_strips
-    still = np.zeros((1, ns))
+    kin = np.empty(plant._kin.shape[0])
+    still = np.ascontiguousarray(model.still_water[None, :])
     k = 0
     try:
         while k <= n:
-            stop = min(k + block, n + 1)
             if plant.waves is None:
-                uw = aw = still
-                wk0 = -1
+                w, wk0, stop = still, -1, min(k + block, n + 1)
             else:
-                uw, aw = plant.waves.block(k, min(stop, n) - k + 1)
-                wk0 = k
-            status, k_next = run_steps(k, stop, n, plant.t0, plant.dt, plant.substeps, x, act, cc, cs, v, uw,
-                                       aw, wk0, p, ap, strips, data, kin)
+                (w, stop), wk0 = _wave_block(plant, k, n), k
+            status, k_next = run_steps(k, stop, n, plant.t0, plant.dt, plant.substeps, x, act, cc, cs, v, w,
+                                       wk0, p, ap, strips, data, kin, i_speed, check_idx, check_lim)
             if status != OK:
                 return data[:k_next + 1], _replay_failure(plant, x, act, k_next, v, data[k_next])
             k = k_next
@@ -209,8 +206,9 @@ def _replay_failure(plant: Plant, x, act, k: int, v, row) -> str:
     plant.x = x.copy()
     plant.k = k
     plant.pitch, plant.gen_torque = float(act[0]), float(act[1])
-    pitch = float(row[CHANNEL_INDEX['blade_pitch']])
-    torque = float(row[CHANNEL_INDEX['gen_torque']])
+    ci = plant.model.channel_index
+    pitch = float(row[ci['blade_pitch']])
+    torque = float(row[ci['gen_torque']])
     try:
         plant.step(v[k], v[k + 1], pitch, torque)
     except PlantError as exc:
