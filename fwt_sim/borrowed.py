@@ -7,15 +7,17 @@ some 20 cycles. In the model's right-hand side that was half of the run time (be
 view without a MemInfo is never touched, so a kernel called on such views runs the same arithmetic (same bits)
 without those instructions.
 
-A borrowed view does not keep its array alive: use it only inside the compiled function that holds the array
-itself (an argument, or an array it allocated), and never return or store it.
+A borrowed view does not keep its array alive, and numba frees an array right after its last use in the code:
+borrow only arguments (the caller holds them) or arrays the function allocated AND passes to :func:`hold` after
+the last use of their views; never return or store a view.
 """
 from __future__ import annotations
 
+import numba
 from numba.core import types
 from numba.extending import intrinsic
 
-__all__ = ['borrow']
+__all__ = ['borrow', 'hold']
 
 
 @intrinsic
@@ -33,3 +35,9 @@ def borrow(typingctx, arr):
         dst.parent = context.get_constant_null(types.pyobject)
         return dst._getvalue()
     return arr(arr), codegen
+
+
+@numba.njit(cache=True)
+def hold(a0, a1=None, a2=None, a3=None, a4=None, a5=None, a6=None, a7=None):
+    """Nothing, but a use of its arguments: the arrays stay allocated until this call (see the module docstring)."""
+    return None

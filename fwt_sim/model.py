@@ -53,6 +53,7 @@ import numpy as np
 
 from . import _eom4, _eom9
 from .aero import rotor_loads
+from .borrowed import borrow, hold
 from .hydrostatics import combine, turbine_parts
 
 MODEL_NAMES = ('4dof', '9dof')
@@ -379,11 +380,20 @@ def advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, gen_torque, w0, w1):
     the controller output).  Returns the new state.
     """
     ns = x.shape[0]
-    M, f, k, Q, aux, fs, acc = _scratch(ns // 2, strips[5][5])
-    buf = np.empty(5 * ns)
+    M_, f_, k_, Q_, aux_, fs_, acc_ = _scratch(ns // 2, strips[5][5])
+    buf_ = np.empty(5 * ns)
     xs = np.empty(ns)
     for i in range(ns):
         xs[i] = x[i]
+    # The right-hand side runs on borrowed views (fwt_sim.borrowed) of the scratch, the state and the
+    # arguments: they all live until the return, and numba then counts no references in the 4 n_sub calls
+    # (two atomic instructions per array and call otherwise, a third of the time of a 4-DOF step).
+    M, f, k, Q, aux, fs, acc, buf = (borrow(M_), borrow(f_), borrow(k_), borrow(Q_), borrow(aux_), borrow(fs_),
+                                     borrow(acc_), borrow(buf_))
+    xs_ = borrow(xs)
+    p, ap, w0, w1 = borrow(p), borrow(ap), borrow(w0), borrow(w1)
+    strips = (borrow(strips[0]), borrow(strips[1]), borrow(strips[2]), borrow(strips[3]), borrow(strips[4]),
+              borrow(strips[5]))
     h = dt / n_sub
     for s in range(n_sub):
         a0 = s / n_sub
@@ -392,7 +402,7 @@ def advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, gen_torque, w0, w1):
         va = v0 + (v1 - v0) * a0
         vm = v0 + (v1 - v0) * am
         vb = v0 + (v1 - v0) * a1
-        _rhs(xs, p, ap, strips, va, pitch, gen_torque, w0, w1, a0, M, f, k, Q, aux, fs, acc, buf[:ns])
+        _rhs(xs_, p, ap, strips, va, pitch, gen_torque, w0, w1, a0, M, f, k, Q, aux, fs, acc, buf[:ns])
         for i in range(ns):
             buf[4 * ns + i] = xs[i] + 0.5 * h * buf[i]
         _rhs(buf[4 * ns:], p, ap, strips, vm, pitch, gen_torque, w0, w1, am, M, f, k, Q, aux, fs, acc, buf[ns:2 * ns])
@@ -404,6 +414,7 @@ def advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, gen_torque, w0, w1):
         _rhs(buf[4 * ns:], p, ap, strips, vb, pitch, gen_torque, w0, w1, a1, M, f, k, Q, aux, fs, acc, buf[3 * ns:4 * ns])
         for i in range(ns):
             xs[i] += h / 6.0 * (buf[i] + 2.0 * buf[ns + i] + 2.0 * buf[2 * ns + i] + buf[3 * ns + i])
+    hold(M_, f_, k_, Q_, aux_, fs_, acc_, buf_)   # the scratch lives until here: its views were borrowed
     return xs
 
 
@@ -413,7 +424,11 @@ def outputs(t, x, p, ap, strips, v_wind, pitch, gen_torque, w, out):
     lay = strips[5]
     n = lay[0]
     M, f, k, Q, aux, fs, acc = _scratch(n, lay[5])
-    _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w, w, 0.0, M, f, k, Q, aux, fs)
+    _loads(borrow(x), borrow(p), borrow(ap), (borrow(strips[0]), borrow(strips[1]), borrow(strips[2]),
+                                              borrow(strips[3]), borrow(strips[4]), borrow(lay)),
+           v_wind, pitch, gen_torque, borrow(w), borrow(w), 0.0, borrow(M), borrow(f), borrow(k), borrow(Q),
+           borrow(aux), borrow(fs))       # borrowed views: see advance
+    hold(M, f, Q, fs)
     i_fa, i_ss, i_az = lay[1], lay[2], lay[3]
     L = p[_P_L]
     s = x[i_fa] / L
