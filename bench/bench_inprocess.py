@@ -17,7 +17,6 @@ its peak resident memory.
 """
 import argparse
 import os
-import resource  # noqa: F401  (used in the child)
 import statistics
 import subprocess
 import sys
@@ -113,16 +112,19 @@ def _kernel_breakdown(scn, n: int = 20000, repeat: int = 5) -> dict:
     return out
 
 
+# VmHWM of /proc/self/status, not getrusage: a child started by fork/vfork + exec inherits its parent's
+# ru_maxrss (Linux keeps the larger of the old and the new address space's peak), VmHWM is its own.
 _RSS_WRAPPER = (
-    'import resource, sys\n'
+    'import sys\n'
     'from fwt_studies.cli import main\n'
     'rc = main(sys.argv[1:])\n'
-    'print("PEAK_RSS_KIB", resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, file=sys.stderr)\n'
+    'kib = [ln.split()[1] for ln in open("/proc/self/status") if ln.startswith("VmHWM:")][0]\n'
+    'print("PEAK_RSS_KIB", kib, file=sys.stderr)\n'
     'sys.exit(rc)\n')
 
 
 def peak_rss_of_fwt(argv) -> float:
-    """Peak resident memory (MiB) of `fwt ARGV` run in a child process (its own getrusage at exit)."""
+    """Peak resident memory (MiB) of `fwt ARGV` run in a child process (its VmHWM at exit)."""
     r = subprocess.run([sys.executable, '-c', _RSS_WRAPPER, *argv], cwd=ROOT, capture_output=True, text=True,
                        env=dict(os.environ, PYTHONPATH=ROOT))
     if r.returncode != 0:

@@ -28,13 +28,44 @@ import time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 
-_RSS_WRAPPER = (
-    'import resource, sys\n'
-    'from fwt_studies.cli import main\n'
-    'rc = main(sys.argv[1:])\n'
-    'print("PEAK_RSS_KIB", resource.getrusage(resource.RUSAGE_SELF).ru_maxrss,\n'
-    '      resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, file=sys.stderr)\n'
-    'sys.exit(rc)\n')
+def _tree(pid: int) -> list[int]:
+    """pid and all its descendants (from /proc/PID/task/TID/children)."""
+    out, todo = [], [pid]
+    while todo:
+        p = todo.pop()
+        out.append(p)
+        try:
+            for tid in os.listdir(f'/proc/{p}/task'):
+                with open(f'/proc/{p}/task/{tid}/children') as fh:
+                    todo.extend(int(c) for c in fh.read().split())
+        except OSError:
+            pass
+    return out
+
+
+def _hwm_kib(pid: int) -> int:
+    try:
+        with open(f'/proc/{pid}/status') as fh:
+            return int([ln.split()[1] for ln in fh if ln.startswith('VmHWM:')][0])
+    except (OSError, IndexError):
+        return 0
+
+
+def peak_memory(cmd, cwd) -> tuple[float, float, float]:
+    """(wall s, peak RSS MiB of the process, largest peak RSS MiB of its descendants) of a command, sampled from
+    /proc every 0.1 s (VmHWM of each process: getrusage would credit a child with its parent's peak)."""
+    t0 = time.perf_counter()
+    p = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                         env=dict(os.environ, PYTHONPATH=ROOT))
+    peaks: dict = {}
+    while p.poll() is None:
+        for q in _tree(p.pid):
+            peaks[q] = max(peaks.get(q, 0), _hwm_kib(q))
+        time.sleep(0.1)
+    if p.returncode != 0:
+        raise RuntimeError(p.stderr.read()[-2000:])
+    main_kib = peaks.pop(p.pid, 0)
+    return time.perf_counter() - t0, main_kib / 1024, max(peaks.values(), default=0) / 1024
 
 
 def _cpu() -> float:
@@ -149,16 +180,9 @@ def main() -> int:
         with tempfile.TemporaryDirectory() as tmp:
             argv = ['optimize', '--out', os.path.join(tmp, 'm.csv'), '--no-plot', '--quiet', '--seeds',
                     str(args.seeds), '--duration', str(args.duration), '--grid', args.grid]
-            t0 = time.perf_counter()
-            r = subprocess.run([sys.executable, '-c', _RSS_WRAPPER, *argv], cwd=tmp, capture_output=True,
-                               text=True, env=dict(os.environ, PYTHONPATH=ROOT))
-            if r.returncode != 0:
-                print(r.stderr[-2000:])
-                return 1
-            self_kib, child_kib = [int(x) for x in
-                                   [ln for ln in r.stderr.splitlines() if ln.startswith('PEAK_RSS_KIB')][-1].split()[1:]]
-            print(f'peak resident memory of `fwt optimize` (full sweep, {time.perf_counter() - t0:.0f} s): '
-                  f'main process {self_kib / 1024:.0f} MiB, largest worker {child_kib / 1024:.0f} MiB')
+            wall_m, main_mib, worker_mib = peak_memory([sys.executable, '-m', 'fwt_studies.cli', *argv], tmp)
+            print(f'peak resident memory of `fwt optimize` (full sweep, {wall_m:.0f} s): main process '
+                  f'{main_mib:.0f} MiB, largest worker {worker_mib:.0f} MiB')
     print(f'load average at end: {os.getloadavg()}')
     return 0
 

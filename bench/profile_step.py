@@ -1,22 +1,21 @@
 #!/usr/bin/env python3
 """Where the time of one control step goes: every model kernel timed inside compiled loops.
 
-    .venv/bin/python bench/profile_step.py [--platform spar1] [--n 200000] [--repeat 7]
+    .venv/bin/python bench/profile_step.py [--model 4dof|9dof] [--platform spar1] [--n 100000] [--repeat 7]
 
-Each kernel is called ``n`` times from an njit loop (no Python dispatch in the figure) at the
-16 m/s operating point of the platform, and the median of ``repeat`` loops is printed in ns per
-call. The parts of one right-hand side (RHS) evaluation are timed the same way, plus the pieces
-that the kernels do not show on their own: the cost of an ``np.empty`` inside a compiled
-function (the kernels allocate their work arrays on every call) and the strip loop of the Morison
-forces. The last block times the Python-side calls of the step-at-a-time path (Plant + Python
-controller), i.e. what the compiled closed loop (fwt_sim.closed_loop) removes.
+Each kernel is called ``n`` times from an njit loop (no Python dispatch in the figure) at the 16 m/s operating
+point of the platform, with the Table 3 wave vector (or still water), and the median CPU time of ``repeat``
+loops is printed in ns per call. The kernels are called twice: on ordinary arrays (as Plant calls them from
+Python) and on borrowed views (fwt_sim.borrowed, as the compiled closed loop calls them); the difference is
+numba's reference counting. Then the parts of one right-hand side (RHS), a few primitives (an allocation, a
+sin/cos pair, the reference counts of one call), the wave vectors per step, and the Python-side calls of the
+step-at-a-time path (what the compiled closed loop, fwt_sim.closed_loop, removes).
 
 Findings are summarised in bench/README.md.
 """
 from __future__ import annotations
 
 import argparse
-import math
 import os
 import statistics
 import sys
@@ -41,186 +40,168 @@ def _median_ns(fn, n: int, repeat: int, args) -> float:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('--model', choices=('4dof', '9dof'), default='4dof')
     ap.add_argument('--platform', default='spar1')
-    ap.add_argument('--n', type=int, default=200_000)
+    ap.add_argument('--n', type=int, default=100_000)
     ap.add_argument('--repeat', type=int, default=7)
+    ap.add_argument('--still-water', action='store_true', help='no waves in the wave vector')
     args = ap.parse_args()
 
-    from fwt_sim import _eom4 as eom
     from fwt_sim import model as mdl
     from fwt_sim.aero import rotor_loads
-    from fwt_sim.borrowed import borrow
-    from fwt_sim.oppoint import operating_point
-    from fwt_sim.plant import _airy_u_and_a
-    from fwt_sim.scenario import build_controller, load_scenario
+    from fwt_sim.borrowed import borrow as B, hold
+    from fwt_sim.closed_loop import _borrow_strips
+    from fwt_sim.scenario import load_scenario
     from fwt_sim.simulate import make_plant
 
-    scn = load_scenario('default', {'platform': args.platform, 'duration': 10.0})
+    over = {'platform': args.platform, 'duration': 10.0, 'variant': {'model': args.model}}
+    if args.still_water:
+        over['waves'] = None
+    scn = load_scenario('turbulent', over)
     model, ctl, wind, plant = make_plant(scn)
-    op = operating_point(model, ctl, 16.0)
-    x = np.array(op.state)
+    x = plant.x.copy()
     p, ap_, strips = model.p, model.ap, model.strips
-    pitch, trq = op.blade_pitch, op.gen_torque
-    ns = model.n_strips
-    z = np.zeros(ns)
+    pitch, trq = plant.pitch, plant.gen_torque
+    w0 = model.still_water.copy() if plant.waves is None else plant.waves.at(10).copy()
+    w1 = model.still_water.copy() if plant.waves is None else plant.waves.at(11).copy()
+    nd, ns = model.n_dof, model.n_strips
     n, rep = args.n, args.repeat
 
-    # Every array is an argument: numba freezes global arrays as constants, and LLVM could then fold
-    # part of the work away.
+    # Every array is an argument: numba freezes global arrays as constants, and LLVM could then fold work away.
     @numba.njit
-    def t_advance(m, x, p, ap_, strips, pitch, trq, z):
-        s = 0.0
-        for _ in range(m):
-            y = mdl.advance(x, p, ap_, strips, 0.05, 2, 16.0, 16.1, pitch, trq, z, z, z, z)
-            s += y[0]
-        return s
-
-    @numba.njit
-    def t_rhs_borrowed(m, x, p, ap_, strips, pitch, trq, z):
-        dx = np.empty(8)
-        w = np.empty(32)
-        wm = np.empty((2, 4, 4))
-        B = borrow
-        xb, pb, apb, zb, dxb, wb, wmb = B(x), B(p), B(ap_), B(z), B(dx), B(w), B(wm)
-        sb = (B(strips[0]), B(strips[1]), B(strips[2]), B(strips[3]), B(strips[4]), B(strips[5]), B(strips[6]))
-        s = 0.0
-        for _ in range(m):
-            mdl._derivatives_into(xb, pb, apb, sb, 16.0, pitch, trq, zb, zb, dxb, wb, wmb)
-            s += dxb[5]
-        return s
-
-    @numba.njit
-    def t_rhs_counted(m, x, p, ap_, strips, pitch, trq, z):
-        dx = np.empty(8)
-        w = np.empty(32)
-        wm = np.empty((2, 4, 4))
-        s = 0.0
-        for _ in range(m):
-            mdl._derivatives_into(x, p, ap_, strips, 16.0, pitch, trq, z, z, dx, w, wm)
-            s += dx[5]
-        return s
-
-    @numba.njit
-    def t_derivatives(m, x, p, ap_, strips, pitch, trq, z):
-        dx = np.empty(8)
-        s = 0.0
-        for _ in range(m):
-            mdl.derivatives(x, p, ap_, strips, 16.0, pitch, trq, z, z, dx)
-            s += dx[5]
-        return s
-
-    @numba.njit
-    def t_loads(m, x, p, ap_, strips, pitch, trq, z):
-        Q = np.empty(4)
-        aux = np.empty(9)
-        s = 0.0
-        for _ in range(m):
-            mdl._loads(x, p, ap_, strips, 16.0, pitch, trq, z, z, Q, aux)
-            s += Q[1]
-        return s
-
-    @numba.njit
-    def t_outputs(m, x, p, ap_, strips, pitch, trq, z):
-        out = np.empty(24)
-        s = 0.0
-        for _ in range(m):
-            mdl.outputs(0.0, x, p, ap_, strips, 16.0, pitch, trq, z, z, out)
-            s += out[13]
-        return s
-
-    @numba.njit
-    def t_mass(m, x, p, ap_, strips, pitch, trq, z):
-        M = np.empty((4, 4))
-        q = x[:4]
-        s = 0.0
-        for _ in range(m):
-            eom.mass_matrix(q, p, M)
-            s += M[1, 1]
-        return s
-
-    @numba.njit
-    def t_forcing(m, x, p, ap_, strips, pitch, trq, z):
-        f = np.empty(4)
-        s = 0.0
-        for _ in range(m):
-            eom.forcing(x[:4], x[4:], p, f)
-            s += f[1]
-        return s
-
-    @numba.njit
-    def t_kin(m, x, p, ap_, strips, pitch, trq, z):
-        k = np.empty(11)
-        s = 0.0
-        for _ in range(m):
-            eom.kinematics(x[:4], x[4:], p, k)
-            s += k[6]
-        return s
-
-    @numba.njit
-    def t_rotor(m, x, p, ap_, strips, pitch, trq, z):
-        s = 0.0
-        a, b, c, d = borrow(strips[0]), borrow(strips[1]), borrow(strips[2]), borrow(strips[3])
-        for i in range(m):
-            th, tq, pw, ts, cp, ct = rotor_loads(11.0 + 1e-4 * (i % 1000), x[7], pitch + 1e-5 * (i % 101),
-                                                 ap_[0], ap_[1], a, b, c, d)
-            s += th
-        return s
-
-    @numba.njit
-    def t_solve(m, x, p, ap_, strips, pitch, trq, z):
-        M = np.empty((4, 4))
-        eom.mass_matrix(x[:4], p, M)
-        b = np.ones(4)
-        out = np.empty(4)
-        A = np.empty((4, 4))
-        y = np.empty(4)
-        s = 0.0
-        for _ in range(m):
-            mdl._solve_into(M, b, out, A, y)
-            s += out[0]
-        return s
-
-    @numba.njit
-    def t_morison(m, x, p, ap_, strips, pitch, trq, z):
-        sz, kd, ki = strips[4], strips[5], strips[6]
-        uw = z + 0.3
-        aw = z + 0.1
+    def t_advance(m, x, p, ap_, strips, w0, w1, pitch, trq):
         s = 0.0
         for i in range(m):
-            cb = math.cos(x[1] + 1e-12 * i)
-            q0 = 0.0
-            q1 = 0.0
-            for j in range(sz.shape[0]):
-                ur = uw[j] * cb - (x[4] * cb + sz[j] * x[5])
-                dF = kd[j] * abs(ur) * ur + ki[j] * aw[j] * cb
-                q0 += dF
-                q1 += dF * sz[j]
-            s += q0 + q1
+            y = mdl.advance(x, p, ap_, strips, 0.05, 2, 16.0 + 1e-6 * (i % 7), 16.1, pitch, trq, w0, w1)
+            s += y[1]
         return s
 
     @numba.njit
-    def t_empty(m, x, p, ap_, strips, pitch, trq, z):
+    def t_advance_borrowed(m, x, p, ap_, strips, w0, w1, pitch, trq):
+        s = 0.0
+        xb, pb, ab, w0b, w1b = B(x), B(p), B(ap_), B(w0), B(w1)
+        sb = _borrow_strips(strips)
+        for i in range(m):
+            y = mdl.advance(xb, pb, ab, sb, 0.05, 2, 16.0 + 1e-6 * (i % 7), 16.1, pitch, trq, w0b, w1b)
+            s += y[1]
+        return s
+
+    @numba.njit
+    def t_outputs(m, x, p, ap_, strips, w0, w1, pitch, trq):
+        out = np.empty(strips[5][4])
+        xb, pb, ab, w0b, ob = B(x), B(p), B(ap_), B(w0), B(out)
+        sb = _borrow_strips(strips)
+        s = 0.0
+        for i in range(m):
+            mdl.outputs(i * 0.05, xb, pb, ab, sb, 16.0, pitch, trq, w0b, ob)
+            s += ob[13]
+        hold(out)                   # the owners of borrowed views live until here (fwt_sim.borrowed)
+        return s
+
+    def make_rhs(borrowed):
+        @numba.njit
+        def t_rhs(m, x, p, ap_, strips, w0, w1, pitch, trq):
+            lay = strips[5]
+            M, f, k, Q, aux, fs, acc = mdl._scratch(lay[0], lay[5])
+            dx = np.empty(x.shape[0])
+            if borrowed:
+                xb, pb, ab, w0b, w1b = B(x), B(p), B(ap_), B(w0), B(w1)
+                sb = _borrow_strips(strips)
+                Mb, fb, kb, Qb, auxb, fsb, accb, dxb = B(M), B(f), B(k), B(Q), B(aux), B(fs), B(acc), B(dx)
+            else:
+                xb, pb, ab, w0b, w1b, sb = x, p, ap_, w0, w1, strips
+                Mb, fb, kb, Qb, auxb, fsb, accb, dxb = M, f, k, Q, aux, fs, acc, dx
+            s = 0.0
+            for i in range(m):
+                mdl._rhs(xb, pb, ab, sb, 16.0, pitch, trq, w0b, w1b, 0.5, Mb, fb, kb, Qb, auxb, fsb, accb, dxb)
+                s += dxb[1]
+            hold(M, f, k, Q, aux, fs, acc, dx)
+            return s
+        return t_rhs
+
+    @numba.njit
+    def t_eval(m, x, p, ap_, strips, w0, w1, pitch, trq):
+        lay = strips[5]
+        M, f, k, Q, aux, fs, acc = mdl._scratch(lay[0], lay[5])
+        n_ = lay[0]
+        xb, pb, Mb, fb, kb = B(x), B(p), B(M), B(f), B(k)
+        s = 0.0
+        for i in range(m):
+            mdl._eval(xb[:n_], xb[n_:], pb, Mb, fb, kb)
+            s += Mb[0, 0] + fb[1]
+        hold(M, f, k)
+        return s
+
+    @numba.njit
+    def t_loads(m, x, p, ap_, strips, w0, w1, pitch, trq):
+        lay = strips[5]
+        M, f, k, Q, aux, fs, acc = mdl._scratch(lay[0], lay[5])
+        xb, pb, ab, w0b, w1b = B(x), B(p), B(ap_), B(w0), B(w1)
+        sb = _borrow_strips(strips)
+        Mb, fb, kb, Qb, auxb, fsb = B(M), B(f), B(k), B(Q), B(aux), B(fs)
+        s = 0.0
+        for i in range(m):
+            mdl._loads(xb, pb, ab, sb, 16.0, pitch, trq, w0b, w1b, 0.5, Mb, fb, kb, Qb, auxb, fsb)
+            s += Qb[1]
+        hold(M, f, k, Q, aux, fs)
+        return s
+
+    @numba.njit
+    def t_solve(m, x, p, ap_, strips, w0, w1, pitch, trq):
+        lay = strips[5]
+        M, f, k, Q, aux, fs, acc = mdl._scratch(lay[0], lay[5])
+        n_ = lay[0]
+        mdl._eval(x[:n_], x[n_:], p, M, f, k)
+        M0 = M.copy()
+        hy = B(strips[4])
+        Mb, Qb, accb = B(M), B(Q), B(acc)
+        ofree = 3 * lay[5] + 2 * lay[6] + 36
+        s = 0.0
+        for i in range(m):
+            for r in range(n_):
+                Qb[r] = 1.0 + r
+                for c in range(n_):
+                    Mb[r, c] = M0[r, c]
+            mdl._solve(Mb, Qb, hy, ofree, ap_[9] != 0.0, accb)
+            s += accb[0]
+        hold(M, Q, acc)
+        return s
+
+    @numba.njit
+    def t_copy_only(m, x, p, ap_, strips, w0, w1, pitch, trq):
+        # the matrix copy of t_solve alone, to subtract
+        lay = strips[5]
+        n_ = lay[0]
+        M0 = np.ones((n_, n_))
+        M = np.empty((n_, n_))
+        Q = np.empty(n_)
+        Mb, Qb = B(M), B(Q)
+        s = 0.0
+        for i in range(m):
+            for r in range(n_):
+                Qb[r] = 1.0 + r
+                for c in range(n_):
+                    Mb[r, c] = M0[r, c]
+            s += Mb[0, 0] + Qb[0]
+        hold(M, Q)
+        return s
+
+    @numba.njit
+    def t_rotor(m, x, p, ap_, strips, w0, w1, pitch, trq):
+        s = 0.0
+        a, b, c, d = B(strips[0]), B(strips[1]), B(strips[2]), B(strips[3])
+        for i in range(m):
+            r = rotor_loads(11.0 + 1e-4 * (i % 1000), 1.2671, pitch + 1e-5 * (i % 101), ap_[0], ap_[1], a, b, c, d)
+            s += r[0]
+        return s
+
+    @numba.njit
+    def t_empty(m, x, p, ap_, strips, w0, w1, pitch, trq):
         s = 0.0
         for _ in range(m):
             a = np.empty(4)
             a[0] = x[0]
             s += a[0]
-        return s
-
-    @numba.njit
-    def t_trig(m, x, p, ap_, strips, pitch, trq, z):
-        s = 0.0
-        for i in range(m):
-            a = x[1] + 1e-9 * i
-            s += math.sin(a) + math.cos(a)
-        return s
-
-    @numba.njit
-    def t_pow(m, x, p, ap_, strips, pitch, trq, z):
-        s = 0.0
-        for i in range(m):
-            a = 1.0 + x[2] / p[15] + 1e-12 * i
-            s += a ** (-3 / 2)
         return s
 
     @numba.njit
@@ -233,83 +214,57 @@ def main() -> int:
         return _leaf(a0, a1, i) + a2[0] + a3[0] + a4[0] + a5[0] + a6[0] + a7[0]
 
     @numba.njit
-    def t_refcount_counted(m, x, p, ap_, strips, pitch, trq, z):
+    def t_refcount_counted(m, x, p, ap_, strips, w0, w1, pitch, trq):
         s = 0.0
         for i in range(m):
-            s += _call8(x, p, ap_, z, strips[4], strips[5], strips[6], strips[0], i)
+            s += _call8(x, p, ap_, w0, w1, strips[4], strips[0], strips[1], i)
         return s
 
     @numba.njit
-    def t_refcount_borrowed(m, x, p, ap_, strips, pitch, trq, z):
+    def t_refcount_borrowed(m, x, p, ap_, strips, w0, w1, pitch, trq):
         s = 0.0
-        B = borrow
-        a0, a1, a2, a3, a4, a5, a6, a7 = B(x), B(p), B(ap_), B(z), B(strips[4]), B(strips[5]), B(strips[6]), B(strips[0])
+        a0, a1, a2, a3, a4, a5, a6, a7 = B(x), B(p), B(ap_), B(w0), B(w1), B(strips[4]), B(strips[0]), B(strips[1])
         for i in range(m):
             s += _call8(a0, a1, a2, a3, a4, a5, a6, a7, i)
         return s
 
-    @numba.njit
-    def t_asin_sqrt(m, x, p, ap_, strips, pitch, trq, z):
-        s = 0.0
-        for i in range(m):
-            a = x[2] / p[15] + 1e-12 * i
-            s += math.asin(a) + math.sqrt(1.0 - a * a)
-        return s
-
-    kargs = (x, p, ap_, strips, pitch, trq, z)
+    kargs = (x, p, ap_, strips, w0, w1, pitch, trq)
     rows = [
-        ('advance (1 control step: 2 RK4 steps = 8 RHS)', t_advance),
-        ('outputs (1 load evaluation + channels)', t_outputs),
-        ('one RHS as advance runs it (_derivatives_into, borrowed views)', t_rhs_borrowed),
-        ('  the same on ordinary arrays (reference counts on ~16 arrays)', t_rhs_counted),
-        ('  derivatives() (allocating wrapper, ordinary arrays)', t_derivatives),
-        ('  _loads (forcing + kinematics + rotor + Morison; allocates)', t_loads),
-        ('  eom.mass_matrix', t_mass),
-        ('  eom.forcing', t_forcing),
-        ('  eom.kinematics', t_kin),
-        ('  rotor_loads (c_P and c_T at one (tsr, pitch) lookup; borrowed tables)', t_rotor),
-        ('  _solve_into (4x4 Gauss with copies into work arrays)', t_solve),
-        (f'  Morison strip loop ({ns} strips)', t_morison),
-        ('  np.empty(4) inside njit (one allocation + free)', t_empty),
-        ('  math.sin + math.cos (one pair)', t_trig),
-        ('  math.asin + math.sqrt (one pair)', t_asin_sqrt),
-        ('  x ** (-3/2) (pow call, as in the generated forcing)', t_pow),
-        ('call of a raising kernel with 8 ordinary array arguments', t_refcount_counted),
-        ('  the same call with 8 borrowed views', t_refcount_borrowed),
+        ('advance: 1 control interval, 2 RK4 steps = 8 RHS (ordinary arrays)', t_advance, 8),
+        ('  the same on borrowed views (as the compiled loop calls it)', t_advance_borrowed, 8),
+        ('outputs: 1 load evaluation + the channels (borrowed)', t_outputs, 1),
+        ('one RHS, _rhs (ordinary arrays)', make_rhs(False), 1),
+        ('  the same on borrowed views', make_rhs(True), 1),
+        ('    _eval: generated M, f and kinematics', t_eval, 1),
+        ('    _loads: _eval + rotor + Morison + Froude-Krylov (borrowed)', t_loads, 1),
+        ('    _solve: LDL^T (incl. a matrix copy, see below)', t_solve, 1),
+        ('      the matrix copy alone', t_copy_only, 1),
+        ('    rotor_loads (c_P and c_T, one table lookup, borrowed tables)', t_rotor, 1),
+        ('np.empty(4) inside njit (one allocation + free)', t_empty, 1),
+        ('call of a raising kernel with 8 ordinary array arguments', t_refcount_counted, 1),
+        ('  the same call with 8 borrowed views', t_refcount_borrowed, 1),
     ]
-    print(f'{args.platform}, 16 m/s operating point, {ns} Morison strips; median of {rep} loops of '
-          f'{n} calls, ns per call (compiled loop, no dispatch):')
-    res = {}
-    for label, fn in rows:
-        m = n if 'advance (' not in label else max(1, n // 8)
-        res[label] = _median_ns(fn, m, rep, kargs)
-        print(f'  {label:58s} {res[label]:9.0f} ns')
+    sea = 'still water' if plant.waves is None else 'Table 3 waves'
+    print(f'{args.model}, {args.platform}, 16 m/s, {sea}, {ns} Morison strips, {nd} DOF; median of {rep} loops, '
+          f'ns per call (CPU time, compiled loop, no dispatch):')
+    for label, fn, cost in rows:
+        print(f'  {label:70s} {_median_ns(fn, max(1, n // cost), rep, kargs):9.0f} ns')
 
-    # wave kinematics at the strips, one control step, the turbulent scenario's sea state
-    sea_scn = load_scenario('turbulent', {'platform': args.platform, 'duration': 10.0})
-    from fwt_sim.scenario import build_waves
-    sea = build_waves(sea_scn)
-    from fwt_sim.plant import StripKinematics
-    sk = StripKinematics(sea, model.strips[4], 0.0, 0.05)
-    om, ph, cu, ca = sk._airy
-    nt = 1200
-    t = np.arange(nt) * 0.05
-    u = np.empty((nt, ns))
-    a = np.empty((nt, ns))
-    _airy_u_and_a(t, om, ph, cu, ca, u, a)
-    ts = []
-    for _ in range(rep):
-        t0 = time.process_time()
-        _airy_u_and_a(t, om, ph, cu, ca, u, a)
-        ts.append(time.process_time() - t0)
-    print(f'  wave kinematics at the strips per step ({om.size} components x {ns} strips) '
-          f'{statistics.median(ts) / nt * 1e9:9.0f} ns')
+    if plant.waves is not None:
+        from fwt_sim.plant import StripKinematics
+        sk = StripKinematics(plant.waves.sea, model.strip_z, 0.0, scn.dt, pressure_z=model.pressure_z,
+                             rho_g=model.water_rho_g)
+        ts = []
+        for i in range(rep):
+            t0 = time.process_time()
+            sk.rows((i + 1) * sk.chunk)
+            ts.append(time.process_time() - t0)
+        print(f'  wave vectors per step (StripKinematics chunk of {sk.chunk}, {sk.sea.omega.size} components, '
+              f'{model.wave_size} entries) {statistics.median(ts) / sk.chunk * 1e9:9.0f} ns')
 
-    # Python-side calls of the step-at-a-time path (what the compiled loop removes)
+    # Python side of the step-at-a-time path (what the compiled loop removes)
     from fwt_controller.baseline import Measurement
-    ctl = build_controller(scn)
-    ctl.reset(op.gen_speed, pitch, trq)
-    mm = Measurement(0.0, op.gen_speed, pitch, 0.0)
+    mm = Measurement(0.0, 122.9, pitch, 0.0)
     k = 20_000
 
     def py(fn):
@@ -324,10 +279,10 @@ def main() -> int:
     for label, fn in (('Plant.measure()', plant.measure),
                       ('controller.step(Measurement)', lambda: ctl.step(mm)),
                       ('Measurement(...) construction', lambda: Measurement(0.0, 122.9, 0.2, 0.0)),
-                      ('Plant.record() (outputs via Model.outputs)', lambda: plant.record(16.0, pitch, trq)),
-                      ('Model.advance() dispatch + kernel', lambda: model.advance(x, 0.05, 2, 16.0, 16.0,
-                                                                                  pitch, trq))):
-        print(f'  {label:58s} {py(fn):9.0f} ns')
+                      ('Plant.record()', lambda: plant.record(16.0, pitch, trq)),
+                      ('advance() called from Python (dispatch + kernel)',
+                       lambda: mdl.advance(x, p, ap_, strips, 0.05, 2, 16.0, 16.0, pitch, trq, w0, w1))):
+        print(f'  {label:70s} {py(fn):9.0f} ns')
     return 0
 
 

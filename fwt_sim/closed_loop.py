@@ -49,7 +49,8 @@ OK, BAD_COMMAND, NON_FINITE, OUT_OF_RANGE = 0, 1, 2, 3
 
 # ------------------------------------------------------------------------------------------ model adapter
 # Everything the loop needs from the model, in one place: its arrays, the integration of one control
-# interval, the output channels, the sensors and the physical-range check of Plant.step.
+# interval, the output channels, the sensors and the physical-range check of Plant.step. These helpers are not
+# cached on their own: they are compiled into run_steps, whose cache key covers the kernels they call.
 
 def model_arrays(model) -> tuple:
     """(p, ap, strips): the packed parameters the model kernels take."""
@@ -61,33 +62,33 @@ def plant_checks(plant: Plant) -> tuple:
     return plant._i_speed, plant._check_idx, plant._check_lim
 
 
-@numba.njit(cache=True)
+@numba.njit
 def _borrow_strips(strips):
     """The model's table and hydrodynamic arrays (model.STRIPS_FIELDS) as borrowed views (fwt_sim.borrowed)."""
     return (borrow(strips[0]), borrow(strips[1]), borrow(strips[2]), borrow(strips[3]), borrow(strips[4]),
             borrow(strips[5]))
 
 
-@numba.njit(cache=True)
+@numba.njit
 def _advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, torque, w0, w1):
     """The state one control interval later (Plant.step)."""
     return advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, torque, w0, w1)
 
 
-@numba.njit(cache=True)
+@numba.njit
 def _record(t, x, p, ap, strips, v, pitch, torque, w, out):
     """Every output channel into ``out`` (Plant.record)."""
     outputs(t, x, p, ap, strips, v, pitch, torque, w, out)
 
 
-@numba.njit(cache=True)
+@numba.njit
 def _sensors(x, p, ap, kin, i_speed):
     """(generator speed rad/s, nacelle fore-aft velocity m/s): Plant.measure()."""
     pos, vel = nacelle_motion(x, p, kin)
     return x[i_speed] * ap[2], vel
 
 
-@numba.njit(cache=True)
+@numba.njit
 def _check(x, idx, lim, i_speed):
     """OK, NON_FINITE or OUT_OF_RANGE for a new state: Plant.step's own check."""
     r = _state_ok(x, idx, lim, i_speed)
@@ -96,44 +97,69 @@ def _check(x, idx, lim, i_speed):
 
 # ------------------------------------------------------------------------------------------ the loop
 
-@numba.njit(cache=True)
-def run_steps(k_start, k_stop, n, t0, dt, n_sub, x, act, cc, cs, v, w, wave_k0, p, ap, strips, data, kin,
-              i_speed, check_idx, check_lim):
-    """Control steps k = k_start .. k_stop-1 of a run of n intervals (rows k = 0 .. n).
+def _dependency_stamp() -> str:
+    """sha256 of the sources whose compiled kernels run_steps links in.
 
-    x: state at t_k_start, updated in place to the state of the last completed step; act: [pitch, torque] applied
-    during the previous interval (the measured pitch), updated likewise; cc, cs: controller constants and state
-    (cs updated); v: wind at every t_k of the run, m/s; w: wave vectors, row k - wave_k0 for step k, or
-    wave_k0 < 0 for still water (row 0 for every k); data: (n + 1, channels) output rows; kin: work array of
-    the kinematics; i_speed, check_idx, check_lim: see plant_checks.
+    numba keys the on-disk cache of a function on its own file only; a cached run_steps would keep the old
+    code of a kernel that changed in another file (the model, the controller, ...) and silently part from the
+    step-at-a-time path. This stamp, a closure variable of run_steps, is part of numba's cache key."""
+    import hashlib
 
-    Returns (status, k): (OK, k_stop) when every step ran; otherwise the step k whose integration failed (row k
-    is recorded, x is still the state at t_k) and the reason (BAD_COMMAND, NON_FINITE, OUT_OF_RANGE).
-    """
-    x, act, cc, cs, v, w, p, ap, data, kin, check_idx, check_lim = (
-        borrow(x), borrow(act), borrow(cc), borrow(cs), borrow(v), borrow(w), borrow(p), borrow(ap),
-        borrow(data), borrow(kin), borrow(check_idx), borrow(check_lim))
-    strips = _borrow_strips(strips)
-    still = wave_k0 < 0
-    for k in range(k_start, k_stop):
-        gen_speed, nacelle_velocity = _sensors(x, p, ap, kin, i_speed)
-        pitch, torque = controller_step(cc, cs, gen_speed, act[0], nacelle_velocity)
-        i0 = 0 if still else k - wave_k0
-        _record(t0 + k * dt, x, p, ap, strips, v[k], pitch, torque, w[i0], data[k])
-        if k == n:
-            return OK, k + 1
-        if not (math.isfinite(pitch) and math.isfinite(torque)):
-            return BAD_COMMAND, k
-        i1 = 0 if still else i0 + 1
-        xn = _advance(x, p, ap, strips, dt, n_sub, v[k], v[k + 1], pitch, torque, w[i0], w[i1])
-        code = _check(xn, check_idx, check_lim, i_speed)
-        if code != OK:
-            return code, k
-        for i in range(x.shape[0]):
-            x[i] = xn[i]
-        act[0] = pitch
-        act[1] = torque
-    return OK, k_stop
+    from fwt_controller import baseline
+
+    from . import _eom4, _eom9, aero, borrowed, model, plant
+    h = hashlib.sha256()
+    for mod in (model, plant, borrowed, aero, _eom4, _eom9, baseline):
+        with open(mod.__file__, 'rb') as fh:
+            h.update(fh.read())
+    return h.hexdigest()
+
+
+def _compile_run_steps(stamp: str):
+    @numba.njit(cache=True)
+    def run_steps(k_start, k_stop, n, t0, dt, n_sub, x, act, cc, cs, v, w, wave_k0, p, ap, strips, data, kin,
+                  i_speed, check_idx, check_lim):
+        """Control steps k = k_start .. k_stop-1 of a run of n intervals (rows k = 0 .. n).
+
+        x: state at t_k_start, updated in place to the state of the last completed step; act: [pitch, torque]
+        applied during the previous interval (the measured pitch), updated likewise; cc, cs: controller constants
+        and state (cs updated); v: wind at every t_k of the run, m/s; w: wave vectors, row k - wave_k0 for step k,
+        or wave_k0 < 0 for still water (row 0 for every k); data: (n + 1, channels) output rows; kin: work array
+        of the kinematics; i_speed, check_idx, check_lim: see plant_checks.
+
+        Returns (status, k): (OK, k_stop) when every step ran; otherwise the step k whose integration failed
+        (row k is recorded, x is still the state at t_k) and the reason (BAD_COMMAND, NON_FINITE, OUT_OF_RANGE).
+        """
+        stamp_ = stamp                  # in numba's cache key (see _dependency_stamp)  # noqa: F841
+        x, act, cc, cs, v, w, p, ap, data, kin, check_idx, check_lim = (
+            borrow(x), borrow(act), borrow(cc), borrow(cs), borrow(v), borrow(w), borrow(p), borrow(ap),
+            borrow(data), borrow(kin), borrow(check_idx), borrow(check_lim))
+        strips = _borrow_strips(strips)
+        still = wave_k0 < 0
+        for k in range(k_start, k_stop):
+            gen_speed, nacelle_velocity = _sensors(x, p, ap, kin, i_speed)
+            pitch, torque = controller_step(cc, cs, gen_speed, act[0], nacelle_velocity)
+            i0 = 0 if still else k - wave_k0
+            _record(t0 + k * dt, x, p, ap, strips, v[k], pitch, torque, w[i0], data[k])
+            if k == n:
+                return OK, k + 1
+            if not (math.isfinite(pitch) and math.isfinite(torque)):
+                return BAD_COMMAND, k
+            i1 = 0 if still else i0 + 1
+            xn = _advance(x, p, ap, strips, dt, n_sub, v[k], v[k + 1], pitch, torque, w[i0], w[i1])
+            code = _check(xn, check_idx, check_lim, i_speed)
+            if code != OK:
+                return code, k
+            for i in range(x.shape[0]):
+                x[i] = xn[i]
+            act[0] = pitch
+            act[1] = torque
+        return OK, k_stop
+
+    return run_steps
+
+
+run_steps = _compile_run_steps(_dependency_stamp())
 
 
 def supports(controller) -> bool:
