@@ -28,7 +28,12 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CASES = {
     # the shipped scenarios, shortened; each keeps its character
     'default': ('default', {'duration': 130.0}),                          # the 1 m/s step at 100 s
-    'turbulent+waves': ('turbulent', {'duration': 60.0}),                 # IEC A turbulence, JONSWAP sea
+    'turbulent+waves': ('turbulent', {'duration': 65.0}),     # IEC A turbulence, JONSWAP sea, a wave chunk edge
+    # the 9-DOF model (issue 9): the same loop on its kernels
+    '9dof default': ('default', {'duration': 110.0, 'variant': {'model': '9dof'}}),
+    '9dof turbulent+waves': ('turbulent', {'duration': 65.0, 'variant': {'model': '9dof'}}),
+    '9dof eog, nacelle feedback': ('eog', {'duration': 40.0, 'wind': {'start_time': 20.0},
+                                           'variant': {'model': '9dof'}, 'controller': {'kind': 'nacelle_feedback'}}),
     'eog': ('eog', {'duration': 50.0, 'wind': {'start_time': 20.0}}),     # the whole 10.5 s gust
     # the controller variants
     'nacelle_feedback': ('turbulent', {'duration': 40.0, 'controller': {'kind': 'nacelle_feedback'}}),
@@ -51,6 +56,7 @@ def test_compiled_loop_equals_step_at_a_time_bit_for_bit(case):
     a, b = _both(load_scenario(name, over))
     assert not a.stopped_early and not b.stopped_early
     assert a.data.shape == b.data.shape == (int(round(over['duration'] / 0.05)) + 1, len(a.names))
+    assert a.names == b.names
     assert np.array_equal(a.data, b.data)
     assert np.std(a['rotor_speed']) > 0                 # something happened
 
@@ -76,22 +82,29 @@ def test_a_run_that_leaves_its_range_stops_both_paths_at_the_same_step_with_the_
     assert np.array_equal(a.data, b.data)
 
 
-def test_blocks_do_not_change_the_numbers_and_the_objects_end_in_the_same_state():
-    """Block edges (wave blocks, state hand-over) anywhere: blocks of 7 steps give the same rows as one block; the
-    plant and the controller objects end where the step-at-a-time loop leaves them."""
-    scn = load_scenario('turbulent', {'duration': 10.0})
-    ref = run(scn, engine='stepwise')
-    _, ctl_s, wind, plant_s = make_plant(scn)
+@pytest.mark.parametrize('waves', [False, True], ids=['still water', 'waves'])
+def test_blocks_do_not_change_the_numbers_and_the_objects_end_in_the_same_state(waves):
+    """Block edges anywhere: in still water blocks of 7, 200, 201 and 4096 steps; with waves the plant's wave
+    chunks (7 and 50 steps here, on both paths alike) set the blocks, and the step across a chunk edge takes its
+    end value from the next chunk, as Plant.step does. Same rows in every case; the plant and the controller
+    objects end where the step-at-a-time loop leaves them."""
+    scn = load_scenario('turbulent', {'duration': 10.0, **({} if waves else {'waves': None})})
     n = 200
-    v = wind_samples(wind, 0.0, scn.dt, n)
-    from fwt_sim.simulate import _run_stepwise
-    _run_stepwise(plant_s, ctl_s, v, n, None)
-    for block in (7, 200, 201, 4096):
+    for size in ((7, 50) if waves else (7, 200, 201, 4096)):
+        _, ctl_s, wind, plant_s = make_plant(scn)
+        if waves:
+            plant_s.waves.chunk = size
+        v = wind_samples(wind, 0.0, scn.dt, n)
+        from fwt_sim.simulate import _run_stepwise
+        ref, _ = _run_stepwise(plant_s, ctl_s, v, n, None)
         _, ctl, _, plant = make_plant(scn)
+        if waves:
+            plant.waves.chunk = size
         seen = []
-        data, stopped = closed_loop.simulate(plant, ctl, v, n, progress=seen.append, block=block)
-        assert stopped == '' and np.array_equal(data, ref.data), block
-        assert len(seen) == math.ceil((n + 1) / block) - 1
+        data, stopped = closed_loop.simulate(plant, ctl, v, n, progress=seen.append,
+                                             block=4096 if waves else size)
+        assert stopped == '' and np.array_equal(data, ref), size
+        assert len(seen) == math.ceil((n + 1) / size) - 1
         assert np.array_equal(plant.x, plant_s.x) and plant.k == plant_s.k == n
         assert (plant.pitch, plant.gen_torque) == (plant_s.pitch, plant_s.gen_torque)
         assert ctl.state == ctl_s.state
