@@ -45,6 +45,7 @@ setup(
             'plant = fwt_ros.plant_node:main',
             'controller = fwt_ros.controller_node:main',
             'controller_nacelle_feedback = fwt_ros.controller_node:main_nacelle_feedback',
+            'controller_discon = fwt_ros.discon_node:main',
             'recorder = fwt_ros.recorder_node:main',
             'player = fwt_ros.player_node:main',
         ],

@@ -18,9 +18,14 @@ if [ ! -x .venv/bin/python ]; then
   fi
 fi
 stamp=.venv/.fwt-installed
-if [ ! -f "$stamp" ] || [ requirements.txt -nt "$stamp" ] || [ setup.py -nt "$stamp" ]; then
+if [ ! -f "$stamp" ] || [ requirements.txt -nt "$stamp" ] || [ setup.py -nt "$stamp" ] || [ setup.sh -nt "$stamp" ]; then
   # The machine's pip configuration warns about absent local indexes; keep the log readable.
   .venv/bin/python -m pip install --disable-pip-version-check -q -r requirements.txt 2>&1 \
+    | { grep -v '^WARNING: Location' || true; }
+  # ROSCO (NREL, Apache-2.0): only its DISCON library and example parameter files are used (the
+  # controller_discon node, fwt run --controller discon); --no-deps keeps its Python toolbox's
+  # dependencies (openfast_io, ...) out of the venv. Pinned; cp311 manylinux_2_28 x86_64 wheel.
+  .venv/bin/python -m pip install --disable-pip-version-check -q --no-deps rosco==2.10.6 2>&1 \
     | { grep -v '^WARNING: Location' || true; }
   .venv/bin/python -m pip install --disable-pip-version-check -q --no-deps -e . 2>&1 \
     | { grep -v '^WARNING: Location' || true; }

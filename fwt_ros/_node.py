@@ -1,25 +1,40 @@
 """What every fwt node shares: rclpy start-up with our own signal handling, typed parameters
-with range checks, a blocking multi-subscription receive loop, and a clean shutdown.
+with range checks, a blocking multi-subscription receive loop, the standard ROS 2 node
+services, and a clean shutdown.
 
 Design notes (see ../shared/docs/ros2-wheels.md):
 
 * signals: rclpy is initialised with SignalHandlerOptions.NO and SIGINT/SIGTERM only set a
   flag, so every node leaves through its ``finally`` (bag closed, DDS entities destroyed, no
   /dev/shm leftovers) and exits 0;
-* receiving: no executor; the nodes wait on a low-level rcl wait set and take messages
-  themselves (twice as fast as the SingleThreadedExecutor, and the order of processing
-  is ours, buffered by stamp);
+* the lockstep data path has no executor: the nodes wait on a low-level rcl wait set over
+  their data subscriptions and take messages themselves (twice as fast as the
+  SingleThreadedExecutor, and the order of processing is ours, buffered by stamp). Those
+  subscriptions sit in a callback group that no executor may run;
+* everything else a ROS 2 node has is served by a SingleThreadedExecutor that the loop spins
+  without blocking every ``HOUSEKEEPING_PERIOD`` of wall time (and while it waits): the
+  parameter services (``ros2 param get/set``, SetParameters), QoS events, /rosout logging;
+* sim time: every node has ``use_sim_time:=true`` and its clock follows the simulated time.
+  The nodes learn that time from the messages they already take (the plant from its own
+  step counter, the others from the stamps of /fwt/measurement or /clock) instead of a
+  second /clock subscription per node (rclpy's TimeSource would add one /clock delivery per
+  node and step);
 * waits are sliced (<= 0.1 s) so that a signal is seen promptly.
 """
 from __future__ import annotations
 
+import hashlib
 import json
 import math
+import os
 import signal
 import sys
 import time
 
 from fwt_sim.schema import ConfigError
+
+#: wall-time period of the non-blocking executor pass (parameter services, QoS events), s
+HOUSEKEEPING_PERIOD = 0.02
 
 
 class NodeError(RuntimeError):
@@ -41,35 +56,75 @@ def stop_requested() -> str | None:
     return _SIG['name']
 
 
+def _io_group():
+    """A callback group that no executor runs: the lockstep subscriptions are taken by hand."""
+    from rclpy.callback_groups import CallbackGroup
+
+    class _TakenByHand(CallbackGroup):
+        def can_execute(self, entity) -> bool:
+            return False
+
+        def beginning_execution(self, entity) -> bool:
+            return False
+
+        def ending_execution(self, entity) -> None:
+            pass
+    return _TakenByHand()
+
+
 class Runtime:
-    """rclpy context + one node, parameters, and a receive loop over subscriptions."""
+    """rclpy context + one node, parameters, a receive loop over subscriptions and the node's
+    standard services."""
 
     def __init__(self, name: str, argv=None):
         import rclpy
+        from rclpy.callback_groups import ReentrantCallbackGroup
+        from rclpy.executors import SingleThreadedExecutor
         from rclpy.node import Node
         from rclpy.parameter import Parameter
         from rclpy.signals import SignalHandlerOptions
         signal.signal(signal.SIGINT, _on_signal)
         signal.signal(signal.SIGTERM, _on_signal)
         argv = list(sys.argv if argv is None else argv)
+        # Fast DDS publishes in the calling thread: measured 1.4-1.6x more lockstep steps/s than the
+        # asynchronous mode rmw_fastrtps uses otherwise (bench/bench_graph.py)
+        os.environ.setdefault('RMW_FASTRTPS_PUBLICATION_MODE', 'SYNCHRONOUS')
         self.rclpy = rclpy
         rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
-        self.node = Node(name, start_parameter_services=False, enable_rosout=False,
-                         automatically_declare_parameters_from_overrides=False,
+        self.node = Node(name, automatically_declare_parameters_from_overrides=False,
                          parameter_overrides=[Parameter('use_sim_time', value=True)])
         self.name = name
+        self.logger = self.node.get_logger()
+        ts = self.node._time_source                     # rclpy internals (pinned 7.1.6), see above
+        if ts._clock_sub is not None:
+            self.node.destroy_subscription(ts._clock_sub)
+            ts._clock_sub = None
+        self._time_source = ts
+        self._sim_ns = 0
+        self._sim_applied = -1
+        self._io = _io_group()
+        self._events = ReentrantCallbackGroup()
         self._subs = []
         self._pubs = []
         from rclpy.impl.implementation_singleton import rclpy_implementation as _r
         self._r = _r
         self._ws = None
+        self._ex = SingleThreadedExecutor()
+        self._ex.add_node(self.node)
+        self._hk_next = 0.0
+        #: incompatible QoS seen: topic -> (side, policy name)
+        self.qos_incompatible: dict[str, tuple[str, str]] = {}
 
     # --- parameters ---------------------------------------------------------------------------------
-    def param(self, name: str, default, lo=None, hi=None, unit: str = '', choices=None, doc: str = ''):
+    def param(self, name: str, default, lo=None, hi=None, unit: str = '', choices=None, doc: str = '',
+              read_only: bool = True):
         """Declare and return a parameter; ConfigError naming it and the accepted range/choices."""
+        from rcl_interfaces.msg import ParameterDescriptor
         from rclpy.exceptions import InvalidParameterTypeException
+        desc = ParameterDescriptor(description=(doc + (f' [{unit}]' if unit else '')).strip(),
+                                   read_only=read_only)
         try:
-            p = self.node.declare_parameter(name, default)
+            p = self.node.declare_parameter(name, default, desc)
         except InvalidParameterTypeException:
             raise ConfigError(f"parameter '{name}': wrong type; expected "
                               f'{type(default).__name__} {_range_text(lo, hi, unit, choices)}'.rstrip()) from None
@@ -86,19 +141,46 @@ class Runtime:
         return v
 
     # --- entities -------------------------------------------------------------------------------------
-    def publisher(self, topic: str):
+    def _qos_events(self, topic: str, side: str):
+        from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
+        from rclpy.qos import qos_policy_name_from_kind
+
+        def cb(event):
+            policy = qos_policy_name_from_kind(event.last_policy_kind)
+            self.qos_incompatible[topic] = (side, policy)
+            other = 'publisher' if side == 'subscription' else 'subscription'
+            self.logger.error(f'{topic}: a {other} with incompatible QoS (policy {policy}) was discovered; '
+                              f'no messages flow between us (docs/interfaces.md gives the QoS of each topic)')
+        if side == 'subscription':
+            return SubscriptionEventCallbacks(incompatible_qos=cb)
+        return PublisherEventCallbacks(incompatible_qos=cb)
+
+    def publisher(self, topic: str, msg_type=None, qos=None):
         from . import topics as T
-        pub = self.node.create_publisher(T.msg_class(T.TYPES[topic]), topic, T.qos(topic))
+        cls = msg_type or T.msg_class(T.TYPES[topic])
+        pub = self.node.create_publisher(cls, topic, qos or T.qos(topic),
+                                         event_callbacks=self._qos_events(topic, 'publisher'))
         self._pubs.append(pub)
         return pub
 
     def subscription(self, topic: str, raw: bool = False, msg_type=None, qos=None):
+        """A subscription taken by hand (:meth:`take`, :meth:`wait`); its QoS events are served."""
         from . import topics as T
         cls = msg_type or T.msg_class(T.TYPES[topic])
-        sub = self.node.create_subscription(cls, topic, lambda _m: None, qos or T.qos(topic), raw=raw)
+        sub = self.node.create_subscription(cls, topic, lambda _m: None, qos or T.qos(topic), raw=raw,
+                                            callback_group=self._io,
+                                            event_callbacks=self._qos_events(topic, 'subscription'))
+        for h in sub.event_handlers:       # QoS events run in the housekeeping executor
+            h.callback_group = self._events
+            self._events.add_entity(h)
         self._subs.append(sub)
         self._ws = None
         return sub
+
+    def drop_subscription(self, sub) -> None:
+        self.node.destroy_subscription(sub)
+        self._subs.remove(sub)
+        self._ws = None
 
     def take(self, sub):
         """Next message of ``sub`` (message object, or bytes for raw subscriptions) or None."""
@@ -108,21 +190,47 @@ class Runtime:
 
     def take_all(self, sub):
         out = []
-        while True:
-            m = self.take(sub)
-            if m is None:
-                return out
-            out.append(m)
+        h = sub.handle
+        t, raw = sub.msg_type, sub.raw
+        with h:
+            while True:
+                r = h.take_message(t, raw)
+                if r is None:
+                    return out
+                out.append(r[0])
+
+    # --- time and housekeeping ---------------------------------------------------------------------------
+    def set_sim_time(self, t_ns: int) -> None:
+        """The simulated time this node has reached (ns); the node clock follows it."""
+        if t_ns > self._sim_ns:
+            self._sim_ns = t_ns
+
+    def housekeeping(self, force: bool = False) -> None:
+        """Serve the node's services and events (non-blocking), at most every HOUSEKEEPING_PERIOD."""
+        now = time.monotonic()
+        if not force and now < self._hk_next:
+            return
+        self._hk_next = now + HOUSEKEEPING_PERIOD
+        if self._sim_ns != self._sim_applied:
+            from rosgraph_msgs.msg import Clock
+            m = Clock()
+            m.clock.sec, m.clock.nanosec = divmod(self._sim_ns, 1_000_000_000)
+            self._time_source.clock_callback(m)
+            self._sim_applied = self._sim_ns
+        for _ in range(4):
+            self._ex.spin_once(timeout_sec=0.0)
 
     def wait(self, timeout: float) -> bool:
         """Block until one of the subscriptions has data (True) or ``timeout`` s pass (False).
-        Raises Stop on SIGINT/SIGTERM. The wait is sliced so that signals are seen within 0.1 s."""
+        Raises Stop on SIGINT/SIGTERM. The wait is sliced so that signals are seen within 0.1 s
+        and the node's services are served while it waits."""
         if self._ws is None:
             self._ws = self._r.WaitSet(len(self._subs), 0, 0, 0, 0, 0, self.node.context.handle)
         end = time.monotonic() + max(timeout, 0.0)
         while True:
             if _SIG['name']:
                 raise Stop(_SIG['name'])
+            self.housekeeping()
             left = end - time.monotonic()
             slice_ = min(max(left, 0.0), 0.1)
             ws = self._ws
@@ -140,17 +248,19 @@ class Runtime:
         while True:
             if _SIG['name']:
                 raise Stop(_SIG['name'])
+            self.housekeeping()
             left = end - time.monotonic()
             if left <= 0:
                 return
-            time.sleep(min(left, 0.05))
+            time.sleep(min(left, 0.02))
 
-    def wait_until(self, cond, timeout: float, what: str, poll: float = 0.02):
-        """Poll ``cond()`` until true; NodeError(what) after ``timeout`` s of wall time."""
+    def wait_until(self, cond, timeout: float, what, poll: float = 0.02):
+        """Poll ``cond()`` until true; NodeError(what) after ``timeout`` s of wall time (``what`` may
+        be a callable giving the message)."""
         end = time.monotonic() + timeout
         while not cond():
             if time.monotonic() > end:
-                raise NodeError(what)
+                raise NodeError(what() if callable(what) else what)
             self.sleep(poll)
 
     def flush_publishers(self, timeout: float = 5.0) -> None:
@@ -164,11 +274,19 @@ class Runtime:
             except Exception:  # noqa: BLE001 - best effort at shutdown
                 pass
 
-    def log(self, text: str) -> None:
-        print(f'[{self.name}] {text}', file=sys.stderr, flush=True)
+    def log(self, text: str, level: str = 'info') -> None:
+        """Log through the rclpy logger: console (stderr), the log file and /rosout."""
+        # one call site per severity: rclpy refuses a call site whose severity changes
+        if level == 'error':
+            self.logger.error(text)
+        elif level == 'warning':
+            self.logger.warning(text)
+        else:
+            self.logger.info(text)
 
     def close(self) -> None:
         try:
+            self._ex.shutdown(timeout_sec=0.5)
             self.node.destroy_node()
         finally:
             self.rclpy.try_shutdown()
@@ -191,6 +309,97 @@ def scenario_param(rt: Runtime, overrides: dict | None = None):
     return load_scenario(name, overrides)
 
 
+def scenario_record(scn) -> dict:
+    """What /fwt/scenario carries: the effective scenario (overrides applied) as plain data, and a
+    digest of it that every node compares with its own (controller.kind excluded: the plant's
+    initial state does not depend on it, and each controller node chooses its own)."""
+    def plain(v):
+        if isinstance(v, dict):
+            if '_raw' in v:
+                return plain(v['_raw'])
+            return {k: plain(x) for k, x in sorted(v.items()) if not k.startswith('_')}
+        if isinstance(v, (list, tuple)):
+            return [plain(x) for x in v]
+        return v
+    data = plain(scn.data)
+    data.get('controller', {}).pop('kind', None)
+    data.pop('output', None)
+    text = json.dumps(data, sort_keys=True, default=str)
+    return {'name': scn.name, 'source': os.path.abspath(scn.source),
+            'digest': hashlib.sha256(text.encode()).hexdigest()[:16],
+            'duration': scn.duration, 'dt': scn.dt, 'scenario': data}
+
+
+def _flat(d, prefix=''):
+    out = {}
+    for k, v in (d or {}).items():
+        key = f'{prefix}{k}'
+        if isinstance(v, dict):
+            out.update(_flat(v, key + '.'))
+        else:
+            out[key] = v
+    return out
+
+
+class ScenarioCheck:
+    """Compares this node's effective scenario with the plant's (/fwt/scenario, latched).
+
+    ``poll()`` takes what has arrived and raises ConfigError naming the keys that differ;
+    ``ok`` becomes True once the plant's scenario matched. ``ignore``: key prefixes left out
+    (e.g. the controller block for a DISCON node, which has its own parameter file).
+    """
+
+    def __init__(self, rt, scn, ignore=()):
+        from . import topics as T
+        self.rt, self.mine, self.ignore = rt, scenario_record(scn), tuple(ignore)
+        self.sub = rt.subscription(T.SCENARIO, raw=True)
+        self.ok = False
+
+    def _keep(self, key):
+        return not any(key == p or key.startswith(p + '.') for p in self.ignore)
+
+    def poll(self) -> bool:
+        if self.ok:
+            return True
+        from . import cdr
+        for raw in self.rt.take_all(self.sub):
+            theirs = json.loads(cdr.read_string(raw))
+            a = {k: v for k, v in _flat(self.mine['scenario']).items() if self._keep(k)}
+            b = {k: v for k, v in _flat(theirs.get('scenario')).items() if self._keep(k)}
+            diff = sorted(k for k in set(a) | set(b) if a.get(k) != b.get(k))
+            if diff:
+                k = diff[0]
+                raise ConfigError(
+                    f"scenario differs from the plant's ({theirs.get('source')}, on /fwt/scenario): key '{k}' is "
+                    f"{a.get(k)!r} here and {b.get(k)!r} in the plant's"
+                    + (f' ({len(diff) - 1} more differences)' if len(diff) > 1 else '')
+                    + '; give every node of a run the same scenario and overrides')
+            self.ok = True
+            self.rt.drop_subscription(self.sub)
+            break
+        return self.ok
+
+
+class PlantWatch:
+    """Notices a vanished plant: no message from it for ``timeout`` s of wall time once it has been
+    seen (the plant sends at least one message every 0.5 s while it runs, also while it waits)."""
+
+    def __init__(self, timeout: float):
+        self.timeout = float(timeout)
+        self.last = None
+        self.t_sim = 0.0
+
+    def seen(self, t_sim: float | None = None) -> None:
+        self.last = time.monotonic()
+        if t_sim is not None:
+            self.t_sim = t_sim
+
+    def check(self) -> None:
+        if self.last is not None and self.timeout > 0 and time.monotonic() - self.last > self.timeout:
+            raise NodeError(f'no message from the plant for {self.timeout:g} s (last at t = {self.t_sim:.3f} s): '
+                            f'the plant is gone (killed or crashed); stopping')
+
+
 def run_node(name: str, body, argv=None) -> int:
     """Start a Runtime, run ``body(rt)``, map errors to one line on stderr and an exit code.
 
@@ -198,30 +407,39 @@ def run_node(name: str, body, argv=None) -> int:
     """
     rt = None
     code = 0
+
+    def say(text):
+        if rt is not None:
+            rt.log(text, 'error')
+        else:
+            print(f'[ERROR] [{name}]: {text}', file=sys.stderr, flush=True)
     try:
         rt = Runtime(name, argv)
         body(rt)
     except Stop:
         code = 0
     except ConfigError as exc:
-        print(f'{name}: error: {exc}', file=sys.stderr, flush=True)
+        say(str(exc))
         code = 2
     except NodeError as exc:
-        print(f'{name}: error: {exc}', file=sys.stderr, flush=True)
+        say(str(exc))
         code = 1
     except KeyboardInterrupt:
         code = 0
     except Exception as exc:  # a bug: keep the traceback
         import traceback
         traceback.print_exc()
-        print(f'{name}: internal error: {exc}', file=sys.stderr, flush=True)
+        say(f'internal error: {exc}')
         code = 3
     finally:
         if rt is not None:
             try:
                 rt.close()
-            except Exception:  # noqa: BLE001
+            except (Exception, KeyboardInterrupt):  # noqa: BLE001
                 pass
+            # rclpy's shutdown restores the handlers it saw at init: keep ours to the end
+            signal.signal(signal.SIGINT, _on_signal)
+            signal.signal(signal.SIGTERM, _on_signal)
     return code
 
 
@@ -233,4 +451,3 @@ def emit(kind: str, **data) -> None:
     """Machine-readable line on stdout for the launcher (PROGRESS / RESULT)."""
     sys.stdout.write(f'{kind} {json.dumps(data)}\n')
     sys.stdout.flush()
-

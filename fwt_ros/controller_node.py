@@ -6,14 +6,23 @@ Only the topic contract (docs/interfaces.md): for every /fwt/measurement stamped
 publish one /fwt/command stamped t_k. The controller state is reset from the first
 measurement (generator speed, applied pitch, applied generator torque), exactly as
 fwt_sim.simulate resets it from the initial state.
+
+The gains are ROS parameters that can be changed during a run (``ros2 param set
+/controller kp 0.008`` or the SetParameters service): ``kp`` (s) and ``Ti`` (s), the
+paper's notation (DISCON's PC_KP = kp, PC_KI = kp/Ti), and ``k_nv`` (rad/(m/s)) for the
+nacelle-feedback controller. A value out of range is rejected with the accepted range as
+the reason. An accepted change applies from the next measurement on; the integrator is
+re-initialised so that the PI output at zero speed error equals the last pitch command
+(DISCON's own initialisation), so the pitch does not jump.
 """
 from __future__ import annotations
 
 import json
 import sys
+from dataclasses import replace
 
 from . import topics as T
-from ._node import NodeError, run_node, scenario_param
+from ._node import NodeError, PlantWatch, ScenarioCheck, run_node, scenario_param
 
 
 def main(argv=None) -> int:
@@ -24,52 +33,125 @@ def main_nacelle_feedback(argv=None) -> int:
     return run_node('controller_nacelle_feedback', lambda rt: _controller(rt, 'nacelle_feedback'), argv)
 
 
+class Gains:
+    """The settable gains of a running controller (ROS parameters kp, Ti and k_nv)."""
+
+    def __init__(self, rt, holder):
+        from fwt_controller.baseline import GAIN_SPEC
+        from fwt_controller.floating_feedback import NacelleFeedbackController
+        self.rt, self.holder = rt, holder
+        ctl = holder[0]
+        p = ctl.params
+        self.spec = dict(GAIN_SPEC)
+        self.names = ['kp', 'Ti']
+        values = {'kp': p.KP, 'Ti': p.KP / p.KI}
+        if isinstance(ctl, NacelleFeedbackController):
+            from fwt_controller.baseline import CONTROLLER_SPEC
+            self.spec['k_nv'] = CONTROLLER_SPEC['k_nv']
+            self.names.append('k_nv')
+            values['k_nv'] = ctl.k_nv
+        for name in self.names:
+            rt.param(name, float(values[name]), read_only=False,
+                     doc={'kp': 'proportional gain on the generator-speed error (PC_KP), s',
+                          'Ti': 'integral time constant, PC_KI = kp/Ti, s',
+                          'k_nv': 'nacelle-velocity feedback gain, rad/(m/s)'}[name])
+        self.values = values
+        rt.node.add_on_set_parameters_callback(self._on_set)
+
+    def _on_set(self, params):
+        from rcl_interfaces.msg import SetParametersResult
+        from fwt_sim.schema import ConfigError, check_value
+        new = dict(self.values)
+        for prm in params:
+            if prm.name not in self.names:
+                continue
+            v = prm.value
+            if isinstance(v, int) and not isinstance(v, bool):
+                v = float(v)
+            if not isinstance(v, float):
+                return SetParametersResult(successful=False, reason=f"parameter '{prm.name}': expected a number")
+            try:
+                new[prm.name] = check_value(f'/{self.rt.name}', prm.name, v, self.spec[prm.name])
+            except ConfigError as exc:
+                return SetParametersResult(successful=False, reason=str(exc))
+        if new != self.values:
+            self._apply(new)
+        return SetParametersResult(successful=True)
+
+    def _apply(self, new):
+        ctl = self.holder[0]
+        p = replace(ctl.params, KP=new['kp'], KI=new['kp'] / new['Ti'],
+                    **({'k_nv': new['k_nv']} if 'k_nv' in new else {}))
+        fresh = type(ctl)(p)
+        wf, _integral, pitch, torque = ctl.state
+        if self.holder[1]:
+            fresh.reset(gen_speed=wf, pitch=pitch, gen_torque=torque)
+        self.holder[0] = fresh
+        self.values = new
+        self.rt.log('gains now ' + ', '.join(f'{k} = {v:g}' for k, v in new.items()))
+
+
 def _controller(rt, force_kind) -> None:
     from fwt_controller.baseline import Measurement
     from fwt_sim.scenario import build_controller
 
+    from . import cdr
     kind = force_kind or rt.param('kind', 'baseline', choices=('baseline', 'nacelle_feedback'))
-    scn = scenario_param(rt, {'controller': {'kind': kind}})
+    duration = rt.param('duration', 0.0, 0.0, 1e6, 's', doc="override of the scenario's duration (0: keep)")
+    scn = scenario_param(rt, {'controller': {'kind': kind}, **({'duration': duration} if duration > 0 else {})})
     min_subs = rt.param('min_command_subscribers', 1, 1, 100)
     startup_timeout = rt.param('startup_timeout', 30.0, 0.1, 3600.0, 's')
     exit_on_end = rt.param('exit_on_plant_end', True)
-    ctl = build_controller(scn)
+    watch = PlantWatch(rt.param('plant_timeout', 3.0, 0.0, 3600.0, 's', doc='0: never give up on the plant'))
+    holder = [build_controller(scn), False]      # [controller, started]
+    gains = Gains(rt, holder)
     pk = T.Packer()
     pub = rt.publisher(T.COMMAND)
-    sub = rt.subscription(T.MEASUREMENT)
-    sub_status = rt.subscription(T.STATUS)
-    rt.wait_until(lambda: pub.get_subscription_count() >= min_subs, startup_timeout,
-                  f'{T.COMMAND}: fewer than {min_subs} subscriber(s) after {startup_timeout:g} s '
-                  f'(is the plant running on this ROS_DOMAIN_ID?)')
+    sub = rt.subscription(T.MEASUREMENT, raw=True)
+    sub_status = rt.subscription(T.STATUS, raw=True)
+    check = ScenarioCheck(rt, scn)
+    rt.wait_until(lambda: check.poll() and pub.get_subscription_count() >= min_subs, startup_timeout,
+                  lambda: (f'{T.COMMAND}: fewer than {min_subs} subscriber(s) after {startup_timeout:g} s '
+                           f'(is the plant running on this ROS_DOMAIN_ID?)') if check.ok else
+                  f'no message on {T.SCENARIO} within {startup_timeout:g} s (is the plant running on this '
+                  f'ROS_DOMAIN_ID?)')
+    watch.seen()
     last = -1
     cache = None
-    started = False
     try:
         while True:
-            for s in rt.take_all(sub_status):
-                st = json.loads(s.data).get('state')
+            for raw in rt.take_all(sub_status):
+                watch.seen()
+                st = json.loads(cdr.read_string(raw)).get('state')
                 if exit_on_end and st in ('done', 'error', 'stopped'):
                     return
             msgs = rt.take_all(sub)
-            for m in msgs:
+            for raw in msgs:
                 try:
-                    t_ns, w, pitch, nv, torque = T.unpack_measurement(m)
+                    t_ns, w, pitch, nv, torque, _acc = pk.read_measurement(raw)
                 except T.ContractError as exc:
                     raise NodeError(str(exc)) from None
+                watch.seen(t_ns / T.NS)
                 if t_ns <= last:
                     if t_ns == last and cache is not None:
-                        pub.publish(cache)  # repeated measurement (start-up re-send): same answer
+                        pub.publish(cache)  # repeated measurement (heartbeat, start-up re-send): same answer
                     continue
-                if not started:
+                ctl = holder[0]
+                if not holder[1]:
                     ctl.reset(gen_speed=w, pitch=pitch, gen_torque=torque)
-                    started = True
+                    holder[1] = True
                 c = ctl.step(Measurement(t_ns / T.NS, w, pitch, nv))
                 cache = pk.command(t_ns, c.pitch, c.gen_torque)
                 pub.publish(cache)
                 last = t_ns
+                rt.set_sim_time(t_ns)
             if not msgs:
-                rt.wait(1.0)
+                watch.check()
+                rt.wait(0.5)
+            else:
+                rt.housekeeping()
     finally:
+        del gains
         rt.flush_publishers(2.0)
 
 

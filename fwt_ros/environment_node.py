@@ -21,7 +21,7 @@ import sys
 import numpy as np
 
 from . import topics as T
-from ._node import run_node, scenario_param
+from ._node import PlantWatch, ScenarioCheck, run_node, scenario_param
 
 
 def main(argv=None) -> int:
@@ -29,20 +29,29 @@ def main(argv=None) -> int:
 
 
 def feed(rt, streams, lookahead: float, startup_timeout: float, exit_on_end: bool,
-         poll_period: float = 0.01) -> None:
+         poll_period: float = 0.01, plant_timeout: float = 3.0, check=None, start=None) -> None:
     """Publish time-ordered samples ahead of the plant's clock.
 
     streams: list of (publisher, stamps_ns (sorted int array), make(i) -> message or bytes).
     The clock is polled every ``poll_period`` s of wall time (only its latest value is kept)
     rather than handled message by message: the node stays off the CPU the lockstep needs.
+    check: a ScenarioCheck that must pass before anything is published. A plant that sends
+    nothing (not even its 0.5 s /clock heartbeat) for ``plant_timeout`` s is taken as gone.
     """
     from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
     latest_only = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE)
+    from . import cdr
     sub_clock = rt.subscription(T.CLOCK, raw=True, qos=latest_only)
-    sub_status = rt.subscription(T.STATUS)
-    rt.wait_until(lambda: sub_clock.get_publisher_count() >= 1, startup_timeout,
-                  f'no publisher on {T.CLOCK} within {startup_timeout:g} s (is the plant running on this '
+    sub_status = rt.subscription(T.STATUS, raw=True)
+    watch = PlantWatch(plant_timeout)
+    rt.wait_until(lambda: sub_clock.get_publisher_count() >= 1 and (check is None or check.poll()), startup_timeout,
+                  lambda: f'no publisher on {T.CLOCK} within {startup_timeout:g} s (is the plant running on this '
+                  f'ROS_DOMAIN_ID?)' if check is None or check.ok else
+                  f'no message on {T.SCENARIO} within {startup_timeout:g} s (is the plant running on this '
                   f'ROS_DOMAIN_ID?)')
+    watch.seen()
+    if start is not None:
+        start()
     ahead = int(lookahead * T.NS)
     pos = [0] * len(streams)
     clock = 0
@@ -60,18 +69,22 @@ def feed(rt, streams, lookahead: float, startup_timeout: float, exit_on_end: boo
     try:
         while True:
             for s in rt.take_all(sub_status):
-                if exit_on_end and json.loads(s.data).get('state') in ('done', 'error', 'stopped'):
+                watch.seen()
+                if exit_on_end and json.loads(cdr.read_string(s)).get('state') in ('done', 'error', 'stopped'):
                     return
             clocks = rt.take_all(sub_clock)
             if clocks:
                 c = max(T.header_stamp_ns(m) for m in clocks)
+                watch.seen(c / T.NS)
+                rt.set_sim_time(c)
                 if c > clock:
                     clock = c
                     publish_until(clock + ahead)
                 if poll_period > 0:
                     rt.sleep(poll_period)
             else:
-                rt.wait(1.0)
+                watch.check()
+                rt.wait(0.5)
     finally:
         rt.flush_publishers(2.0)
 
@@ -85,32 +98,32 @@ def _environment(rt) -> None:
     startup_timeout = rt.param('startup_timeout', 30.0, 0.1, 3600.0, 's')
     exit_on_end = rt.param('exit_on_plant_end', True)
     poll = rt.param('poll_period', 0.01, 0.0, 1.0, 's')
+    plant_timeout = rt.param('plant_timeout', 3.0, 0.0, 3600.0, 's', doc='0: never give up on the plant')
     n = int(round(scn.duration / scn.dt))
     times = 0.0 + np.arange(n + 1) * scn.dt          # the grid of fwt_sim.simulate.run (t0 = 0)
     v = np.asarray(build_wind(scn).speed(times), dtype=float)
     bad = np.flatnonzero(~np.isfinite(v) | (v < 0) | (v > 70.0))
     if bad.size:
-        raise ConfigError(f'{scn.source}: wind speed {v[bad[0]]!r} m/s at t = {times[bad[0]]:g} s is out of '
-                          f'range; expected [0, 70] m/s')
+        raise ConfigError(f"{scn.source}: key 'wind': wind speed {float(v[bad[0]]):g} m/s at t = "
+                          f'{times[bad[0]]:g} s is out of range; expected [0, 70] m/s')
     stamps = np.array([T.stamp_ns(t) for t in times], dtype=np.int64)
     pk = T.Packer()
     streams = [(rt.publisher(T.WIND), stamps, lambda i: pk.wind(int(stamps[i]), v[i]))]
     waves = build_waves(scn)
     if waves is not None and type(waves).__name__ != 'NoWaves':
-        from geometry_msgs.msg import PointStamped
         eta = np.asarray(waves.elevation(times), dtype=float)
-        msg = PointStamped()
-        msg.header.frame_id = T.FRAME_WORLD
-
-        def wave(i):
-            T.set_stamp(msg.header.stamp, int(stamps[i]))
-            msg.point.z = float(eta[i])
-            return msg
-        streams.append((rt.publisher(T.WAVE_ELEVATION), stamps, wave))
+        streams.append((rt.publisher(T.WAVE_ELEVATION), stamps, lambda i: pk.wave_elevation(int(stamps[i]), eta[i])))
         sea = {k: v for k, v in scn.data['waves']['_raw'].items()}
         sea.update(description=getattr(waves, 'description', ''), Hs_m=float(getattr(waves, 'Hs', 0.0)))
-        rt.publisher(T.SEA_STATE).publish(pk.string(json.dumps(sea, default=str)))
-    feed(rt, streams, lookahead, startup_timeout, exit_on_end, poll)
+        sea_pub = rt.publisher(T.SEA_STATE)
+    else:
+        sea_pub = sea = None
+    check = ScenarioCheck(rt, scn)
+
+    def start():
+        if sea_pub is not None:
+            sea_pub.publish(pk.string(json.dumps(sea, default=str)))
+    feed(rt, streams, lookahead, startup_timeout, exit_on_end, poll, plant_timeout, check, start)
 
 
 if __name__ == '__main__':

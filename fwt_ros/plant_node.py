@@ -12,16 +12,26 @@ wind samples k and k+1 and the command stamped t_k (buffered by stamp; /clock is
 part of the handshake). Real time (real_time_factor > 0): step k runs at the wall time
 (k+1)·dt/rtf after the start with the latest command received (zero-order hold).
 
+Speed: messages are published as pre-serialized bytes (fwt_ros/cdr.py) and the
+measurement goes out first, so the controller computes while the plant publishes the
+rest of the step. Heartbeat: whenever the plant waits longer than 0.5 s it re-sends the
+current /clock (and /fwt/measurement once stepping has begun), so the other nodes can tell
+a waiting plant from a vanished one.
+
 Parameters: see config/ros/plant.yaml and docs/interfaces.md.
 """
 from __future__ import annotations
 
+import json
 import math
+import os
 import sys
 import time
 
 from . import topics as T
-from ._node import NodeError, Stop, emit, run_node, scenario_param, status_text
+from ._node import NodeError, Stop, emit, run_node, scenario_param, scenario_record, status_text
+
+HEARTBEAT = 0.5   # s of wall time
 
 
 class _Const:
@@ -44,14 +54,11 @@ def _plant(rt) -> None:
     from fwt_sim.model import CHANNEL_INDEX, CHANNELS
     from fwt_sim.plant import PlantError
     from fwt_sim.scenario import build_controller, build_model_for
+    from fwt_sim.schema import ConfigError
     from fwt_sim.simulate import make_plant
 
-    kind = rt.param('controller_kind', '', choices=('', 'baseline', 'nacelle_feedback'))
-    overrides = {'controller': {'kind': kind}} if kind else {}
-    duration = rt.param('duration', 0.0, 0.0, 1e6, 's')
-    if duration > 0:
-        overrides['duration'] = duration
-    scn = scenario_param(rt, overrides)
+    duration = rt.param('duration', 0.0, 0.0, 1e6, 's', doc="override of the scenario's duration (0: keep)")
+    scn = scenario_param(rt, {'duration': duration} if duration > 0 else None)
     rtf = rt.param('real_time_factor', 0.0, 0.0, 1000.0, '-')
     cmd_timeout = rt.param('command_timeout', 10.0, 0.01, 3600.0, 's')
     startup_timeout = rt.param('startup_timeout', 30.0, 0.1, 3600.0, 's')
@@ -61,27 +68,30 @@ def _plant(rt) -> None:
     qmin = rt.param('torque_min', T.TORQUE_RANGE[0], -1e9, 1e9, 'N m')
     qmax = rt.param('torque_max', T.TORQUE_RANGE[1], -1e9, 1e9, 'N m')
     if pmin >= pmax or qmin >= qmax:
-        from fwt_sim.schema import ConfigError
         raise ConfigError('parameters pitch_min < pitch_max and torque_min < torque_max are required')
     progress_period = rt.param('progress_period', 0.0, 0.0, 3600.0, 's')
     publish_loads = rt.param('publish_loads', True)
+    domain = os.environ.get('ROS_DOMAIN_ID', '0')
 
     dt = scn.dt
     n = int(round(scn.duration / dt))
     model = build_model_for(scn)
     pk = T.Packer(model.dof_names)
-    pub_clock = rt.publisher(T.CLOCK)
+    # the measurement publisher first: the controller matches it early
     pub_meas = rt.publisher(T.MEASUREMENT)
+    pub_clock = rt.publisher(T.CLOCK)
     pub_state = rt.publisher(T.STATE)
     pub_out = rt.publisher(T.OUTPUTS)
     pub_names = rt.publisher(T.OUTPUT_NAMES)
     pub_status = rt.publisher(T.STATUS)
+    pub_scn = rt.publisher(T.SCENARIO)
     pub_rotor = rt.publisher(T.ROTOR_LOADS) if publish_loads else None
     pub_tower = rt.publisher(T.TOWER_BASE_LOADS) if publish_loads else None
-    sub_wind = rt.subscription(T.WIND)
-    sub_cmd = rt.subscription(T.COMMAND)
+    sub_wind = rt.subscription(T.WIND, raw=True)
+    sub_cmd = rt.subscription(T.COMMAND, raw=True)
     sub_ready = rt.subscription(T.RECORDER_READY) if wait_rec else None
     pub_names.publish(pk.string(','.join(f'{c}[{u}]' for c, u, _ in CHANNELS)))
+    pub_scn.publish(pk.string(json.dumps(scenario_record(scn), default=str)))
     pub_status.publish(pk.string(status_text('starting', 0.0, 0)))
 
     controller = build_controller(scn)
@@ -98,57 +108,99 @@ def _plant(rt) -> None:
 
     def take_inputs():
         k = state['k']
-        for m in rt.take_all(sub_wind):
+        for raw in rt.take_all(sub_wind):
             try:
-                t, v = T.unpack_wind(m)
+                t, v = pk.read_wind(raw)
             except T.ContractError as exc:
                 raise NodeError(str(exc)) from None
             kk = index(t, T.WIND)
             if kk >= k:
                 winds[kk] = v
-        for m in rt.take_all(sub_cmd):
+        for raw in rt.take_all(sub_cmd):
             try:
-                t, p, q = T.unpack_command(m, (pmin, pmax), (qmin, qmax))
+                t, p, q = pk.read_command(raw, (pmin, pmax), (qmin, qmax))
             except T.ContractError as exc:
                 raise NodeError(str(exc)) from None
             kk = index(t, T.COMMAND)
             if kk == k or (rtf > 0 and kk <= k):
                 cmds[kk] = (p, q, time.monotonic())
 
+    def qos_problem(topic):
+        if topic in rt.qos_incompatible:
+            side, policy = rt.qos_incompatible[topic]
+            who = 'publisher' if side == 'subscription' else 'subscriber'
+            return (f'a {who} on {topic} has incompatible QoS (policy {policy}): the contract needs '
+                    f'{T.qos_text(topic)} (docs/interfaces.md)')
+        return None
+
+    def other_graph():
+        """Another fwt plant on this domain (a second publisher of /fwt/measurement or /clock)."""
+        for topic in (T.MEASUREMENT, T.CLOCK):
+            if rt.node.count_publishers(topic) > 1:
+                return (f'another fwt graph is running on ROS_DOMAIN_ID {domain} (a second publisher on {topic}); '
+                        f'give each run its own domain (fwt run --domain-id, or export ROS_DOMAIN_ID)')
+        return None
+
     # --- start-up barrier: inputs, controller, recorder -------------------------------------------
     t_start = time.monotonic()
+    beat = [t_start]
 
     def left():
         return startup_timeout - (time.monotonic() - t_start)
 
+    def heartbeat():
+        now = time.monotonic()
+        if now - beat[0] >= HEARTBEAT:
+            beat[0] = now
+            pub_clock.publish(pk.clock(0))
+
+    def check_startup():
+        heartbeat()
+        bad = other_graph()
+        if bad:
+            raise ConfigError(bad)
+
     try:
         while 0 not in winds or (n > 0 and 1 not in winds):
             if left() <= 0:
-                raise NodeError(f'no message on {T.WIND} within {startup_timeout:g} s: start the environment '
-                                f'(or player) node on this ROS_DOMAIN_ID')
+                raise NodeError(qos_problem(T.WIND) or
+                                f'no message on {T.WIND} within {startup_timeout:g} s: start the environment '
+                                f'(or player) node on ROS_DOMAIN_ID {domain}')
+            check_startup()
             rt.wait(min(left(), 0.1))
             take_inputs()
         model, controller, _w, plant = make_plant(scn, model=model, controller=controller, wind=_Const(winds[0]))
+        plant.wind = winds[0]
         # v0 = initial_wind or wind sample 0, as fwt_sim.simulate.make_plant does with the scenario's wind
-        rt.wait_until(lambda: sub_cmd.get_publisher_count() >= 1 and pub_meas.get_subscription_count() >= 1,
-                      max(left(), 0.0), f'no publisher on {T.COMMAND} (and no subscriber on {T.MEASUREMENT}) '
-                      f'within {startup_timeout:g} s: start a controller node on this ROS_DOMAIN_ID')
+
+        def controller_ready():
+            check_startup()
+            for topic in (T.COMMAND, T.MEASUREMENT):
+                p = qos_problem(topic)
+                if p:
+                    raise NodeError(p)
+            return sub_cmd.get_publisher_count() >= 1 and pub_meas.get_subscription_count() >= 1
+        rt.wait_until(controller_ready, max(left(), 0.0),
+                      lambda: f'no publisher on {T.COMMAND} (and no subscriber on {T.MEASUREMENT}) within '
+                      f'{startup_timeout:g} s: start a controller node on ROS_DOMAIN_ID {domain}')
+        if sub_cmd.get_publisher_count() > 1:
+            raise ConfigError(f'{sub_cmd.get_publisher_count()} publishers on {T.COMMAND}: run exactly one '
+                              f'controller per graph (ROS_DOMAIN_ID {domain})')
         if wait_rec:
             got = []
 
             def ready():
+                check_startup()
                 got.extend(rt.take_all(sub_ready))
                 return bool(got) and pub_meas.get_subscription_count() >= 2 and all(
                     p.get_subscription_count() >= 1 for p in (pub_out, pub_state, pub_status, pub_clock))
             rt.wait_until(ready, max(left(), 0.0), f'no message on {T.RECORDER_READY} within {startup_timeout:g} s: '
                           f'the recorder is not running (or wait_for_recorder should be false)')
-            rt.node.destroy_subscription(sub_ready)
-            rt._subs.remove(sub_ready)
-            rt._ws = None
+            rt.drop_subscription(sub_ready)
             rt.sleep(0.2)  # let the writer side of the last matches settle
-    except (NodeError, Stop) as exc:
+    except (NodeError, Stop, ConfigError) as exc:
         # the run never started: still tell the other nodes (and the bag) why
-        st, msg = ('error', str(exc)) if isinstance(exc, NodeError) else ('stopped', f'stopped by {exc} at start-up')
+        st, msg = (('stopped', f'stopped by {exc} at start-up') if isinstance(exc, Stop) else ('error', str(exc)))
         pub_status.publish(pk.string(status_text(st, 0.0, 0, msg)))
         rt.flush_publishers(1.0)
         emit('RESULT', state=st, message=msg, t=0.0, steps=0, n=n, wall=0.0, rtf=0.0,
@@ -159,16 +211,23 @@ def _plant(rt) -> None:
     ix_aero = CHANNEL_INDEX['aero_torque']
     ix_tbm = CHANNEL_INDEX['tower_base_moment']
     N = model.gearbox_ratio
+    pending = []          # publishes of the step that wait until the measurement is out
 
-    def publish_measure(k):
+    def publish_measure():
         t_ns = T.stamp_ns(plant.time)
-        m = plant.measure()
+        m = plant.measure(acceleration=True)
         x = plant.x
         pub_meas.publish(pk.measurement(t_ns, x[3] * N, m['pitch'], m['nacelle_position'], m['gen_speed'],
-                                        m['nacelle_velocity'], plant.gen_torque))
-        pub_clock.publish(pk.clock(t_ns))
-        pub_state.publish(pk.state(t_ns, x))
+                                        m['nacelle_velocity'], plant.gen_torque, m['nacelle_acceleration']))
+        pending.append((pub_clock, pk.clock(t_ns)))
+        pending.append((pub_state, pk.state(t_ns, x)))
+        rt.set_sim_time(t_ns)
         return t_ns
+
+    def flush_pending():
+        for pub, data in pending:
+            pub.publish(data)
+        pending.clear()
 
     pub_status.publish(pk.string(status_text('running', 0.0, 0, mode='real_time' if rtf > 0 else 'lockstep')))
     wall0 = time.monotonic()
@@ -179,13 +238,16 @@ def _plant(rt) -> None:
     last_cmd_wall = wall0
     final = 'done'
     message = ''
+    last_out = [None]      # time of the last /fwt/outputs row (s), None before the first
     try:
-        publish_measure(0)
+        publish_measure()
+        flush_pending()
         while True:
             state['k'] = k
             t_ns = T.stamp_ns(plant.time)
             if rtf > 0:
                 deadline = wall0 + (k + 1) * dt / rtf
+                beat[0] = time.monotonic()
                 while True:
                     take_inputs()
                     now = time.monotonic()
@@ -197,6 +259,9 @@ def _plant(rt) -> None:
                     if now - deadline > cmd_timeout:
                         raise NodeError(f'no message on {T.WIND} stamped t = {plant.time:.3f} s within '
                                         f'{cmd_timeout:g} s: the environment (or player) is not publishing')
+                    if now - beat[0] > HEARTBEAT:
+                        beat[0] = now
+                        pub_clock.publish(pk.clock(t_ns))
                     if now >= deadline:
                         rt.wait(0.05)                      # late: an input is missing
                     elif deadline - now > 0.002:
@@ -223,32 +288,42 @@ def _plant(rt) -> None:
                                else 'the environment (or player) is not publishing')
                         raise NodeError(f'no message on {miss} stamped t = {plant.time:.3f} s within '
                                         f'{cmd_timeout:g} s: {who}')
-                    if now - nudge > 0.5:
+                    if now - nudge > HEARTBEAT:
                         # start-up: the controller may have matched after measurement(t0) went out;
-                        # later: the input node may have missed /clock. Re-send (receivers de-duplicate).
+                        # later: a heartbeat for the other nodes, and the input nodes may have missed
+                        # /clock. Re-send (receivers de-duplicate by stamp).
                         nudge = now
-                        if k == 0 and 0 not in cmds:
-                            publish_measure(0)
-                        else:
-                            pub_clock.publish(pk.clock(t_ns))
+                        m = plant.measure(acceleration=True)
+                        pub_meas.publish(pk.measurement(t_ns, plant.x[3] * N, m['pitch'], m['nacelle_position'],
+                                                        m['gen_speed'], m['nacelle_velocity'], plant.gen_torque,
+                                                        m['nacelle_acceleration']))
+                        pub_clock.publish(pk.clock(t_ns))
+                        rt.housekeeping()
+                    if pending:
+                        flush_pending()        # while the controller computes
+                        continue
                     rt.wait(0.1)
                 pitch, torque, _w = cmds.pop(k)
             v0 = winds.pop(k)
             out = plant.record(v0, pitch, torque)
-            pub_out.publish(pk.outputs(out))
+            last_out[0] = plant.time
+            pending.append((pub_out, pk.outputs(out)))
             if publish_loads:
-                pub_rotor.publish(pk.rotor_loads(t_ns, out[ix_thrust], out[ix_aero]))
-                pub_tower.publish(pk.tower_base_loads(t_ns, out[ix_tbm]))
+                pending.append((pub_rotor, pk.rotor_loads(t_ns, out[ix_thrust], out[ix_aero])))
+                pending.append((pub_tower, pk.tower_base_loads(t_ns, out[ix_tbm])))
             if k == n:
+                flush_pending()
                 break
             try:
                 plant.step(v0, winds[k + 1], pitch, torque)
             except PlantError as exc:
+                flush_pending()
                 raise NodeError(f'plant: {exc}') from None
             k += 1
             state['k'] = k
-            publish_measure(k)
+            publish_measure()
             if rtf > 0:
+                flush_pending()
                 lateness.append(time.monotonic() - (wall0 + k * dt / rtf))
             if progress_period > 0:
                 now = time.monotonic()
@@ -265,8 +340,9 @@ def _plant(rt) -> None:
         final, message = 'error', f'internal error at t = {plant.time:.3f} s: {exc!r}'
         raise
     finally:
+        flush_pending()
         wall = time.monotonic() - wall0
-        info = {'steps': k, 'n': n, 'wall': wall,
+        info = {'steps': k, 'n': n, 'wall': wall, 't_outputs': last_out[0],
                 'rtf': plant.time / wall if wall > 0 else 0.0,
                 'mode': 'real_time' if rtf > 0 else 'lockstep'}
         if lateness:

@@ -36,6 +36,7 @@ def _player(rt) -> None:
     startup_timeout = rt.param('startup_timeout', 30.0, 0.1, 3600.0, 's')
     exit_on_end = rt.param('exit_on_plant_end', True)
     poll = rt.param('poll_period', 0.01, 0.0, 1.0, 's')
+    plant_timeout = rt.param('plant_timeout', 3.0, 0.0, 3600.0, 's', doc='0: never give up on the plant')
     bad = [t for t in topics if t not in T.INPUTS]
     if bad:
         raise ConfigError(f"parameter 'topics': {bad[0]} cannot be replayed; accepted: "
@@ -60,7 +61,7 @@ def _player(rt) -> None:
         data = [rows[int(s)] for s in stamps]
         streams.append((rt.publisher(topic), stamps, lambda i, d=data: d[i]))
     rt.log(f'replaying {", ".join(f"{t}" for t in topics)} from {path}')
-    feed(rt, streams, lookahead, startup_timeout, exit_on_end, poll)
+    feed(rt, streams, lookahead, startup_timeout, exit_on_end, poll, plant_timeout)
 
 
 if __name__ == '__main__':

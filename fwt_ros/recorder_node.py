@@ -1,14 +1,23 @@
 """ROS 2 node ``recorder``: writes every fwt topic and /clock to a rosbag2 bag with rosbags.
 
 * raw subscriptions: the exact wire bytes are stored (no re-serialisation, no slack bytes);
-* bag timestamps are simulation time: the header stamp (or /clock time) of each message,
-  the ``time`` channel for /fwt/outputs, the latest stamp seen for the latched strings;
-  a message repeating the last stamp of its topic (start-up re-sends) is written once;
+* bag timestamps are simulation time, and deterministic: the header stamp (or /clock time)
+  of each message, the ``time`` channel for /fwt/outputs, 0 for the latched topics published
+  once at start-up (/fwt/outputs/names, /fwt/sea_state, /fwt/scenario), the status's own
+  ``t`` for /fwt/status, the event's stamp for /parameter_events; a message repeating the
+  last stamp of its topic (start-up re-sends, heartbeats) is written once;
+* /parameter_events: only the events that change or delete a parameter (for example a gain
+  set during the run), not the declarations of the nodes' start-up;
+* every topic's ``offered_qos_profiles`` (docs/interfaces.md) is in metadata.yaml, so
+  ``ros2 bag play`` re-offers the latched topics as latched;
+* the recorder is off the lockstep's critical path: it drains its subscriptions every
+  ``poll_period`` of wall time (every message queued since is taken in one pass: KEEP_ALL
+  reliable, nothing is lost) rather than waking up for each message;
 * storage mcap (default) or sqlite3; every ``flush_period`` seconds the pending mcap
   chunk is written out and flushed (sqlite3: committed), so a SIGKILLed recording keeps
   everything up to the last flush (``fwt recover-bag`` rebuilds the metadata);
-* SIGINT/SIGTERM, or the plant's final /fwt/status: drain what has arrived, close the bag
-  (metadata.yaml written), exit 0;
+* SIGINT/SIGTERM, the plant's final /fwt/status, or a vanished plant (nothing from it for
+  ``plant_timeout`` s): drain what has arrived, close the bag (metadata.yaml written);
 * once every required topic has a publisher it publishes /fwt/recorder/ready (latched);
   the plant (wait_for_recorder:=true) starts only after that.
 """
@@ -20,7 +29,7 @@ import sys
 import time
 
 from . import topics as T
-from ._node import Stop, run_node
+from ._node import NodeError, PlantWatch, Stop, run_node
 
 
 def main(argv=None) -> int:
@@ -37,58 +46,117 @@ def _flush(w) -> None:
         st.conn.commit()
 
 
-def _recorder(rt) -> None:
-    from rosbags.rosbag2 import StoragePlugin, Writer
+def _qos(topic):
+    """rosbags Qos of a topic's offered profile (docs/interfaces.md)."""
+    from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
+    d = T.qos_description(topic)
+    inf = QosTime(0x7FFFFFFF, 0xFFFFFFFF)     # "infinite" as rosbag2 writes it
+    return Qos(history=QosHistory[d['history'].upper()], depth=d['depth'],
+               reliability=QosReliability[d['reliability'].upper()],
+               durability=QosDurability[d['durability'].upper()], deadline=inf, lifespan=inf,
+               liveliness=QosLiveliness.AUTOMATIC, liveliness_lease_duration=inf,
+               avoid_ros_namespace_conventions=False)
 
-    from .bag import typestore
+
+def open_writer(path: str, storage: str, reserved: bool):
+    """A rosbags Writer on ``path``. reserved: the directory exists already, empty, created by the caller
+    (fwt run reserves the path atomically with mkdir before it starts the graph)."""
+    from pathlib import Path
+
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    plugin = StoragePlugin.MCAP if storage == 'mcap' else StoragePlugin.SQLITE3
+    p = Path(path)
+    if not reserved:
+        w = Writer(p, version=9, storage_plugin=plugin)
+        w.open()
+        return w
+    w = Writer(p.parent / (p.name + '.does-not-exist'), version=9, storage_plugin=plugin)
+    w.path, w.metapath = p, p / 'metadata.yaml'        # rosbags internals (pinned 0.11.9)
+    w.storage = w.STORAGE_PLUGINS[plugin](p, w.compression_mode)
+    return w
+
+
+def _recorder(rt) -> None:
+    from . import cdr
+    from .bag import deserialize, typestore
     from fwt_sim.schema import ConfigError
     path = rt.param('bag', '')
     if not path:
         raise ConfigError("parameter 'bag' is required (path of the bag directory to create)")
+    reserved = rt.param('bag_reserved', False, doc='the bag directory was created (empty) by fwt run')
     storage = rt.param('storage', 'mcap', choices=('mcap', 'sqlite3'))
     topics = list(rt.param('topics', list(T.RECORDED + T.OPTIONAL)))
     require = list(rt.param('require', list(T.RECORDED)))
     flush_period = rt.param('flush_period', 1.0, 0.0, 3600.0, 's')
     drain_time = rt.param('drain_time', 0.5, 0.0, 60.0, 's')
+    poll_period = rt.param('poll_period', 0.02, 0.0, 1.0, 's')
     exit_on_end = rt.param('exit_on_plant_end', True)
+    watch = PlantWatch(rt.param('plant_timeout', 3.0, 0.0, 3600.0, 's', doc='0: never give up on the plant'))
     unknown = [t for t in topics + require if t not in T.TYPES]
     if unknown:
         raise ConfigError(f"parameter 'topics'/'require': unknown topic {unknown[0]}; accepted: "
                           f'{", ".join(sorted(T.TYPES))}')
-    if os.path.exists(path):
-        raise ConfigError(f"parameter 'bag': {path} exists already; give a new path")
-    parent = os.path.dirname(os.path.abspath(path))
-    os.makedirs(parent, exist_ok=True)
+    path = os.path.abspath(path)
+    if reserved:
+        if not os.path.isdir(path) or os.listdir(path):
+            raise ConfigError(f"parameter 'bag': {path} is not an empty directory (bag_reserved is true)")
+    else:
+        if os.path.exists(path):
+            raise ConfigError(f"parameter 'bag': {path} exists already; give a new path")
+        parent = os.path.dirname(path)
+        try:
+            os.makedirs(parent, exist_ok=True)
+        except OSError as exc:
+            raise ConfigError(f"parameter 'bag': cannot create the directory {parent}: {exc.strerror}") from None
+        if not os.access(parent, os.W_OK):
+            raise ConfigError(f"parameter 'bag': {parent} is not writable")
 
     ts = typestore()
-    w = Writer(path, version=9, storage_plugin=StoragePlugin.MCAP if storage == 'mcap' else StoragePlugin.SQLITE3)
-    w.open()
+    try:
+        w = open_writer(path, storage, reserved)
+    except Exception as exc:  # rosbags raises WriterError, OSError, ...
+        raise ConfigError(f"parameter 'bag': cannot create the bag {path}: {exc}") from None
     counts = {}
+    tmm = [2**63 - 1, 0]          # first and last bag time written (Writer.write would track them)
+    plant_topics = {T.CLOCK, T.MEASUREMENT, T.STATE, T.OUTPUTS, T.STATUS, T.ROTOR_LOADS, T.TOWER_BASE_LOADS}
     try:
         subs = []
         for topic in topics:
             typ = T.TYPES[topic]
-            conn = w.add_connection(topic, typ, typestore=ts)
+            conn = w.add_connection(topic, typ, typestore=ts, offered_qos_profiles=[_qos(topic)])
             sub = rt.subscription(topic, raw=True)
-            subs.append((topic, typ, conn, sub))
+            subs.append((topic, typ, conn, sub, topic in plant_topics))
             counts[topic] = 0
         pub_ready = rt.publisher(T.RECORDER_READY)
-        need = [s for (tp, _, _, s) in subs if tp in require]
+        need = [s for (tp, _, _, s, _) in subs if tp in require]
         ready = False
         last = {tp: -1 for tp in topics}
         latest = [0]
         ending = None
         last_flush = time.monotonic()
         last_msg = time.monotonic()
+        storage_write = w.storage.write           # rosbags' Writer.write adds only checks per message
+        wcounts = w.counts
+        end_state = [None]
+        end_t = [0]
+        step_topics = [tp for tp in (T.CLOCK, T.WIND, T.MEASUREMENT, T.COMMAND, T.STATE, T.OUTPUTS, T.ROTOR_LOADS,
+                                     T.TOWER_BASE_LOADS) if tp in topics]
+
+        def complete() -> bool:
+            """After a 'done' status: every step topic has reached the final stamp (a reliable sample the
+            transport had to resend may arrive after the status)."""
+            return end_state[0] != 'done' or all(last[tp] >= end_t[0] for tp in step_topics)
 
         def drain() -> int:
             got = 0
-            for topic, typ, conn, sub in subs:
-                while True:
-                    raw = rt.take(sub)
-                    if raw is None:
-                        break
-                    got += 1
+            for topic, typ, conn, sub, from_plant in subs:
+                msgs = rt.take_all(sub)
+                if not msgs:
+                    continue
+                got += len(msgs)
+                if from_plant:
+                    watch.seen()
+                for raw in msgs:
                     if typ in T.HEADER_FIRST:
                         t = T.header_stamp_ns(raw)
                         if t <= last[topic]:
@@ -96,8 +164,9 @@ def _recorder(rt) -> None:
                         last[topic] = t
                         if t > latest[0]:
                             latest[0] = t
+                            watch.t_sim = t / T.NS
                     elif topic == T.OUTPUTS:
-                        from .bag import _f64_multiarray, deserialize
+                        from .bag import _f64_multiarray
                         a = _f64_multiarray(raw)
                         if a is None:
                             a = deserialize(raw, typ).data
@@ -105,21 +174,37 @@ def _recorder(rt) -> None:
                         if t <= last[topic]:
                             continue
                         last[topic] = t
+                    elif topic in T.STARTUP_LATCHED:
+                        t = 0
+                    elif topic == T.STATUS:
+                        try:
+                            st = json.loads(cdr.read_string(raw))
+                        except (ValueError, cdr.CdrError):
+                            st = {}
+                        t = T.stamp_ns(float(st.get('t', 0.0) or 0.0))
+                        if exit_on_end and st.get('state') in ('done', 'error', 'stopped'):
+                            end_state[0] = st.get('state')
+                            end_t[0] = t
+                    elif topic == T.PARAMETER_EVENTS:
+                        try:
+                            ev = deserialize(raw, typ)
+                        except Exception:  # noqa: BLE001 - not ours to judge
+                            continue
+                        if not (len(ev.changed_parameters) or len(ev.deleted_parameters)):
+                            continue           # declarations at start-up
+                        t = ev.stamp.sec * T.NS + ev.stamp.nanosec or latest[0]
                     else:
                         t = latest[0]
-                        if topic == T.STATUS and exit_on_end:
-                            try:
-                                st = json.loads(bytes(raw[8:]).rstrip(b'\x00').decode('utf-8', 'replace'))
-                            except ValueError:
-                                st = {}
-                            if st.get('state') in ('done', 'error', 'stopped'):
-                                nonlocal_end[0] = st.get('state')
-                                t = max(t, T.stamp_ns(float(st.get('t', 0.0))))
-                    w.write(conn, t, raw)
+                    storage_write(conn, t, raw)
+                    wcounts[conn.id] += 1
+                    if t < tmm[0]:
+                        tmm[0] = t
+                    if t > tmm[1]:
+                        tmm[1] = t
                     counts[topic] += 1
+            rt.set_sim_time(latest[0])
             return got
 
-        nonlocal_end = [None]
         try:
             while True:
                 if not ready and all(s.get_publisher_count() >= 1 for s in need):
@@ -132,16 +217,25 @@ def _recorder(rt) -> None:
                 if flush_period and now - last_flush >= flush_period:
                     _flush(w)
                     last_flush = now
-                if nonlocal_end[0] and ending is None:
+                if end_state[0] and ending is None:
                     ending = now
-                if ending is not None and now - last_msg >= drain_time:
+                if ending is not None and now - last_msg >= drain_time and (complete() or now - ending > 10.0):
                     break
-                if not got:
+                if ending is None:
+                    watch.check()
+                if got and poll_period > 0:
+                    rt.sleep(poll_period)
+                elif not got:
                     rt.wait(0.05 if ending is not None else 0.1)
         except Stop:
             drain()
+        except NodeError:
+            drain()
+            raise
     finally:
         try:
+            w.min_timestamp = min(w.min_timestamp, tmm[0])
+            w.max_timestamp = max(w.max_timestamp, tmm[1])
             w.close()
         finally:
             total = sum(counts.values())

@@ -28,6 +28,8 @@ ROTOR_LOADS = '/fwt/rotor_loads'      # plant: aerodynamic thrust and torque at 
 TOWER_BASE_LOADS = '/fwt/tower_base_loads'  # plant: fore-aft bending moment at the tower base
 STATUS = '/fwt/status'                # plant, latched: JSON {"state": ..., "t": ..., "k": ..., "message": ...}
 RECORDER_READY = '/fwt/recorder/ready'  # recorder, latched: published once all recorded topics have publishers
+SCENARIO = '/fwt/scenario'            # plant, latched: JSON of the plant's effective scenario (provenance, checks)
+PARAMETER_EVENTS = '/parameter_events'  # ROS 2 standard: parameter changes (the recorder keeps the changes)
 
 TYPES = {
     CLOCK: 'rosgraph_msgs/msg/Clock',
@@ -43,15 +45,19 @@ TYPES = {
     TOWER_BASE_LOADS: 'geometry_msgs/msg/WrenchStamped',
     STATUS: 'std_msgs/msg/String',
     RECORDER_READY: 'std_msgs/msg/String',
+    SCENARIO: 'std_msgs/msg/String',
+    PARAMETER_EVENTS: 'rcl_interfaces/msg/ParameterEvent',
 }
 
 #: topics the recorder writes by default (everything of the run except its own ready flag)
 RECORDED = (CLOCK, WIND, MEASUREMENT, COMMAND, STATE, OUTPUTS, OUTPUT_NAMES, ROTOR_LOADS,
-            TOWER_BASE_LOADS, STATUS)
+            TOWER_BASE_LOADS, STATUS, SCENARIO)
 #: recorded topics that are optional (no publisher in every run)
-OPTIONAL = (WAVE_ELEVATION, SEA_STATE)
+OPTIONAL = (WAVE_ELEVATION, SEA_STATE, PARAMETER_EVENTS)
 #: latched topics (TRANSIENT_LOCAL): late joiners get the history
-LATCHED = (OUTPUT_NAMES, STATUS, RECORDER_READY, SEA_STATE)
+LATCHED = (OUTPUT_NAMES, STATUS, RECORDER_READY, SEA_STATE, SCENARIO)
+#: latched topics published once at start-up: their bag time is 0 (deterministic)
+STARTUP_LATCHED = (OUTPUT_NAMES, SEA_STATE, SCENARIO)
 #: input topics: RELIABLE, KEEP_ALL, TRANSIENT_LOCAL (published ahead of the clock, late joiners get all)
 INPUTS = (WIND, WAVE_ELEVATION)
 
@@ -61,9 +67,10 @@ FRAME_HUB = 'hub'
 FRAME_TOWER_BASE = 'tower_base'
 
 #: /fwt/measurement joints. position: [generator azimuth rad, applied blade pitch rad,
-#: nacelle fore-aft displacement m]; velocity: [generator speed rad/s, 0, nacelle fore-aft velocity m/s];
-#: effort: [applied generator torque N m (HSS), 0, 0]
-MEAS_JOINTS = ('generator', 'blade_pitch', 'nacelle_fore_aft')
+#: nacelle fore-aft displacement m, nacelle fore-aft acceleration m/s^2]; velocity: [generator speed rad/s, 0,
+#: nacelle fore-aft velocity m/s, 0]; effort: [applied generator torque N m (HSS), 0, 0, 0].
+#: 'nacelle_fore_aft_acceleration' is a sensor channel, not a joint: JointState has no acceleration field.
+MEAS_JOINTS = ('generator', 'blade_pitch', 'nacelle_fore_aft', 'nacelle_fore_aft_acceleration')
 #: /fwt/command joints: position[blade_pitch] = collective pitch demand (rad), effort[generator] =
 #: generator torque demand on the HSS (N m); the other entries are ignored.
 CMD_JOINTS = ('blade_pitch', 'generator')
@@ -107,6 +114,9 @@ HEADER_FIRST = {'rosgraph_msgs/msg/Clock', 'geometry_msgs/msg/Vector3Stamped', '
 def qos(topic: str):
     """The QoS profile of a topic (publishers and subscribers use the same)."""
     from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+    if topic == PARAMETER_EVENTS:
+        from rclpy.qos import qos_profile_parameter_events
+        return qos_profile_parameter_events
     if topic in LATCHED:
         return QoSProfile(depth=10, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE,
                           durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -117,6 +127,23 @@ def qos(topic: str):
                       durability=DurabilityPolicy.VOLATILE)
 
 
+def qos_description(topic: str) -> dict:
+    """The offered QoS of a topic as plain values (rosbag2 metadata ``offered_qos_profiles``)."""
+    if topic == PARAMETER_EVENTS:
+        return {'history': 'keep_last', 'depth': 1000, 'reliability': 'reliable', 'durability': 'volatile'}
+    if topic in LATCHED:
+        return {'history': 'keep_last', 'depth': 10, 'reliability': 'reliable', 'durability': 'transient_local'}
+    if topic in INPUTS:
+        return {'history': 'keep_all', 'depth': 0, 'reliability': 'reliable', 'durability': 'transient_local'}
+    return {'history': 'keep_all', 'depth': 0, 'reliability': 'reliable', 'durability': 'volatile'}
+
+
+def qos_text(topic: str) -> str:
+    d = qos_description(topic)
+    hist = 'KEEP_ALL' if d['history'] == 'keep_all' else f'KEEP_LAST {d["depth"]}'
+    return f'{d["reliability"]}, {hist}, {d["durability"].replace("_", " ")}'
+
+
 def msg_class(type_str: str):
     import importlib
     pkg, kind, name = type_str.split('/')
@@ -125,101 +152,127 @@ def msg_class(type_str: str):
 
 # --- packing -----------------------------------------------------------------------------------------
 class Packer:
-    """Reusable message objects for the plant, controller and environment (fewer allocations)."""
+    """Serialized (CDR) messages of the plant, controllers and environment, built from templates
+    (fwt_ros/cdr.py): about 2 µs per message instead of 10-30 µs through rclpy message objects.
+    Every method returns bytes, which rclpy publishes as they are."""
 
     def __init__(self, state_names=()):
-        from geometry_msgs.msg import Vector3Stamped, WrenchStamped
-        from rosgraph_msgs.msg import Clock
-        from sensor_msgs.msg import JointState
-        from std_msgs.msg import Float64MultiArray, String
-        self._clock = Clock()
-        self._wind = Vector3Stamped()
-        self._wind.header.frame_id = FRAME_WORLD
-        self._meas = JointState()
-        self._meas.name = list(MEAS_JOINTS)
-        self._cmd = JointState()
-        self._cmd.name = list(CMD_JOINTS)
-        self._state = JointState()
-        self._state.name = list(state_names)   # the model's generalized coordinates (Model.dof_names)
-        self._out = Float64MultiArray()
-        self._rotor = WrenchStamped()
-        self._rotor.header.frame_id = FRAME_HUB
-        self._tower = WrenchStamped()
-        self._tower.header.frame_id = FRAME_TOWER_BASE
-        self._String = String
+        from . import cdr
+        self._cdr = cdr
+        self._meas = cdr.joint_state_template(MEAS_JOINTS)
+        self._cmd = cdr.joint_state_template(CMD_JOINTS, velocity=False)
+        self._state = cdr.joint_state_template(tuple(state_names), effort=False) if state_names else None
+        self._n_state = len(state_names)
+        self._wind = cdr.stamped_vectors_template(FRAME_WORLD, 3)
+        self._point = cdr.stamped_vectors_template(FRAME_WORLD, 3)
+        self._out = None
+        self._rotor = cdr.stamped_vectors_template(FRAME_HUB, 6)
+        self._tower = cdr.stamped_vectors_template(FRAME_TOWER_BASE, 6)
 
-    def clock(self, t_ns: int):
-        set_stamp(self._clock.clock, t_ns)
-        return self._clock
+    def clock(self, t_ns: int) -> bytes:
+        return self._cdr.clock(t_ns)
 
-    def wind(self, t_ns: int, v: float):
-        set_stamp(self._wind.header.stamp, t_ns)
-        self._wind.vector.x = float(v)
-        return self._wind
+    def wind(self, t_ns: int, v: float) -> bytes:
+        return self._wind.fill(t_ns, (float(v), 0.0, 0.0))
 
-    def measurement(self, t_ns: int, gen_azimuth, pitch, nacelle_x, gen_speed, nacelle_v, gen_torque):
-        m = self._meas
-        set_stamp(m.header.stamp, t_ns)
-        m.position = [float(gen_azimuth), float(pitch), float(nacelle_x)]
-        m.velocity = [float(gen_speed), 0.0, float(nacelle_v)]
-        m.effort = [float(gen_torque), 0.0, 0.0]
-        return m
+    def wave_elevation(self, t_ns: int, eta: float) -> bytes:
+        return self._point.fill(t_ns, (0.0, 0.0, float(eta)))
 
-    def command(self, t_ns: int, pitch: float, gen_torque: float):
-        m = self._cmd
-        set_stamp(m.header.stamp, t_ns)
-        m.position = [float(pitch), 0.0]
-        m.velocity = []
-        m.effort = [0.0, float(gen_torque)]
-        return m
+    def measurement(self, t_ns: int, gen_azimuth, pitch, nacelle_x, gen_speed, nacelle_v, gen_torque,
+                    nacelle_a=0.0) -> bytes:
+        return self._meas.fill(t_ns, (float(gen_azimuth), float(pitch), float(nacelle_x), float(nacelle_a),
+                                      float(gen_speed), 0.0, float(nacelle_v), 0.0,
+                                      float(gen_torque), 0.0, 0.0, 0.0))
 
-    def state(self, t_ns: int, x):
-        m = self._state
-        set_stamp(m.header.stamp, t_ns)
-        n = len(m.name)
-        m.position = [float(v) for v in x[:n]]
-        m.velocity = [float(v) for v in x[n:2 * n]]
-        return m
+    def command(self, t_ns: int, pitch: float, gen_torque: float) -> bytes:
+        return self._cmd.fill(t_ns, (float(pitch), 0.0, 0.0, float(gen_torque)))
 
-    def outputs(self, values):
-        self._out.data = [float(v) for v in values]
-        return self._out
+    def state(self, t_ns: int, x) -> bytes:
+        return self._state.fill(t_ns, [float(v) for v in x[:2 * self._n_state]])
 
-    def rotor_loads(self, t_ns: int, thrust: float, aero_torque: float):
-        m = self._rotor
-        set_stamp(m.header.stamp, t_ns)
-        m.wrench.force.x = float(thrust)
-        m.wrench.torque.x = float(aero_torque)
-        return m
+    def outputs(self, values) -> bytes:
+        if self._out is None or self._out.size != len(values):
+            self._out = self._cdr.float64_multiarray_template(len(values))
+        return self._out.fill(None, [float(v) for v in values])
 
-    def tower_base_loads(self, t_ns: int, moment: float):
-        m = self._tower
-        set_stamp(m.header.stamp, t_ns)
-        m.wrench.torque.y = float(moment)
-        return m
+    def rotor_loads(self, t_ns: int, thrust: float, aero_torque: float) -> bytes:
+        return self._rotor.fill(t_ns, (float(thrust), 0.0, 0.0, float(aero_torque), 0.0, 0.0))
 
-    def string(self, text: str):
-        return self._String(data=text)
+    def tower_base_loads(self, t_ns: int, moment: float) -> bytes:
+        return self._tower.fill(t_ns, (0.0, 0.0, 0.0, 0.0, float(moment), 0.0))
+
+    def string(self, text: str) -> bytes:
+        return self._cdr.string(text)
+
+    # --- reading (raw subscriptions) ---
+    def read_measurement(self, raw):
+        """(t_ns, gen_speed rad/s, pitch rad, nacelle_velocity m/s, gen_torque N m, nacelle acceleration
+        m/s^2 or None) of /fwt/measurement bytes."""
+        r = self._meas.read(raw)
+        if r is not None:
+            t, v = r
+            return t, v[4], v[1], v[6], v[8], v[3]
+        return unpack_measurement(_joint_state(raw, MEASUREMENT))
+
+    def read_command(self, raw, pitch_range=None, torque_range=None):
+        """(t_ns, pitch rad, gen_torque N m) of /fwt/command bytes (any valid layout), range-checked."""
+        r = self._cmd.read(raw)
+        if r is not None:
+            t, v = r
+            return check_command(t, v[0], v[3], pitch_range or PITCH_RANGE, torque_range or TORQUE_RANGE)
+        return unpack_command(_joint_state(raw, COMMAND), pitch_range or PITCH_RANGE,
+                              torque_range or TORQUE_RANGE)
+
+    def read_wind(self, raw, v_max: float = 70.0):
+        r = self._wind.read(raw)
+        if r is None:
+            from . import cdr
+            try:
+                t, _frame, vals = cdr.read_stamped_vectors(raw, 3)
+            except cdr.CdrError as exc:
+                raise ContractError(f'{WIND}: not a geometry_msgs/msg/Vector3Stamped ({exc})') from None
+            r = (t, vals)
+        return check_wind(r[0], r[1][0], v_max)
+
+
+class _JS:
+    """A decoded JointState with the attributes unpack_* use."""
+
+    __slots__ = ('t_ns', 'name', 'position', 'velocity', 'effort')
+
+
+def _joint_state(raw, topic):
+    from . import cdr
+    try:
+        t, _frame, names, pos, vel, eff = cdr.read_joint_state(raw)
+    except cdr.CdrError as exc:
+        raise ContractError(f'{topic}: not a sensor_msgs/msg/JointState ({exc})') from None
+    m = _JS()
+    m.t_ns, m.name, m.position, m.velocity, m.effort = t, names, pos, vel, eff
+    return m
 
 
 class ContractError(ValueError):
     """A message that breaks the topic contract (names the topic and field)."""
 
 
+def _stamp_of(msg) -> int:
+    return msg.t_ns if isinstance(msg, _JS) else get_ns(msg.header.stamp)
+
+
 def unpack_measurement(msg):
-    """(t_ns, gen_speed rad/s, pitch rad, nacelle_velocity m/s, gen_torque N m) of a /fwt/measurement."""
+    """(t_ns, gen_speed rad/s, pitch rad, nacelle_velocity m/s, gen_torque N m, nacelle acceleration m/s^2
+    or None if the message has no such entry) of a /fwt/measurement."""
     names = list(msg.name)
-    if names[:3] == list(MEAS_JOINTS):
-        ig, ip, inac = 0, 1, 2
-    else:
-        try:
-            ig, ip, inac = (names.index(j) for j in MEAS_JOINTS)
-        except ValueError:
-            raise ContractError(f'{MEASUREMENT}: field name must list {", ".join(MEAS_JOINTS)}; '
-                                f'got {names}') from None
     try:
-        return (get_ns(msg.header.stamp), msg.velocity[ig], msg.position[ip], msg.velocity[inac],
-                msg.effort[ig])
+        ig, ip, inac = (names.index(j) for j in MEAS_JOINTS[:3])
+    except ValueError:
+        raise ContractError(f'{MEASUREMENT}: field name must list {", ".join(MEAS_JOINTS[:3])}; '
+                            f'got {names}') from None
+    ia = names.index(MEAS_JOINTS[3]) if MEAS_JOINTS[3] in names else None
+    try:
+        return (_stamp_of(msg), msg.velocity[ig], msg.position[ip], msg.velocity[inac],
+                msg.effort[ig], None if ia is None else msg.position[ia])
     except IndexError:
         raise ContractError(f'{MEASUREMENT}: fields position, velocity and effort need one entry per name '
                             f'({len(names)})') from None
@@ -237,7 +290,7 @@ def unpack_command(msg, pitch_range=PITCH_RANGE, torque_range=TORQUE_RANGE):
         except ValueError:
             raise ContractError(f"{COMMAND}: field name must contain 'blade_pitch' and 'generator'; "
                                 f'got {names}') from None
-    t = get_ns(msg.header.stamp)
+    t = _stamp_of(msg)
     try:
         pitch = float(msg.position[ip])
     except IndexError:
@@ -248,6 +301,11 @@ def unpack_command(msg, pitch_range=PITCH_RANGE, torque_range=TORQUE_RANGE):
     except IndexError:
         raise ContractError(f'{COMMAND}: field effort[{ig}] (generator torque, N m) is missing: effort has '
                             f'{len(msg.effort)} entries for {len(names)} names') from None
+    return check_command(t, pitch, torque, pitch_range, torque_range)
+
+
+def check_command(t, pitch, torque, pitch_range=PITCH_RANGE, torque_range=TORQUE_RANGE):
+    """(t, pitch, torque) if both are finite and in range; ContractError naming the field otherwise."""
     if not (math.isfinite(pitch) and pitch_range[0] <= pitch <= pitch_range[1]):
         raise ContractError(f'{COMMAND} stamped t = {t / NS:.3f} s: field position[blade_pitch] = {pitch!r} rad '
                             f'is not a finite number in the accepted range [{pitch_range[0]:.6g}, '
@@ -260,8 +318,10 @@ def unpack_command(msg, pitch_range=PITCH_RANGE, torque_range=TORQUE_RANGE):
 
 
 def unpack_wind(msg, v_max: float = 70.0):
-    t = get_ns(msg.header.stamp)
-    v = float(msg.vector.x)
+    return check_wind(get_ns(msg.header.stamp), float(msg.vector.x), v_max)
+
+
+def check_wind(t, v, v_max: float = 70.0):
     if not (math.isfinite(v) and 0.0 <= v <= v_max):
         raise ContractError(f'{WIND} stamped t = {t / NS:.3f} s: field vector.x = {v!r} m/s is not a finite '
                             f'wind speed in the accepted range [0, {v_max:g}] m/s')

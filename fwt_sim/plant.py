@@ -106,6 +106,9 @@ class Plant:
         self.k = 0
         self.pitch = float(pitch0)
         self.gen_torque = float(torque0)
+        #: wind speed at t_k (m/s): set by :meth:`step`; before the first step the caller may set it
+        #: (only :meth:`measure` with ``acceleration=True`` needs it)
+        self.wind = None
         still = sea is None or getattr(sea, 'Hs', 0.0) == 0.0
         self.waves = None if still else StripKinematics(sea, model.strips[4], self.t0, self.dt)
 
@@ -114,14 +117,36 @@ class Plant:
         """Current simulation time t_k, s (computed from the step count: no drift)."""
         return self.t0 + self.k * self.dt
 
-    def measure(self) -> dict:
+    def measure(self, acceleration: bool = False) -> dict:
         """Sensor values at t_k: generator speed (rad/s), applied pitch (rad), nacelle position (m)
-        and velocity (m/s), rotor speed (rad/s)."""
+        and velocity (m/s), rotor speed (rad/s); with ``acceleration`` also the nacelle fore-aft
+        acceleration (m/s², what a nacelle accelerometer reads, e.g. for ROSCO's floating feedback)."""
         m = self.model
         pos, vel = m.nacelle_motion(self.x)
-        return {'time': self.time, 'gen_speed': float(self.x[7] * m.gearbox_ratio),
-                'pitch': self.pitch, 'nacelle_position': pos, 'nacelle_velocity': vel,
-                'rotor_speed': float(self.x[7])}
+        out = {'time': self.time, 'gen_speed': float(self.x[7] * m.gearbox_ratio),
+               'pitch': self.pitch, 'nacelle_position': pos, 'nacelle_velocity': vel,
+               'rotor_speed': float(self.x[7])}
+        if acceleration:
+            out['nacelle_acceleration'] = self.nacelle_acceleration()
+        return out
+
+    def nacelle_acceleration(self, h: float = 1e-3) -> float:
+        """Absolute fore-aft acceleration of the tower top at t_k, m/s².
+
+        d/dt of the nacelle velocity along the motion: the velocity v(x) of :meth:`Model.nacelle_motion`
+        evaluated at x ± h·ẋ, ẋ = Model.derivatives(x) with the wind at t_k and the actuator values
+        applied during the last interval (what an accelerometer reads just before the new command), by a
+        central difference: error O(h²·v'''), below 1e-8 m/s² for h = 1 ms here.
+        """
+        if self.wind is None:
+            raise RuntimeError('Plant.nacelle_acceleration: the wind at t_k is unknown (set Plant.wind)')
+        uw = aw = None
+        if self.waves is not None:
+            uw, aw = self.waves.at(self.k)
+        dx = self.model.derivatives(self.x, self.wind, self.pitch, self.gen_torque, uw, aw)
+        _, vp = self.model.nacelle_motion(self.x + h * dx)
+        _, vm = self.model.nacelle_motion(self.x - h * dx)
+        return (vp - vm) / (2.0 * h)
 
     def record(self, wind: float, pitch: float, gen_torque: float) -> np.ndarray:
         """All output channels at t_k with command (pitch, gen_torque) and wind ``wind``."""
@@ -152,3 +177,4 @@ class Plant:
         self.k += 1
         self.pitch = float(pitch)
         self.gen_torque = float(gen_torque)
+        self.wind = float(wind_next)

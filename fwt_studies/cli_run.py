@@ -21,22 +21,36 @@ def register(sub) -> None:
                        description='Start the environment (or player), controller, plant and recorder nodes as '
                        'separate processes on a private ROS_DOMAIN_ID with loopback-only discovery, run the '
                        'scenario in lockstep (default) or real time, record every topic to a rosbag2 bag '
-                       'and print a summary.')
+                       'and print a summary. The bag path must not exist (it is reserved atomically at start: '
+                       'fwt never overwrites a bag).')
     s.add_argument('scenario', nargs='?', default='default',
                    help='scenario YAML or shipped name (default %(default)s: spar 1, 16 m/s, 10 min)')
-    s.add_argument('--bag', help='bag directory to create (default out/bags/<scenario>-<date>)')
+    s.add_argument('--bag', help='bag directory to create (default out/bags/<scenario>-<date>); must not exist')
     s.add_argument('--no-bag', action='store_true', help='do not record')
-    s.add_argument('--controller', choices=('baseline', 'nacelle_feedback'), default='baseline',
-                   help='controller executable (default %(default)s)')
+    s.add_argument('--controller', choices=('baseline', 'nacelle_feedback', 'discon', 'external'),
+                   default='baseline',
+                   help='baseline | nacelle_feedback (fwt controllers), discon (a DISCON library, ROSCO by '
+                   'default), external (start nothing: you start your own controller on the printed domain); '
+                   'default %(default)s')
+    s.add_argument('--controller-cmd', metavar='"CMD ARGS..."',
+                   help='start this command as the controller, with the run\'s environment (ROS_DOMAIN_ID, ...) '
+                   'and "--ros-args --params-file PARAMS" appended')
+    s.add_argument('--discon-lib', metavar='PATH', help='DISCON shared library (default: ROSCO libdiscon.so)')
+    s.add_argument('--discon-in', metavar='PATH', help='its parameter file (default: ROSCO NREL-5MW DISCON.IN; '
+                   'config/discon/DISCON_spar*.IN are tuned for the spars)')
     s.add_argument('--real-time-factor', type=_float_range(0, 1000, '(0 = lockstep)'), default=0.0,
                    help='pace on the wall clock at this factor (0 = lockstep, as fast as possible)')
     s.add_argument('--replay-wind', metavar='BAG', help='replay /fwt/wind of an earlier bag instead of the '
                    "scenario's wind")
     s.add_argument('--storage', choices=('mcap', 'sqlite3'), default='mcap', help='bag storage (default mcap)')
-    s.add_argument('--domain-id', type=_int_range(0, 101), help='ROS_DOMAIN_ID (default: random in 1..101)')
+    s.add_argument('--domain-id', type=_int_range(0, 101),
+                   help='ROS_DOMAIN_ID (default: an exported ROS_DOMAIN_ID, else a random free domain); a domain '
+                   'another fwt graph uses is refused')
     s.add_argument('--duration', type=_float_range(0.05, 1e6, 's'), help='override the duration, s')
     s.add_argument('--command-timeout', type=_float_range(0.01, 3600, 's'), default=10.0,
                    help='stop if the controller does not answer within this many seconds (default %(default)s)')
+    s.add_argument('--startup-timeout', type=_float_range(0.1, 3600, 's'), default=30.0,
+                   help='wait this long for the nodes (an external controller) to appear (default %(default)s)')
     s.add_argument('--quiet', action='store_true', help='no progress line')
     s.set_defaults(func=cmd_run)
 
@@ -71,10 +85,14 @@ def register(sub) -> None:
 
 
 def cmd_run(args) -> int:
+    import shlex
+
     from .launcher import run_graph
     from fwt_sim.scenario import load_scenario
     if args.no_bag and args.bag:
         raise ConfigError('--bag and --no-bag exclude each other')
+    if args.bag == '':
+        raise ConfigError('--bag: empty path')
     bag = None
     if not args.no_bag:
         if args.bag:
@@ -82,27 +100,39 @@ def cmd_run(args) -> int:
         else:
             name = load_scenario(args.scenario).name
             bag = os.path.join('out', 'bags', f'{name}-{time.strftime("%Y%m%d-%H%M%S")}')
+    cmd = None
+    if args.controller_cmd is not None:
+        cmd = shlex.split(args.controller_cmd)
+        if not cmd:
+            raise ConfigError('--controller-cmd: empty command')
     r = run_graph(args.scenario, bag=bag, controller=args.controller, real_time_factor=args.real_time_factor,
                   replay_wind=args.replay_wind, storage=args.storage, domain_id=args.domain_id,
-                  duration=args.duration, progress=not args.quiet, command_timeout=args.command_timeout)
+                  duration=args.duration, progress=not args.quiet, command_timeout=args.command_timeout,
+                  startup_timeout=args.startup_timeout, controller_cmd=cmd, discon_lib=args.discon_lib,
+                  discon_in=args.discon_in)
     res = r.result
     print(f'run: {r.state}' + (f': {r.message}' if r.message else ''))
+    print(f'  ROS_DOMAIN_ID {r.domain_id} ({r.domain_how})')
     if res:
+        t_out = res.get('t_outputs')
+        reached = (f'outputs recorded up to t = {t_out:.2f} s' if t_out is not None else 'no step completed')
         print(f'  mode {res.get("mode")}, {res.get("steps")} of {res.get("n")} steps, t = {res.get("t", 0):.2f} s '
-              f'simulated in {res.get("wall", 0):.2f} s of stepping ({res.get("rtf", 0):.1f}x real time); '
-              f'{r.wall:.1f} s wall in total with start-up')
+              f'simulated ({reached}) in {res.get("wall", 0):.2f} s of stepping ({res.get("rtf", 0):.1f}x real '
+              f'time); {r.wall:.1f} s wall in total with start-up')
         pc = res.get('pacing')
         if pc:
             print(f'  pacing at {pc["target_rtf"]:g}x: mean |error| {pc["mean_abs_s"] * 1e3:.3f} ms, '
                   f'rms {pc["rms_s"] * 1e3:.3f} ms, max {pc["max_abs_s"] * 1e3:.3f} ms')
-    if r.bag and os.path.exists(os.path.join(r.bag, 'metadata.yaml')):
+    if r.bag_state == 'closed':
         import yaml
         with open(os.path.join(r.bag, 'metadata.yaml'), encoding='utf-8') as fh:
             md = yaml.safe_load(fh)['rosbag2_bagfile_information']
         print(f'  bag {r.bag}: {md["message_count"]} messages ({md["storage_identifier"]}); '
               f'analyze with: fwt analyze {r.bag}')
-    elif r.bag:
+    elif r.bag_state == 'unclosed':
         print(f'  bag {r.bag}: not closed cleanly; try: fwt recover-bag {r.bag}')
+    elif r.bag:
+        print('  no bag was written')
     if r.log_dir:
         print(f'  node logs: {r.log_dir}')
     return r.rc

@@ -33,6 +33,9 @@ FAST_DISCOVERY_XML = """<?xml version="1.0" encoding="UTF-8" ?>
       <initialAnnouncements><count>10</count><period><nanosec>100000000</nanosec></period></initialAnnouncements>
     </discovery_config></builtin></rtps>
   </participant>
+  <data_writer profile_name="fwt_writer" is_default_profile="true">
+    <times><heartbeatPeriod><sec>0</sec><nanosec>100000000</nanosec></heartbeatPeriod></times>
+  </data_writer>
 </profiles>
 """
 
@@ -42,9 +45,16 @@ NODES = {
     'plant': ('plant_node', 'main'),
     'controller': ('controller_node', 'main'),
     'controller_nacelle_feedback': ('controller_node', 'main_nacelle_feedback'),
+    'controller_discon': ('discon_node', 'main'),
     'recorder': ('recorder_node', 'main'),
     'player': ('player_node', 'main'),
 }
+#: --controller choice -> controller executable (None: started by the user, or by --controller-cmd)
+CONTROLLERS = {'baseline': 'controller', 'nacelle_feedback': 'controller_nacelle_feedback',
+               'discon': 'controller_discon', 'external': None}
+#: nodes whose presence on a domain means another fwt graph uses it
+GRAPH_NODES = ('plant', 'environment', 'recorder', 'player')
+CONSOLE_FORMAT = '[{severity}] [{name}]: {message}'
 
 
 def node_command(exe: str, params_file: str | None = None, extra=()) -> list[str]:
@@ -71,6 +81,8 @@ def ros_env(domain_id: int, log_dir: str, base=None) -> dict:
     env.update(ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', ROS_DOMAIN_ID=str(domain_id),
                ROS_LOG_DIR=os.path.join(log_dir, 'ros'), FASTRTPS_DEFAULT_PROFILES_FILE=xml,
                PYTHONUNBUFFERED='1')
+    env.setdefault('RCUTILS_CONSOLE_OUTPUT_FORMAT', CONSOLE_FORMAT)
+    env.setdefault('RMW_FASTRTPS_PUBLICATION_MODE', 'SYNCHRONOUS')   # see fwt_ros/_node.py
     env.pop('ROS_LOCALHOST_ONLY', None)
     return env
 
@@ -95,6 +107,10 @@ class RunResult:
     log_dir: str = ''
     logs: dict = field(default_factory=dict)       # node -> log file
     node_cpu: dict = field(default_factory=dict)   # node -> CPU seconds (user + system), last sample
+    domain_id: int = -1
+    domain_how: str = ''
+    bag_state: str = 'none'         # none | closed | unclosed (storage file without metadata.yaml)
+    user_error: bool = False        # the run failed on a user error inside a node (exit code 2)
 
 
 def _tail(path: str, n: int = 5) -> str:
@@ -107,12 +123,107 @@ def _tail(path: str, n: int = 5) -> str:
 
 
 def _error_line(path: str) -> str:
+    """The node's last error line, without the logger's ``[ERROR] [name]: `` prefix."""
     try:
         with open(path, encoding='utf-8', errors='replace') as fh:
-            lines = [ln.strip() for ln in fh if ': error:' in ln]
-        return lines[-1] if lines else _tail(path, 1)
+            lines = [ln.strip() for ln in fh if '[ERROR]' in ln or ': error:' in ln]
     except OSError:
         return ''
+    if not lines:
+        return _tail(path, 1)
+    line = lines[-1]
+    if line.startswith('[ERROR]') and ']: ' in line:
+        line = line.split(']: ', 1)[1]
+    return line
+
+
+def _ended(name: str, rc: int) -> str:
+    """'plant killed by signal 9 (SIGKILL)' or 'recorder exited with code 2'."""
+    if rc < 0:
+        try:
+            sig = signal.Signals(-rc).name
+        except ValueError:
+            sig = '?'
+        return f'{name} killed by signal {-rc} ({sig})'
+    return f'{name} exited with code {rc}'
+
+
+def probe_domain(domain_id: int, wait: float = 0.6) -> dict:
+    """What runs on a ROS domain (loopback discovery): {'nodes': [...], 'graph': bool}.
+
+    ``graph`` is true when an fwt graph uses the domain (a plant, environment, recorder or player
+    node, or a publisher of /fwt/measurement). Waits up to ``wait`` s for discovery (the fast
+    discovery profile answers within about 0.1 s) and returns as soon as an fwt graph is seen.
+    """
+    import rclpy
+    from rclpy.node import Node
+    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    ctx = rclpy.Context()
+    rclpy.init(context=ctx, domain_id=int(domain_id))
+    try:
+        node = Node('_fwt_domain_probe', context=ctx, enable_rosout=False, start_parameter_services=False)
+        end = time.monotonic() + wait
+        names: list = []
+        graph = False
+        while True:
+            names = sorted({n for n, _ns in node.get_node_names_and_namespaces() if n != '_fwt_domain_probe'})
+            graph = any(n in GRAPH_NODES for n in names) or node.count_publishers('/fwt/measurement') > 0
+            if graph or time.monotonic() >= end:
+                break
+            time.sleep(0.05)
+        node.destroy_node()
+        return {'nodes': names, 'graph': graph}
+    finally:
+        rclpy.try_shutdown(context=ctx)
+
+
+def choose_domain(domain_id: int | None, stream=None) -> tuple[int, str]:
+    """(domain, how): the explicit ``--domain-id``, else an exported ROS_DOMAIN_ID, else a random free
+    one. An explicit or exported domain that another fwt graph uses is refused (ConfigError)."""
+    how = 'given'
+    if domain_id is None and os.environ.get('ROS_DOMAIN_ID', '').strip():
+        raw = os.environ['ROS_DOMAIN_ID'].strip()
+        try:
+            domain_id = int(raw)
+        except ValueError:
+            raise ConfigError(f"ROS_DOMAIN_ID: '{raw}' is not an integer; expected [0, 101]") from None
+        how = 'from ROS_DOMAIN_ID'
+    if domain_id is not None:
+        if not (0 <= domain_id <= 101):
+            raise ConfigError(f'--domain-id: {domain_id} is out of range; expected [0, 101]')
+        seen = probe_domain(domain_id)
+        if seen['graph']:
+            raise ConfigError(f'ROS_DOMAIN_ID {domain_id} ({how}): another fwt graph is running there (nodes '
+                              f'{", ".join(seen["nodes"]) or "?"}); choose another --domain-id, or leave it unset '
+                              f'for a free one')
+        return domain_id, how
+    rng = random.Random()
+    tried = set()
+    while len(tried) < 101:
+        d = rng.randint(1, 101)
+        if d in tried:
+            continue
+        tried.add(d)
+        if not probe_domain(d, wait=0.4)['nodes']:
+            return d, 'random, free'
+    raise ConfigError('no free ROS domain in 1..101 (every one has ROS nodes on it); give --domain-id')
+
+
+def reserve_bag(bag: str) -> str:
+    """Create the bag directory now (atomically, mkdir): a second run on the same path fails here."""
+    bag = os.path.abspath(bag)
+    parent = os.path.dirname(bag)
+    try:
+        os.makedirs(parent, exist_ok=True)
+    except OSError as exc:
+        raise ConfigError(f'--bag: cannot create the directory {parent}: {exc.strerror}') from None
+    try:
+        os.mkdir(bag)
+    except FileExistsError:
+        raise ConfigError(f'--bag: {bag} exists already; give a new path') from None
+    except OSError as exc:
+        raise ConfigError(f'--bag: cannot create {bag}: {exc.strerror}') from None
+    return bag
 
 
 def _cpu_seconds(pid: int) -> float | None:
@@ -146,35 +257,43 @@ def run_graph(scenario: str = 'default', bag: str | None = None, controller: str
               domain_id: int | None = None, duration: float | None = None, progress: bool = True,
               log_dir: str | None = None, command_timeout: float = 10.0, startup_timeout: float = 30.0,
               controller_cmd: list | None = None, stream=None, keep_logs: bool = False,
-              plant_params: dict | None = None, recorder_params: dict | None = None) -> RunResult:
+              plant_params: dict | None = None, recorder_params: dict | None = None,
+              discon_lib: str | None = None, discon_in: str | None = None,
+              controller_params: dict | None = None) -> RunResult:
     """Run the node graph for a scenario and return a :class:`RunResult`.
 
-    controller: 'baseline' or 'nacelle_feedback' (the executable controller or
-    controller_nacelle_feedback), or controller_cmd: argv of any other controller process
-    (it gets the same environment and the params file path appended via --ros-args).
+    controller: 'baseline', 'nacelle_feedback' or 'discon' (the executables controller,
+    controller_nacelle_feedback, controller_discon), or 'external' (no controller is started: the
+    user starts one on the printed domain); controller_cmd: argv of any other controller process
+    (it gets the run's environment and ``--ros-args --params-file PARAMS``).
+    domain_id: None = an exported ROS_DOMAIN_ID, else a random free domain.
     """
     from fwt_sim.scenario import load_scenario
     stream = stream or sys.stderr
-    if controller not in ('baseline', 'nacelle_feedback'):
-        raise ConfigError(f"--controller: '{controller}' is not accepted; expected baseline or nacelle_feedback")
+    if controller not in CONTROLLERS:
+        raise ConfigError(f"--controller: '{controller}' is not accepted; expected one of "
+                          f"{', '.join(CONTROLLERS)}")
+    if controller_cmd is not None and not controller_cmd:
+        raise ConfigError('--controller-cmd: empty command')
+    if (discon_lib or discon_in) and controller != 'discon':
+        raise ConfigError('--discon-lib/--discon-in need --controller discon')
     if storage not in ('mcap', 'sqlite3'):
         raise ConfigError(f"--storage: '{storage}' is not accepted; expected mcap or sqlite3")
     if not (0.0 <= real_time_factor <= 1000.0):
         raise ConfigError(f'--real-time-factor: {real_time_factor:g} is out of range; expected [0, 1000] '
                           f'(0 = lockstep, as fast as possible)')
-    if domain_id is None:
-        domain_id = random.randint(1, 101)
-    if not (0 <= domain_id <= 101):
-        raise ConfigError(f'--domain-id: {domain_id} is out of range; expected [0, 101]')
-    overrides = {'controller': {'kind': controller}}
+    kind = controller if controller in ('baseline', 'nacelle_feedback') else None
+    overrides = {'controller': {'kind': kind}} if kind else {}
     if duration:
         overrides['duration'] = duration
     scn = load_scenario(scenario, overrides)       # validates before anything starts
     scn_path = os.path.abspath(scn.source)
-    if bag is not None:
-        bag = os.path.abspath(bag)
-        if os.path.exists(bag):
-            raise ConfigError(f'--bag: {bag} exists already; give a new path')
+    discon = None
+    if controller == 'discon':
+        from fwt_controller.discon import resolve_files
+        discon = resolve_files(discon_lib, discon_in)   # ConfigError naming the missing/wrong file
+    if bag is not None and bag == '':
+        raise ConfigError("--bag: empty path")
     if replay_wind is not None:
         from fwt_ros.bag import read_raw
         from fwt_ros import topics as T
@@ -186,22 +305,33 @@ def run_graph(scenario: str = 'default', bag: str | None = None, controller: str
         if last < scn.duration - 1e-6:
             raise ConfigError(f'--replay-wind: {replay_wind}: /fwt/wind ends at t = {last:g} s; the run needs '
                               f'{scn.duration:g} s')
+    domain_id, domain_how = choose_domain(domain_id)
+    if bag is not None:
+        bag = reserve_bag(bag)                     # from here on the path is ours
 
     own_logs = log_dir is None
     log_dir = log_dir or tempfile.mkdtemp(prefix='fwt-run-')
     os.makedirs(log_dir, exist_ok=True)
     env = ros_env(domain_id, log_dir)
+    env.update(FWT_SCENARIO=scn_path, FWT_DURATION=repr(float(scn.duration)), FWT_DT=repr(float(scn.dt)))
     common = {'scenario': scn_path, 'duration': float(scn.duration), 'startup_timeout': float(startup_timeout)}
-    ctl_exe = 'controller' if controller == 'baseline' else 'controller_nacelle_feedback'
+    ctl_exe = CONTROLLERS[controller]
+    if controller_cmd:
+        ctl_exe = None
     per_node = {
-        'plant': {**common, 'controller_kind': controller, 'real_time_factor': float(real_time_factor),
+        # parameters every node of the run may read (an external controller too)
+        '/**': {'scenario': scn_path, 'duration': float(scn.duration), 'use_sim_time': True},
+        'plant': {**common, 'real_time_factor': float(real_time_factor),
                   'command_timeout': float(command_timeout), 'wait_for_recorder': bag is not None,
                   'progress_period': 0.5, **(plant_params or {})},
-        ctl_exe: {k: v for k, v in common.items() if k != 'duration'} | {
-            'min_command_subscribers': 2 if bag else 1},
     }
-    if controller == 'baseline':
-        per_node[ctl_exe]['kind'] = 'baseline'
+    if ctl_exe:
+        per_node[ctl_exe] = {**common, 'min_command_subscribers': 2 if bag else 1, **(controller_params or {})}
+        if controller == 'baseline':
+            per_node[ctl_exe]['kind'] = 'baseline'
+        if discon:
+            per_node[ctl_exe].update(discon_lib=discon[0], discon_in=discon[1],
+                                     work_dir=os.path.join(log_dir, 'discon'))
     if replay_wind:
         per_node['player'] = {'bag': replay_wind, 'duration': float(scn.duration),
                               'startup_timeout': float(startup_timeout)}
@@ -210,10 +340,20 @@ def run_graph(scenario: str = 'default', bag: str | None = None, controller: str
         per_node['environment'] = dict(common)
         inp = 'environment'
     if bag:
-        per_node['recorder'] = {'bag': bag, 'storage': storage, **(recorder_params or {})}
+        per_node['recorder'] = {'bag': bag, 'bag_reserved': True, 'storage': storage,
+                                'plant_timeout': 3.0, **(recorder_params or {})}
     params = write_params(os.path.join(log_dir, 'params.yaml'), per_node)
 
-    order = (['recorder'] if bag else []) + [inp, 'controller', 'plant']
+    hosted = bool(ctl_exe or controller_cmd)
+    order = (['recorder'] if bag else []) + [inp] + (['controller'] if hosted else []) + ['plant']
+    if controller == 'external' and not controller_cmd:
+        stream.write(f'{scn.name}: external controller: start it on ROS_DOMAIN_ID={domain_id} '
+                     f'(ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST), for example\n'
+                     f'    ROS_DOMAIN_ID={domain_id} ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST '
+                     f'python examples/pi_controller.py --ros-args --params-file {params}\n'
+                     f'  it must answer each /fwt/measurement with one /fwt/command of the same stamp '
+                     f'(docs/interfaces.md); waiting up to {startup_timeout:g} s for it\n')
+        stream.flush()
     procs: dict[str, subprocess.Popen] = {}
     logs: dict[str, str] = {}
     files = []
@@ -221,6 +361,7 @@ def run_graph(scenario: str = 'default', bag: str | None = None, controller: str
     t_wall = time.monotonic()
     interrupted = False
     failed = ''
+    user_error = False
 
     def reader(pipe, fh):
         for line in pipe:
@@ -228,6 +369,7 @@ def run_graph(scenario: str = 'default', bag: str | None = None, controller: str
             fh.flush()
             if line.startswith('PROGRESS '):
                 d = json.loads(line[9:])
+                result['_progress'] = d
                 if progress:
                     rtf = d['t'] / d['wall'] if d['wall'] > 0 else 0.0
                     pct = 100.0 * d['k'] / d['n'] if d['n'] else 100.0
@@ -258,15 +400,18 @@ def run_graph(scenario: str = 'default', bag: str | None = None, controller: str
                 cmd = list(controller_cmd) + ['--ros-args', '--params-file', params]
             else:
                 cmd = node_command(ctl_exe if name == 'controller' else name, params)
-            if name == 'plant':
-                p = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=fh, text=True,
-                                     start_new_session=True)
-                th = threading.Thread(target=reader, args=(p.stdout, fh), daemon=True)
-                th.start()
-                threads.append(th)
-            else:
-                p = subprocess.Popen(cmd, env=env, stdout=fh, stderr=subprocess.STDOUT,
-                                     start_new_session=True)
+            try:
+                if name == 'plant':
+                    p = subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=fh, text=True,
+                                         start_new_session=True)
+                    th = threading.Thread(target=reader, args=(p.stdout, fh), daemon=True)
+                    th.start()
+                    threads.append(th)
+                else:
+                    p = subprocess.Popen(cmd, env=env, stdout=fh, stderr=subprocess.STDOUT,
+                                         start_new_session=True)
+            except OSError as exc:
+                raise ConfigError(f'--controller-cmd: cannot start {cmd[0]}: {exc.strerror}') from None
             procs[name] = p
         plant = procs['plant']
 
@@ -283,16 +428,28 @@ def run_graph(scenario: str = 'default', bag: str | None = None, controller: str
             for name, p in procs.items():
                 if name == 'plant' or p.poll() is None:
                     continue
-                if p.returncode == 2 or (name in ('recorder', inp) and p.returncode != 0):
-                    failed = f'{name} exited early (code {p.returncode}): {_error_line(logs[name])}'
+                rc = p.returncode
+                if rc == 2:
+                    failed = f'{name}: {_error_line(logs[name])}'
+                    user_error = True
+                elif rc != 0:
+                    failed = _ended(name, rc) + (f': {_error_line(logs[name])}' if rc > 0 else '')
+                if failed:
+                    break
             if failed:
                 _stop(procs, ['plant'])
                 break
             time.sleep(0.05)
         for th in threads:
             th.join(5.0)
-        # the others end on the plant's final /fwt/status; the recorder may still drain its backlog
-        deadline = time.monotonic() + 3.0
+        if not failed and plant.returncode is not None and plant.returncode < 0:
+            failed = _ended('plant', plant.returncode)
+            pg = result.get('_progress')
+            if pg:
+                failed += f' (last progress: t = {pg["t"]:.1f} s)'
+        # the others end on the plant's final /fwt/status (or notice a vanished plant within 3 s);
+        # the recorder may still drain its backlog
+        deadline = time.monotonic() + (6.0 if failed else 3.0)
         for name in order:
             if name == 'plant':
                 continue
@@ -317,6 +474,7 @@ def run_graph(scenario: str = 'default', bag: str | None = None, controller: str
         if progress and result:
             stream.write('\n')
             stream.flush()
+    result.pop('_progress', None)
     wall = time.monotonic() - t_wall
     node_rc = {n: p.returncode for n, p in procs.items()}
     state = result.get('state', 'failed')
@@ -324,19 +482,32 @@ def run_graph(scenario: str = 'default', bag: str | None = None, controller: str
     if interrupted:
         state, message, rc = 'stopped', 'interrupted (SIGINT/SIGTERM to fwt run)', 130
     elif failed:
-        state, message, rc = 'failed', failed, 1
+        state, message, rc = 'failed', failed, (2 if user_error else 1)
     elif state == 'done':
         rc = 0
         bad = {n: c for n, c in node_rc.items() if c != 0}
         if bad:
             state, rc = 'failed', 1
-            message = '; '.join(f'{n} exited with code {c}: {_error_line(logs[n])}' for n, c in bad.items())
+            message = '; '.join(_ended(n, c) + (f': {_error_line(logs[n])}' if c > 0 else '')
+                                for n, c in bad.items())
     else:
         rc = 1
         if not message:
             message = _error_line(logs.get('plant', '')) or 'the plant ended without a result'
+    bag_state = 'none'
+    if bag:
+        if os.path.exists(os.path.join(bag, 'metadata.yaml')):
+            bag_state = 'closed'
+        elif os.path.isdir(bag) and any(f.endswith(('.mcap', '.db3')) for f in os.listdir(bag)):
+            bag_state = 'unclosed'
+        else:
+            try:
+                os.rmdir(bag)              # reserved but never written: leave nothing behind
+            except OSError:
+                pass
     res = RunResult(rc=rc, state=state, message=message, result=result, bag=bag, wall=wall, node_rc=node_rc,
-                    log_dir=log_dir, logs=logs, node_cpu=dict(cpu))
+                    log_dir=log_dir, logs=logs, node_cpu=dict(cpu), domain_id=domain_id, domain_how=domain_how,
+                    bag_state=bag_state, user_error=user_error)
     if own_logs and rc == 0 and not keep_logs:
         shutil.rmtree(log_dir, ignore_errors=True)
         res.log_dir, res.logs = '', {}

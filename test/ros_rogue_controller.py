@@ -6,6 +6,7 @@ usage: python ros_rogue_controller.py MODE K [--ros-args ...]
   MODE torque  generator torque 1e9 N m (out of range) from step K on
   MODE die     answer steps 0..K-1, then exit (the controller process ends)
   MODE silent  subscribe, never answer
+  MODE besteffort  publish /fwt/command best-effort (a QoS the plant's reliable subscription refuses)
 Before step K it sends a constant, valid command (pitch 0.2 rad, torque 43093.55 N m).
 """
 import math
@@ -28,7 +29,8 @@ def main():
     signal.signal(signal.SIGINT, lambda *a: stop.append(1))
     node = Node('rogue_controller')
     qos = QoSProfile(history=HistoryPolicy.KEEP_ALL, reliability=ReliabilityPolicy.RELIABLE)
-    pub = node.create_publisher(JointState, '/fwt/command', qos)
+    pub_qos = qos if mode != 'besteffort' else QoSProfile(depth=10, reliability=ReliabilityPolicy.BEST_EFFORT)
+    pub = node.create_publisher(JointState, '/fwt/command', pub_qos)
     seen = set()
     count = [0]
     last = []

@@ -16,7 +16,8 @@ from ros_helpers import domain_id, read, stop_all, write_scenario
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 VENV = os.path.dirname(os.path.dirname(sys.executable))
-EXES = ('environment', 'plant', 'controller', 'controller_nacelle_feedback', 'recorder', 'player')
+EXES = ('environment', 'plant', 'controller', 'controller_nacelle_feedback', 'controller_discon', 'recorder',
+        'player')
 
 
 @pytest.fixture(scope='module')
@@ -31,6 +32,13 @@ def install(tmp_path_factory):
     r = subprocess.run([colcon, 'build', '--base-paths', 'src'], cwd=ws, env=env, capture_output=True, text=True,
                        timeout=300)
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+    # colcon-bash: the usual install/setup.bash, which puts the package on AMENT_PREFIX_PATH
+    setup_bash = ws / 'install' / 'setup.bash'
+    assert setup_bash.exists()
+    r = subprocess.run(['bash', '-c', f'source {setup_bash} && echo "$AMENT_PREFIX_PATH"'], capture_output=True,
+                       text=True, timeout=60)
+    assert str(ws / 'install' / 'fwt') in r.stdout, r.stdout + r.stderr
+    assert (ws / 'install' / 'fwt' / 'share' / 'fwt' / 'launch' / 'fwt.launch.py').exists()
     prefix = ws / 'install' / 'fwt'
     site = prefix / 'lib' / f'python{sys.version_info.major}.{sys.version_info.minor}' / 'site-packages'
     run_env = dict(os.environ, AMENT_PREFIX_PATH=f'{prefix}{os.pathsep}{VENV}', PYTHONPATH=str(site))
@@ -70,8 +78,7 @@ def test_ros2_run_resolution_and_graph(install, tmp_path):
         env = ros_env(domain_id(), str(tmp_path / f'log_{name}'), base=run_env)
         common = {'scenario': scn, 'startup_timeout': 60.0}
         per = {'recorder': {'bag': str(bag)},
-               'plant': {**common, 'wait_for_recorder': True,
-                         'controller_kind': 'nacelle_feedback' if 'controller_nacelle_feedback' in nodes else ''},
+               'plant': {**common, 'wait_for_recorder': True},
                'environment': common, 'player': {'bag': str(tmp_path / 'bag1'), 'duration': 2.0},
                'controller': {**common, 'min_command_subscribers': 2},
                'controller_nacelle_feedback': {**common, 'min_command_subscribers': 2}}

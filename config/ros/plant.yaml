@@ -3,7 +3,6 @@
 plant:
   ros__parameters:
     scenario: default          # scenario YAML path or shipped name (config/scenarios/)
-    controller_kind: ''        # '' = the scenario's; baseline | nacelle_feedback (initial steady state only)
     duration: 0.0              # s; 0 = the scenario's duration
     real_time_factor: 0.0      # 0 = lockstep (as fast as possible); > 0 = wall-clock pacing, zero-order hold
     command_timeout: 10.0      # s of wall time without the awaited /fwt/command (or /fwt/wind) -> error, stop

@@ -1,0 +1,256 @@
+"""Hosting any controller (issue 10): the worked example through `fwt run --controller-cmd` and
+`--controller external`, ROSCO's DISCON library as a node, parameter services, a vanished plant,
+QoS mismatches, domains and bag paths shared by two runs (issue 11). Real nodes over DDS on loopback,
+real bags read back with rosbags; short simulated durations."""
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from fwt_ros.bag import read_bag
+from ros_helpers import HERE, domain_id, read, rogue_cmd, write_scenario
+
+ROOT = os.path.dirname(HERE)
+EXAMPLE = os.path.join(ROOT, 'examples', 'pi_controller.py')
+SPAR_IN = os.path.join(ROOT, 'config', 'discon', 'DISCON_spar_floating.IN')
+RATED = 1.2671          # rotor speed at rated, rad/s (1173.7 rpm / 97 gearbox: 122.9096 rad/s generator)
+
+
+def fwt(*args, env=None, timeout=240):
+    return subprocess.run([sys.executable, '-m', 'fwt_studies.cli', *args], capture_output=True, text=True,
+                          timeout=timeout, env=env)
+
+
+def _graph(tmp_path, **kw):
+    from fwt_studies.launcher import run_graph
+    return run_graph(kw.pop('scn'), bag=str(tmp_path / 'bag'), domain_id=domain_id(), progress=False,
+                     log_dir=str(tmp_path / 'logs'), **kw)
+
+
+def test_example_controller_hosted(tmp_path):
+    """examples/pi_controller.py (plain rclpy, written from docs/interfaces.md) run by `fwt run
+    --controller-cmd`: the run ends done, the example exits by itself (code 0, before the launcher's
+    SIGTERM) on the final status, and it regulates: after the 1 m/s step at 4 s the rotor speed is back
+    within 6 % of rated over the last 10 s and still closing in (the OC3-detuned gains it uses act on the
+    30 s time scale of the platform mode, so a 30 s run sees only the first overshoot)."""
+    scn = write_scenario(tmp_path, duration=30.0)
+    bag = tmp_path / 'bag'
+    r = fwt('run', scn, '--bag', str(bag), '--domain-id', str(domain_id()), '--quiet',
+            '--controller-cmd', f'{sys.executable} {EXAMPLE}')
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert 'run: done' in r.stdout and 'ROS_DOMAIN_ID' in r.stdout
+    b = read_bag(bag)
+    assert b.counts['/fwt/outputs'] == 601 and b.counts['/fwt/command'] == 601
+    err = np.abs(b['rotor_speed'][b['time'] >= 20.0] / RATED - 1.0)
+    assert np.max(err) < 0.06 and err[-1] < 0.7 * err[0], (err[0], err[-1])
+    assert 'Traceback' not in read(str(bag) + '.logs/controller.log') if os.path.exists(str(bag) + '.logs') else True
+
+
+def test_external_controller(tmp_path):
+    """--controller external starts everything but the controller, prints the domain and what to start,
+    and waits; the example started by hand on that domain completes the run."""
+    scn = write_scenario(tmp_path, duration=5.0)
+    dom = domain_id()
+    p = subprocess.Popen([sys.executable, '-m', 'fwt_studies.cli', 'run', scn, '--bag', str(tmp_path / 'bag'),
+                          '--domain-id', str(dom), '--quiet', '--controller', 'external'],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    ctl = None
+    try:
+        line = ''
+        end = time.monotonic() + 60
+        while 'waiting up to' not in line and time.monotonic() < end:
+            line += p.stderr.readline()
+        assert f'ROS_DOMAIN_ID={dom}' in line, line
+        env = dict(os.environ, ROS_DOMAIN_ID=str(dom), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+        ctl = subprocess.Popen([sys.executable, EXAMPLE], env=env, stdout=subprocess.DEVNULL,
+                               stderr=subprocess.DEVNULL)
+        out, err = p.communicate(timeout=120)
+        assert p.returncode == 0, out + err
+        assert 'run: done' in out and f'ROS_DOMAIN_ID {dom}' in out
+        assert ctl.wait(20) == 0          # it left on the final /fwt/status
+    finally:
+        for q in (p, ctl):
+            if q is not None and q.poll() is None:
+                q.kill()
+                q.wait()
+    assert read_bag(tmp_path / 'bag').counts['/fwt/outputs'] == 101
+
+
+@pytest.mark.parametrize('wind', ['{type: constant, speed: 16.0}',
+                                  '{type: turbulent, mean: 16.0, ti: 0.1, seed: 3}'])
+def test_rosco_regulates_spar1(tmp_path, wind):
+    """ROSCO's libdiscon.so (rosco wheel) with the shipped spar file (floating feedback on) runs as the
+    controller_discon node: 60 s on spar 1 at 16 m/s. Steady wind: the rotor speed ends within 0.5 % of
+    rated, and the last 20 s mean pitch agrees with the baseline's steady pitch to 0.3 deg (both hold
+    rated torque and speed on the same rotor table, so the same aerodynamic torque needs the same pitch;
+    the rest is ROSCO's float32 swap array and its setpoint smoother). Turbulent wind: rotor speed
+    within 10 % of rated throughout, platform pitch bounded (|pitch| < 8 deg)."""
+    from fwt_sim.scenario import load_scenario
+    from fwt_sim.simulate import run
+    extra = ''
+    if 'turbulent' in wind:
+        wind = '{type: turbulence, mean: 16.0, turbulence_class: A, seed: 3}'
+    scn = write_scenario(tmp_path, duration=60.0, wind=wind, extra=extra)
+    r = _graph(tmp_path, scn=scn, controller='discon', discon_in=SPAR_IN)
+    assert r.rc == 0, (r.message, {k: read(v)[-1500:] for k, v in r.logs.items()})
+    b = read_bag(tmp_path / 'bag')
+    assert b.counts['/fwt/command'] == 1201
+    w = b['rotor_speed']
+    late = b['time'] >= 40.0
+    if 'constant' in wind:
+        assert abs(np.mean(w[late]) / RATED - 1.0) < 0.005
+        ref = run(load_scenario(scn))
+        assert abs(np.mean(b['blade_pitch'][late]) - np.mean(ref['blade_pitch'][late])) < np.radians(0.3)
+    else:
+        assert np.max(np.abs(w / RATED - 1.0)) < 0.10
+        assert np.max(np.abs(b['pitch'])) < np.radians(8.0)
+
+
+def test_discon_errors(tmp_path):
+    """A missing or non-library file is a one-line error before anything starts; a parameter file the
+    library refuses (aviFAIL < 0) ends the run with the library's own message."""
+    scn = write_scenario(tmp_path, duration=5.0)
+    r = fwt('run', scn, '--no-bag', '--controller', 'discon', '--discon-lib', str(tmp_path / 'nope.so'))
+    assert r.returncode == 2 and 'nope.so: no such file' in r.stderr and 'Traceback' not in r.stderr
+    (tmp_path / 'text.so').write_text('not a library')
+    r = fwt('run', scn, '--no-bag', '--controller', 'discon', '--discon-lib', str(tmp_path / 'text.so'))
+    assert r.returncode == 2 and 'not a shared library' in r.stderr
+    bad = tmp_path / 'bad.IN'
+    text = open(SPAR_IN, encoding='utf-8').read().replace('../rotor/', os.path.join(ROOT, 'config', 'rotor') + '/')
+    lines = [('3                   ! F_LPFType' + ln.split('! F_LPFType', 1)[1]) if '! F_LPFType' in ln else ln
+             for ln in text.splitlines()]
+    bad.write_text('\n'.join(lines) + '\n')
+    r = _graph(tmp_path, scn=scn, controller='discon', discon_in=str(bad))
+    assert r.rc == 1 and 'F_LPFType' in r.message, r.message
+    assert 'controller_discon' in r.message
+
+
+def test_parameter_services_and_gain_change(tmp_path):
+    """While the graph runs (real time, 4x), a separate rclpy process uses the controller's standard
+    parameter services: get (kp, Ti, use_sim_time = true), a kp out of range is rejected with the range as
+    the reason, kp = 0.007 s is accepted and logged to /rosout; the change lands in the bag
+    (/parameter_events, stamped in sim time within the run)."""
+    scn = write_scenario(tmp_path, duration=40.0)
+    dom = domain_id()
+    p = subprocess.Popen([sys.executable, '-m', 'fwt_studies.cli', 'run', scn, '--bag', str(tmp_path / 'bag'),
+                          '--domain-id', str(dom), '--quiet', '--real-time-factor', '4'],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        time.sleep(4.0)
+        env = dict(os.environ, ROS_DOMAIN_ID=str(dom), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+        c = subprocess.run([sys.executable, os.path.join(HERE, 'ros_param_client.py'), 'controller'], env=env,
+                           capture_output=True, text=True, timeout=60)
+        assert c.returncode == 0, c.stdout + c.stderr
+        got = {k: v for ln in c.stdout.splitlines() for k, v in json.loads(ln).items()}
+        assert got['get'][0] == pytest.approx(0.006275604) and got['get'][1] == pytest.approx(7.0)
+        assert got['get'][2] is True
+        assert got['reject'][0] is False and '50' in got['reject'][1] and '10' in got['reject'][1]
+        assert got['accept'] == [True, ''] and got['after'] == pytest.approx(0.007)
+        assert any('kp = 0.007' in m for m in got['rosout'])
+        out, err = p.communicate(timeout=120)
+        assert p.returncode == 0, out + err
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
+    from fwt_ros.bag import read_raw, deserialize
+    ev = [(t, deserialize(raw, typ)) for _tp, typ, t, raw in read_raw(tmp_path / 'bag', {'/parameter_events'})]
+    assert len(ev) == 1
+    t, e = ev[0]
+    assert e.node == '/controller' and e.changed_parameters[0].name == 'kp'
+    assert e.changed_parameters[0].value.double_value == 0.007 and 0 < t < 40e9
+
+
+def test_plant_killed(tmp_path):
+    """SIGKILL the plant mid-run: fwt run names it ("plant killed by signal 9"), every other node notices
+    within a few seconds and exits, and the bag is closed and readable up to the kill."""
+    scn = write_scenario(tmp_path, duration=600.0)
+    p = subprocess.Popen([sys.executable, '-m', 'fwt_studies.cli', 'run', scn, '--bag', str(tmp_path / 'bag'),
+                          '--domain-id', str(domain_id()), '--quiet', '--real-time-factor', '10'],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        plant = None
+        end = time.monotonic() + 60
+        while plant is None and time.monotonic() < end:
+            time.sleep(0.5)
+            for pid in os.listdir('/proc'):
+                if pid.isdigit():
+                    try:
+                        cmd = open(f'/proc/{pid}/cmdline').read()
+                        ppid = int(open(f'/proc/{pid}/stat').read().rsplit(')', 1)[1].split()[1])
+                    except (OSError, ValueError):
+                        continue
+                    if ppid == p.pid and 'plant_node' in cmd:
+                        plant = int(pid)
+        assert plant is not None
+        time.sleep(3.0)
+        t0 = time.monotonic()
+        os.kill(plant, signal.SIGKILL)
+        out, err = p.communicate(timeout=60)
+        took = time.monotonic() - t0
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
+    assert p.returncode == 1 and 'plant killed by signal 9 (SIGKILL)' in out, out + err
+    assert took < 20.0, took
+    b = read_bag(tmp_path / 'bag')
+    assert b.counts['/fwt/outputs'] > 100
+    assert not b.status or b.final_status['state'] == 'running'
+
+
+def test_qos_mismatch_named(tmp_path):
+    """A best-effort /fwt/command publisher: the plant says which QoS policy is incompatible instead of
+    'no publisher'."""
+    scn = write_scenario(tmp_path, duration=5.0)
+    r = _graph(tmp_path, scn=scn, controller_cmd=rogue_cmd('besteffort', 0), startup_timeout=10.0)
+    assert r.rc == 1 and 'RELIABILITY' in r.message and '/fwt/command' in r.message, r.message
+
+
+def test_two_runs_one_domain_and_one_bag(tmp_path):
+    """A second run on the domain (explicit or exported ROS_DOMAIN_ID) of a running graph is refused with a
+    clear message; a second run on the same --bag is refused at once and does not report the first run's
+    bag as its own."""
+    scn = write_scenario(tmp_path, duration=60.0)
+    dom = domain_id()
+    bag = tmp_path / 'bag'
+    a = subprocess.Popen([sys.executable, '-m', 'fwt_studies.cli', 'run', scn, '--bag', str(bag), '--domain-id',
+                          str(dom), '--quiet', '--real-time-factor', '5'], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    try:
+        end = time.monotonic() + 60
+        while not (bag / 'bag.mcap').exists() and time.monotonic() < end:
+            time.sleep(0.2)
+        time.sleep(2.0)
+        r = fwt('run', scn, '--no-bag', '--domain-id', str(dom), '--quiet')
+        assert r.returncode == 2 and f'ROS_DOMAIN_ID {dom}' in r.stderr and 'another fwt graph' in r.stderr
+        r = fwt('run', scn, '--no-bag', '--quiet', env=dict(os.environ, ROS_DOMAIN_ID=str(dom)))
+        assert r.returncode == 2 and 'from ROS_DOMAIN_ID' in r.stderr, r.stderr
+        r = fwt('run', scn, '--bag', str(bag), '--quiet', '--domain-id', str(domain_id()))
+        assert r.returncode == 2 and 'exists already' in r.stderr and 'messages' not in r.stdout
+        a.send_signal(signal.SIGINT)
+        a.communicate(timeout=60)
+    finally:
+        if a.poll() is None:
+            a.kill()
+            a.wait()
+    assert read_bag(bag).counts['/fwt/outputs'] > 0
+
+
+def test_user_error_inside_a_node(tmp_path):
+    """A wind speed the environment node refuses reaches fwt run as the user's message (exit 2), naming
+    the file and key, without a traceback."""
+    csv = tmp_path / 'wind.csv'
+    csv.write_text('time,speed\n0,16\n2,150\n5,16\n')
+    scn = write_scenario(tmp_path, duration=5.0, wind=f'{{type: csv, file: {csv}}}')
+    r = fwt('run', scn, '--bag', str(tmp_path / 'bag'), '--domain-id', str(domain_id()), '--quiet')
+    assert r.returncode == 2, r.stdout + r.stderr
+    assert 'environment:' in r.stdout and '150' in r.stdout and 'expected [0, 70]' in r.stdout, r.stdout
+    assert 'internal error' not in r.stdout + r.stderr and 'Traceback' not in r.stdout + r.stderr
