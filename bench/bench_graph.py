@@ -1,6 +1,7 @@
 """Speed of the ROS 2 node graph in lockstep, compared with the in-process run.
 
-    .venv/bin/python bench/bench_graph.py [--duration 3600] [--scenario default] [--skip-no-bag]
+    .venv/bin/python bench/bench_graph.py [--duration 3600] [--scenario turbulent] [--skip-no-bag]
+                                          [--controller baseline|discon|example] [--domain-id D]
 
 Runs the scenario (default: the built-in default scenario, spar 1 at 16 m/s, 20 Hz control,
 stretched to --duration seconds) three ways:
@@ -57,6 +58,10 @@ def main() -> int:
     ap.add_argument('--duration', type=float, default=3600.0)
     ap.add_argument('--skip-no-bag', action='store_true')
     ap.add_argument('--json', help='also write the figures to this JSON file')
+    ap.add_argument('--controller', default='baseline', choices=('baseline', 'discon', 'example'),
+                    help='baseline node, the DISCON node (ROSCO, spar file), or examples/pi_controller.py '
+                    'hosted with --controller-cmd')
+    ap.add_argument('--domain-id', type=int, default=None)
     ap.add_argument('--rt-factor', type=float, default=10.0,
                     help='real-time mode check: factor for a 60 s run (0 = skip; default %(default)s)')
     args = ap.parse_args()
@@ -65,8 +70,14 @@ def main() -> int:
     from fwt_sim.scenario import load_scenario
     from fwt_sim.simulate import run
     scn = load_scenario(args.scenario, {'duration': args.duration})
+    ctl = {'controller': 'baseline'}
+    if args.controller == 'discon':
+        ctl = {'controller': 'discon', 'discon_in': os.path.join(ROOT, 'config', 'discon', 'DISCON_spar_floating.IN')}
+    elif args.controller == 'example':
+        ctl = {'controller_cmd': [sys.executable, os.path.join(ROOT, 'examples', 'pi_controller.py')]}
+
     n = int(round(scn.duration / scn.dt))
-    out = {'scenario': scn.name, 'duration_s': scn.duration, 'dt_s': scn.dt, 'steps': n,
+    out = {'controller': args.controller, 'scenario': scn.name, 'duration_s': scn.duration, 'dt_s': scn.dt, 'steps': n,
            'cpus': os.cpu_count(), 'load_avg_before': os.getloadavg()}
     t = time.perf_counter()
     r = run(scn)
@@ -82,7 +93,8 @@ def main() -> int:
             cases.append(('graph, no bag', None))
         for label, bag in cases:
             cpu0 = children_cpu()
-            g = run_graph(args.scenario, bag=bag, duration=args.duration, progress=False)
+            g = run_graph(args.scenario, bag=bag, duration=args.duration, progress=False,
+                          domain_id=args.domain_id, **ctl)
             cpu = children_cpu() - cpu0
             if g.rc != 0:
                 print(f'{label}: FAILED: {g.message}')
@@ -107,7 +119,8 @@ def main() -> int:
             print('                 CPU ms/step by node (incl. start-up): ' + ', '.join(
                 f'{k} {v:.3f}' for k, v in d['cpu_ms_per_step_by_node'].items()), flush=True)
         if args.rt_factor > 0:
-            g = run_graph(args.scenario, bag=None, duration=60.0, real_time_factor=args.rt_factor, progress=False)
+            g = run_graph(args.scenario, bag=None, duration=60.0, real_time_factor=args.rt_factor, progress=False,
+                          domain_id=args.domain_id)
             if g.rc != 0:
                 print(f'real time: FAILED: {g.message}')
                 return 1

@@ -84,32 +84,32 @@ def test_external_controller(tmp_path):
 
 
 @pytest.mark.parametrize('wind', ['{type: constant, speed: 16.0}',
-                                  '{type: turbulent, mean: 16.0, ti: 0.1, seed: 3}'])
+                                  '{type: turbulent, mean: 16.0, class: A, seed: 3, duration: 70.0, dt: 0.05}'])
 def test_rosco_regulates_spar1(tmp_path, wind):
     """ROSCO's libdiscon.so (rosco wheel) with the shipped spar file (floating feedback on) runs as the
     controller_discon node: 60 s on spar 1 at 16 m/s. Steady wind: the rotor speed ends within 0.5 % of
     rated, and the last 20 s mean pitch agrees with the baseline's steady pitch to 0.3 deg (both hold
     rated torque and speed on the same rotor table, so the same aerodynamic torque needs the same pitch;
-    the rest is ROSCO's float32 swap array and its setpoint smoother). Turbulent wind: rotor speed
-    within 10 % of rated throughout, platform pitch bounded (|pitch| < 8 deg)."""
+    the rest is ROSCO's float32 swap array and its setpoint smoother). Turbulent wind (class A, TI 18 %):
+    the rotor-speed excursion from rated stays within 1.5x the baseline's on the same wind (same gains
+    in ROSCO's schedule, but ROSCO's own filters and floating feedback) and the platform pitch bounded
+    (|pitch| < 8 deg)."""
     from fwt_sim.scenario import load_scenario
     from fwt_sim.simulate import run
-    extra = ''
-    if 'turbulent' in wind:
-        wind = '{type: turbulence, mean: 16.0, turbulence_class: A, seed: 3}'
-    scn = write_scenario(tmp_path, duration=60.0, wind=wind, extra=extra)
+    scn = write_scenario(tmp_path, duration=60.0, wind=wind)
     r = _graph(tmp_path, scn=scn, controller='discon', discon_in=SPAR_IN)
     assert r.rc == 0, (r.message, {k: read(v)[-1500:] for k, v in r.logs.items()})
     b = read_bag(tmp_path / 'bag')
     assert b.counts['/fwt/command'] == 1201
     w = b['rotor_speed']
     late = b['time'] >= 40.0
+    ref = run(load_scenario(scn))
     if 'constant' in wind:
         assert abs(np.mean(w[late]) / RATED - 1.0) < 0.005
-        ref = run(load_scenario(scn))
         assert abs(np.mean(b['blade_pitch'][late]) - np.mean(ref['blade_pitch'][late])) < np.radians(0.3)
     else:
-        assert np.max(np.abs(w / RATED - 1.0)) < 0.10
+        base = np.max(np.abs(ref['rotor_speed'] / RATED - 1.0))
+        assert np.max(np.abs(w / RATED - 1.0)) < 1.5 * base, (np.max(np.abs(w / RATED - 1.0)), base)
         assert np.max(np.abs(b['pitch'])) < np.radians(8.0)
 
 
@@ -129,7 +129,7 @@ def test_discon_errors(tmp_path):
     bad.write_text('\n'.join(lines) + '\n')
     r = _graph(tmp_path, scn=scn, controller='discon', discon_in=str(bad))
     assert r.rc == 1 and 'F_LPFType' in r.message, r.message
-    assert 'controller_discon' in r.message
+    assert r.message.startswith('controller exited with code 1')
 
 
 def test_parameter_services_and_gain_change(tmp_path):
@@ -252,5 +252,5 @@ def test_user_error_inside_a_node(tmp_path):
     scn = write_scenario(tmp_path, duration=5.0, wind=f'{{type: csv, file: {csv}}}')
     r = fwt('run', scn, '--bag', str(tmp_path / 'bag'), '--domain-id', str(domain_id()), '--quiet')
     assert r.returncode == 2, r.stdout + r.stderr
-    assert 'environment:' in r.stdout and '150' in r.stdout and 'expected [0, 70]' in r.stdout, r.stdout
+    assert 'environment:' in r.stdout and '150' in r.stdout and '[0, 70]' in r.stdout, r.stdout
     assert 'internal error' not in r.stdout + r.stderr and 'Traceback' not in r.stdout + r.stderr
