@@ -148,35 +148,6 @@ def _ended(name: str, rc: int) -> str:
     return f'{name} exited with code {rc}'
 
 
-def probe_domain(domain_id: int, wait: float = 0.6) -> dict:
-    """What runs on a ROS domain (loopback discovery): {'nodes': [...], 'graph': bool}.
-
-    ``graph`` is true when an fwt graph uses the domain (a plant, environment, recorder or player
-    node, or a publisher of /fwt/measurement). Waits up to ``wait`` s for discovery (the fast
-    discovery profile answers within about 0.1 s) and returns as soon as an fwt graph is seen.
-    """
-    import rclpy
-    from rclpy.node import Node
-    os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
-    ctx = rclpy.Context()
-    rclpy.init(context=ctx, domain_id=int(domain_id))
-    try:
-        node = Node('_fwt_domain_probe', context=ctx, enable_rosout=False, start_parameter_services=False)
-        end = time.monotonic() + wait
-        names: list = []
-        graph = False
-        while True:
-            names = sorted({n for n, _ns in node.get_node_names_and_namespaces() if n != '_fwt_domain_probe'})
-            graph = any(n in GRAPH_NODES for n in names) or node.count_publishers('/fwt/measurement') > 0
-            if graph or time.monotonic() >= end:
-                break
-            time.sleep(0.05)
-        node.destroy_node()
-        return {'nodes': names, 'graph': graph}
-    finally:
-        rclpy.try_shutdown(context=ctx)
-
-
 def choose_domain(domain_id: int | None, stream=None) -> tuple[int, str]:
     """(domain, how): the explicit ``--domain-id``, else an exported ROS_DOMAIN_ID, else a random free
     one. An explicit or exported domain that another fwt graph uses is refused (ConfigError)."""
@@ -191,12 +162,14 @@ def choose_domain(domain_id: int | None, stream=None) -> tuple[int, str]:
     if domain_id is not None:
         if not (0 <= domain_id <= 101):
             raise ConfigError(f'--domain-id: {domain_id} is out of range; expected [0, 101]')
+        from fwt_ros.domain import probe_domain
         seen = probe_domain(domain_id)
         if seen['graph']:
             raise ConfigError(f'ROS_DOMAIN_ID {domain_id} ({how}): another fwt graph is running there (nodes '
                               f'{", ".join(seen["nodes"]) or "?"}); choose another --domain-id, or leave it unset '
                               f'for a free one')
         return domain_id, how
+    from fwt_ros.domain import probe_domain
     rng = random.Random()
     tried = set()
     while len(tried) < 101:

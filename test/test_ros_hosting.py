@@ -190,7 +190,7 @@ def test_plant_killed(tmp_path):
                     if ppid == p.pid and 'plant_node' in cmd:
                         plant = int(pid)
         assert plant is not None
-        time.sleep(3.0)
+        time.sleep(5.0)                    # start-up (about 2-3 s), then real-time steps at 10x
         t0 = time.monotonic()
         os.kill(plant, signal.SIGKILL)
         out, err = p.communicate(timeout=60)
@@ -202,7 +202,8 @@ def test_plant_killed(tmp_path):
     assert p.returncode == 1 and 'plant killed by signal 9 (SIGKILL)' in out, out + err
     assert took < 20.0, took
     b = read_bag(tmp_path / 'bag')
-    assert b.counts['/fwt/outputs'] > 100
+    n = b.counts['/fwt/outputs']
+    assert n > 20 and np.array_equal(b['time'], np.arange(n) * 0.05)     # every step up to the kill
     assert not b.status or b.final_status['state'] == 'running'
 
 
