@@ -35,6 +35,9 @@ from fwt_sim.schema import ConfigError
 
 #: wall-time period of the non-blocking executor pass (parameter services, QoS events), s
 HOUSEKEEPING_PERIOD = 0.02
+#: s a node keeps its publishers after it is done: Fast DDS drops the samples of a writer that leaves
+#: from a reader's queue, and the recorder takes its queue every 20 ms (fwt_ros/recorder_node.py)
+LINGER = 0.5
 
 
 class NodeError(RuntimeError):
@@ -111,6 +114,8 @@ class Runtime:
         self._ws = None
         self._ex = SingleThreadedExecutor()
         self._ex.add_node(self.node)
+        signal.signal(signal.SIGINT, _on_signal)       # whatever rclpy set up underneath, ours win
+        signal.signal(signal.SIGTERM, _on_signal)
         self._hk_next = 0.0
         #: incompatible QoS seen: topic -> (side, policy name)
         self.qos_incompatible: dict[str, tuple[str, str]] = {}
@@ -388,14 +393,23 @@ class PlantWatch:
         self.timeout = float(timeout)
         self.last = None
         self.t_sim = 0.0
+        self.armed = False
+
+    def arm(self) -> None:
+        """Start watching: the plant is stepping (its start-up, e.g. a first numba compilation, is
+        covered by the start-up timeouts instead)."""
+        if not self.armed:
+            self.armed = True
+            self.last = time.monotonic()
 
     def seen(self, t_sim: float | None = None) -> None:
-        self.last = time.monotonic()
+        if self.armed:
+            self.last = time.monotonic()
         if t_sim is not None:
             self.t_sim = t_sim
 
     def check(self) -> None:
-        if self.last is not None and self.timeout > 0 and time.monotonic() - self.last > self.timeout:
+        if self.armed and self.timeout > 0 and time.monotonic() - self.last > self.timeout:
             raise NodeError(f'no message from the plant for {self.timeout:g} s (last at t = {self.t_sim:.3f} s): '
                             f'the plant is gone (killed or crashed); stopping')
 
@@ -415,7 +429,11 @@ def run_node(name: str, body, argv=None) -> int:
             print(f'[ERROR] [{name}]: {text}', file=sys.stderr, flush=True)
     try:
         rt = Runtime(name, argv)
-        body(rt)
+        try:
+            body(rt)
+        finally:
+            if rt._pubs and name != 'recorder':
+                _linger(LINGER)
     except Stop:
         code = 0
     except ConfigError as exc:
@@ -433,14 +451,25 @@ def run_node(name: str, body, argv=None) -> int:
         code = 3
     finally:
         if rt is not None:
+            # rclpy's shutdown (executor guard conditions, context) touches the OS signal handlers:
+            # hold SIGINT/SIGTERM until ours are back, so a signal during shutdown cannot kill the node
+            sigs = {signal.SIGINT, signal.SIGTERM}
+            signal.pthread_sigmask(signal.SIG_BLOCK, sigs)
             try:
                 rt.close()
             except (Exception, KeyboardInterrupt):  # noqa: BLE001
                 pass
-            # rclpy's shutdown restores the handlers it saw at init: keep ours to the end
-            signal.signal(signal.SIGINT, _on_signal)
-            signal.signal(signal.SIGTERM, _on_signal)
+            finally:
+                signal.signal(signal.SIGINT, _on_signal)
+                signal.signal(signal.SIGTERM, _on_signal)
+                signal.pthread_sigmask(signal.SIG_UNBLOCK, sigs)
     return code
+
+
+def _linger(seconds: float) -> None:
+    end = time.monotonic() + seconds
+    while time.monotonic() < end and not _SIG['name']:
+        time.sleep(0.02)
 
 
 def status_text(state: str, t: float, k: int, message: str = '', **extra) -> str:

@@ -115,7 +115,6 @@ def _controller(rt, force_kind) -> None:
                            f'(is the plant running on this ROS_DOMAIN_ID?)') if check.ok else
                   f'no message on {T.SCENARIO} within {startup_timeout:g} s (is the plant running on this '
                   f'ROS_DOMAIN_ID?)')
-    watch.seen()
     last = -1
     cache = None
     try:
@@ -131,6 +130,7 @@ def _controller(rt, force_kind) -> None:
                     t_ns, w, pitch, nv, torque, _acc = pk.read_measurement(raw)
                 except T.ContractError as exc:
                     raise NodeError(str(exc)) from None
+                watch.arm()
                 watch.seen(t_ns / T.NS)
                 if t_ns <= last:
                     if t_ns == last and cache is not None:

@@ -53,7 +53,6 @@ def _discon(rt) -> None:
     rt.wait_until(lambda: check.poll() and pub.get_subscription_count() >= min_subs, startup_timeout,
                   lambda: f'{T.COMMAND}: fewer than {min_subs} subscriber(s) after {startup_timeout:g} s '
                   f'(is the plant running on this ROS_DOMAIN_ID?)')
-    watch.seen()
     winds: dict[int, float] = {}
 
     def take_winds() -> bool:
@@ -81,6 +80,7 @@ def _discon(rt) -> None:
                     t_ns, w, pitch, _nv, torque, acc = pk.read_measurement(raw)
                 except T.ContractError as exc:
                     raise NodeError(str(exc)) from None
+                watch.arm()
                 watch.seen(t_ns / T.NS)
                 if t_ns <= last:
                     if t_ns == last and cache is not None:

@@ -49,7 +49,6 @@ def feed(rt, streams, lookahead: float, startup_timeout: float, exit_on_end: boo
                   f'ROS_DOMAIN_ID?)' if check is None or check.ok else
                   f'no message on {T.SCENARIO} within {startup_timeout:g} s (is the plant running on this '
                   f'ROS_DOMAIN_ID?)')
-    watch.seen()
     if start is not None:
         start()
     ahead = int(lookahead * T.NS)
@@ -75,6 +74,8 @@ def feed(rt, streams, lookahead: float, startup_timeout: float, exit_on_end: boo
             clocks = rt.take_all(sub_clock)
             if clocks:
                 c = max(T.header_stamp_ns(m) for m in clocks)
+                if c > 0:
+                    watch.arm()              # the plant is stepping
                 watch.seen(c / T.NS)
                 rt.set_sim_time(c)
                 if c > clock:

@@ -155,6 +155,8 @@ def _recorder(rt) -> None:
                     continue
                 got += len(msgs)
                 if from_plant:
+                    if topic == T.MEASUREMENT:
+                        watch.arm()          # the plant is stepping
                     watch.seen()
                 for raw in msgs:
                     if typ in T.HEADER_FIRST:

@@ -55,8 +55,17 @@ def key_figures(outputs: dict, t_from: float = 0.0) -> dict:
         'platform_pitch_std': float(np.std(g('pitch'))),
         'blade_pitch_travel': float(np.sum(np.abs(np.diff(g('blade_pitch'))))),
         'tower_base_moment_std': float(np.std(g('tower_base_moment'))),
+        # tower-base DEL (N m): rainflow, Woehler exponent 4, 1 Hz equivalent cycles (fwt_studies/fatigue.py)
+        'tower_base_del': _del(g('tower_base_moment'), float(t[sel][-1] - t[sel][0])),
         'gen_power_mean': float(np.mean(g('gen_power'))),
     }
+
+
+def _del(x, span: float) -> float:
+    from .fatigue import damage_equivalent_load
+    if x.size < 3 or span <= 0:
+        return float('nan')
+    return damage_equivalent_load(x, span)
 
 
 def psd(t, x, nperseg_s: float = 200.0):

@@ -65,6 +65,9 @@ def main():
     try:
         while not stop:
             rclpy.spin_once(node, timeout_sec=0.1)
+        if mode == 'die':
+            import time
+            time.sleep(0.5)           # exit, not crash: the recorder takes the last answers first
     finally:
         node.destroy_node()
         rclpy.try_shutdown()

@@ -37,9 +37,10 @@ def _graph(tmp_path, **kw):
 def test_example_controller_hosted(tmp_path):
     """examples/pi_controller.py (plain rclpy, written from docs/interfaces.md) run by `fwt run
     --controller-cmd`: the run ends done, the example exits by itself (code 0, before the launcher's
-    SIGTERM) on the final status, and it regulates: after the 1 m/s step at 4 s the rotor speed is back
-    within 6 % of rated over the last 10 s and still closing in (the OC3-detuned gains it uses act on the
-    30 s time scale of the platform mode, so a 30 s run sees only the first overshoot)."""
+    SIGTERM) on the final status, and it regulates like the baseline: it implements the same law (DISCON's
+    filter, gain schedule, anti-windup and rate limit with the OC3 gains; constant torque above rated), so
+    its rotor speed follows the in-process baseline run to 0.5 % of rated through the 1 m/s step at 4 s
+    (the remaining difference: its torque region switch and its dt taken from the stamps)."""
     scn = write_scenario(tmp_path, duration=30.0)
     bag = tmp_path / 'bag'
     r = fwt('run', scn, '--bag', str(bag), '--domain-id', str(domain_id()), '--quiet',
@@ -48,8 +49,10 @@ def test_example_controller_hosted(tmp_path):
     assert 'run: done' in r.stdout and 'ROS_DOMAIN_ID' in r.stdout
     b = read_bag(bag)
     assert b.counts['/fwt/outputs'] == 601 and b.counts['/fwt/command'] == 601
-    err = np.abs(b['rotor_speed'][b['time'] >= 20.0] / RATED - 1.0)
-    assert np.max(err) < 0.06 and err[-1] < 0.7 * err[0], (err[0], err[-1])
+    from fwt_sim.scenario import load_scenario
+    from fwt_sim.simulate import run
+    ref = run(load_scenario(scn))
+    assert np.max(np.abs(b['rotor_speed'] - ref['rotor_speed'])) / RATED < 0.005
     assert 'Traceback' not in read(str(bag) + '.logs/controller.log') if os.path.exists(str(bag) + '.logs') else True
 
 
@@ -255,3 +258,38 @@ def test_user_error_inside_a_node(tmp_path):
     assert r.returncode == 2, r.stdout + r.stderr
     assert 'environment:' in r.stdout and '150' in r.stdout and '[0, 70]' in r.stdout, r.stdout
     assert 'internal error' not in r.stdout + r.stderr and 'Traceback' not in r.stdout + r.stderr
+
+
+def test_nodes_refuse_a_different_scenario(tmp_path):
+    """Parameters that must agree come from one place: a plant run with another duration than the other
+    nodes is refused by them, naming the key and both values (the plant publishes its effective scenario
+    on /fwt/scenario)."""
+    scn = write_scenario(tmp_path, duration=5.0)
+    r = _graph(tmp_path, scn=scn, plant_params={'duration': 7.0})
+    assert r.rc == 2 and "key 'duration' is 5.0 here and 7.0 in the plant's" in r.message, r.message
+
+
+def test_bag_metadata_for_ros_tools(tmp_path):
+    """metadata.yaml lists the offered QoS of every topic (latched ones transient local), and the bag
+    times of the latched start-up topics are 0 in every run (deterministic)."""
+    import yaml
+    from fwt_ros.bag import read_raw
+    scn = write_scenario(tmp_path, duration=1.0, extra='waves: {type: jonswap, Hs: 2.0, Tp: 10.0, depth: 320.0, seed: 1}')
+    times = []
+    for i in range(2):
+        from fwt_studies.launcher import run_graph
+        bag = tmp_path / f'bag{i}'
+        r = run_graph(scn, bag=str(bag), domain_id=domain_id(), progress=False, log_dir=str(tmp_path / f'l{i}'))
+        assert r.rc == 0, r.message
+        md = yaml.safe_load(open(bag / 'metadata.yaml'))['rosbag2_bagfile_information']
+        for t in md['topics_with_message_count']:
+            q = t['topic_metadata']['offered_qos_profiles']
+            assert q, t['topic_metadata']['name']
+            latched = t['topic_metadata']['name'] in ('/fwt/sea_state', '/fwt/outputs/names', '/fwt/status',
+                                                      '/fwt/scenario')
+            assert (q[0]['durability'] == 'transient_local') == (
+                latched or t['topic_metadata']['name'] in ('/fwt/wind', '/fwt/wave_elevation'))
+        times.append(sorted((tp, t) for tp, _typ, t, _raw in read_raw(bag, {'/fwt/sea_state', '/fwt/outputs/names',
+                                                                            '/fwt/scenario', '/fwt/status'})))
+    assert times[0] == times[1]
+    assert all(t == 0 for tp, t in times[0] if tp != '/fwt/status')
