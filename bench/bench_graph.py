@@ -80,7 +80,7 @@ def main() -> int:
     out = {'controller': args.controller, 'scenario': scn.name, 'duration_s': scn.duration, 'dt_s': scn.dt, 'steps': n,
            'cpus': os.cpu_count(), 'load_avg_before': os.getloadavg()}
     t = time.perf_counter()
-    r = run(scn)
+    run(scn)
     wall = time.perf_counter() - t
     out['in_process'] = {'wall_s': wall, 'steps_per_s': n / wall, 'rtf': scn.duration / wall}
     print(f'in-process : {n} steps in {wall:.2f} s = {n / wall:9.0f} steps/s, {scn.duration / wall:8.1f}x real time',

@@ -211,7 +211,12 @@ def _plant(rt) -> None:
     ix_aero = CHANNEL_INDEX['aero_torque']
     ix_tbm = CHANNEL_INDEX['tower_base_moment']
     N = model.gearbox_ratio
-    pending = []          # publishes of the step that wait until the measurement is out
+    # Publishes off the critical path (clock, state, outputs, loads): queued, and sent one at a time
+    # while the plant waits for the command, so that the measurement of the next step never waits
+    # behind them. Per topic the order is kept (one FIFO); the queue is bounded to about two steps.
+    from collections import deque
+    pending = deque()
+    max_pending = 12
 
     def publish_measure():
         t_ns = T.stamp_ns(plant.time)
@@ -224,10 +229,10 @@ def _plant(rt) -> None:
         rt.set_sim_time(t_ns)
         return t_ns
 
-    def flush_pending():
-        for pub, data in pending:
+    def flush_pending(keep: int = 0):
+        while len(pending) > keep:
+            pub, data = pending.popleft()
             pub.publish(data)
-        pending.clear()
 
     pub_status.publish(pk.string(status_text('running', 0.0, 0, mode='real_time' if rtf > 0 else 'lockstep')))
     wall0 = time.monotonic()
@@ -300,10 +305,12 @@ def _plant(rt) -> None:
                         pub_clock.publish(pk.clock(t_ns))
                         rt.housekeeping()
                     if pending:
-                        flush_pending()        # while the controller computes
+                        pub, data = pending.popleft()   # one at a time, while the controller computes
+                        pub.publish(data)
                         continue
                     rt.wait(0.1)
                 pitch, torque, _w = cmds.pop(k)
+                flush_pending(max_pending)
             v0 = winds.pop(k)
             out = plant.record(v0, pitch, torque)
             last_out[0] = plant.time

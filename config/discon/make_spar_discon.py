@@ -25,7 +25,6 @@ enough to drive the spar's platform-pitch mode unstable (the paper's point; docs
 
 ROSCO (Apache-2.0, NREL) - see config/discon/NOTICE.md.
 """
-import math
 import os
 import re
 import sys
