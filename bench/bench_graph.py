@@ -16,21 +16,32 @@ the run is CPU bound (every process is busy), well below it means latency bound 
 plant <-> controller round trip over DDS). A last 60 s run in real-time mode (--rt-factor,
 default 10x) reports the achieved pacing error.
 
-Measured (2026-12-13, 2-core VM, another engineer's benchmark using the cores part of the time,
-load average 1.7-3.0), 1 h at 20 Hz = 72 000 steps:
+Measured before issue 12's work (2026-12-13, 2-core VM, load average 1.7-3.0), default scenario, 1 h:
+graph + recorder 1103 steps/s = 55.1x; no bag 65.0x; node CPU per step plant 0.67 ms, recorder 0.46,
+controller 0.29, environment 0.11 (1.54 ms in total: CPU bound).
 
-    in-process         38 469 steps/s   1923x real time
-    graph + recorder    1 103 steps/s   55.1x real time (52.7x with the 3.7 s start-up); bag 576 012 msgs, 91 MB
-    graph, no bag       1 301 steps/s   65.0x real time (61.2x with start-up)
-    node CPU per step   plant 0.67 ms, recorder 0.46, controller 0.29, environment 0.11 (start-up included)
-    real time 10x       60 s in 6.005 s; pacing error mean 0.8 ms, rms 0.9 ms, max 8 ms (period 5 ms)
+Measured 2026-12-15 (same 2-core VM, shared with other helpers' jobs: load average 5-6, i.e. the two
+cores were oversubscribed 2.5-3x during every run), 1 h at 20 Hz = 72 000 steps, with the recorder:
 
-What bounds it: with the recorder the four processes need 1.54 ms of CPU per step on 2 cores
-(1.6 cores busy): CPU bound, the recorder (8 messages per step) being the second consumer after
-the plant (6 publishes and 2 takes per step, plus the DDS threads). Without it 0.93 ms of CPU per
-step keeps only 1.1 cores busy: the plant -> controller -> plant round trip (two DDS hops of about
-0.25 ms each on loopback, plus the work on each side) is the limit. The in-process run does the
-same arithmetic about 30x faster; the graph costs about 0.75-0.9 ms per step of messaging.
+    default (step wind), baseline:        1422 steps/s   71.1x (65.5x with start-up); CPU 0.82 ms/step
+    turbulent (+ Table 3 waves), baseline: 1258 steps/s   62.9x; CPU 0.95 ms/step, 1.08 cores busy
+    turbulent, DISCON node (ROSCO):        1210 steps/s   60.5x; CPU 1.01 ms/step
+    turbulent, examples/pi_controller.py:   802 steps/s   40.1x; CPU 1.45 ms/step (its rclpy executor
+                                                          and message objects: 0.54 ms/step of controller)
+    300 s default runs, same load: 1421-1603 steps/s (71-80x); no bag: 2062 steps/s (103x)
+    node CPU per step (default, 1 h): plant 0.39 ms, controller 0.17, recorder 0.17, environment 0.09
+
+What bounds it now: not CPU (0.8-1.0 ms of CPU per step keeps 1.1 of the 2 cores busy) but the
+plant -> controller -> plant round trip: two DDS hops, each a Fast DDS receive thread waking and then
+the node's main thread (two context switches per hop), on cores that other processes compete for.
+bench/profile_graph.py gives the per-thread breakdown. What took it there (each measured with
+profile_graph.py and cProfile): pre-serialized CDR templates instead of rclpy message objects
+(fwt_ros/cdr.py: 2 µs instead of 10-30 µs per message), raw subscriptions with fixed-layout reads,
+the recorder draining every 20 ms instead of waking per message (its CPU 0.39 -> 0.17 ms/step), the
+measurement published first and the other five step messages sent while the plant waits for the
+command, no per-node /clock subscription for sim time, and RMW_FASTRTPS_PUBLICATION_MODE=SYNCHRONOUS
+(1.4-1.6x by itself: rmw_fastrtps's asynchronous mode hands every sample to another thread). The bag
+content is unchanged (same topics, one message per step each, bit-identical values).
 """
 from __future__ import annotations
 

@@ -418,6 +418,8 @@ def run_node(name: str, body, argv=None) -> int:
     """Start a Runtime, run ``body(rt)``, map errors to one line on stderr and an exit code.
 
     0: finished or stopped by SIGINT/SIGTERM; 1: run-time fault (NodeError); 2: bad parameter.
+    The process ends here (os._exit, after every file and DDS entity is closed): call it only as the
+    body of a node executable.
     """
     rt = None
     code = 0
@@ -463,7 +465,14 @@ def run_node(name: str, body, argv=None) -> int:
                 signal.signal(signal.SIGINT, _on_signal)
                 signal.signal(signal.SIGTERM, _on_signal)
                 signal.pthread_sigmask(signal.SIG_UNBLOCK, sigs)
-    return code
+    # Leave now: Python's finalisation restores the default signal handlers while Fast DDS threads are
+    # still alive, so a SIGINT/SIGTERM in that window (a launcher stopping the graph) would kill the node
+    # with -2/-15 after it had finished cleanly. Everything is closed and flushed at this point.
+    try:
+        sys.stdout.flush()
+        sys.stderr.flush()
+    finally:
+        os._exit(code)
 
 
 def _linger(seconds: float) -> None:
