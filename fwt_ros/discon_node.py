@@ -39,7 +39,7 @@ def _discon(rt) -> None:
     exit_on_end = rt.param('exit_on_plant_end', True)
     watch = PlantWatch(rt.param('plant_timeout', 3.0, 0.0, 3600.0, 's', doc='0: never give up on the plant'))
     model = build_model_for(scn)
-    eff = float(scn.data.get('generator_efficiency', 0.944))
+    eff = float(model.turbine.rotor['generator_efficiency'])
     ctl = DisconController(lib or None, infile or None, scn.dt, model.gearbox_ratio,
                            work or tempfile.mkdtemp(prefix='fwt-discon-'), generator_efficiency=eff)
     rt.log(f'DISCON library {ctl.lib} with {ctl.infile}')

@@ -222,12 +222,15 @@ def _plant(rt) -> None:
         t_ns = T.stamp_ns(plant.time)
         m = plant.measure(acceleration=True)
         x = plant.x
-        pub_meas.publish(pk.measurement(t_ns, x[3] * N, m['pitch'], m['nacelle_position'], m['gen_speed'],
-                                        m['nacelle_velocity'], plant.gen_torque, m['nacelle_acceleration']))
+        last_meas[0] = pk.measurement(t_ns, x[3] * N, m['pitch'], m['nacelle_position'], m['gen_speed'],
+                                      m['nacelle_velocity'], plant.gen_torque, m['nacelle_acceleration'])
+        pub_meas.publish(last_meas[0])
         pending.append((pub_clock, pk.clock(t_ns)))
         pending.append((pub_state, pk.state(t_ns, x)))
         rt.set_sim_time(t_ns)
         return t_ns
+
+    last_meas = [None]     # bytes of the current step's measurement (re-sent as the heartbeat)
 
     def flush_pending(keep: int = 0):
         while len(pending) > keep:
@@ -266,6 +269,7 @@ def _plant(rt) -> None:
                                         f'{cmd_timeout:g} s: the environment (or player) is not publishing')
                     if now - beat[0] > HEARTBEAT:
                         beat[0] = now
+                        pub_meas.publish(last_meas[0])
                         pub_clock.publish(pk.clock(t_ns))
                     if now >= deadline:
                         rt.wait(0.05)                      # late: an input is missing
@@ -298,10 +302,7 @@ def _plant(rt) -> None:
                         # later: a heartbeat for the other nodes, and the input nodes may have missed
                         # /clock. Re-send (receivers de-duplicate by stamp).
                         nudge = now
-                        m = plant.measure(acceleration=True)
-                        pub_meas.publish(pk.measurement(t_ns, plant.x[3] * N, m['pitch'], m['nacelle_position'],
-                                                        m['gen_speed'], m['nacelle_velocity'], plant.gen_torque,
-                                                        m['nacelle_acceleration']))
+                        pub_meas.publish(last_meas[0])
                         pub_clock.publish(pk.clock(t_ns))
                         rt.housekeeping()
                     if pending:
