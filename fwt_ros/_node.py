@@ -33,8 +33,10 @@ import time
 
 from fwt_sim.schema import ConfigError
 
-#: wall-time period of the non-blocking executor pass (parameter services, QoS events), s
-HOUSEKEEPING_PERIOD = 0.02
+#: wall-time periods of the non-blocking executor pass (parameter services, QoS events) and of the
+#: node-clock update, s
+HOUSEKEEPING_PERIOD = 0.1
+CLOCK_PERIOD = 0.02
 #: s a node keeps its publishers after it is done: Fast DDS drops the samples of a writer that leaves
 #: from a reader's queue, and the recorder takes its queue every 20 ms (fwt_ros/recorder_node.py)
 LINGER = 0.5
@@ -117,6 +119,7 @@ class Runtime:
         signal.signal(signal.SIGINT, _on_signal)       # whatever rclpy set up underneath, ours win
         signal.signal(signal.SIGTERM, _on_signal)
         self._hk_next = 0.0
+        self._clock_next = 0.0
         #: incompatible QoS seen: topic -> (side, policy name)
         self.qos_incompatible: dict[str, tuple[str, str]] = {}
 
@@ -211,19 +214,23 @@ class Runtime:
             self._sim_ns = t_ns
 
     def housekeeping(self, force: bool = False) -> None:
-        """Serve the node's services and events (non-blocking), at most every HOUSEKEEPING_PERIOD."""
+        """Move the node clock to the sim time reached (every CLOCK_PERIOD) and serve the node's
+        services and events (non-blocking, every HOUSEKEEPING_PERIOD). An executor pass costs about
+        0.3 ms (rclpy rebuilds its wait set): rare enough to stay off the lockstep's time budget."""
         now = time.monotonic()
-        if not force and now < self._hk_next:
+        if not force and now < self._clock_next:
             return
-        self._hk_next = now + HOUSEKEEPING_PERIOD
+        self._clock_next = now + CLOCK_PERIOD
         if self._sim_ns != self._sim_applied:
             from rosgraph_msgs.msg import Clock
             m = Clock()
             m.clock.sec, m.clock.nanosec = divmod(self._sim_ns, 1_000_000_000)
             self._time_source.clock_callback(m)
             self._sim_applied = self._sim_ns
-        for _ in range(4):
-            self._ex.spin_once(timeout_sec=0.0)
+        if not force and now < self._hk_next:
+            return
+        self._hk_next = now + HOUSEKEEPING_PERIOD
+        self._ex.spin_once(timeout_sec=0.0)   # one ready callback per pass; the next pass takes the next
 
     def wait(self, timeout: float) -> bool:
         """Block until one of the subscriptions has data (True) or ``timeout`` s pass (False).
