@@ -28,8 +28,12 @@ cores were oversubscribed 2.5-3x during every run), 1 h at 20 Hz = 72 000 steps,
     turbulent, DISCON node (ROSCO):        1210 steps/s   60.5x; CPU 1.01 ms/step
     turbulent, examples/pi_controller.py:   802 steps/s   40.1x; CPU 1.45 ms/step (its rclpy executor
                                                           and message objects: 0.54 ms/step of controller)
+    turbulent, baseline, two more runs:    1388 and 1040 steps/s (69.4x, 52.0x); no bag 1521 and 1860
+                                           steps/s (76.1x, 93.0x); the spread is the other jobs' load
     300 s default runs, same load: 1421-1603 steps/s (71-80x); no bag: 2062 steps/s (103x)
     node CPU per step (default, 1 h): plant 0.39 ms, controller 0.17, recorder 0.17, environment 0.09
+    real time 10x (60 s, no bag): pacing error mean 1.1-2.1 ms, max 53-76 ms under this load
+                                  (0.8-0.9 ms and 8-20 ms at load 1.7-3 before)
 
 What bounds it now: not CPU (0.8-1.0 ms of CPU per step keeps 1.1 of the 2 cores busy) but the
 plant -> controller -> plant round trip: two DDS hops, each a Fast DDS receive thread waking and then
