@@ -32,6 +32,7 @@ from . import topics as T
 from ._node import NodeError, Stop, emit, run_node, scenario_param, scenario_record, status_text
 
 HEARTBEAT = 0.5   # s of wall time
+FINAL_STATUS_DELAY = 0.1   # s of wall time between the last step and the final /fwt/status
 
 
 class _Const:
@@ -247,6 +248,7 @@ def _plant(rt) -> None:
     final = 'done'
     message = ''
     last_out = [None]      # time of the last /fwt/outputs row (s), None before the first
+    guard_next = [time.monotonic() + 1.0]
     try:
         publish_measure()
         flush_pending()
@@ -330,6 +332,14 @@ def _plant(rt) -> None:
             k += 1
             state['k'] = k
             publish_measure()
+            now = time.monotonic()
+            if now >= guard_next[0]:
+                # a graph started on this domain during the run would mix its inputs into ours
+                guard_next[0] = now + 1.0
+                bad = other_graph()
+                if bad or sub_wind.get_publisher_count() > 1 or sub_cmd.get_publisher_count() > 1:
+                    raise NodeError(bad or f'a second publisher on {T.WIND} or {T.COMMAND} joined ROS_DOMAIN_ID '
+                                    f'{domain} during the run (another fwt graph?); stopping')
             if rtf > 0:
                 flush_pending()
                 lateness.append(time.monotonic() - (wall0 + k * dt / rtf))
@@ -358,6 +368,9 @@ def _plant(rt) -> None:
             a = np.abs(np.array(lateness))
             info['pacing'] = {'target_rtf': rtf, 'mean_abs_s': float(a.mean()), 'max_abs_s': float(a.max()),
                               'rms_s': float(np.sqrt(np.mean(a * a)))}
+        # the other nodes leave on the final status, and Fast DDS drops a leaving writer's samples from
+        # the recorder's queue, which it takes every 20 ms: give it the last commands first
+        time.sleep(FINAL_STATUS_DELAY)
         pub_status.publish(pk.string(status_text(final, plant.time, k, message, **info)))
         rt.flush_publishers(3.0)
         emit('RESULT', state=final, message=message, t=plant.time, **info)

@@ -163,7 +163,7 @@ def choose_domain(domain_id: int | None, stream=None) -> tuple[int, str]:
         if not (0 <= domain_id <= 101):
             raise ConfigError(f'--domain-id: {domain_id} is out of range; expected [0, 101]')
         from fwt_ros.domain import probe_domain
-        seen = probe_domain(domain_id)
+        seen = probe_domain(domain_id, wait=1.0)
         if seen['graph']:
             raise ConfigError(f'ROS_DOMAIN_ID {domain_id} ({how}): another fwt graph is running there (nodes '
                               f'{", ".join(seen["nodes"]) or "?"}); choose another --domain-id, or leave it unset '
@@ -464,7 +464,8 @@ def run_graph(scenario: str = 'default', bag: str | None = None, controller: str
             message = '; '.join(_ended(n, c) + (f': {_error_line(logs[n])}' if c > 0 else '')
                                 for n, c in bad.items())
     else:
-        rc = 1
+        rc = 2 if node_rc.get('plant') == 2 else 1        # 2: a user error the plant refused
+        user_error = rc == 2
         if not message:
             message = _error_line(logs.get('plant', '')) or 'the plant ended without a result'
     bag_state = 'none'

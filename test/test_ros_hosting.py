@@ -233,10 +233,14 @@ def test_two_runs_one_domain_and_one_bag(tmp_path):
         while not (bag / 'bag.mcap').exists() and time.monotonic() < end:
             time.sleep(0.2)
         time.sleep(2.0)
+        # refused by fwt run's look at the domain (stderr) or, if discovery was slower than that look on a
+        # loaded machine, by the plant, which sees a second publisher of /fwt/measurement (summary on stdout)
         r = fwt('run', scn, '--no-bag', '--domain-id', str(dom), '--quiet')
-        assert r.returncode == 2 and f'ROS_DOMAIN_ID {dom}' in r.stderr and 'another fwt graph' in r.stderr
+        text = r.stdout + r.stderr
+        assert r.returncode == 2 and f'ROS_DOMAIN_ID {dom}' in text and 'another fwt graph' in text, text
         r = fwt('run', scn, '--no-bag', '--quiet', env=dict(os.environ, ROS_DOMAIN_ID=str(dom)))
-        assert r.returncode == 2 and 'from ROS_DOMAIN_ID' in r.stderr, r.stderr
+        text = r.stdout + r.stderr
+        assert r.returncode == 2 and 'another fwt graph' in text, text
         r = fwt('run', scn, '--bag', str(bag), '--quiet', '--domain-id', str(domain_id()))
         assert r.returncode == 2 and 'exists already' in r.stderr and 'messages' not in r.stdout
         a.send_signal(signal.SIGINT)
