@@ -52,7 +52,6 @@ def main(argv=None) -> int:
 
 
 def _plant(rt) -> None:
-    from fwt_sim.model import CHANNEL_INDEX, CHANNELS
     from fwt_sim.plant import PlantError
     from fwt_sim.scenario import build_controller, build_model_for
     from fwt_sim.schema import ConfigError
@@ -91,7 +90,7 @@ def _plant(rt) -> None:
     sub_wind = rt.subscription(T.WIND, raw=True)
     sub_cmd = rt.subscription(T.COMMAND, raw=True)
     sub_ready = rt.subscription(T.RECORDER_READY) if wait_rec else None
-    pub_names.publish(pk.string(','.join(f'{c}[{u}]' for c, u, _ in CHANNELS)))
+    pub_names.publish(pk.string(','.join(f'{c}[{u}]' for c, u, _ in model.channels)))
     pub_scn.publish(pk.string(json.dumps(scenario_record(scn), default=str)))
     pub_status.publish(pk.string(status_text('starting', 0.0, 0)))
 
@@ -208,10 +207,11 @@ def _plant(rt) -> None:
              mode='real_time' if rtf > 0 else 'lockstep')
         raise
 
-    ix_thrust = CHANNEL_INDEX['thrust']
-    ix_aero = CHANNEL_INDEX['aero_torque']
-    ix_tbm = CHANNEL_INDEX['tower_base_moment']
+    ix_thrust = model.channel_index['thrust']
+    ix_aero = model.channel_index['aero_torque']
+    ix_tbm = model.channel_index['tower_base_moment']
     N = model.gearbox_ratio
+    i_az = model.dof('rotor_azimuth')
     # Publishes off the critical path (clock, state, outputs, loads): queued, and sent one at a time
     # while the plant waits for the command, so that the measurement of the next step never waits
     # behind them. Per topic the order is kept (one FIFO); the queue is bounded to about two steps.
@@ -223,7 +223,7 @@ def _plant(rt) -> None:
         t_ns = T.stamp_ns(plant.time)
         m = plant.measure(acceleration=True)
         x = plant.x
-        last_meas[0] = pk.measurement(t_ns, x[3] * N, m['pitch'], m['nacelle_position'], m['gen_speed'],
+        last_meas[0] = pk.measurement(t_ns, x[i_az] * N, m['pitch'], m['nacelle_position'], m['gen_speed'],
                                       m['nacelle_velocity'], plant.gen_torque, m['nacelle_acceleration'])
         pub_meas.publish(last_meas[0])
         pending.append((pub_clock, pk.clock(t_ns)))
