@@ -19,7 +19,7 @@ import math
 import numba
 import numpy as np
 
-from .model import Model, advance, nacelle_motion, outputs
+from .model import Model, advance, derivatives, nacelle_motion, outputs
 
 
 @numba.njit(cache=True)
@@ -182,6 +182,9 @@ class Plant:
         self.k = 0
         self.pitch = float(pitch0)
         self.gen_torque = float(torque0)
+        #: wind speed at t_k (m/s): set by :meth:`step`; before the first step the caller may set it
+        #: (only :meth:`measure` with ``acceleration=True`` needs it)
+        self.wind = None
         still = sea is None or getattr(sea, 'Hs', 0.0) == 0.0
         self.waves = None if still else StripKinematics(sea, model.strip_z, self.t0, self.dt,
                                                         pressure_z=model.pressure_z, rho_g=model.water_rho_g)
@@ -206,14 +209,36 @@ class Plant:
         """Current simulation time t_k, s (computed from the step count: no drift)."""
         return self.t0 + self.k * self.dt
 
-    def measure(self) -> dict:
+    def measure(self, acceleration: bool = False) -> dict:
         """Sensor values at t_k: generator speed (rad/s), applied pitch (rad), nacelle position (m)
-        and velocity (m/s), rotor speed (rad/s)."""
+        and velocity (m/s), rotor speed (rad/s); with ``acceleration`` also the nacelle fore-aft
+        acceleration (m/s², what a nacelle accelerometer reads, e.g. for ROSCO's floating feedback)."""
         pos, vel = nacelle_motion(self.x, self._args[0], self._kin)
         w = float(self.x[self._i_speed])
-        return {'time': self.time, 'gen_speed': float(w * self.model.gearbox_ratio),
-                'pitch': self.pitch, 'nacelle_position': float(pos), 'nacelle_velocity': float(vel),
-                'rotor_speed': w}
+        out = {'time': self.time, 'gen_speed': float(w * self.model.gearbox_ratio),
+               'pitch': self.pitch, 'nacelle_position': float(pos), 'nacelle_velocity': float(vel),
+               'rotor_speed': w}
+        if acceleration:
+            out['nacelle_acceleration'] = self.nacelle_acceleration()
+        return out
+
+    def nacelle_acceleration(self, h: float = 1e-3) -> float:
+        """Absolute fore-aft acceleration of the tower top at t_k, m/s².
+
+        d/dt of the nacelle velocity along the motion: the velocity v(x) of the model's nacelle
+        kinematics evaluated at x ± h·ẋ, ẋ the state derivative with the wind at t_k (:attr:`wind`) and
+        the actuator values applied during the last interval (what an accelerometer reads just before
+        the new command), by a central difference: error O(h²·v'''), below 1e-8 m/s² for h = 1 ms.
+        """
+        if self.wind is None:
+            raise RuntimeError('Plant.nacelle_acceleration: the wind at t_k is unknown (set Plant.wind)')
+        w = self.model.still_water if self.waves is None else self.waves.at(self.k)
+        p, ap, strips = self._args
+        dx = np.empty(self.x.shape[0])
+        derivatives(self.x, p, ap, strips, float(self.wind), self.pitch, self.gen_torque, w, dx)
+        _, vp = nacelle_motion(self.x + h * dx, p, self._kin)
+        _, vm = nacelle_motion(self.x - h * dx, p, self._kin)
+        return float((vp - vm) / (2.0 * h))
 
     def record(self, wind: float, pitch: float, gen_torque: float) -> np.ndarray:
         """All output channels at t_k with command (pitch, gen_torque) and wind ``wind``."""
@@ -250,3 +275,4 @@ class Plant:
         self.k += 1
         self.pitch = float(pitch)
         self.gen_torque = float(gen_torque)
+        self.wind = float(wind_next)
