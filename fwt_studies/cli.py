@@ -12,8 +12,7 @@ import math
 import os
 import sys
 
-from .cliargs import (OneLineParser, add_variant_args, float_arg as _positive_float, named_arg, output_arg,
-                      text_arg)
+from .cliargs import OneLineParser, add_variant_args, float_arg as _positive_float, named_arg, output_arg
 from fwt_sim.schema import ConfigError
 
 
@@ -152,7 +151,7 @@ def cmd_simulate(args) -> int:
     reached = float(result.data[-1, 0] - result.data[0, 0]) if len(result.data) else 0.0
     if len(result.data):
         write_result(result, path)
-    print(f'{scn.name}: {reached:g} of {scn.duration:g} s simulated in {result.wall_time:.2f} s '
+    print(f'{scn.name}: {reached:.10g} of {scn.duration:g} s simulated in {result.wall_time:.2f} s '
           f'({reached / max(result.wall_time, 1e-9):.0f}x real time), platform {scn.data["platform"]}')
     if stopped:
         print(f'stopped early: {result.stopped_early}')
