@@ -217,9 +217,7 @@ def simulate(plant: Plant, controller, v, n: int, progress=None, block: int = BL
             if status != OK:
                 return data[:k_next + 1], _replay_failure(plant, x, act, k_next, v, data[k_next])
             k = k_next
-            plant.x = x.copy()
-            plant.k = min(k, n)
-            plant.pitch, plant.gen_torque = float(act[0]), float(act[1])
+            _sync(plant, x, act, min(k, n), v)
             if progress is not None and k <= n:     # the caller reports the end itself
                 progress(plant.time)
     except KeyboardInterrupt:
@@ -227,11 +225,18 @@ def simulate(plant: Plant, controller, v, n: int, progress=None, block: int = BL
     return data, ''
 
 
-def _replay_failure(plant: Plant, x, act, k: int, v, row) -> str:
-    """The PlantError message of the failed step k: the same step again through Plant.step."""
+def _sync(plant: Plant, x, act, k: int, v) -> None:
+    """Leave the Plant object at step k as Plant.step leaves it: state, step, applied command, wind at t_k."""
     plant.x = x.copy()
     plant.k = k
     plant.pitch, plant.gen_torque = float(act[0]), float(act[1])
+    if k > 0:
+        plant.wind = float(v[k])
+
+
+def _replay_failure(plant: Plant, x, act, k: int, v, row) -> str:
+    """The PlantError message of the failed step k: the same step again through Plant.step."""
+    _sync(plant, x, act, k, v)
     ci = plant.model.channel_index
     pitch = float(row[ci['blade_pitch']])
     torque = float(row[ci['gen_torque']])

@@ -106,7 +106,7 @@ def test_blocks_do_not_change_the_numbers_and_the_objects_end_in_the_same_state(
         assert stopped == '' and np.array_equal(data, ref), size
         assert len(seen) == math.ceil((n + 1) / size) - 1
         assert np.array_equal(plant.x, plant_s.x) and plant.k == plant_s.k == n
-        assert (plant.pitch, plant.gen_torque) == (plant_s.pitch, plant_s.gen_torque)
+        assert (plant.pitch, plant.gen_torque, plant.wind) == (plant_s.pitch, plant_s.gen_torque, plant_s.wind)
         assert ctl.state == ctl_s.state
 
 
