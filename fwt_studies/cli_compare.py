@@ -1,55 +1,100 @@
 """``fwt compare-spars``: the final comparison of the spars under wind and waves (paper Fig. 10)."""
 from __future__ import annotations
 
+import argparse
 import json
-import sys
+
+
+def _overrides(args) -> dict:
+    o: dict = {}
+    if args.duration:
+        o['duration'] = args.duration
+    if args.seeds:
+        o['seeds'] = list(range(1, args.seeds + 1))
+    if args.models:
+        o['models'] = args.models
+    if args.added_mass:
+        o['variant'] = {'added_mass': args.added_mass}
+    if args.out:
+        o['output'] = args.out
+    if args.plot:
+        o['plot'] = args.plot
+    return o
 
 
 def cmd_compare_spars(args) -> int:
-    from .comparison import compare, load_comparison, plot_comparison, summarize
-    cfg = load_comparison(args.config)
-    if args.duration:
-        cfg['duration'] = args.duration
-        cfg['transient'] = min(cfg['transient'], 0.5 * args.duration)
-    if args.seeds:
-        cfg['seeds'] = list(range(1, args.seeds + 1))
-
-    def progress(done, total):
-        if not args.json:
-            sys.stderr.write(f'\rcompare-spars: {done}/{total} simulations done')
-            sys.stderr.flush()
-            if done == total:
-                sys.stderr.write('\n')
-    rows = compare(cfg, progress)
-    summary = summarize(rows)
-    png = plot_comparison(summary, args.plot)
+    from .comparison import (compare, load_comparison, plot_comparison, print_summary, ranking,
+                             resolve_gains, summarize)
+    from .provenance import check_output_path
+    cfg = load_comparison(args.config, _overrides(args))
+    if args.duration and cfg['transient'] >= args.duration:
+        cfg['transient'] = 0.5 * args.duration
+    log = check_output_path(cfg['output'], 'run log')
+    png = None if args.no_plot else check_output_path(cfg['plot'], 'plot')
+    gains, label = resolve_gains(cfg, args.gains, args.optimum)
+    res = compare(cfg, gains, log, workers=args.workers, progress=not (args.json or args.quiet))
+    summary = summarize(res['records'])
+    if png:
+        png = plot_comparison(summary, png)
     if args.json:
-        print(json.dumps({'runs': [r.__dict__ for r in rows], 'summary': summary, 'plot': png},
-                         indent=1))
+        print(json.dumps({'runs': res['records'], 'summary': summary, 'gains_source': label,
+                          'ranking': {m: ranking(sm) for m, sm in summary.items()},
+                          'computed': res['computed'], 'reused': res['reused'], 'log': res['log'],
+                          'plot': png}, indent=1))
         return 0
-    print(f"{'spar':8s} {'wind [m/s]':>10} {'seed':>5} {'var(rotor speed) [(rad/s)^2]':>29} "
-          f"{'tower-base DEL [MN m]':>22} {'power [MW]':>11}")
-    for r in rows:
-        print(f'{r.spar:8s} {r.wind:10.1f} {r.seed:5d} {r.rotor_speed_var:29.3e} '
-              f'{r.tower_base_del / 1e6:22.2f} {r.mean_power / 1e6:11.3f}')
-    print('mean over all runs (paper Fig. 10):')
-    for s, d in summary.items():
-        print(f"  {s:8s} var(rotor speed) {d['rotor_speed_var']:.3e} (rad/s)^2, "
-              f"tower-base DEL {d['tower_base_del'] / 1e6:.2f} MN m")
-    print(f'plot: {png}')
+    print(f"fwt compare-spars: {res['computed']} runs computed, {res['reused']} reused from {res['log']}")
+    print(f"Table 3 cases, IEC class {cfg['turbulence_class']}, {cfg['duration']:g} s each (first "
+          f"{cfg['transient']:g} s dropped), seeds {cfg['seeds']}; DEL: m = {cfg['wohler_exponent']:g}, "
+          f"normalized to N_eq = {cfg['equivalent_frequency']:g} Hz x analysed duration, and unnormalized")
+    if args.runs:
+        print(f"{'model':6s} {'spar':8s} {'wind [m/s]':>10} {'seed':>5} {'σ²(φ̇) [(rad/s)²]':>18} "
+              f"{'DEL 1 Hz [MN m]':>16} {'DEL unnorm. [1e8 N m]':>22} {'power [MW]':>11}")
+        for r in res['records']:
+            print(f"{r['model']:6s} {r['spar']:8s} {r['wind']:10.1f} {r['seed']:5d} {r['rotor_speed_var']:18.4e} "
+                  f"{r['tower_base_del'] / 1e6:16.2f} {r['tower_base_del_unnormalized'] / 1e8:22.3f} "
+                  f"{r['mean_power'] / 1e6:11.3f}")
+    print_summary(summary, label)
+    if png:
+        print(f'plot: {png}')
     return 0
 
 
 def register(sub) -> None:
-    from .cliargs import float_arg as _positive_float
-    s = sub.add_parser('compare-spars', help='spars under turbulent wind and irregular waves (Fig. 10)',
-                       description='Rotor-speed variance and tower-base damage-equivalent load of '
-                       'each spar under IEC turbulence and JONSWAP seas of Table 3 (paper Fig. 10), '
-                       'with the 4-DOF model; runs in parallel on the local cores.')
+    from .cliargs import add_variant_args, float_arg, int_arg
+    from fwt_sim.variant import MODELS
+    s = sub.add_parser(
+        'compare-spars', help='spars under turbulent wind and irregular waves, own optimal gains (Fig. 10)',
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description='The final comparison of the spars (paper Fig. 10, Table 3).\n\n'
+        'Each spar with its own optimal gains (by default from the results file of `fwt optimize`,\n'
+        'checked against this study\'s variant and input files) in the Table 3 cases: 16 / 18 / 20 m/s\n'
+        'IEC class A turbulence with Hs 4.3 / 4.7 / 5.1 m, Tp 13.5 / 15.1 / 14.0 s JONSWAP seas, 1 h\n'
+        'each, several seeds. Prints per spar the mean rotor-speed variance and the tower-base\n'
+        'damage-equivalent load, normalized (1 Hz, m = 4) and unnormalized (sum n_i S_i^m)^(1/m), and\n'
+        'writes Fig. 10 with one bar per model (--models 4dof 9dof side by side once the 9-DOF model\n'
+        'exists). Runs on all local cores; every finished run is appended to a run log and a rerun\n'
+        'computes only the missing ones.',
+        epilog='examples:\n  fwt compare-spars                         # shipped study, optimal gains\n'
+        '  fwt compare-spars --gains reference       # the controller file\'s (OC3) gains for all\n'
+        '  fwt compare-spars --duration 600 --seeds 1 --out out/quick.jsonl')
     s.add_argument('--config', default='fig10', help='comparison YAML (default: shipped fig10)')
-    s.add_argument('--duration', type=_positive_float(60.0, 1e5, 's'),
-                   help='override: seconds per simulation (paper: 3600)')
-    s.add_argument('--seeds', type=int, help='override: number of seeds (1..N)')
-    s.add_argument('--plot', default='out/fig10_spars.png', help='PNG path')
-    s.add_argument('--json', action='store_true')
+    s.add_argument('--duration', type=float_arg(60.0, 1e5, 's'), help='override: seconds per simulation '
+                   '(paper: 3600)')
+    s.add_argument('--seeds', type=int_arg(1, 1000), help='override: number of seeds (1..N)')
+    s.add_argument('--models', nargs='+', choices=MODELS, help='models to run side by side (default: the '
+                   "study's models, or its variant.model)")
+    s.add_argument('--gains', metavar='FILE|reference', help='the gains: a results file of fwt optimize '
+                   '(default: the study\'s gains block, out/optimal_gains.json), or "reference" for the '
+                   'controller file\'s gains on every spar')
+    s.add_argument('--optimum', choices=('grid', 'boundary-paper', 'boundary-discon', 'all'),
+                   help='candidate set of the results file (default: the one the file names)')
+    s.add_argument('--out', metavar='FILE', help='run log (JSON lines), appended and resumed '
+                   '(default: the study output)')
+    s.add_argument('--plot', help='Fig. 10 PNG path (default: the study plot)')
+    s.add_argument('--no-plot', action='store_true', help='do not write the PNG plot')
+    s.add_argument('--workers', type=int_arg(1, 4096), help='local worker processes (default: all cores)')
+    s.add_argument('--runs', action='store_true', help='also print every run')
+    s.add_argument('--quiet', action='store_true', help='no progress line on stderr')
+    s.add_argument('--json', action='store_true', help='print JSON (SI units)')
+    add_variant_args(s)
     s.set_defaults(func=cmd_compare_spars)

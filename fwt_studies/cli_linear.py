@@ -7,10 +7,9 @@ import math
 import numpy as np
 
 
-PAPER = {  # Table 2 and text of Sandner et al. 2014
-    'surge_omega': 0.045, 'tower_omega': 2.9,
-    'combi': {'spar1': (0.19, 0.108), 'spar2': (0.21, 0.094), 'spar3': (0.23, 0.087)},
-}
+from .paper_data import linear_reference
+
+PAPER = linear_reference()  # Table 2 and text of Sandner et al. 2014, from config/paper/sandner2014.yaml
 
 
 def _setup(platform, wind, controller='nrel5mw_oc3', interpolation=None, added_mass=None):
@@ -133,6 +132,9 @@ def cmd_stability(args) -> int:
     import control
     from .freqplot import boundary_plot, combi_poles, pole_zero_map
     from .linear import closed_loop, name_modes
+    from .gains_file import reference
+    from .table2 import drivetrain, stability_gains
+    gains, gains_label = stability_gains(args)
     Ti_values = np.arange(args.ti_min, args.ti_max + 1e-9, args.ti_step)
     kp_values = np.linspace(args.kp_min, args.kp_max, args.kp_count)
     out = {'wind': args.wind, 'schedule': args.schedule, 'added_mass': args.added_mass, 'platforms': {}}
@@ -151,15 +153,17 @@ def cmd_stability(args) -> int:
                                  f'{p}: combi pole over $k_p$ for each $T_i$ (Fig. 7)'))
         boundaries.append((p, boundary))
         # Table 2: closed-loop drivetrain (real or complex) poles for the chosen gains.
-        A, _, _ = closed_loop(lin, args.kp, args.ti, tk, args.schedule)
+        A, _, _ = closed_loop(lin, *gains[p], tk, args.schedule)
         cl = name_modes(A)
         out['platforms'][p] = dict(
             open_loop_combi=dict(omega=ol.omega, zeta=ol.zeta),
+            gains=dict(kp=gains[p][0], Ti=gains[p][1], source=gains_label),
+            drivetrain=drivetrain(lin, *gains[p], tk, args.schedule),
             boundary=[dict(Ti=a, kp=b) for a, b in boundary],
             closed_loop_modes=[dict(name=m.name, omega=m.omega, zeta=m.zeta,
                                     eigenvalue=[m.eigenvalue.real, m.eigenvalue.imag]) for m in cl])
     plots.append(boundary_plot(boundaries, f'{args.plot_dir}/stability_boundary.png',
-                               (args.kp, args.ti)))
+                               reference('nrel5mw_oc3')))
     out['plots'] = plots
     if args.json:
         print(json.dumps(out, indent=1))
@@ -170,13 +174,16 @@ def cmd_stability(args) -> int:
     for i, Ti in enumerate(Ti_values):
         row = ' '.join(f"{out['platforms'][p]['boundary'][i]['kp']:11.5f}" for p in args.platforms)
         print(f'  {Ti:7.1f} {row}')
-    print(f'Closed loop with k_p = {args.kp:g} s, T_i = {args.ti:g} s (Table 2 view):')
+    print(f'Closed loop with the gains of {gains_label} (Table 2 view):')
     for p in args.platforms:
         d = out['platforms'][p]
         ol = d['open_loop_combi']
         cl = ', '.join(f"{m['name']} {m['omega']:.3f} rad/s zeta {m['zeta']:.3f}"
                        for m in d['closed_loop_modes'] if m['name'] in ('combi', 'rotor', 'real'))
-        print(f"  {p}: open-loop combi {ol['omega']:.3f} rad/s zeta {ol['zeta']:.3f} | closed loop: {cl}")
+        dt = d['drivetrain']
+        print(f"  {p}: k_p {d['gains']['kp']:.5g} s, T_i {d['gains']['Ti']:.4g} s | open-loop combi "
+              f"{ol['omega']:.3f} rad/s zeta {ol['zeta']:.3f} | drivetrain {dt['omega']:.3f} rad/s zeta "
+              f"{dt['zeta']:.2f} | closed loop: {cl}")
     for png in plots:
         print(f'plot: {png}')
     return 0
@@ -266,10 +273,13 @@ def register(sub) -> None:
     s.add_argument('--kp-count', type=int, default=24, help='number of k_p values')
     s.add_argument('--ti-pz', type=_float(1.0, 1000.0, 's'), default=10.0,
                    help='T_i of the pole-zero map, s (paper Fig. 6: 10 s)')
-    s.add_argument('--kp', type=_float(1e-5, 1.0, 's'), default=0.006275604,
-                   help='k_p for the closed-loop table, s (default: OC3)')
-    s.add_argument('--ti', type=_float(0.1, 1000.0, 's'), default=7.0,
-                   help='T_i for the closed-loop table, s (default: OC3)')
+    s.add_argument('--gains', metavar='FILE|reference',
+                   help='gains of the closed-loop (Table 2) view: a results file of fwt optimize (default: '
+                   'out/optimal_gains.json if it exists), or "reference" (the controller file\'s OC3 gains)')
+    s.add_argument('--kp', type=_float(1e-5, 1.0, 's'), default=None,
+                   help='k_p for the closed-loop table on every platform, s (instead of --gains)')
+    s.add_argument('--ti', type=_float(0.1, 1000.0, 's'), default=None,
+                   help='T_i for the closed-loop table on every platform, s (instead of --gains)')
     s.add_argument('--schedule', choices=('paper', 'discon'), default='paper',
                    help="gain-schedule factor: eq. 14 f_gain (paper) or DISCON's effective one")
     s.add_argument('--interpolation', choices=('linear', 'cubic'),

@@ -1,5 +1,8 @@
 """``fwt optimize`` (nonlinear PI-gain sweep, paper Fig. 8) and ``fwt gust`` (EOG, Fig. 9).
 
+``fwt optimize`` writes the optimal gains per spar and candidate set to the results file
+(fwt_studies.gains_file, docs/results.md); ``fwt gust`` reads it by default.
+
 Registered by fwt_studies/cli.py through :func:`register`.  User errors raise ConfigError (one line,
 exit status 2).
 """
@@ -12,11 +15,9 @@ import os
 import re
 
 from fwt_sim.schema import ConfigError
-from .cliargs import float_arg as _pos_float, int_arg as _pos_int
+from .cliargs import add_variant_args, float_arg as _pos_float, int_arg as _pos_int
 
 RPM = 30.0 / math.pi
-
-
 
 
 def _grid(text: str) -> tuple[int, int]:
@@ -46,6 +47,12 @@ def _overrides(args) -> dict:
         o['transient'] = args.transient
     if getattr(args, 'grid', None):
         o['grid'] = {'n_kp': args.grid[0], 'n_Ti': args.grid[1]}
+    if getattr(args, 'added_mass', None):
+        o['variant'] = {'added_mass': args.added_mass}
+    if getattr(args, 'results', None):
+        o['results'] = args.results
+    if getattr(args, 'optimum', None) and args.command == 'optimize':
+        o['optimum'] = args.optimum
     return o
 
 
@@ -86,11 +93,16 @@ def _trend(cfg, opt: dict) -> str:
 
 
 def cmd_optimize(args) -> int:
+    from . import gains_file
     from . import optimize as opt_mod
+    from .provenance import check_output_path
     cfg = opt_mod.load_config(args.config, _overrides(args))
     out = args.out or cfg['output']
     if args.workers is not None and args.scheduler:
         raise ConfigError('give either --workers (local pool) or --scheduler (Dask cluster), not both')
+    check_output_path(out, 'sweep CSV')
+    results = check_output_path(cfg['results'], 'results file')
+    png = None if args.no_plot else check_output_path(args.plot or os.path.splitext(out)[0] + '.png', 'plot')
     try:
         res = opt_mod.sweep(cfg, out, workers=args.workers, scheduler=args.scheduler,
                             progress=not args.quiet)
@@ -100,6 +112,7 @@ def cmd_optimize(args) -> int:
               f'same command to resume', file=sys.stderr)
         raise
     rows = [r for r in res.rows if r['spar'] in cfg['spars']]
+    missing = res.total - len({opt_mod.task_key(r) for r in rows})
     sets = opt_mod.candidate_sets(res.grids, cfg)
     optima = {name: opt_mod.optimal_gains(rows, cfg['spars'], among=among)
               for name, among in sets.items()}
@@ -107,18 +120,18 @@ def cmd_optimize(args) -> int:
     ref = opt_mod.reference_gains(cfg)
     summ = opt_mod.summarize(rows)
     ref_pts = {s: p for s in summ for p in summ[s] if (p['kp'], p['Ti']) == ref}
-    png = None
-    if not args.no_plot and rows:
-        png = args.plot or os.path.splitext(res.path)[0] + '.png'
+    if png and rows:
         png = opt_mod.plot_cost_surface(rows, png, cfg, res.grids)
+    # Only a complete sweep hands its optima on: a partial one would pass on a different optimum.
+    written = gains_file.write_from_sweep(cfg, res, results) if missing <= 0 else None
     if args.json:
         print(json.dumps({
-            'file': res.path, 'runs_total': res.total, 'runs_skipped': res.skipped,
+            'file': res.path, 'results': written, 'runs_total': res.total, 'runs_skipped': res.skipped,
             'runs_computed': res.computed, 'wall_time': res.wall_time, 'plot': png,
             'grid': {s: {'kp': g.kp, 'Ti': g.Ti, 'boundary': g.boundary,
                          'kp_boundary_max': g.kp_boundary_max} for s, g in res.grids.items()},
-            'optimal': opt, 'optima': optima, 'reference': ref_pts}, indent=2))
-        return 0
+            'optimal': opt, 'optima': optima, 'use': cfg['optimum'], 'reference': ref_pts}, indent=2))
+        return 0 if missing <= 0 else 1
     print(f'fwt optimize: {res.computed} runs computed, {res.skipped} already in {res.path}, '
           f'{res.total} in the sweep; {res.wall_time:.1f} s wall')
     print(f'J = σ²({cfg["cost"]["k_phi"]:g}·φ̇) + σ²({cfg["cost"]["k_xt"]:g}·x_t) (eq. 15), turbulent '
@@ -144,16 +157,25 @@ def cmd_optimize(args) -> int:
             print(f'  {_LABELS.get(name, name):17s}: {trend}')
     if png:
         print(f'plot: {png}')
-    missing = res.total - len({opt_mod.task_key(r) for r in rows})
     if missing > 0:
-        print(f'incomplete: {missing} runs still to do; rerun the same command to resume')
+        print(f'incomplete: {missing} runs still to do; rerun the same command to resume (the results '
+              f'file {results} is written when the sweep is complete)')
         return 1
+    print(f'results: {written} (next studies use the optima {_LABELS.get(cfg["optimum"], cfg["optimum"])})')
     return 0
 
 
-def _parse_gains(items, spars) -> dict:
-    out = {}
+def parse_gains_args(items, flag: str = '--gains') -> tuple[str | None, dict]:
+    """(source, {spar: (kp, Ti)}) from repeated ``--gains`` values: 'reference' or a results file
+    (at most one), and SPAR=KP,TI pairs for single spars."""
+    source, given = None, {}
     for it in items or []:
+        if '=' not in it:
+            if source is not None and source != it:
+                raise ConfigError(f'{flag} {it!r}: one source only (already {source!r}); give a results '
+                                  f'file or reference once, and SPAR=KP,TI for single spars')
+            source = it
+            continue
         m = re.fullmatch(r'\s*([^=\s]+)\s*=\s*([^,\s]+)\s*,\s*([^,\s]+)\s*', it)
         try:
             if not m:
@@ -162,73 +184,71 @@ def _parse_gains(items, spars) -> dict:
             if not (0 < kp <= 10 and 0.1 <= Ti <= 1000):
                 raise ValueError
         except ValueError:
-            raise ConfigError(f'--gains {it!r}: expected SPAR=KP,TI with kp in (0, 10] s and Ti in '
+            raise ConfigError(f'{flag} {it!r}: expected SPAR=KP,TI with kp in (0, 10] s and Ti in '
                               f'[0.1, 1000] s, e.g. spar1=0.0095,60') from None
-        out[m.group(1)] = (kp, Ti)
-    return out
+        given[m.group(1)] = (kp, Ti)
+    return source, given
 
 
 def cmd_gust(args) -> int:
+    from . import gains_file
     from . import optimize as opt_mod
+    from .gust import gust_metrics, plot_gust, run_gust
+    from .provenance import check_output_path
     over = _overrides(args)
     if args.start_time is not None:
         over.setdefault('gust', {})['start_time'] = args.start_time
     if args.gust_duration is not None:
         over.setdefault('gust', {})['duration'] = args.gust_duration
     cfg = opt_mod.load_config(args.config, over)
-    given = _parse_gains(args.gains, cfg['spars'])
-    opt = {}
-    sweep_file = args.sweep or cfg['output']
+    source, given = parse_gains_args(args.gains)
+    png = None if args.no_plot else check_output_path(args.plot or cfg['gust']['output'], 'plot')
     missing = [s for s in cfg['spars'] if s not in given]
-    if missing and os.path.exists(sweep_file):
-        among = None
-        if args.optimum != 'all':
-            grids = {s: opt_mod.build_grid(cfg, s) for s in missing}
-            among = opt_mod.candidate_sets(grids, cfg).get(args.optimum)
-            if among is None:
-                raise ConfigError(f'--optimum {args.optimum}: the config has no such candidate set '
-                                  f'(grid.boundary_points)')
-        opt = opt_mod.optimal_gains(opt_mod.read_rows(sweep_file), missing, among=among)
-    elif missing and args.sweep:
-        raise ConfigError(f'{args.sweep}: sweep file not found')
+    opt, label = {}, 'given gains'
+    if missing and source != 'reference':
+        # The gust runs the sweep's plant and controller: the file must come from the same ones and
+        # the same integration settings.
+        sig = opt_mod.settings_signature(cfg)
+        opt, label, _ = gains_file.for_consumer(
+            source or cfg['results'], spars=missing, turbine=cfg['turbine'], controller=cfg['controller'],
+            added_mass=cfg['variant']['added_mass'], model=cfg['variant']['model'], what='fwt gust',
+            set_name=args.optimum, settings={k: sig[k] for k in ('dt', 'substeps')})
     ref = opt_mod.reference_gains(cfg)
     runs, table = [], []
+    ref_label = 'OC3 gains' if cfg['controller'] == 'nrel5mw_oc3' else 'file gains'
     for spar in cfg['spars']:
-        sets = [('OC3 gains' if cfg['controller'] == 'nrel5mw_oc3' else 'file gains', ref, True)]
+        sets = [(ref_label, ref, True)]
         if spar in given:
             sets.append(('given gains', given[spar], False))
         elif spar in opt:
-            sets.append(('optimal gains', (opt[spar]['kp'], opt[spar]['Ti']), False))
-        for label, (kp, Ti), is_ref in sets:
-            res, over_ = opt_mod.run_gust(cfg, spar, kp, Ti)
-            runs.append((spar, f'{label} kp={kp:.4g}, Ti={Ti:.3g}', res, over_, is_ref))
-            import numpy as np
-            xt = res['tower_top_abs']
-            table.append({'spar': spar, 'gains': label, 'kp': kp, 'Ti': Ti, 'overshoot': over_,
-                          'max_rotor_speed_rpm': float(np.max(res['rotor_speed'])) * RPM,
-                          'max_tower_top_abs': float(np.max(xt)),
-                          'range_tower_top_abs': float(np.max(xt) - np.min(xt)),
-                          'stopped': res.stopped_early})
-    png = None if args.no_plot else opt_mod.plot_gust(runs, args.plot or cfg['gust']['output'], cfg)
+            sets.append(('optimal gains', opt[spar], False))
+        for lab, (kp, Ti), is_ref in sets:
+            res, over_ = run_gust(cfg, spar, kp, Ti)
+            runs.append((spar, f'{lab} kp={kp:.4g}, Ti={Ti:.3g}', res, over_, is_ref))
+            table.append({'spar': spar, 'gains': lab, 'kp': kp, 'Ti': Ti, **gust_metrics(res, cfg)})
+    if png:
+        png = plot_gust(runs, png, cfg)
     g = cfg['gust']
     if args.json:
         print(json.dumps({'gust': {k: g[k] for k in ('mean', 'class', 'turbine_class', 'start_time',
                                                        'duration')},
-                          'rated_rotor_speed_rpm': opt_mod.rated_rotor_speed(cfg) * RPM,
+                          'gains_source': label if opt else source or 'given',
+                          'rated_rotor_speed': opt_mod.rated_rotor_speed(cfg),
                           'runs': table, 'plot': png}, indent=2))
         return 0
     print(f'EOG at {g["mean"]:g} m/s, class {g["turbine_class"]}{g["class"]}, from t = '
           f'{g["start_time"]:g} s, {g["duration"]:g} s simulated; rated rotor speed '
           f'{opt_mod.rated_rotor_speed(cfg) * RPM:.3f} rpm')
-    if missing and not opt:
-        print(f'note: no sweep file {sweep_file}; only the reference gains are run '
-              f'(run `fwt optimize` or give --gains SPAR=KP,TI)')
+    if opt:
+        print(f'optimal gains from {label}')
     print(f'{"spar":8s} {"gains":14s} {"kp [s]":>10} {"Ti [s]":>8} {"max φ̇ [rpm]":>12} '
-          f'{"overshoot":>9} {"max x_t,isys [m]":>16} {"range [m]":>9}')
+          f'{"overshoot":>9} {"RMS φ̇ err [rpm]":>16} {"max x_t,isys [m]":>16} {"range [m]":>9} '
+          f'{"σ x_t after [m]":>15}')
     for r in table:
         print(f'{r["spar"]:8s} {r["gains"]:14s} {r["kp"]:10.5g} {r["Ti"]:8.4g} '
-              f'{r["max_rotor_speed_rpm"]:12.3f} {100 * r["overshoot"]:8.2f}% '
-              f'{r["max_tower_top_abs"]:16.3f} {r["range_tower_top_abs"]:9.3f}'
+              f'{r["max_rotor_speed"] * RPM:12.3f} {100 * r["overshoot"]:8.2f}% '
+              f'{r["rms_speed_error"] * RPM:16.4f} {r["max_tower_top_abs"]:16.3f} '
+              f'{r["range_tower_top_abs"]:9.3f} {r["sigma_tower_top_abs_after"]:15.4f}'
               + (f'  stopped: {r["stopped"]}' if r['stopped'] else ''))
     if png:
         print(f'plot: {png}')
@@ -257,9 +277,14 @@ def register(sub) -> None:
         'Runs on all local cores, or on a Dask cluster with --scheduler. Every finished run is\n'
         'appended as one CSV row (spar, kp, Ti, seed, J, sigmas, overshoot, power); rerunning the\n'
         'same command after an interrupt computes only the missing runs. Prints the optimal gains\n'
-        '(minimum of the seed-mean J) and writes the cost-surface PNG beside the CSV.',
+        '(minimum of the seed-mean J) per candidate set (the grid, on the eq. 14 boundary, on the\n'
+        'DISCON-schedule boundary, overall), writes the cost-surface PNG beside the CSV and, once\n'
+        'the sweep is complete, the results file (--results) that fwt gust, fwt compare-spars,\n'
+        'fwt stability and fwt paper read: gains per spar and set, settings, variant, the input\n'
+        'files with their SHA-256, seeds, grid and fwt version (docs/results.md).',
         epilog='examples:\n  fwt optimize                                # shipped sweep, 3 spars\n'
-        '  fwt optimize --grid 5x5 --seeds 2 --duration 300 --out out/quick.csv\n'
+        '  fwt optimize --grid 5x5 --seeds 2 --duration 300 --out out/quick.csv --results out/quick.json\n'
+        '  fwt optimize --added-mass table1 --out out/optimize_table1.csv --results out/gains_table1.json\n'
         '  fwt optimize --scheduler tcp://10.0.0.5:8786  # on a Dask cluster')
     _common(s, 'the CSV path with .png')
     s.add_argument('--seeds', type=_pos_int(1, 1000), help='number of turbulence seeds (default: config)')
@@ -272,7 +297,13 @@ def register(sub) -> None:
     s.add_argument('--scheduler', metavar='ADDR', help='dask.distributed scheduler address, e.g. '
                    'tcp://host:8786, instead of the local pool')
     s.add_argument('--out', metavar='FILE', help='result CSV, appended and resumed (default: config output)')
+    s.add_argument('--results', metavar='FILE', help='optimal-gains results file written when the sweep is '
+                   'complete (default: config results, out/optimal_gains.json; format: docs/results.md)')
+    s.add_argument('--optimum', choices=('grid', 'boundary-paper', 'boundary-discon', 'all'),
+                   help='candidate set whose optima the next studies use (default: config optimum, '
+                   'boundary-discon: on the linear boundary of the simulated DISCON schedule)')
     s.add_argument('--quiet', action='store_true', help='no progress line on stderr')
+    add_variant_args(s)
     s.set_defaults(func=cmd_optimize)
 
     s = sub.add_parser(
@@ -281,20 +312,25 @@ def register(sub) -> None:
         description='Extreme operating gust (paper Fig. 9).\n\n'
         'IEC 61400-1 EOG at the config\'s mean wind (16 m/s, class IA) for each spar, with the\n'
         'controller file\'s gains (OC3, dashed) and with the spar\'s optimal gains (solid) from the\n'
-        'sweep file of `fwt optimize` (or --gains). Prints the rotor-speed overshoot\n'
-        '(max rotor speed / rated - 1) and writes a PNG of rotor speed and absolute tower-top\n'
-        'displacement x_t,isys.',
-        epilog='examples:\n  fwt gust                                     # optimal gains from out/optimize.csv\n'
+        'results file of `fwt optimize` (default: the config\'s results, out/optimal_gains.json).\n'
+        'The file must come from the same variant, platform, turbine and controller files and\n'
+        'integration settings; otherwise, or if it is missing, the command stops and says why.\n'
+        'Prints the rotor-speed overshoot (max rotor speed / rated - 1), the RMS rotor-speed error,\n'
+        'the tower-top motion and its settling after the gust, and writes a PNG of rotor speed and\n'
+        'absolute tower-top displacement x_t,isys.',
+        epilog='examples:\n  fwt gust                                     # optimal gains from out/optimal_gains.json\n'
+        '  fwt gust --gains reference                   # only the controller file\'s (OC3) gains\n'
         '  fwt gust --gains spar1=0.0095,60 --spars spar1')
     _common(s, 'gust.output of the config, out/gust.png')
-    s.add_argument('--sweep', metavar='FILE', help='sweep CSV to take the optimal gains from '
-                   '(default: the config output)')
-    s.add_argument('--gains', action='append', metavar='SPAR=KP,TI',
-                   help='gains of one spar (s, s); repeat for several spars; overrides the sweep file')
-    s.add_argument('--optimum', default='all', choices=('all', 'grid', 'boundary-paper', 'boundary-discon'),
-                   help='which optimum of the sweep file: over all its points (default), the rectangular '
-                   'grid only, or only the gains on the paper/discon linear stability boundary')
+    s.add_argument('--gains', action='append', metavar='FILE|reference|SPAR=KP,TI',
+                   help='where the optimal gains come from: a results file of fwt optimize (default: the '
+                   'config results), "reference" (the controller file\'s gains only), or SPAR=KP,TI (s, s) '
+                   'for one spar (repeat for several; overrides the file for that spar)')
+    s.add_argument('--optimum', choices=('grid', 'boundary-paper', 'boundary-discon', 'all'),
+                   help='which optimum of the results file: the grid, on the eq. 14 or DISCON boundary, or '
+                   'overall (default: the set the file names, its "use")')
     s.add_argument('--start-time', type=_pos_float(0.0, 1e5, 's'), help='gust start, s')
     s.add_argument('--duration', dest='gust_duration', type=_pos_float(1.0, 1e5, 's'),
                    help='simulated seconds')
+    add_variant_args(s)
     s.set_defaults(func=cmd_gust)

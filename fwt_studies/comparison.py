@@ -1,26 +1,36 @@
-"""Comparison of platforms under turbulent wind and irregular waves (paper Fig. 10, Table 3).
+"""Comparison of the spars under turbulent wind and irregular waves (paper Fig. 10, Table 3).
 
-For every platform, sea state (wind speed with its Hs and Tp) and seed, a nonlinear
-simulation with IEC turbulence (rotor-effective) and a JONSWAP sea; the rotor-speed
-variance σ²(φ̇) and the tower-base damage-equivalent load (rainflow, m = 4, 1 Hz) are
-averaged over all runs of a platform, as the paper does.  Every platform sees the same
-wind and waves for a given seed.
+For every model (``models``: the 4-DOF model today; the 9-DOF one of issue 9 is a config change), platform,
+sea state of Table 3 (wind speed with its Hs and Tp) and seed, a nonlinear simulation with rotor-effective
+IEC turbulence and a JONSWAP sea, each spar with its OWN gains: by default its optimal gains from the
+results file of ``fwt optimize`` (fwt_studies.gains_file), checked against this study's variant and input
+files.  Each run gives the rotor-speed variance σ²(φ̇) and, per load channel, the tower-base damage-
+equivalent load both normalized (1 Hz, m = 4) and unnormalized (fwt_studies.fatigue); a platform's value
+is the mean over all its runs, as the paper does.  Every platform sees the same wind and waves for a
+given seed.
+
+The runs are appended, one JSON line each, to a run log (``output``) whose first line records the
+settings; each run is keyed by its model, spar, case, seed and gains.  A rerun with the same settings
+computes only the runs not in the log (other gains are new runs), a rerun with other settings is refused.
 """
 from __future__ import annotations
 
+import json
+import math
 import os
-import tempfile
-from dataclasses import dataclass
+import sys
 
 import numpy as np
 
-from .fatigue import damage_equivalent_load
-from fwt_sim.schema import ConfigError, Field, load_validated, resolve_named
-from fwt_sim.variant import validate_variant
+from fwt_sim.schema import ConfigError, Field, load_mapping, resolve_named, validate
+from fwt_sim.variant import MODELS, validate_variant
+
+from .fatigue import both_dels
+
+_LOG_MAGIC = 'fwt compare-spars runs'
 
 
 def _sea_states(value, source, key, base_dir):
-    from fwt_sim.schema import validate
     if not isinstance(value, list) or not value:
         raise ConfigError(f"{source}: key '{key}': expected a list of {{wind, Hs, Tp}}")
     spec = {'wind': Field('float', 11.5, 25.0, 'm/s'), 'Hs': Field('float', 0.0, 20.0, 'm'),
@@ -28,8 +38,7 @@ def _sea_states(value, source, key, base_dir):
     return [validate(v, spec, source, f'{key}[{i}].', base_dir) for i, v in enumerate(value)]
 
 
-def _gains(value, source, key, base_dir):
-    from fwt_sim.schema import validate
+def _given(value, source, key, base_dir):
     if value in (None, {}):
         return {}
     if not isinstance(value, dict):
@@ -39,8 +48,10 @@ def _gains(value, source, key, base_dir):
 
 
 def _str_list(value, source, key, base_dir):
-    if not isinstance(value, list) or not value or not all(isinstance(v, str) for v in value):
+    if not isinstance(value, list) or not value or not all(isinstance(v, str) and v for v in value):
         raise ConfigError(f"{source}: key '{key}': expected a list of platform names")
+    if len(set(value)) != len(value):
+        raise ConfigError(f"{source}: key '{key}': {value} names a platform twice")
     return value
 
 
@@ -48,10 +59,36 @@ def _int_list(value, source, key, base_dir):
     if not isinstance(value, list) or not value or not all(
             isinstance(v, int) and not isinstance(v, bool) and v >= 0 for v in value):
         raise ConfigError(f"{source}: key '{key}': expected a list of seeds (integers >= 0)")
+    if len(set(value)) != len(value):
+        raise ConfigError(f"{source}: key '{key}': {value} names a seed twice")
+    return value
+
+
+def _models(value, source, key, base_dir):
+    if value is None:
+        return None
+    if isinstance(value, str):
+        value = [value]
+    if not isinstance(value, list) or not value or any(v not in MODELS for v in value) \
+            or len(set(value)) != len(value):
+        raise ConfigError(f"{source}: key '{key}': expected a list of distinct models out of "
+                          f"{', '.join(MODELS)} (the models fwt has), got {value!r}")
+    return value
+
+
+def _channels(value, source, key, base_dir):
+    from fwt_sim.model import CHANNEL_INDEX
+    if value is None:
+        return ['tower_base_moment']
+    if not isinstance(value, list) or not value or any(v not in CHANNEL_INDEX for v in value):
+        raise ConfigError(f"{source}: key '{key}': expected a list of load channels of the model "
+                          f"(e.g. [tower_base_moment]), got {value!r}")
     return value
 
 
 COMPARISON_SPEC = {
+    'name': Field('str', default='compare-spars'),
+    'description': Field('str', default=''),
     'spars': _str_list,
     'turbulence_class': Field('choice', choices=('A+', 'A', 'B', 'C')),
     'sea_states': _sea_states,
@@ -59,97 +96,330 @@ COMPARISON_SPEC = {
     'transient': Field('float', 0.0, 1e4, 's'),
     'seeds': _int_list,
     'wohler_exponent': Field('float', 1.0, 20.0, '-'),
-    'gains': _gains,
+    'equivalent_frequency': Field('float', 1e-3, 100.0, 'Hz', default=1.0),
+    'del_channels': _channels,
+    'models': _models,
+    'gains': {
+        'source': Field('choice', choices=('optimize', 'reference'), default='optimize'),
+        'file': Field('str', default=None),
+        'optimum': Field('choice', choices=('grid', 'boundary-paper', 'boundary-discon', 'all'),
+                         default=None),
+        'model': Field('choice', choices=MODELS, default='4dof'),
+        'given': _given,
+    },
     'variant': validate_variant,
+    'output': Field('str', default='out/compare_spars.jsonl'),
+    'plot': Field('str', default='out/fig10_spars.png'),
 }
 
 
-def load_comparison(path_or_name: str = 'fig10') -> dict:
+def load_comparison(path_or_name: str = 'fig10', overrides: dict | None = None) -> dict:
+    """Load and validate a comparison study (default: the shipped config/studies/fig10.yaml).
+
+    overrides: nested dict merged into the file before validation (the CLI's --duration, --models, ...).
+    """
     path = resolve_named(path_or_name, 'studies', 'comparison')
-    cfg = load_validated(path, COMPARISON_SPEC)
+    raw = load_mapping(path, overrides)
+    cfg = validate(raw, COMPARISON_SPEC, path, base_dir=os.path.dirname(os.path.abspath(path)))
     if cfg['transient'] >= cfg['duration']:
         raise ConfigError(f"{path}: key 'transient': {cfg['transient']:g} s must be below the "
                           f"duration {cfg['duration']:g} s")
+    raw_model = (raw.get('variant') or {}).get('model') if isinstance(raw.get('variant'), dict) else None
+    if cfg['models'] is None:
+        cfg['models'] = [cfg['variant']['model']]
+    elif raw_model is not None and raw_model not in cfg['models']:
+        raise ConfigError(f"{path}: key 'variant.model': {raw_model!r} is not in models {cfg['models']}; "
+                          f"give the models in one place (models: for several side by side)")
+    unknown = [s for s in cfg['gains']['given'] if s not in cfg['spars']]
+    if unknown:
+        raise ConfigError(f"{path}: key 'gains.given': {', '.join(unknown)} not in spars {cfg['spars']}")
     cfg['source'] = path
     return cfg
 
 
-@dataclass(frozen=True)
-class RunStats:
-    spar: str
-    wind: float
-    seed: int
-    rotor_speed_var: float      # (rad/s)²
-    tower_base_del: float       # N m
-    mean_power: float           # W
-    pitch_std: float            # rad
+# ------------------------------------------------------------------------------------ the gains
+
+def resolve_gains(cfg: dict, spec: str | None = None, optimum: str | None = None) -> tuple[dict, str]:
+    """({spar: (kp, Ti)}, where they come from) for this comparison.
+
+    spec: 'reference', a results-file path, or None (the study's gains block: source optimize reads
+    gains.file or the optimize study's default results file).  The results file must come from the
+    study's added-mass variant and the same platform, turbine and controller files; its model must be
+    gains.model (the paper optimizes with the 4-DOF model and compares with its 9-DOF model)."""
+    from .gains_file import for_consumer
+    g = cfg['gains']
+    source = spec or ('reference' if g['source'] == 'reference' else g['file'])
+    todo = [s for s in cfg['spars'] if s not in g['given']]
+    out, label = {}, 'given in the study file'
+    if todo:
+        out, label, _ = for_consumer(source, spars=todo, added_mass=cfg['variant']['added_mass'],
+                                     model=g['model'], what=f'fwt compare-spars ({cfg["source"]})',
+                                     set_name=optimum or g['optimum'])
+    out.update({s: (v['kp'], v['Ti']) for s, v in g['given'].items()})
+    return {s: out[s] for s in cfg['spars']}, label
 
 
-def run_case(spar: str, sea: dict, seed: int, cfg: dict) -> RunStats:
-    from fwt_sim.scenario import load_scenario
-    from fwt_sim.simulate import run
-    gains = cfg['gains'].get(spar)
-    text = (f'name: {spar}_{sea["wind"]:g}_{seed}\nplatform: {spar}\n'
-            f'wind: {{type: turbulent, mean: {sea["wind"]!r}, class: {cfg["turbulence_class"]}, '
-            f'seed: {seed}, duration: {cfg["duration"] + 60.0!r}, dt: 0.05}}\n'
-            f'duration: {cfg["duration"]!r}\n'
-            f'variant: {{model: {cfg["variant"]["model"]}, added_mass: {cfg["variant"]["added_mass"]}}}\n')
+# ------------------------------------------------------------------------------------ one run
+
+def _scenario(spar: str, sea: dict, seed: int, cfg: dict, model: str, gains: tuple):
+    from fwt_sim.scenario import SCENARIO_SPEC, Scenario
+    raw = {'name': f'{spar}_{sea["wind"]:g}_{seed}', 'platform': spar,
+           'wind': {'type': 'turbulent', 'mean': sea['wind'], 'class': cfg['turbulence_class'],
+                    'seed': int(seed), 'duration': cfg['duration'] + 60.0, 'dt': 0.05},
+           'duration': cfg['duration'], 'output': os.devnull,
+           'controller': {'gains': {'kp': float(gains[0]), 'Ti': float(gains[1])}},
+           'variant': {'model': model, 'added_mass': cfg['variant']['added_mass']}}
     if sea['Hs'] > 0:
-        text += (f'waves: {{type: jonswap, Hs: {sea["Hs"]!r}, Tp: {sea["Tp"]!r}, seed: {seed}, '
-                 'depth: 320.0}\n')
-    if gains:
-        text += f'controller: {{gains: {{kp: {gains["kp"]!r}, Ti: {gains["Ti"]!r}}}}}\n'
-    with tempfile.TemporaryDirectory() as tmp:
-        path = os.path.join(tmp, 'case.yaml')
-        with open(path, 'w') as fh:
-            fh.write(text)
-        r = run(load_scenario(path))
+        raw['waves'] = {'type': 'jonswap', 'Hs': sea['Hs'], 'Tp': sea['Tp'], 'seed': int(seed),
+                        'depth': 320.0}
+    return Scenario(validate(raw, SCENARIO_SPEC, '<fwt compare-spars>', base_dir='.'),
+                    '<fwt compare-spars>', '.')
+
+
+def run_case(spar: str, sea: dict, seed: int, cfg: dict, model: str = '4dof',
+             gains: tuple | None = None) -> dict:
+    """One simulation: its record (SI): rotor_speed_var [(rad/s)²], per DEL channel the normalized
+    and unnormalized DEL [N m], n_eq [-], mean_power [W], pitch_std [rad].  gains: (kp, Ti), default
+    the controller file's."""
+    from fwt_sim.simulate import run
+    from .gains_file import reference
+    gains = gains or reference('nrel5mw_oc3')
+    r = run(_scenario(spar, sea, seed, cfg, model, gains))
     if r.stopped_early:
-        raise RuntimeError(f'{spar} at {sea["wind"]:g} m/s, seed {seed}: {r.stopped_early}')
+        raise RuntimeError(f'{spar} ({model}) at {sea["wind"]:g} m/s, seed {seed}: {r.stopped_early}')
     keep = r['time'] >= cfg['transient']
     span = float(r['time'][keep][-1] - r['time'][keep][0])
-    return RunStats(spar, sea['wind'], seed, float(np.var(r['rotor_speed'][keep])),
-                    damage_equivalent_load(r['tower_base_moment'][keep], span,
-                                           cfg['wohler_exponent']),
-                    float(np.mean(r['gen_power'][keep])), float(np.std(r['pitch'][keep])))
+    rec = {'model': model, 'spar': spar, 'wind': sea['wind'], 'Hs': sea['Hs'], 'Tp': sea['Tp'],
+           'seed': int(seed), 'kp': float(gains[0]), 'Ti': float(gains[1]),
+           'rotor_speed_var': float(np.var(r['rotor_speed'][keep])),
+           'mean_power': float(np.mean(r['gen_power'][keep])), 'pitch_std': float(np.std(r['pitch'][keep])),
+           'analysed_duration': span, 'dels': {}}
+    for ch in cfg['del_channels']:
+        d = both_dels(r[ch][keep], span, cfg['wohler_exponent'], cfg['equivalent_frequency'])
+        rec['dels'][ch] = {'del': d['del'], 'del_unnormalized': d['del_unnormalized']}
+        rec['n_eq'] = d['n_eq']
+    main = rec['dels'][cfg['del_channels'][0]]
+    rec['tower_base_del'], rec['tower_base_del_unnormalized'] = main['del'], main['del_unnormalized']
+    return rec
 
 
-def compare(cfg: dict, progress=None) -> list[RunStats]:
-    """All runs of a comparison, in parallel over the local cores."""
-    from concurrent.futures import ProcessPoolExecutor
-    cases = [(s, sea, seed) for s in cfg['spars'] for sea in cfg['sea_states'] for seed in cfg['seeds']]
-    out = []
-    workers = min(len(cases), os.cpu_count() or 1)
-    with ProcessPoolExecutor(max_workers=workers) as ex:
-        futs = [ex.submit(run_case, s, sea, seed, cfg) for s, sea, seed in cases]
-        for i, f in enumerate(futs):
-            out.append(f.result())
-            if progress:
-                progress(i + 1, len(cases))
+def _case_key(model, spar, sea, seed, gains) -> str:
+    return json.dumps([model, spar, repr(float(sea['wind'])), repr(float(sea['Hs'])), repr(float(sea['Tp'])),
+                       int(seed), repr(float(gains[0])), repr(float(gains[1]))])
+
+
+def _rec_key(rec: dict) -> str:
+    return _case_key(rec['model'], rec['spar'], rec, rec['seed'], (rec['kp'], rec['Ti']))
+
+
+def cases(cfg: dict) -> list[tuple]:
+    """Every (model, spar, sea state, seed) of the study, seed-major (a partial log covers all spars)."""
+    return [(m, s, sea, seed) for seed in cfg['seeds'] for m in cfg['models'] for sea in cfg['sea_states']
+            for s in cfg['spars']]
+
+
+def settings_signature(cfg: dict) -> dict:
+    """What changes a run's numbers besides its case and gains (which key each run): stored in the run
+    log's first line."""
+    from .provenance import plant_files
+    files = plant_files('nrel5mw', cfg['spars'], 'nrel5mw_oc3', cfg['variant']['added_mass'])
+    return {'turbulence_class': cfg['turbulence_class'], 'duration': cfg['duration'],
+            'transient': cfg['transient'], 'wohler_exponent': cfg['wohler_exponent'],
+            'equivalent_frequency': cfg['equivalent_frequency'], 'del_channels': cfg['del_channels'],
+            'added_mass': cfg['variant']['added_mass'],
+            'files': {k: ({p: r['sha256'] for p, r in v.items()} if k == 'platforms' else v['sha256'])
+                      for k, v in files.items()}}
+
+
+class RunLog:
+    """The append-only run log: line 1 the settings, then one JSON record per finished run, each
+    written by one O_APPEND write under an exclusive lock (a killed run leaves whole lines; a torn last
+    line is cut on resume)."""
+
+    def __init__(self, path: str, settings: dict):
+        import fcntl
+        self.path = os.path.abspath(path)
+        os.makedirs(os.path.dirname(self.path), exist_ok=True)
+        self.fd = os.open(self.path, os.O_RDWR | os.O_APPEND | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(self.fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(self.fd)
+            raise ConfigError(f'{path}: another fwt compare-spars is writing this file; wait for it or '
+                              f'give another --out') from None
+        try:
+            self.records = self._load(settings)
+        except BaseException:
+            os.close(self.fd)
+            raise
+
+    def _load(self, settings: dict) -> dict:
+        with open(self.path, 'rb') as fh:
+            data = fh.read()
+        if data and not data.endswith(b'\n'):
+            data = data[:data.rfind(b'\n') + 1]
+            os.ftruncate(self.fd, len(data))
+        lines = data.decode('utf-8', errors='replace').splitlines()
+        want = json.loads(json.dumps(settings))
+        if not lines:
+            os.write(self.fd, (json.dumps({_LOG_MAGIC: 1, 'settings': want}, sort_keys=True) + '\n').encode())
+            return {}
+        try:
+            head = json.loads(lines[0])
+            assert isinstance(head, dict) and _LOG_MAGIC in head
+        except (ValueError, AssertionError):
+            raise ConfigError(f'{self.path}: not an fwt compare-spars run log; give another --out') from None
+        have = head.get('settings', {})
+        if have != want:
+            diff = sorted(k for k in set(have) | set(want) if have.get(k) != want.get(k))
+            raise ConfigError(f'{self.path}: holds runs made with other settings ({", ".join(diff)}); give '
+                              f'another --out or remove the file')
+        out = {}
+        for line in lines[1:]:
+            try:
+                rec = json.loads(line)
+                out[_rec_key(rec)] = rec
+            except (ValueError, KeyError):
+                continue                # a damaged line: recomputed
+        return out
+
+    def append(self, rec: dict) -> None:
+        os.write(self.fd, (json.dumps(rec, sort_keys=True) + '\n').encode())
+        self.records[_rec_key(rec)] = rec
+
+    def close(self) -> None:
+        os.close(self.fd)
+
+
+def _worker_init():
+    for v in ('OMP_NUM_THREADS', 'OPENBLAS_NUM_THREADS', 'MKL_NUM_THREADS'):
+        os.environ.setdefault(v, '1')
+
+
+def compare(cfg: dict, gains: dict, out: str | None = None, workers: int | None = None,
+            progress: bool = False) -> dict:
+    """Run (or resume) every case of the study into the run log ``out`` (default: the study's output).
+    Returns {'records': [...] in case order, 'computed': n, 'reused': n, 'log': path}."""
+    from .progress import Progress
+    log = RunLog(out or cfg['output'], settings_signature(cfg))
+    todo_all = cases(cfg)
+    todo = [c for c in todo_all if _case_key(*c, gains[c[1]]) not in log.records]
+    reused = len(todo_all) - len(todo)
+    prog = Progress('fwt compare-spars', len(todo_all), reused) if progress else None
+    try:
+        if workers is None:
+            try:
+                workers = len(os.sched_getaffinity(0))
+            except AttributeError:      # pragma: no cover
+                workers = os.cpu_count() or 1
+        if workers <= 1 or len(todo) <= 1:
+            for m, s, sea, seed in todo:
+                log.append(run_case(s, sea, seed, cfg, m, gains[s]))
+                if prog:
+                    prog.update()
+        elif todo:
+            import multiprocessing as mp
+            from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+            ex = ProcessPoolExecutor(max_workers=min(workers, len(todo)), mp_context=mp.get_context('spawn'),
+                                     initializer=_worker_init)
+            try:
+                pending = {ex.submit(run_case, s, sea, seed, cfg, m, gains[s]) for m, s, sea, seed in todo}
+                while pending:
+                    done, pending = wait(pending, return_when=FIRST_COMPLETED)
+                    for f in done:
+                        log.append(f.result())
+                        if prog:
+                            prog.update()
+            except BaseException:
+                ex.shutdown(wait=False, cancel_futures=True)
+                raise
+            ex.shutdown(wait=True)
+    finally:
+        log.close()
+        if prog:
+            prog.close()
+    recs = [log.records[_case_key(m, s, sea, seed, gains[s])] for m, s, sea, seed in todo_all]
+    return {'records': recs, 'computed': len(todo), 'reused': reused, 'log': log.path}
+
+
+def summarize(records: list[dict]) -> dict:
+    """{model: {spar: means over all runs}}: σ²(φ̇) (and its spread over the runs), normalized and
+    unnormalized DEL per channel, mean power, the gains and the number of runs (the Fig. 10 values)."""
+    by: dict = {}
+    for r in records:
+        by.setdefault(r['model'], {}).setdefault(r['spar'], []).append(r)
+    out = {}
+    for model, spars in by.items():
+        out[model] = {}
+        for s, rs in spars.items():
+            d = {'runs': len(rs), 'kp': rs[0]['kp'], 'Ti': rs[0]['Ti'],
+                 'rotor_speed_var': float(np.mean([r['rotor_speed_var'] for r in rs])),
+                 'rotor_speed_var_std': float(np.std([r['rotor_speed_var'] for r in rs])),
+                 'tower_base_del': float(np.mean([r['tower_base_del'] for r in rs])),
+                 'tower_base_del_unnormalized': float(np.mean([r['tower_base_del_unnormalized'] for r in rs])),
+                 'mean_power': float(np.mean([r['mean_power'] for r in rs])),
+                 'n_eq': float(np.mean([r['n_eq'] for r in rs])),
+                 'dels': {ch: {k: float(np.mean([r['dels'][ch][k] for r in rs]))
+                               for k in ('del', 'del_unnormalized')} for ch in rs[0]['dels']}}
+            out[model][s] = d
     return out
 
 
-def summarize(rows: list[RunStats]) -> dict:
-    """Mean σ²(φ̇) and mean DEL per platform (the paper's Fig. 10 quantities)."""
-    by = {}
-    for r in rows:
-        by.setdefault(r.spar, []).append(r)
-    return {s: dict(rotor_speed_var=float(np.mean([r.rotor_speed_var for r in rs])),
-                    tower_base_del=float(np.mean([r.tower_base_del for r in rs])),
-                    mean_power=float(np.mean([r.mean_power for r in rs])), runs=len(rs))
-            for s, rs in by.items()}
+def ranking(summary_model: dict) -> dict:
+    """For one model: the spars ordered best-first by σ²(φ̇) and by tower-base DEL, and whether the
+    first spar of the list is best in both (the paper's Fig. 10 claim for spar 1)."""
+    names = list(summary_model)
+    by_var = sorted(names, key=lambda s: summary_model[s]['rotor_speed_var'])
+    by_del = sorted(names, key=lambda s: summary_model[s]['tower_base_del'])
+    return {'by_rotor_speed_var': by_var, 'by_tower_base_del': by_del,
+            'first_best_in_both': bool(names) and by_var[0] == names[0] and by_del[0] == names[0]}
 
 
-def plot_comparison(summary: dict, path: str) -> str:
+def plot_comparison(summary: dict, path: str, paper_axes: dict | None = None) -> str:
+    """Fig. 10: per spar, σ²(φ̇) and the tower-base DEL (unnormalized, the paper's axis, and the 1 Hz
+    one), one bar per model side by side (4-DOF beside 9-DOF when both ran)."""
     from .plots import _plt, save_figure
     plt = _plt()
-    names = list(summary)
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 4))
-    a1.bar(names, [summary[n]['rotor_speed_var'] for n in names], color='tab:blue')
-    a1.set_ylabel(r'$\sigma^2(\dot\varphi)$ [(rad/s)$^2$]')
-    a2.bar(names, [summary[n]['tower_base_del'] / 1e8 for n in names], color='tab:red')
-    a2.set_ylabel(r'tower-base DEL [$10^8$ N m]')
-    for a in (a1, a2):
-        a.grid(True, axis='y', alpha=0.3)
-    fig.suptitle('Spars under turbulent wind and irregular waves (paper Fig. 10; fwt 4-DOF model)')
+    models = list(summary)
+    spars = list(dict.fromkeys(s for m in models for s in summary[m]))
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
+    width = 0.8 / max(1, len(models))
+    x = np.arange(len(spars))
+    colors = ['tab:blue', 'tab:orange', 'tab:green']
+    panels = [('rotor_speed_var', 1.0, r'$\sigma^2(\dot\varphi)$ [(rad/s)$^2$]'),
+              ('tower_base_del_unnormalized', 1e-8, r'DEL $(\sum n_i S_i^m)^{1/m}$ [$10^8$ N m]'),
+              ('tower_base_del', 1e-6, 'DEL 1 Hz-normalized [MN m]')]
+    for ax, (key, f, label) in zip(axes, panels):
+        for i, m in enumerate(models):
+            vals = [summary[m].get(s, {}).get(key, math.nan) * f for s in spars]
+            ax.bar(x + (i - (len(models) - 1) / 2) * width, vals, width, label=m, color=colors[i % 3])
+        ax.set_xticks(x, spars)
+        ax.set_ylabel(label)
+        ax.grid(True, axis='y', alpha=0.3)
+        if len(models) > 1:
+            ax.legend(fontsize=8)
+    if paper_axes:
+        axes[0].axhline(paper_axes.get('rotor_speed_var', math.nan), color='0.5', ls=':', lw=1,
+                        label='top of the paper\'s axis')
+        axes[1].axhline(paper_axes.get('del', math.nan) * 1e-8, color='0.5', ls=':', lw=1,
+                        label='top of the paper\'s axis')
+        for ax in axes[:2]:
+            ax.legend(fontsize=7)
+    fig.suptitle('Spars under turbulent wind and irregular waves, each with its own gains (paper Fig. 10; '
+                 + ', '.join(models) + ')')
     return save_figure(fig, path, 110)
+
+
+def print_summary(summary: dict, gains_label: str, stream=None) -> None:
+    stream = stream or sys.stdout
+    for model, sm in summary.items():
+        print(f'{model} model, mean over all runs of a spar (paper Fig. 10); gains: {gains_label}', file=stream)
+        print(f"  {'spar':8s} {'kp [s]':>9} {'Ti [s]':>7} {'σ²(φ̇) [(rad/s)²]':>18} "
+              f"{'DEL 1 Hz [MN m]':>16} {'DEL unnorm. [1e8 N m]':>22} {'power [MW]':>10} {'runs':>5}", file=stream)
+        for s, d in sm.items():
+            print(f"  {s:8s} {d['kp']:9.5g} {d['Ti']:7.4g} {d['rotor_speed_var']:18.4e} "
+                  f"{d['tower_base_del'] / 1e6:16.2f} {d['tower_base_del_unnormalized'] / 1e8:22.3f} "
+                  f"{d['mean_power'] / 1e6:10.3f} {d['runs']:5d}", file=stream)
+        rk = ranking(sm)
+        print(f"  best first: σ²(φ̇) {', '.join(rk['by_rotor_speed_var'])}; DEL {', '.join(rk['by_tower_base_del'])}"
+              f" (paper: spar 1 best in both)", file=stream)

@@ -1,5 +1,6 @@
 """Nonlinear optimization of the PI pitch-controller gains (paper section "Optimization with
-nonlinear model", eq. 15, Fig. 8 and 9; issue 5).
+nonlinear model", eq. 15, Fig. 8; issue 5).  The extreme operating gust of Fig. 9 is fwt_studies.gust;
+the optimal-gains results file that feeds the next studies is fwt_studies.gains_file.
 
 For every spar the nonlinear 4-DOF model runs in rotor-effective IEC turbulence at 16 m/s, without
 waves, over a grid of gains (kp, Ti) and several turbulence seeds.  Each run gives
@@ -11,7 +12,9 @@ after an initial transient is discarded; besides J each row records σ(φ̇), σ
 moment, the rotor-speed overshoot max φ̇/Ω_rated − 1 and the mean electrical power.
 
 The grid covers the linear stability region (:func:`fwt_studies.linear.stability_boundary` at the mean
-wind) plus a margin beyond its boundary.  The optimal gains of a spar minimise the seed-averaged J.
+wind) plus a margin beyond its boundary.  The optimal gains of a spar minimise the seed-averaged J
+within a candidate set: the rectangular grid, the gains ON the linear boundary of either schedule (the
+paper's own candidates), or all points; ``optimum`` names the set the next studies use.
 
 Execution
 ---------
@@ -45,7 +48,7 @@ from fwt_sim.variant import validate_variant
 
 __all__ = ['OPTIMIZE_SPEC', 'COLUMNS', 'KEY', 'load_config', 'cost', 'run_stats', 'build_grid',
            'make_tasks', 'evaluate', 'sweep', 'read_rows', 'summarize', 'optimal_gains',
-           'plot_cost_surface', 'run_gust', 'plot_gust', 'rated_rotor_speed']
+           'candidate_sets', 'plot_cost_surface', 'rated_rotor_speed', 'reference_gains']
 
 
 def _spar_list(value, source, key, base_dir):
@@ -105,6 +108,9 @@ OPTIMIZE_SPEC = {
         'boundary_points': _schedules,
     },
     'output': Field('str', default='out/optimize.csv'),
+    'results': Field('str', default='out/optimal_gains.json'),
+    'optimum': Field('choice', choices=('grid', 'boundary-paper', 'boundary-discon', 'all'),
+                     default='boundary-discon'),
     'variant': validate_variant,
     'gust': {
         'mean': Field('float', 3.0, 25.0, 'm/s', default=16.0),
@@ -150,6 +156,10 @@ def load_config(path_or_name: str = 'optimize', overrides: dict | None = None) -
     if g['kp_max_fraction'] < g['kp_min_fraction']:
         raise ConfigError(f"{path}: key 'grid.kp_max_fraction': {g['kp_max_fraction']:g} is below "
                           f"grid.kp_min_fraction {g['kp_min_fraction']:g}")
+    if cfg['optimum'].startswith('boundary-') and cfg['optimum'][9:] not in g['boundary_points']:
+        raise ConfigError(f"{path}: key 'optimum': {cfg['optimum']!r} needs '{cfg['optimum'][9:]}' in "
+                          f"grid.boundary_points (now {g['boundary_points']}); expected one of 'grid', 'all'"
+                          + ''.join(f", 'boundary-{b}'" for b in g['boundary_points']))
     if cfg['gust']['start_time'] >= cfg['gust']['duration']:
         raise ConfigError(f"{path}: key 'gust.start_time': {cfg['gust']['start_time']:g} s is not "
                           f"within the gust run of {cfg['gust']['duration']:g} s")
@@ -816,51 +826,4 @@ def plot_cost_surface(rows: list[dict], path: str, cfg: dict, grids: dict | None
     fig.suptitle(f"Cost J = σ²({cfg['cost']['k_phi']:g}·φ̇) + σ²({cfg['cost']['k_xt']:g}·x_t), "
                  f"turbulent {cfg['wind']['mean']:g} m/s class {cfg['wind']['class']}, "
                  f"{cfg['duration']:g} s runs (Fig. 8)")
-    return save_figure(fig, path, 110)
-
-
-# ------------------------------------------------------------------------------------ EOG (Fig. 9)
-
-def run_gust(cfg: dict, spar: str, kp: float, Ti: float, duration: float | None = None):
-    """(Result, overshoot) of the EOG run of ``spar`` with gains (kp, Ti); overshoot is
-    max φ̇ / Ω_rated − 1 over the whole run."""
-    g = cfg['gust']
-    s = settings_signature(cfg)
-    wind = {'type': 'eog', 'mean': g['mean'], 'class': g['class'],
-            'turbine_class': g['turbine_class'], 'start_time': g['start_time']}
-    res = _simulate(spar, kp, Ti, wind, s, duration or g['duration'])
-    over = float(np.max(res['rotor_speed'])) / rated_rotor_speed(cfg) - 1.0
-    return res, over
-
-
-def plot_gust(runs: list, path: str, cfg: dict) -> str:
-    """Fig. 9: rotor speed (rpm) and absolute tower-top displacement per spar; dashed: the
-    controller file's (OC3) gains, solid: the spar's optimal gains.  runs: [(spar, label, Result,
-    overshoot, is_reference)]."""
-    from .plots import _plt, save_figure
-    plt = _plt()
-    spars = list(dict.fromkeys(r[0] for r in runs))
-    fig, axes = plt.subplots(2, len(spars), figsize=(4.6 * len(spars), 6.5), squeeze=False,
-                             sharex=True)
-    rated = rated_rotor_speed(cfg) * 30 / math.pi
-    for j, spar in enumerate(spars):
-        for sp, label, res, over, is_ref in runs:
-            if sp != spar:
-                continue
-            style = 'k--' if is_ref else 'b-'
-            t = res['time']
-            axes[0, j].plot(t, res['rotor_speed'] * 30 / math.pi, style, lw=1.2,
-                            label=f'{label} (overshoot {100 * over:.1f} %)')
-            axes[1, j].plot(t, res['tower_top_abs'], style, lw=1.2, label=label)
-        axes[0, j].axhline(rated, color='0.6', lw=0.8)
-        axes[0, j].set_title(spar)
-        axes[0, j].set_ylabel('rotor speed φ̇ [rpm]')
-        axes[1, j].set_ylabel(r'$x_{t,isys}$ [m]')
-        axes[1, j].set_xlabel('time [s]')
-        axes[0, j].legend(fontsize=7)
-        for i in (0, 1):
-            axes[i, j].grid(True, alpha=0.3)
-    g = cfg['gust']
-    fig.suptitle(f"Extreme operating gust at {g['mean']:g} m/s, class {g['turbine_class']}{g['class']}, "
-                 f"from t = {g['start_time']:g} s (Fig. 9)")
     return save_figure(fig, path, 110)

@@ -1,9 +1,21 @@
-"""Comparison of the spars under wind and waves (paper Fig. 10)."""
+"""Comparison of the spars under wind and waves (paper Fig. 10): each spar with its own gains from the
+results file of `fwt optimize`, both DELs, the run log that resumes, the variant checks."""
 import json
+import os
 import subprocess
 import sys
 
+import pytest
+
 from fwt_studies.comparison import load_comparison, run_case
+
+STUDY = ('spars: [spar1, spar3]\nturbulence_class: B\nsea_states: [{wind: 18.0, Hs: 4.7, Tp: 15.1}]\n'
+         'duration: 120.0\ntransient: 20.0\nseeds: [2]\nwohler_exponent: 4.0\n')
+
+
+def _cli(*args, cwd=None):
+    return subprocess.run([sys.executable, '-m', 'fwt_studies.cli', *args], capture_output=True, text=True,
+                          cwd=cwd)
 
 
 def test_waves_raise_the_tower_base_del():
@@ -13,27 +25,66 @@ def test_waves_raise_the_tower_base_del():
     cfg['duration'], cfg['transient'] = 300.0, 30.0
     calm = run_case('spar1', {'wind': 16.0, 'Hs': 0.0, 'Tp': 13.5}, 1, cfg)
     sea = run_case('spar1', {'wind': 16.0, 'Hs': 4.3, 'Tp': 13.5}, 1, cfg)
-    assert sea.tower_base_del > 1.2 * calm.tower_base_del
-    assert abs(sea.mean_power - 5e6) < 0.05 * 5e6 and abs(calm.mean_power - 5e6) < 0.05 * 5e6
+    assert sea['tower_base_del'] > 1.2 * calm['tower_base_del']
+    assert abs(sea['mean_power'] - 5e6) < 0.05 * 5e6 and abs(calm['mean_power'] - 5e6) < 0.05 * 5e6
+    # the unnormalized sum is the 1 Hz DEL times N_eq^(1/m), N_eq = 1 Hz x the analysed 270 s
+    assert sea['n_eq'] == pytest.approx(270.0, abs=0.051)           # samples at 20 Hz: 269.95 s
+    assert sea['tower_base_del_unnormalized'] == pytest.approx(sea['tower_base_del'] * sea['n_eq'] ** 0.25,
+                                                               rel=1e-12)
 
 
-def test_cli_compare_spars_json(tmp_path):
+def test_cli_given_and_reference_gains_json_and_resume(tmp_path):
     cfg = tmp_path / 'c.yaml'
-    cfg.write_text('spars: [spar1, spar3]\nturbulence_class: B\nsea_states: [{wind: 18.0, Hs: 4.7, '
-                   'Tp: 15.1}]\nduration: 120.0\ntransient: 20.0\nseeds: [2]\nwohler_exponent: 4.0\n'
-                   'gains: {spar3: {kp: 0.008, Ti: 20.0}}\n')
-    r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'compare-spars', '--config', str(cfg),
-                        '--plot', str(tmp_path / 'f.png'), '--json'], capture_output=True, text=True)
+    cfg.write_text(STUDY + 'gains: {source: reference, given: {spar3: {kp: 0.008, Ti: 20.0}}}\n')
+    log = tmp_path / 'runs.jsonl'
+    r = _cli('compare-spars', '--config', str(cfg), '--out', str(log), '--plot', str(tmp_path / 'f.png'),
+             '--json')
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout)
-    assert set(out['summary']) == {'spar1', 'spar3'} and (tmp_path / 'f.png').exists()
+    s = out['summary']['4dof']
+    assert set(s) == {'spar1', 'spar3'} and (tmp_path / 'f.png').exists()
+    assert (s['spar3']['kp'], s['spar3']['Ti']) == (0.008, 20.0)              # the given gains
+    assert (s['spar1']['kp'], s['spar1']['Ti']) == pytest.approx((0.006275604, 7.0), rel=1e-9)  # OC3
     assert all(run['tower_base_del'] > 1e6 for run in out['runs'])
+    assert out['computed'] == 2 and out['reused'] == 0
+    # a rerun reuses every run from the log, bit for bit
+    r2 = _cli('compare-spars', '--config', str(cfg), '--out', str(log), '--no-plot', '--json')
+    out2 = json.loads(r2.stdout)
+    assert out2['computed'] == 0 and out2['reused'] == 2 and out2['summary'] == out['summary']
+    # other settings on the same log are refused, naming them
+    r3 = _cli('compare-spars', '--config', str(cfg), '--out', str(log), '--duration', '100', '--no-plot')
+    assert r3.returncode == 2 and 'other settings (duration' in r3.stderr and 'Traceback' not in r3.stderr
+
+
+def test_optimal_gains_by_default_and_variant_check(tmp_path):
+    """Without a gains source the study reads the optimize results file; a file of another added-mass
+    variant is refused; a missing file names `fwt optimize`."""
+    cfg = tmp_path / 'c.yaml'
+    cfg.write_text(STUDY.replace('spar1, spar3', 'spar1').replace('120.0', '60.0'))
+    r = _cli('compare-spars', '--config', str(cfg), '--no-plot', cwd=str(tmp_path))
+    assert r.returncode == 2 and 'no optimal-gains results file' in r.stderr and '`fwt optimize`' in r.stderr
+    r = _cli('optimize', '--spars', 'spar1', '--grid', '1x1', '--seeds', '1', '--duration', '20',
+             '--transient', '5', '--workers', '1', '--quiet', '--no-plot', cwd=str(tmp_path))
+    assert r.returncode == 0, r.stderr
+    with open(tmp_path / 'out' / 'optimal_gains.json') as fh:
+        doc = json.load(fh)
+    want = doc['optimal']['spar1'][doc['use']]
+    r = _cli('compare-spars', '--config', str(cfg), '--no-plot', '--json', cwd=str(tmp_path))
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert (out['runs'][0]['kp'], out['runs'][0]['Ti']) == (want['kp'], want['Ti'])
+    assert os.path.exists(tmp_path / 'out' / 'compare_spars.jsonl')
+    r = _cli('compare-spars', '--config', str(cfg), '--no-plot', '--added-mass', 'table1', cwd=str(tmp_path))
+    assert r.returncode == 2 and "variant.added_mass: the file has 'strip_theory'" in r.stderr
 
 
 def test_bad_comparison_config(tmp_path):
     cfg = tmp_path / 'bad.yaml'
     cfg.write_text('spars: [spar1]\nturbulence_class: Z\nsea_states: [{wind: 16, Hs: 4, Tp: 13}]\n'
-                   'duration: 100\ntransient: 10\nseeds: [1]\nwohler_exponent: 4\ngains: {}\n')
-    r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'compare-spars', '--config', str(cfg)],
-                       capture_output=True, text=True)
+                   'duration: 100\ntransient: 10\nseeds: [1]\nwohler_exponent: 4\n')
+    r = _cli('compare-spars', '--config', str(cfg))
     assert r.returncode == 2 and "key 'turbulence_class'" in r.stderr and 'Traceback' not in r.stderr
+    # a model fwt does not have yet (the 9-DOF model of issue 9) is refused with the accepted ones
+    cfg.write_text(STUDY + 'models: [4dof, 9dof]\n')
+    r = _cli('compare-spars', '--config', str(cfg))
+    assert r.returncode == 2 and "key 'models'" in r.stderr and '4dof' in r.stderr

@@ -12,6 +12,7 @@ import time
 import numpy as np
 import pytest
 
+from fwt_studies import gust
 from fwt_studies import optimize as opt
 from fwt_sim.model import CHANNEL_INDEX, CHANNELS
 from fwt_sim.schema import ConfigError
@@ -19,7 +20,7 @@ from fwt_sim.simulate import Result
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-TINY = {'spars': ['spar1'], 'seeds': 2, 'duration': 30.0, 'transient': 5.0,
+TINY = {'spars': ['spar1'], 'seeds': 2, 'duration': 30.0, 'transient': 5.0, 'optimum': 'grid',
         'grid': {'n_kp': 2, 'n_Ti': 2, 'boundary_points': []}}
 
 
@@ -201,33 +202,79 @@ def test_gust_overshoot(tmp_path):
                                         'gust': {'start_time': 10.0, 'duration': 40.0}})
     kp, Ti = opt.reference_gains(cfg)
     assert (kp, Ti) == pytest.approx((0.006275604, 7.0), rel=1e-6)
-    res, over = opt.run_gust(cfg, 'spar1', kp, Ti)
+    res, over = gust.run_gust(cfg, 'spar1', kp, Ti)
     assert not res.stopped_early
     assert 0.02 < over < 0.5                     # the paper: about 15 % of rated
     w = res['wind']
     assert w.max() > 16.0 + 4.0 and w.min() < 16.0 - 1.0           # the EOG is in the input
-    png = opt.plot_gust([('spar1', 'OC3', res, over, True)], str(tmp_path / 'gust.png'), cfg)
+    png = gust.plot_gust([('spar1', 'OC3', res, over, True)], str(tmp_path / 'gust.png'), cfg)
     assert os.path.getsize(png) > 10_000
 
 
-def test_cli(tmp_path, capsys):
+def test_cli_results_file_feeds_gust(tmp_path, capsys, monkeypatch):
+    """`fwt optimize` writes the results file (docs/results.md); `fwt gust` reads it by default, refuses
+    one from another variant or other platform files, and says which command makes a missing one."""
     from fwt_studies.cli import main
-    out = str(tmp_path / 'cli.csv')
+    from fwt_studies.provenance import sha256_file
+    monkeypatch.chdir(tmp_path)
     rc = main(['optimize', '--spars', 'spar1', '--grid', '2x2', '--seeds', '1', '--duration', '30',
-               '--transient', '5', '--workers', '1', '--out', out, '--json', '--quiet'])
+               '--transient', '5', '--workers', '1', '--json', '--quiet'])
     assert rc == 0
     d = json.loads(capsys.readouterr().out)
     assert d['runs_computed'] == d['runs_total'] == 2 * 2 + 2 * 2 + 1
     assert set(d['optimal']) == {'spar1'} and os.path.exists(d['plot'])
-    rc = main(['gust', '--spars', 'spar1', '--sweep', out, '--duration', '30', '--start-time', '5',
-               '--plot', str(tmp_path / 'g.png')])
+    res = str(tmp_path / 'out' / 'optimal_gains.json')
+    assert d['results'] == res
+    with open(res) as fh:
+        doc = json.load(fh)
+    assert doc['format'] == 'fwt optimal gains' and doc['format_version'] == 1
+    assert doc['variant'] == {'model': '4dof', 'added_mass': 'strip_theory'}   # resolved, not 'platform'
+    assert doc['files']['platforms']['spar1']['sha256'] == sha256_file(
+        os.path.join(ROOT, 'config', 'platforms', 'spar1.yaml'))
+    assert doc['seeds'] == [1] and doc['settings']['duration'] == 30.0 and doc['use'] == 'boundary-discon'
+    # each candidate set's optimum is the lowest seed-mean J of its points (exact: same floats)
+    rows = opt.read_rows(str(tmp_path / 'out' / 'optimize.csv'))
+    summ = {(p['kp'], p['Ti']): p['J'] for p in opt.summarize(rows)['spar1']}
+    per = doc['grid']['per_spar']['spar1']
+    members = {'grid': [(k, t) for t in per['Ti'] for k in per['kp']],
+               'boundary-paper': [(k, t) for t, k in per['boundary']['paper']],
+               'boundary-discon': [(k, t) for t, k in per['boundary']['discon']], 'all': list(summ)}
+    for name, pts in members.items():
+        best = doc['optimal']['spar1'][name]
+        assert best['J'] == min(summ[p] for p in pts) and (best['kp'], best['Ti']) in pts
+    # fwt gust takes the file's optimum by default
+    rc = main(['gust', '--spars', 'spar1', '--duration', '30', '--start-time', '5', '--no-plot', '--json'])
     assert rc == 0
-    text = capsys.readouterr().out
-    assert 'overshoot' in text and 'optimal gains' in text and 'OC3 gains' in text
-    # user errors: one line, exit status 2
-    assert main(['optimize', '--duration', '10', '--transient', '20', '--out', out]) == 2
+    g = json.loads(capsys.readouterr().out)
+    opt_run = [r for r in g['runs'] if r['gains'] == 'optimal gains'][0]
+    want = doc['optimal']['spar1']['boundary-discon']
+    assert (opt_run['kp'], opt_run['Ti']) == (want['kp'], want['Ti'])
+    assert 0.0 < opt_run['overshoot'] < 0.5 and opt_run['rms_speed_error'] > 0
+    # another variant: refused, naming it
+    assert main(['gust', '--spars', 'spar1', '--added-mass', 'table1', '--no-plot']) == 2
+    err = capsys.readouterr().err
+    assert "variant.added_mass: the file has 'strip_theory', fwt gust uses 'table1'" in err
+    # another platform file (same name, other content): refused, naming the file
+    doc['files']['platforms']['spar1']['sha256'] = '0' * 64
+    bad = tmp_path / 'bad.json'
+    bad.write_text(json.dumps(doc))
+    assert main(['gust', '--spars', 'spar1', '--gains', str(bad), '--no-plot']) == 2
+    assert 'platform spar1 (config/platforms/spar1.yaml): content differs' in capsys.readouterr().err
+    # a missing file names the command that makes it; --gains reference falls back
+    assert main(['gust', '--spars', 'spar1', '--gains', 'nothing.json', '--no-plot']) == 2
+    assert 'run `fwt optimize` to make it' in capsys.readouterr().err
+    assert main(['gust', '--spars', 'spar1', '--gains', 'reference', '--duration', '20', '--start-time', '5',
+                 '--no-plot']) == 0
+    assert 'optimal gains' not in capsys.readouterr().out
+
+
+def test_cli_errors(capsys):
+    """User errors: one line, exit status 2."""
+    from fwt_studies.cli import main
+    assert main(['optimize', '--duration', '10', '--transient', '20']) == 2
     assert 'transient' in capsys.readouterr().err
     assert main(['gust', '--gains', 'spar1=abc']) == 2
+    assert 'SPAR=KP,TI' in capsys.readouterr().err
     with pytest.raises(SystemExit) as exc:
         main(['optimize', '--grid', '0x3'])
     assert exc.value.code == 2

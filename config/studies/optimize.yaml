@@ -44,6 +44,13 @@ grid:
   boundary_points: [paper, discon]
 
 output: out/optimize.csv      # one row per (spar, kp, Ti, seed); a rerun resumes it
+results: out/optimal_gains.json   # the optimal gains per spar and candidate set, written when the sweep is
+                              # complete (format: docs/results.md); fwt gust, compare-spars, stability read it
+# The candidate set whose optima the next studies use: 'grid' (the rectangular grid), 'boundary-paper'
+# (ON the eq. 14 linear boundary), 'boundary-discon' (ON the boundary of the DISCON schedule that the
+# simulation runs), 'all' (every point). The paper takes "all gains which yield poles on the imaginary
+# axis" as its candidates; the boundary of the controller actually simulated is the DISCON one.
+optimum: boundary-discon
 variant:                      # model variant, the same for every spar (fwt_sim/variant.py)
   model: 4dof                 # degrees of freedom
   added_mass: platform        # as the platform files say (strip theory, C_M = 1); table1: the paper's Table 1 set

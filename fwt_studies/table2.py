@@ -1,0 +1,47 @@
+"""The Table 2 view: the optimal gains' closed loop beside the open-loop platform mode (paper Table 2).
+
+The paper compares each spar's open-loop combi mode (ω, ζ) with the closed-loop *drivetrain* poles of its
+optimal gains: the rigid drivetrain J·Δφ̈ = (∂P/∂θ)/Ω₀·Δθ closed with the PI on the generator speed, the
+bandwidth-design view of fwt_controller.gains.closed_loop_drivetrain (aerodynamic speed damping
+neglected), with the gains scheduled at the operating pitch.  ∂P/∂θ/(J Ω₀) is the linearized model's
+∂φ̈/∂θ, so J cancels.
+"""
+from __future__ import annotations
+
+import os
+import sys
+
+
+def drivetrain(lin, kp: float, Ti: float, theta_k: float, schedule: str = 'paper') -> dict:
+    """{'omega' [rad/s], 'zeta' [-], 'schedule_factor' [-]} of the rigid-drivetrain closed loop of the
+    zero-pitch gains (kp, Ti) at the operating point of ``lin`` (fwt_studies.linear.LinearModel)."""
+    from fwt_controller.gains import closed_loop_drivetrain
+    from .linear import schedule_factor
+    g = schedule_factor(lin.op.blade_pitch, theta_k, schedule)
+    b = float(lin.B[6, 1])                  # ∂φ̈/∂θ = (∂P/∂θ)/(J Ω₀), 1/s² per rad
+    om = lin.op.rotor_speed
+    w, z = closed_loop_drivetrain(g * kp, g * kp / Ti, b * om, 1.0, om, lin.gearbox_ratio)
+    return {'omega': w, 'zeta': z, 'schedule_factor': g}
+
+
+def stability_gains(args) -> tuple[dict, str]:
+    """The gains of ``fwt stability``'s Table 2 view, {platform: (kp, Ti)} and where they come from:
+    --kp/--ti if given (for every platform); else --gains (a results file of fwt optimize, or
+    'reference'); else the default results file, or, when there is none, the controller file's gains
+    with a note on stderr naming `fwt optimize` (the boundary and the pole maps need no gains)."""
+    from .gains_file import default_path, for_consumer, reference
+    if getattr(args, 'kp', None) is not None or getattr(args, 'ti', None) is not None:
+        ref = reference('nrel5mw_oc3')
+        kp = args.kp if args.kp is not None else ref[0]
+        ti = args.ti if args.ti is not None else ref[1]
+        return {p: (kp, ti) for p in args.platforms}, f'k_p = {kp:g} s, T_i = {ti:g} s (given)'
+    spec = getattr(args, 'gains', None)
+    if spec is None:
+        spec = default_path()
+        if not os.path.exists(spec):
+            print(f'fwt stability: note: no optimal-gains results file {spec} (`fwt optimize` makes it); the '
+                  f'Table 2 view uses the controller file\'s gains (--gains reference)', file=sys.stderr)
+            spec = 'reference'
+    gains, label, _ = for_consumer(spec, spars=args.platforms, added_mass=args.added_mass,
+                                   interpolation=args.interpolation, what='fwt stability')
+    return gains, label
