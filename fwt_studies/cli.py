@@ -186,7 +186,7 @@ def build_parser() -> argparse.ArgumentParser:
     # analysis, optimization); each module owns its parser and handler.
     import importlib
     for mod in ('fwt_studies.cli_run', 'fwt_studies.cli_linear', 'fwt_studies.cli_optimize',
-                'fwt_studies.cli_compare'):
+                'fwt_studies.cli_compare', 'fwt_studies.cli_paper'):
         try:
             m = importlib.import_module(mod)
         except ModuleNotFoundError as exc:

@@ -79,3 +79,26 @@ def plot_time_series(series: dict, path: str, title: str = '') -> str:
     if title:
         fig.suptitle(title)
     return save_figure(fig, path, 100)
+
+
+def plot_boundaries(bounds: dict, path: str, title: str = '', reference=None) -> str:
+    """Linear stability boundaries k_p(T_i): ``bounds`` = {platform: {schedule: [[Ti, kp], ...]}};
+    solid: the DISCON schedule (what the simulation runs), dashed: eq. 14 (the paper's); stable below."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(7, 5))
+    colors = ['tab:blue', 'tab:orange', 'tab:green', 'tab:red', 'tab:purple']
+    for i, (name, by) in enumerate(bounds.items()):
+        for sched, style in (('discon', '-'), ('paper', '--')):
+            pts = [(t, k) for t, k in by.get(sched, []) if k == k]
+            if pts:
+                ax.plot([t for t, _ in pts], [k * 1e3 for _, k in pts], style, color=colors[i % 5],
+                        label=f'{name}, {"DISCON schedule" if sched == "discon" else "eq. 14"}')
+    if reference:
+        ax.plot([reference[1]], [reference[0] * 1e3], 'k*', ms=10, label='OC3 gains')
+    ax.set_xlabel('$T_i$ [s]')
+    ax.set_ylabel('$k_p$ on the boundary [$10^{-3}$ s]')
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7)
+    if title:
+        ax.set_title(title)
+    return save_figure(fig, path, 110)

@@ -1,0 +1,515 @@
+"""``fwt paper``: the paper's method as one chain, each stage feeding the next (issue 8).
+
+design space (Table 1, Fig. 1) -> linear analysis of the three spars (Fig. 4, 6, 7, Table 2 open loop,
+the stability boundary) -> nonlinear optimal gains (Fig. 8) -> Table 2 closed loop and the gust (Fig. 9)
+with those gains -> Table 3 / Fig. 10 with each spar's own optimal gains; for each added-mass variant of
+config/studies/paper.yaml.  fwt_studies.paper_report writes the report beside the paper's numbers.
+
+Every stage writes its result to ``<out>/stages/<stage>/stage.json`` (atomically, last) together with
+the SHA-256 of its inputs: fwt's source and pinned requirements, the platform, turbine, rotor-table,
+hull-mass-model, added-mass-set and controller files, the stage's settings and the hashes of the
+stages it reads.  A second call reuses every stage whose inputs hash is unchanged and says so; a stage
+whose inputs changed is redone from scratch (its folder is emptied first); an interrupted stage resumes
+where its own run log stopped (the sweep CSV, the comparison run log).
+"""
+from __future__ import annotations
+
+import copy
+import json
+import math
+import os
+import shutil
+import sys
+import time
+
+import numpy as np
+
+from fwt_sim.schema import ConfigError, Field, load_mapping, resolve_named, validate
+
+from . import provenance
+
+TURBINE = 'nrel5mw'
+CONTROLLER = 'nrel5mw_oc3'
+
+
+def _variants(value, source, key, base_dir):
+    from fwt_sim.variant import check_added_mass
+    if value is None:
+        return ['platform', 'table1']
+    if not isinstance(value, list) or not value or len(set(value)) != len(value):
+        raise ConfigError(f"{source}: key '{key}': expected a list of distinct added-mass variants, e.g. "
+                          f"[platform, table1]")
+    return [check_added_mass(v, source, f'{key}[{i}]') for i, v in enumerate(value)]
+
+
+def _floats(value, source, key, base_dir):
+    if not isinstance(value, list) or not value or not all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) and v > 0 for v in value):
+        raise ConfigError(f"{source}: key '{key}': expected a list of positive numbers")
+    return [float(v) for v in value]
+
+
+def _mapping(value, source, key, base_dir):
+    if value is None:
+        return {}
+    if not isinstance(value, dict):
+        raise ConfigError(f"{source}: key '{key}': expected a mapping of study keys")
+    return value
+
+
+def _spars(value, source, key, base_dir):
+    if not isinstance(value, list) or not value or not all(isinstance(v, str) and v for v in value) \
+            or len(set(value)) != len(value):
+        raise ConfigError(f"{source}: key '{key}': expected a list of distinct platform names")
+    return value
+
+
+PAPER_SPEC = {
+    'name': Field('str', default='paper'),
+    'description': Field('str', default=''),
+    'spars': _spars,
+    'variants': _variants,
+    'wind': Field('float', 12.0, 25.0, 'm/s (above rated)', default=16.0),
+    'linear': {
+        'Ti': _floats,
+        'fig6_Ti': Field('float', 0.1, 1000.0, 's', default=10.0),
+        'fig6_kp': Field('list_float', 1e-5, 1.0, 's', length=2, default=[0.004, 0.05]),
+        'fig6_count': Field('int', 2, 1000, default=24),
+    },
+    'optimize': {'study': Field('str', default='optimize'), 'overrides': _mapping},
+    'compare': {'study': Field('str', default='fig10'), 'overrides': _mapping,
+                'variants': _variants, 'reference_gains': Field('bool', default=True)},
+    'quick': {'optimize': _mapping, 'compare': _mapping, 'gust': _mapping,
+              'reference_gains': Field('bool', default=False)},
+}
+
+
+def load_paper_study(path_or_name: str = 'paper') -> dict:
+    path = resolve_named(path_or_name, 'studies', 'paper study')
+    cfg = validate(load_mapping(path), PAPER_SPEC, path, base_dir=os.path.dirname(os.path.abspath(path)))
+    bad = [v for v in cfg['compare']['variants'] if v not in cfg['variants']]
+    if bad:
+        raise ConfigError(f"{path}: key 'compare.variants': {bad} not in variants {cfg['variants']}")
+    cfg['_source'] = path
+    return cfg
+
+
+def _merge(a: dict, b: dict) -> dict:
+    from fwt_sim.schema import merge_overrides
+    return merge_overrides(copy.deepcopy(a), copy.deepcopy(b))
+
+
+# ------------------------------------------------------------------------------------ stage machinery
+
+class Chain:
+    """Runs stages, reusing those whose inputs hash is unchanged."""
+
+    def __init__(self, cfg: dict, out_dir: str, quick: bool = False, workers: int | None = None,
+                 progress: bool = True, force: bool = False, stream=None):
+        self.cfg, self.quick, self.workers, self.progress, self.force = cfg, quick, workers, progress, force
+        self.out = os.path.abspath(out_dir)
+        self.stream = stream or sys.stderr
+        self.log: list[dict] = []
+        self.hashes: dict = {}
+        self.n_stages = 0
+        self.i_stage = 0
+
+    def say(self, text: str) -> None:
+        if self.progress:
+            self.stream.write(text + '\n')
+            self.stream.flush()
+
+    def stage_dir(self, name: str) -> str:
+        return os.path.join(self.out, 'stages', name)
+
+    def run(self, name: str, inputs: dict, fn):
+        """The data of stage ``name``: reused from its stage.json if its inputs hash matches, else
+        computed by ``fn(stage_dir)`` and stored."""
+        self.i_stage += 1
+        d = self.stage_dir(name)
+        full = {'stage': name, 'code': provenance.code_hash(), 'inputs': inputs}
+        h = provenance.sha256_json(full)
+        self.hashes[name] = h
+        done = os.path.join(d, 'stage.json')
+        tag = f'fwt paper [{self.i_stage}/{self.n_stages}] {name}'
+        if not self.force and os.path.exists(done):
+            try:
+                with open(done) as fh:
+                    st = json.load(fh)
+                if st.get('inputs_sha256') == h:
+                    self.say(f'{tag}: reused (inputs unchanged, sha256 {h[:12]}; computed in '
+                             f'{st.get("wall_time", 0):.1f} s)')
+                    self.log.append({'stage': name, 'reused': True, 'sha256': h,
+                                     'wall_time': st.get('wall_time', 0.0), 'this_run': 0.0})
+                    return st['data']
+            except (OSError, ValueError, KeyError):
+                pass
+        marker = os.path.join(d, 'inputs.json')
+        if os.path.isdir(d):
+            try:
+                with open(marker) as fh:
+                    same = json.load(fh).get('inputs_sha256') == h and not self.force
+            except (OSError, ValueError):
+                same = False
+            if not same:            # other inputs: nothing of the old stage may be resumed
+                shutil.rmtree(d)
+        os.makedirs(d, exist_ok=True)
+        provenance.write_json_atomic(marker, {'inputs_sha256': h, **full})
+        self.say(f'{tag}: running')
+        t0 = time.perf_counter()
+        data = fn(d)
+        wall = time.perf_counter() - t0
+        provenance.write_json_atomic(done, {'stage': name, 'inputs_sha256': h, 'wall_time': wall,
+                                            'written_by': provenance.code_record(), 'data': data})
+        self.say(f'{tag}: done in {wall:.1f} s')
+        self.log.append({'stage': name, 'reused': False, 'sha256': h, 'wall_time': wall, 'this_run': wall})
+        return json.loads(json.dumps(data))     # the same (JSON) shape as a reused stage
+
+
+def _files(spars, added_mass=None) -> dict:
+    return provenance.plant_files(TURBINE, spars, CONTROLLER, added_mass)
+
+
+def _rel(chain: Chain, path: str) -> str:
+    return os.path.relpath(path, chain.out)
+
+
+def _c(z) -> list:
+    return [float(np.real(z)), float(np.imag(z))]
+
+
+# ------------------------------------------------------------------------------------ stages
+
+def stage_design(chain: Chain) -> dict:
+    """Table 1 and Fig. 1: the design space of equal C55 and the three spars as shipped."""
+    from fwt_sim.hydrostatics import load_design_space, turbine_parts
+    from fwt_sim.platform import load_platform
+    from fwt_sim.turbine import load_turbine
+    from .design_space import design_space, design_spar
+    from .plots import plot_design_space
+    ds = load_design_space()
+    spars = chain.cfg['spars']
+    variants = chain.cfg['variants']
+
+    def fn(d):
+        turbine = load_turbine(ds['turbine'])
+        designs = design_space(ds, turbine)
+        payload = sum(x.mass for x in turbine_parts(turbine))
+        out = {'C55': ds['target_C55'], 'added_mass_coefficient': ds['added_mass_coefficient'],
+               'curve': [{'radius': x.radius, 'draft': x.draft, 'system_mass': x.system_mass,
+                          'I22_total': x.I22 + x.I22a, 'T55': x.T55} for x in designs], 'spars': {}}
+        marks = []
+        for s in spars:
+            p = load_platform(s, turbine)
+            R = p.sections[0][2] / 2
+            dsg = design_spar(R, ds['target_C55'], turbine, ds['hull_mass_model'], ds['top_z'],
+                              ds['added_mass_coefficient'])
+            rec = {'radius': R, 'draft_file': p.draft, 'draft_hull_model': dsg.draft,
+                   'system_mass': p.mass + payload, 'mooring_c11': p.mooring_stiffness,
+                   'drag_coefficient': p.drag_coefficient, 'T55': dsg.T55, 'I22_total': dsg.I22 + dsg.I22a,
+                   'platform_cm_z': p.cm_z, 'added_mass': {}}
+            for v in variants:
+                q = load_platform(s, turbine, v)
+                a11, a15, a55 = q.added_mass            # about MSL
+                z = q.cm_z
+                rec['added_mass'][v] = {'model': q.added_mass_model, 'A11': a11, 'A15_cm': a15 - z * a11,
+                                        'A55_cm': a55 - 2 * z * a15 + z * z * a11, 'A15_msl': a15,
+                                        'A55_msl': a55}
+            out['spars'][s] = rec
+            marks.append((s, R, p.draft, p.mass + payload))
+        png = plot_design_space(designs, os.path.join(d, 'fig1_design_space.png'), marks, ds['target_C55'])
+        out['figures'] = {'fig1': _rel(chain, png)}
+        return out
+    inputs = {'files': _files(spars), 'variants': variants,
+              'added_mass_sets': {v: _files([], v).get('added_mass_set') for v in variants}}
+    return chain.run('design', inputs, fn)
+
+
+def _linear_model(spar: str, wind: float, added_mass: str):
+    from fwt_controller.baseline import BaselineController, load_controller_params
+    from fwt_sim.model import build_model
+    from fwt_sim.platform import load_platform
+    from fwt_sim.turbine import load_turbine
+    from .linear import linearize
+    t = load_turbine(TURBINE)
+    model = build_model(t, load_platform(spar, t, added_mass))
+    ctl = BaselineController(load_controller_params(resolve_named(CONTROLLER, 'controller', 'controller')))
+    return model, ctl, linearize(model, ctl, wind)
+
+
+def stage_linear(chain: Chain, variant: str) -> dict:
+    """Fig. 4, 6, 7, Table 2 (open loop), RHP zeros and the stability boundary of both schedules."""
+    import control
+    from .freqplot import bode_wind_to_tower_top, combi_poles, pole_zero_map
+    from .linear import closed_loop, combi_pole, name_modes, stability_boundary
+    from .plots import plot_boundaries
+    c = chain.cfg
+    lc = c['linear']
+
+    def fn(d):
+        out = {'wind': c['wind'], 'spars': {}}
+        systems, bounds = [], {}
+        for s in c['spars']:
+            model, ctl, lin = _linear_model(s, c['wind'], variant)
+            tk = ctl.params.gain_corner_pitch
+            modes = {m.name: {'omega': m.omega, 'zeta': m.zeta, 'eigenvalue': _c(m.eigenvalue)}
+                     for m in reversed(name_modes(lin.A))}        # the lowest of a name wins
+            loop = control.zeros(lin.ss(['blade_pitch'], ['rotor_speed']))
+            gz = control.zeros(lin.ss(['wind'], ['tower_top_abs']))
+            rec = {'variant': model.variant, 'pitch0': lin.op.blade_pitch, 'rotor_speed0': lin.op.rotor_speed,
+                   'modes': modes, 'tower_fixed_base_omega': model.tower_fixed_base_omega,
+                   'loop_zeros': [_c(z) for z in loop if abs(z) < 1e3],
+                   'rhp_zeros': [_c(z) for z in loop if z.real > 1e-9 and abs(z) < 1e3],
+                   'wind_zeros': [_c(z) for z in gz if abs(z) < 1e3],
+                   'wind_rhp_zeros': [_c(z) for z in gz if z.real > 1e-9 and abs(z) < 1e3],
+                   'dP_dtheta': lin.op.rotor_speed * model.param('J_r') * lin.B[6, 1],
+                   'theta_K': tk, 'boundary': {}}
+            for sched in ('paper', 'discon'):
+                rec['boundary'][sched] = [[t, k] for t, k in stability_boundary(lin, lc['Ti'], tk,
+                                                                                 schedule=sched)]
+            bounds[s] = rec['boundary']
+            # Fig. 6: closed-loop poles over k_p at T_i = 10 s (eq. 14 schedule, as the paper)
+            kps = np.linspace(lc['fig6_kp'][0], lc['fig6_kp'][1], lc['fig6_count'])
+            track = {'kp': kps.tolist(), 'surge': [], 'combi': [], 'tower': [], 'rotor_slow': [],
+                     'rotor_fast': []}
+            pz = {}
+            for kp in kps:
+                A, _, _ = closed_loop(lin, kp, lc['fig6_Ti'], tk, 'paper')
+                pz[float(kp)] = np.linalg.eigvals(A)
+                ms = name_modes(A)
+                byname = {}
+                for m in ms:
+                    byname.setdefault(m.name, []).append(m.eigenvalue)
+                track['surge'].append(_c(byname['surge'][0]))
+                track['tower'].append(_c(byname['tower'][0]))
+                track['combi'].append(_c(combi_pole(lin, kp, lc['fig6_Ti'], tk, 'paper')))
+                reals = sorted((e.real for n in ('rotor', 'real', 'integrator') for e in byname.get(n, [])
+                                if abs(e.imag) < 1e-9), reverse=True)
+                track['rotor_slow'].append(reals[0] if reals else math.nan)
+                track['rotor_fast'].append(reals[-1] if reals else math.nan)
+            rec['fig6'] = track
+            # Fig. 7: the combi pole near the imaginary axis, k_p from 0.8 to 1.2 x the boundary
+            curves, f7 = [], {}
+            for Ti, kc in rec['boundary']['paper']:
+                if not math.isfinite(kc):
+                    continue
+                ks = np.linspace(0.8 * kc, 1.2 * kc, 9)
+                poles = [combi_pole(lin, k, Ti, tk, 'paper') for k in ks]
+                curves.append((Ti, poles))
+                f7[repr(Ti)] = {'kp': ks.tolist(), 'poles': [_c(p) for p in poles]}
+            rec['fig7'] = f7
+            out['spars'][s] = rec
+            systems.append((s, lin.ss(['wind'], ['tower_top_abs'])))
+            if s == c['spars'][0]:
+                zeros = control.zeros(lin.ss(['blade_pitch'], ['rotor_speed']))
+                f6 = pole_zero_map(pz, zeros, os.path.join(d, f'fig6_pzmap_{s}.png'),
+                                   f'{s} ({variant}): closed-loop poles, $k_p$ = {kps[0]:g}...{kps[-1]:g} s, '
+                                   f'$T_i$ = {lc["fig6_Ti"]:g} s (Fig. 6)')
+                f7p = combi_poles(curves, os.path.join(d, f'fig7_combi_{s}.png'),
+                                  f'{s} ({variant}): combi pole over $k_p$ = 0.8...1.2 x boundary (Fig. 7)')
+        if variant == 'platform':
+            # OC3-Hywind, for which the OC3 gains were made (its own WAMIT added mass: a reference, not one
+            # of the compared spars, so it keeps its file's variant)
+            _, _, lo = _linear_model('oc3_hywind', c['wind'], 'platform')
+            cm = [m for m in name_modes(lo.A) if m.name == 'combi'][0]
+            out['oc3'] = {'combi': {'omega': cm.omega, 'zeta': cm.zeta}}
+        f4 = bode_wind_to_tower_top(systems, os.path.join(d, 'fig4_bode.png'))
+        fb = plot_boundaries(bounds, os.path.join(d, 'stability_boundary.png'),
+                             f'Linear stability boundary at {c["wind"]:g} m/s ({variant})')
+        out['figures'] = {'fig4': _rel(chain, f4), 'fig6': _rel(chain, f6), 'fig7': _rel(chain, f7p),
+                          'boundary': _rel(chain, fb)}
+        return out
+    files = _files(c['spars'] + (['oc3_hywind'] if variant == 'platform' else []), variant)
+    inputs = {'files': files, 'variant': variant, 'wind': c['wind'], 'linear': lc}
+    return chain.run(f'linear-{variant}', inputs, fn)
+
+
+def optimize_config(chain: Chain, variant: str, d: str | None = None) -> dict:
+    """The validated sweep config of the optimize stage (the study file with the paper's and, for
+    --quick, the quick overrides, the variant and the stage's own output paths)."""
+    from .optimize import load_config
+    c = chain.cfg
+    over = _merge(c['optimize']['overrides'], c['quick']['optimize'] if chain.quick else {})
+    over = _merge(over, {'spars': c['spars'], 'variant': {'added_mass': variant},
+                         'gust': c['quick']['gust'] if chain.quick else {}})
+    if d is not None:
+        over = _merge(over, {'output': os.path.join(d, 'optimize.csv'),
+                             'results': os.path.join(d, 'optimal_gains.json')})
+    return load_config(c['optimize']['study'], over)
+
+
+def _sweep_inputs(cfg: dict) -> dict:
+    return {k: v for k, v in cfg.items() if k not in ('output', 'results', '_source', 'gust', 'description')}
+
+
+def stage_optimize(chain: Chain, variant: str) -> dict:
+    """Fig. 8: the gain sweep, its results file and the optima of every candidate set."""
+    from . import gains_file
+    from . import optimize as opt
+
+    def fn(d):
+        cfg = optimize_config(chain, variant, d)
+        res = opt.sweep(cfg, cfg['output'], workers=chain.workers, progress=chain.progress)
+        rows = [r for r in res.rows if r['spar'] in cfg['spars']]
+        if res.total - len({opt.task_key(r) for r in rows}) > 0:
+            raise RuntimeError('the sweep is incomplete')
+        path = gains_file.write_from_sweep(cfg, res, cfg['results'])
+        with open(path) as fh:
+            doc = json.load(fh)
+        png = opt.plot_cost_surface(rows, os.path.join(d, 'fig8_cost.png'), cfg, res.grids)
+        summ = opt.summarize(rows)
+        beyond = {}
+        for s, g in res.grids.items():
+            crit = {t: k for t, k in g.boundary}            # the sweep's schedule (discon) at the Ti axis
+            pts = [p for p in summ[s] if p['Ti'] in crit and p['kp'] > crit[p['Ti']] * (1 + 1e-6)]
+            beyond[s] = {'schedule': cfg['grid']['schedule'], 'points': len(pts),
+                         'stopped': sum(p['stopped'] for p in pts),
+                         'J_min': min((p['J'] for p in pts), default=None),
+                         'J_max': max((p['J'] for p in pts if math.isfinite(p['J'])), default=None)}
+        return {'results_file': _rel(chain, path), 'doc': doc, 'runs': res.total, 'sweep_wall_time': res.wall_time,
+                'computed': res.computed, 'beyond_boundary': beyond, 'figures': {'fig8': _rel(chain, png)}}
+    cfg = optimize_config(chain, variant)
+    inputs = {'files': _files(cfg['spars'], variant), 'sweep': _sweep_inputs(cfg),
+              'study_file': provenance.file_record(cfg['_source'])['sha256']}
+    return chain.run(f'optimize-{variant}', inputs, fn)
+
+
+def stage_table2(chain: Chain, variant: str, optimized: dict) -> dict:
+    """Table 2: open-loop combi mode beside the closed-loop drivetrain of each optimum; and the gains that
+    the paper's Table 2 implies on fwt's linear model."""
+    from fwt_controller.gains import pole_placement_gains
+    from .gains_file import SETS
+    from .linear import closed_loop, name_modes, schedule_factor
+    from .paper_data import value
+    from .table2 import drivetrain
+    c = chain.cfg
+    doc = optimized['doc']
+
+    def fn(d):
+        out = {'spars': {}}
+        for s in c['spars']:
+            model, ctl, lin = _linear_model(s, c['wind'], variant)
+            tk = ctl.params.gain_corner_pitch
+            rec = {'sets': {}}
+            for name in SETS:
+                p = doc['optimal'][s].get(name)
+                if p is None:
+                    continue
+                e = {'kp': p['kp'], 'Ti': p['Ti']}
+                for sched in ('paper', 'discon'):
+                    e[f'drivetrain_{sched}'] = drivetrain(lin, p['kp'], p['Ti'], tk, sched)
+                    A, _, _ = closed_loop(lin, p['kp'], p['Ti'], tk, sched)
+                    cm = [m for m in name_modes(A) if m.name == 'combi']
+                    e[f'combi_{sched}'] = {'omega': cm[0].omega, 'zeta': cm[0].zeta} if cm else None
+                rec['sets'][name] = e
+            # the paper's Table 2 drivetrain (omega, zeta) inverted on fwt's dP/dtheta (eq. 14 schedule)
+            w, z = value('table2', 'drivetrain_omega', s), value('table2', 'drivetrain_zeta', s)
+            if w is not None:
+                b = float(lin.B[6, 1])
+                om = lin.op.rotor_speed
+                KP, KI = pole_placement_gains(w, z, b * om, 1.0, om, lin.gearbox_ratio)
+                g = schedule_factor(lin.op.blade_pitch, tk, 'paper')
+                rec['implied_by_paper'] = {'kp': KP / g, 'Ti': KP / KI, 'zeta_omega': z * w}
+            out['spars'][s] = rec
+        return out
+    inputs = {'files': _files(c['spars'], variant), 'wind': c['wind'], 'optimize': chain.hashes[f'optimize-{variant}'],
+              'paper_table2': {k: value('table2', k) for k in ('drivetrain_omega', 'drivetrain_zeta')}}
+    return chain.run(f'table2-{variant}', inputs, fn)
+
+
+def stage_gust(chain: Chain, variant: str, optimized: dict) -> dict:
+    """Fig. 9: the EOG with the OC3 gains and with each spar's optimal gains."""
+    from .gust import gust_metrics, plot_gust, run_gust
+    from .optimize import reference_gains
+
+    def fn(d):
+        cfg = optimize_config(chain, variant)
+        doc = optimized['doc']
+        use = doc['use']
+        ref = reference_gains(cfg)
+        out, runs = {'use': use, 'gust': cfg['gust'], 'spars': {}}, []
+        for s in cfg['spars']:
+            p = doc['optimal'][s][use]
+            rec = {}
+            for label, (kp, Ti), is_ref in (('reference', ref, True), ('optimal', (p['kp'], p['Ti']), False)):
+                res, over = run_gust(cfg, s, kp, Ti)
+                rec[label] = {'kp': kp, 'Ti': Ti, **gust_metrics(res, cfg)}
+                runs.append((s, f'{"OC3" if is_ref else "optimal"} kp={kp:.4g}, Ti={Ti:.3g}', res, over, is_ref))
+            out['spars'][s] = rec
+        png = plot_gust(runs, os.path.join(d, 'fig9_gust.png'), cfg)
+        out['figures'] = {'fig9': _rel(chain, png)}
+        return out
+    cfg = optimize_config(chain, variant)
+    inputs = {'files': _files(cfg['spars'], variant), 'gust': cfg['gust'], 'settings': _sweep_inputs(cfg),
+              'optimize': chain.hashes[f'optimize-{variant}']}
+    return chain.run(f'gust-{variant}', inputs, fn)
+
+
+def compare_config(chain: Chain, variant: str, d: str | None = None) -> dict:
+    from .comparison import load_comparison
+    c = chain.cfg
+    over = _merge(c['compare']['overrides'], c['quick']['compare'] if chain.quick else {})
+    over = _merge(over, {'spars': c['spars'], 'variant': {'added_mass': variant}})
+    if d is not None:
+        over = _merge(over, {'output': os.path.join(d, 'runs.jsonl'), 'plot': os.path.join(d, 'fig10.png')})
+    return load_comparison(c['compare']['study'], over)
+
+
+def _reference_gains(chain: Chain) -> bool:
+    return chain.cfg['quick']['reference_gains'] if chain.quick else chain.cfg['compare']['reference_gains']
+
+
+def stage_compare(chain: Chain, variant: str, optimized: dict) -> dict:
+    """Table 3 / Fig. 10: each spar with its own optimal gains (and, for contrast, the OC3 gains)."""
+    from .comparison import compare, plot_comparison, ranking, resolve_gains, summarize
+    from .paper_data import value
+
+    def fn(d):
+        cfg = compare_config(chain, variant, d)
+        own, label = resolve_gains(cfg, os.path.join(chain.out, optimized['results_file']))
+        out = {'gains_source': label, 'models': cfg['models'], 'seeds': cfg['seeds'],
+               'duration': cfg['duration'], 'sea_states': cfg['sea_states'], 'runs': {}}
+        sets = {'own': own}
+        if _reference_gains(chain):
+            sets['reference'] = resolve_gains(cfg, 'reference')[0]
+        for name, gains in sets.items():
+            res = compare(cfg, gains, cfg['output'], workers=chain.workers, progress=chain.progress)
+            summ = summarize(res['records'])
+            out['runs'][name] = {'summary': summ, 'ranking': {m: ranking(sm) for m, sm in summ.items()},
+                                 'gains': {s: list(g) for s, g in gains.items()}, 'count': len(res['records'])}
+        png = plot_comparison(out['runs']['own']['summary'], cfg['plot'],
+                              {'rotor_speed_var': value('fig10', 'rotor_speed_var_axis')[1],
+                               'del': value('fig10', 'del_axis')[1]})
+        out['figures'] = {'fig10': _rel(chain, png)}
+        out['equivalent_frequency'] = cfg['equivalent_frequency']
+        out['wohler_exponent'] = cfg['wohler_exponent']
+        return out
+    cfg = compare_config(chain, variant)
+    inputs = {'files': _files(cfg['spars'], variant),
+              'study': {k: v for k, v in cfg.items() if k not in ('output', 'plot', 'source', 'description')},
+              'reference_gains': _reference_gains(chain),
+              'optimize': chain.hashes[f'optimize-{variant}']}
+    return chain.run(f'compare-{variant}', inputs, fn)
+
+
+# ------------------------------------------------------------------------------------ the chain
+
+def run_chain(cfg: dict, out_dir: str, quick: bool = False, workers: int | None = None,
+              progress: bool = True, force: bool = False) -> dict:
+    """Every stage of the chain; returns {'stages': {name: data}, 'log': [...], 'wall_time': s, ...}."""
+    chain = Chain(cfg, out_dir, quick, workers, progress, force)
+    vs = cfg['variants']
+    chain.n_stages = 1 + 4 * len(vs) + len(cfg['compare']['variants'])
+    t0 = time.perf_counter()
+    st = {'design': stage_design(chain)}
+    for v in vs:
+        st[f'linear-{v}'] = stage_linear(chain, v)
+    for v in vs:
+        st[f'optimize-{v}'] = stage_optimize(chain, v)
+        st[f'table2-{v}'] = stage_table2(chain, v, st[f'optimize-{v}'])
+        st[f'gust-{v}'] = stage_gust(chain, v, st[f'optimize-{v}'])
+    for v in cfg['compare']['variants']:
+        st[f'compare-{v}'] = stage_compare(chain, v, st[f'optimize-{v}'])
+    return {'stages': st, 'log': chain.log, 'hashes': chain.hashes, 'wall_time': time.perf_counter() - t0,
+            'quick': quick, 'variants': vs, 'spars': cfg['spars'], 'out': chain.out,
+            'config': provenance.file_record(cfg['_source']), 'written_by': provenance.code_record()}
