@@ -9,6 +9,12 @@ def _overrides(args) -> dict:
     o: dict = {}
     if args.duration:
         o['duration'] = args.duration
+        if args.transient is None:
+            # keep the study's transient, but never more than half of a shorter run
+            from .comparison import load_comparison
+            o['transient'] = min(load_comparison(args.config)['transient'], 0.5 * args.duration)
+    if args.transient is not None:
+        o['transient'] = args.transient
     if args.seeds:
         o['seeds'] = list(range(1, args.seeds + 1))
     if args.models:
@@ -27,8 +33,6 @@ def cmd_compare_spars(args) -> int:
                              resolve_gains, summarize)
     from .provenance import check_output_path
     cfg = load_comparison(args.config, _overrides(args))
-    if args.duration and cfg['transient'] >= args.duration:
-        cfg['transient'] = 0.5 * args.duration
     log = check_output_path(cfg['output'], 'run log')
     png = None if args.no_plot else check_output_path(cfg['plot'], 'plot')
     gains, label = resolve_gains(cfg, args.gains, args.optimum)
@@ -80,6 +84,8 @@ def register(sub) -> None:
     s.add_argument('--config', default='fig10', help='comparison YAML (default: shipped fig10)')
     s.add_argument('--duration', type=float_arg(60.0, 1e5, 's'), help='override: seconds per simulation '
                    '(paper: 3600)')
+    s.add_argument('--transient', type=float_arg(0.0, 1e4, 's'), help='override: initial seconds dropped '
+                   'before statistics (default: the study\'s, at most half of --duration)')
     s.add_argument('--seeds', type=int_arg(1, 1000), help='override: number of seeds (1..N)')
     s.add_argument('--models', nargs='+', choices=MODELS, help='models to run side by side (default: the '
                    "study's models, or its variant.model)")

@@ -155,8 +155,8 @@ def check(doc: dict, path: str, *, spars, variant: dict, files: dict, interpolat
         diffs.append(f'platforms {", ".join(missing)}: not in the file (it has {", ".join(doc.get("optimal", {}))})')
     if diffs:
         raise ConfigError(f'{path}: made from other inputs than {what}: ' + '; '.join(diffs)
-                          + f'. Rerun `fwt optimize` with these inputs (--results FILE for a second file) '
-                          f'or give --gains reference')
+                          + '. Rerun `fwt optimize` with these inputs (--results FILE for a second file) '
+                          'or give --gains reference')
 
 
 def gains(doc: dict, spars, set_name: str | None = None, path: str = '') -> dict:
@@ -184,7 +184,7 @@ def reference(controller: str) -> tuple[float, float]:
 def for_consumer(spec: str | None, *, spars, turbine: str = 'nrel5mw', controller: str = 'nrel5mw_oc3',
                  added_mass: str | None = None, model: str = '4dof', interpolation: str | None = None,
                  what: str = 'this command', set_name: str | None = None, settings: dict | None = None,
-                 model_of_gains: str | None = None, path_default: str | None = None):
+                 model_of_gains: str | None = None):
     """The gains a consumer runs: ``spec`` 'reference' (the controller file's, for every spar), a results
     file path, or None (the default results file).  Returns ({spar: (kp, Ti)}, label, doc or None); a
     missing or mismatched file is a ConfigError (see :func:`read`, :func:`check`)."""
@@ -192,7 +192,7 @@ def for_consumer(spec: str | None, *, spars, turbine: str = 'nrel5mw', controlle
     if spec == 'reference':
         ref = reference(controller)
         return {s: ref for s in spars}, f'reference: the gains of the controller file {controller}', None
-    path = spec or path_default or default_path()
+    path = spec or default_path()
     doc = read(path, what)
     if interpolation is None:
         from fwt_sim.turbine import load_turbine

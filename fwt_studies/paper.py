@@ -314,8 +314,9 @@ def stage_linear(chain: Chain, variant: str) -> dict:
             cm = [m for m in name_modes(lo.A) if m.name == 'combi'][0]
             out['oc3'] = {'combi': {'omega': cm.omega, 'zeta': cm.zeta}}
         f4 = bode_wind_to_tower_top(systems, os.path.join(d, 'fig4_bode.png'))
+        label = {'platform': 'strip theory', 'strip_theory': 'strip theory', 'table1': 'Table 1 added mass'}
         fb = plot_boundaries(bounds, os.path.join(d, 'stability_boundary.png'),
-                             f'Linear stability boundary at {c["wind"]:g} m/s ({variant})')
+                             f'Linear stability boundary at {c["wind"]:g} m/s ({label.get(variant, variant)})')
         out['figures'] = {'fig4': _rel(chain, f4), 'fig6': _rel(chain, f6), 'fig7': _rel(chain, f7p),
                           'boundary': _rel(chain, fb)}
         return out

@@ -355,16 +355,26 @@ def claims(ev: Evidence) -> list[dict]:
         add('oc3_like_spar2', per)
     per = {}
     for v in vs:
-        parts, good = [], True
+        track, settle = [], []
         for s in sp:
             g = ev.gust(v, s)
-            a = g['optimal']['rms_speed_error'] < g['reference']['rms_speed_error']
-            b = g['optimal']['sigma_tower_top_abs_after'] < g['reference']['sigma_tower_top_abs_after']
-            good &= a and b
-            parts.append(f"{N[s]}: RMS φ̇ error {g['reference']['rms_speed_error'] * 30 / math.pi:.3f} → "
-                         f"{g['optimal']['rms_speed_error'] * 30 / math.pi:.3f} rpm, σ(x_t,isys) after the gust "
-                         f"{g['reference']['sigma_tower_top_abs_after']:.3f} → {g['optimal']['sigma_tower_top_abs_after']:.3f} m")
-        per[v] = (good, '; '.join(parts))
+            r, o = g['reference'], g['optimal']
+            track.append((s, o['rms_speed_error'] < r['rms_speed_error'],
+                          f"{r['rms_speed_error'] * 30 / math.pi:.3f} → {o['rms_speed_error'] * 30 / math.pi:.3f} rpm"))
+            settle.append((s, o['sigma_tower_top_abs_after'] < r['sigma_tower_top_abs_after'],
+                           f"{r['sigma_tower_top_abs_after']:.3f} → {o['sigma_tower_top_abs_after']:.3f} m"))
+
+        def say(lst, what):
+            good = [N[s] for s, ok, _ in lst if ok]
+            head = (f'{what} better on all spars' if len(good) == len(lst) else
+                    f'{what} better on {", ".join(good) or "no spar"}, worse on '
+                    + ', '.join(N[s] for s, ok, _ in lst if not ok))
+            return head + ' (' + '; '.join(f'{N[s]} {t}' for s, _, t in lst) + ')'
+        ok = all(x[1] for x in track) and all(x[1] for x in settle)
+        why = '' if ok else ('. The optimum sits ON the linear boundary, where the combi mode has no linear damping '
+                             'left: it trades platform damping for rotor-speed tracking')
+        per[v] = (ok, say(track, 'rotor-speed tracking (RMS error from rated, OC3 → optimal)') + '; '
+                  + say(settle, 'platform settling (σ of x_t,isys after the gust)') + why)
     add('fig9_better', per)
     per, perz = {}, {}
     for v in vs:
@@ -391,18 +401,22 @@ def claims(ev: Evidence) -> list[dict]:
             perd[v] = (None, 'not run for this variant')
             continue
         rk = c['ranking']['4dof']
-        sm = c['summary']['4dof']
         ref = ev.cmp(v, 'reference')
-        extra = ''
+
+        def line(runs, label):
+            sm, r = runs['summary']['4dof'], runs['ranking']['4dof']
+            return (f"{label}: σ²(φ̇) = {' / '.join(_num(sm[s]['rotor_speed_var']) for s in sp)} (rad/s)², DEL = "
+                    f"{' / '.join(_num(sm[s]['tower_base_del_unnormalized']) for s in sp)} N m (unnormalized) for "
+                    f"spars {' / '.join(s[-1] for s in sp)}: lowest σ² {N[r['by_rotor_speed_var'][0]]}, lowest DEL "
+                    f"{N[r['by_tower_base_del'][0]]}")
+        text = line(c, 'own optimal gains')
         if ref:
             rr = ref['ranking']['4dof']
-            extra = (f"; with the OC3 gains on every spar: σ² {', '.join(N[s] for s in rr['by_rotor_speed_var'])}, "
-                     f"DEL {', '.join(N[s] for s in rr['by_tower_base_del'])}")
-        per[v] = (rk['first_best_in_both'],
-                  f"best first by σ²(φ̇): {', '.join(N[s] for s in rk['by_rotor_speed_var'])} "
-                  f"({' / '.join(_num(sm[s]['rotor_speed_var']) for s in sp)} (rad/s)²); by DEL: "
-                  f"{', '.join(N[s] for s in rk['by_tower_base_del'])} "
-                  f"({' / '.join(_num(sm[s]['tower_base_del_unnormalized']) for s in sp)} N m, unnormalized)" + extra)
+            text += '; ' + line(ref, 'OC3 gains on every spar') + (
+                ' (spar 1 best in both, as the paper): the higher optimal k_p of spars 2 and 3, which follow their '
+                'higher linear boundary, buys them the lower rotor-speed variance'
+                if rr['first_best_in_both'] and not rk['first_best_in_both'] else '')
+        per[v] = (rk['first_best_in_both'], text)
         zc = {s: ev.mode(v, s, 'combi')['zeta'] for s in sp}
         by_z = sorted(sp, key=lambda s: -zc[s])
         perd[v] = (by_z == rk['by_tower_base_del'] and by_z == rk['by_rotor_speed_var'],
@@ -450,7 +464,6 @@ def _verdict(b):
 def build_blocks(chain: dict, baseline_note: str | None = None) -> list:
     ev = Evidence(chain)
     vs = ev.variants
-    sp = ev.spars
     B = []
     prof = 'quick (reduced: fewer seeds, shorter runs, coarser grid)' if chain['quick'] else 'full'
     B.append(('h', 1, 'fwt beside Sandner et al., "Integrated optimization of floating wind turbine systems" (OMAE 2014)'))

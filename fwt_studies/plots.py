@@ -15,13 +15,25 @@ def _plt():
 
 
 def save_figure(fig, path: str, dpi: int = 110) -> str:
-    """Write ``fig`` as PNG to ``path`` (creating its folder), close it, return the path."""
+    """Write ``fig`` as PNG to ``path`` (creating its folder) through a temporary file and a rename, so
+    that a reader never sees half a PNG; close it, return the path."""
+    import tempfile
     import matplotlib.pyplot as plt
     path = os.path.abspath(path)
     os.makedirs(os.path.dirname(path), exist_ok=True)
     fig.tight_layout()
-    fig.savefig(path, dpi=dpi)
-    plt.close(fig)
+    fd, tmp = tempfile.mkstemp(prefix='.' + os.path.basename(path) + '.', suffix='.tmp',
+                               dir=os.path.dirname(path))
+    try:
+        with os.fdopen(fd, 'wb') as fh:
+            fig.savefig(fh, dpi=dpi, format='png')
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+    finally:
+        plt.close(fig)
     return path
 
 
