@@ -31,10 +31,13 @@ def _overrides(args) -> dict:
 def cmd_compare_spars(args) -> int:
     from .comparison import (compare, load_comparison, plot_comparison, print_summary, ranking,
                              resolve_gains, summarize)
-    from .provenance import check_output_path
+    from fwt_sim.files import check_output
     cfg = load_comparison(args.config, _overrides(args))
-    log = check_output_path(cfg['output'], 'run log')
-    png = None if args.no_plot else check_output_path(cfg['plot'], 'plot')
+    inputs = [cfg['source']]
+    log = check_output(cfg['output'], '--out' if args.out else f"{cfg['source']}: key 'output'", inputs,
+                       ('.jsonl',))
+    png = None if args.no_plot else check_output(cfg['plot'], '--plot' if args.plot else
+                                                 f"{cfg['source']}: key 'plot'", inputs, ('.png',), [log])
     gains, label = resolve_gains(cfg, args.gains, args.optimum)
     res = compare(cfg, gains, log, workers=args.workers, progress=not (args.json or args.quiet))
     summary = summarize(res['records'])
@@ -64,7 +67,7 @@ def cmd_compare_spars(args) -> int:
 
 
 def register(sub) -> None:
-    from .cliargs import add_variant_args, float_arg, int_arg
+    from .cliargs import add_variant_args, float_arg, int_arg, named_arg, output_arg, text_arg
     from fwt_sim.variant import MODELS
     s = sub.add_parser(
         'compare-spars', help='spars under turbulent wind and irregular waves, own optimal gains (Fig. 10)',
@@ -81,7 +84,8 @@ def register(sub) -> None:
         epilog='examples:\n  fwt compare-spars                         # shipped study, optimal gains\n'
         '  fwt compare-spars --gains reference       # the controller file\'s (OC3) gains for all\n'
         '  fwt compare-spars --duration 600 --seeds 1 --out out/quick.jsonl')
-    s.add_argument('--config', default='fig10', help='comparison YAML (default: shipped fig10)')
+    s.add_argument('--config', default='fig10', type=named_arg('studies', 'comparison'),
+                   help='comparison YAML (default: shipped fig10)')
     s.add_argument('--duration', type=float_arg(60.0, 1e5, 's'), help='override: seconds per simulation '
                    '(paper: 3600)')
     s.add_argument('--transient', type=float_arg(0.0, 1e4, 's'), help='override: initial seconds dropped '
@@ -89,14 +93,14 @@ def register(sub) -> None:
     s.add_argument('--seeds', type=int_arg(1, 1000), help='override: number of seeds (1..N)')
     s.add_argument('--models', nargs='+', choices=MODELS, help='models to run side by side (default: the '
                    "study's models, or its variant.model)")
-    s.add_argument('--gains', metavar='FILE|reference', help='the gains: a results file of fwt optimize '
+    s.add_argument('--gains', metavar='FILE|reference', type=text_arg('a results file or reference'), help='the gains: a results file of fwt optimize '
                    '(default: the study\'s gains block, out/optimal_gains.json), or "reference" for the '
                    'controller file\'s gains on every spar')
     s.add_argument('--optimum', choices=('grid', 'boundary-paper', 'boundary-discon', 'all'),
                    help='candidate set of the results file (default: the one the file names)')
-    s.add_argument('--out', metavar='FILE', help='run log (JSON lines), appended and resumed '
+    s.add_argument('--out', metavar='FILE', type=output_arg('.jsonl'), help='run log (JSON lines), appended and resumed '
                    '(default: the study output)')
-    s.add_argument('--plot', help='Fig. 10 PNG path (default: the study plot)')
+    s.add_argument('--plot', type=output_arg('.png'), help='Fig. 10 PNG path (default: the study plot)')
     s.add_argument('--no-plot', action='store_true', help='do not write the PNG plot')
     s.add_argument('--workers', type=int_arg(1, 4096), help='local worker processes (default: all cores)')
     s.add_argument('--runs', action='store_true', help='also print every run')

@@ -15,7 +15,8 @@ import os
 import re
 
 from fwt_sim.schema import ConfigError
-from .cliargs import add_variant_args, float_arg as _pos_float, int_arg as _pos_int
+from .cliargs import (add_variant_args, float_arg as _pos_float, int_arg as _pos_int, named_arg, output_arg,
+                      text_arg)
 
 RPM = 30.0 / math.pi
 
@@ -95,14 +96,17 @@ def _trend(cfg, opt: dict) -> str:
 def cmd_optimize(args) -> int:
     from . import gains_file
     from . import optimize as opt_mod
-    from .provenance import check_output_path
+    from fwt_sim.files import check_output
     cfg = opt_mod.load_config(args.config, _overrides(args))
     out = args.out or cfg['output']
     if args.workers is not None and args.scheduler:
         raise ConfigError('give either --workers (local pool) or --scheduler (Dask cluster), not both')
-    check_output_path(out, 'sweep CSV')
-    results = check_output_path(cfg['results'], 'results file')
-    png = None if args.no_plot else check_output_path(args.plot or os.path.splitext(out)[0] + '.png', 'plot')
+    src = cfg['_source']
+    check_output(out, '--out' if args.out else f"{src}: key 'output'", [src], ('.csv',))
+    results = check_output(cfg['results'], '--results' if args.results else f"{src}: key 'results'", [src],
+                           ('.json',), [out])
+    png = None if args.no_plot else check_output(args.plot or os.path.splitext(out)[0] + '.png', '--plot', [src],
+                                                 ('.png',), [out, results])
     try:
         res = opt_mod.sweep(cfg, out, workers=args.workers, scheduler=args.scheduler,
                             progress=not args.quiet)
@@ -194,7 +198,7 @@ def cmd_gust(args) -> int:
     from . import gains_file
     from . import optimize as opt_mod
     from .gust import gust_metrics, plot_gust, run_gust
-    from .provenance import check_output_path
+    from fwt_sim.files import check_output
     over = _overrides(args)
     if args.start_time is not None:
         over.setdefault('gust', {})['start_time'] = args.start_time
@@ -202,7 +206,8 @@ def cmd_gust(args) -> int:
         over.setdefault('gust', {})['duration'] = args.gust_duration
     cfg = opt_mod.load_config(args.config, over)
     source, given = parse_gains_args(args.gains)
-    png = None if args.no_plot else check_output_path(args.plot or cfg['gust']['output'], 'plot')
+    png = None if args.no_plot else check_output(args.plot or cfg['gust']['output'], '--plot' if args.plot else
+                                                 f"{cfg['_source']}: key 'gust.output'", [cfg['_source']], ('.png',))
     missing = [s for s in cfg['spars'] if s not in given]
     opt, label = {}, 'given gains'
     if missing and source != 'reference':
@@ -256,13 +261,13 @@ def cmd_gust(args) -> int:
 
 
 def _common(s, plot_default):
-    s.add_argument('--config', default='optimize',
+    s.add_argument('--config', default='optimize', type=named_arg('studies', 'sweep file'),
                    help='sweep YAML or shipped name (default %(default)s: config/studies/optimize.yaml)')
     s.add_argument('--spars', type=_spars, help='comma-separated platforms (default from the config: '
                    'spar1,spar2,spar3)')
     s.add_argument('--json', action='store_true', help='print JSON (SI units) instead of a table')
     s.add_argument('--no-plot', action='store_true', help='do not write the PNG plot')
-    s.add_argument('--plot', help=f'PNG path (default: {plot_default})')
+    s.add_argument('--plot', type=output_arg('.png'), help=f'PNG path (default: {plot_default})')
 
 
 def register(sub) -> None:
@@ -296,8 +301,9 @@ def register(sub) -> None:
                    '1 = in this process)')
     s.add_argument('--scheduler', metavar='ADDR', help='dask.distributed scheduler address, e.g. '
                    'tcp://host:8786, instead of the local pool')
-    s.add_argument('--out', metavar='FILE', help='result CSV, appended and resumed (default: config output)')
-    s.add_argument('--results', metavar='FILE', help='optimal-gains results file written when the sweep is '
+    s.add_argument('--out', metavar='FILE', type=output_arg('.csv'),
+                   help='result CSV, appended and resumed (default: config output)')
+    s.add_argument('--results', metavar='FILE', type=output_arg('.json'), help='optimal-gains results file written when the sweep is '
                    'complete (default: config results, out/optimal_gains.json; format: docs/results.md)')
     s.add_argument('--optimum', choices=('grid', 'boundary-paper', 'boundary-discon', 'all'),
                    help='candidate set whose optima the next studies use (default: config optimum, '
@@ -323,6 +329,7 @@ def register(sub) -> None:
         '  fwt gust --gains spar1=0.0095,60 --spars spar1')
     _common(s, 'gust.output of the config, out/gust.png')
     s.add_argument('--gains', action='append', metavar='FILE|reference|SPAR=KP,TI',
+                   type=text_arg('a results file, reference or SPAR=KP,TI'),
                    help='where the optimal gains come from: a results file of fwt optimize (default: the '
                    'config results), "reference" (the controller file\'s gains only), or SPAR=KP,TI (s, s) '
                    'for one spar (repeat for several; overrides the file for that spar)')

@@ -11,12 +11,16 @@ def cmd_paper(args) -> int:
     from fwt_sim.schema import ConfigError
     from . import paper_baseline, paper_report
     from .paper import load_paper_study, run_chain
-    from .provenance import check_output_path, display_path
+    from fwt_sim.files import check_output
+    from .provenance import display_path
     if args.update_baseline and not args.quick:
         raise ConfigError('--update-baseline goes with --quick (the baseline is the quick chain\'s)')
     cfg = load_paper_study(args.config)
     out = args.out or os.path.join('out', 'paper-quick' if args.quick else 'paper')
-    check_output_path(os.path.join(out, 'report.md'), 'report')
+    for name in ('report.md', 'report.html'):
+        check_output(os.path.join(out, name), '--out' if args.out else 'the report', [cfg['_source']])
+    if args.update_baseline:
+        check_output(args.baseline or paper_baseline.BASELINE, '--baseline', [cfg['_source']], ('.yaml',))
     res = run_chain(cfg, out, quick=args.quick, workers=args.workers, progress=not args.quiet,
                     force=args.force)
     note, rc = None, 0
@@ -54,6 +58,7 @@ def cmd_paper(args) -> int:
 
 
 def register(sub) -> None:
+    from .cliargs import int_arg, named_arg, output_arg, output_dir_arg
     s = sub.add_parser(
         'paper', help='the whole paper in one command: the chain and a report beside every number',
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -73,13 +78,13 @@ def register(sub) -> None:
         '  fwt paper --quick              # reduced chain and baseline check -> out/paper-quick/\n'
         '  fwt paper --quick --update-baseline   # after a change that moves the numbers (say why in the commit)')
     s.add_argument('--quick', action='store_true', help='reduced chain (fewer seeds, shorter runs, coarser grid)')
-    s.add_argument('--config', default='paper', help='paper study YAML (default: config/studies/paper.yaml)')
-    s.add_argument('--out', metavar='DIR', help='output folder (default out/paper, or out/paper-quick with --quick)')
-    s.add_argument('--workers', type=int, help='local worker processes of the sweeps (default: all cores)')
+    s.add_argument('--config', default='paper', type=named_arg('studies', 'paper study'), help='paper study YAML (default: config/studies/paper.yaml)')
+    s.add_argument('--out', metavar='DIR', type=output_dir_arg(), help='output folder (default out/paper, or out/paper-quick with --quick)')
+    s.add_argument('--workers', type=int_arg(1, 4096), help='local worker processes of the sweeps (default: all cores)')
     s.add_argument('--force', action='store_true', help='recompute every stage, even with unchanged inputs')
     s.add_argument('--update-baseline', action='store_true',
                    help='with --quick: rewrite test/baselines/paper_quick.yaml from this run')
-    s.add_argument('--baseline', metavar='FILE', help='baseline file (default test/baselines/paper_quick.yaml)')
+    s.add_argument('--baseline', metavar='FILE', type=output_arg('.yaml'), help='baseline file (default test/baselines/paper_quick.yaml)')
     s.add_argument('--summary', action='store_true', help='also print the summary table (paper vs fwt) as Markdown')
     s.add_argument('--quiet', action='store_true', help='no progress lines')
     s.set_defaults(func=cmd_paper)

@@ -170,8 +170,7 @@ def _scenario(spar: str, sea: dict, seed: int, cfg: dict, model: str, gains: tup
            'controller': {'gains': {'kp': float(gains[0]), 'Ti': float(gains[1])}},
            'variant': {'model': model, 'added_mass': cfg['variant']['added_mass']}}
     if sea['Hs'] > 0:
-        raw['waves'] = {'type': 'jonswap', 'Hs': sea['Hs'], 'Tp': sea['Tp'], 'seed': int(seed),
-                        'depth': 320.0}
+        raw['waves'] = {'type': 'jonswap', 'Hs': sea['Hs'], 'Tp': sea['Tp'], 'seed': int(seed)}   # site depth
     return Scenario(validate(raw, SCENARIO_SPEC, '<fwt compare-spars>', base_dir='.'),
                     '<fwt compare-spars>', '.')
 

@@ -91,7 +91,28 @@ def load_paper_study(path_or_name: str = 'paper') -> dict:
     if bad:
         raise ConfigError(f"{path}: key 'compare.variants': {bad} not in variants {cfg['variants']}")
     cfg['_source'] = path
+    _check_studies(cfg)
     return cfg
+
+
+def _check_studies(cfg: dict) -> None:
+    """Validate the studies with the paper's overrides (full and quick) before any work: a bad key of
+    paper.yaml is named there, not later in the middle of the chain."""
+    from .comparison import load_comparison
+    from .optimize import load_config
+    path = cfg['_source']
+    for quick in (False, True):
+        for key, study, loader, extra in (
+                ('optimize', cfg['optimize']['study'], load_config,
+                 {'gust': cfg['quick']['gust']} if quick else {}),
+                ('compare', cfg['compare']['study'], load_comparison, {})):
+            over = _merge(cfg[key]['overrides'], cfg['quick'][key] if quick else {})
+            over = _merge(_merge(over, extra), {'spars': cfg['spars']})
+            try:
+                loader(study, over)
+            except ConfigError as exc:
+                where = f"quick.{key}' or '{key}.overrides" if quick else f'{key}.overrides'
+                raise ConfigError(f"{path}: key '{where}' (merged into the {key} study {study}): {exc}") from None
 
 
 def _merge(a: dict, b: dict) -> dict:

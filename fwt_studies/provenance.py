@@ -10,7 +10,6 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import tempfile
 
 from fwt_sim.schema import config_path, resolve_named
 
@@ -137,42 +136,18 @@ def diff_files(have: dict, want: dict, spars=None) -> list[str]:
     return out
 
 
-def check_output_path(path: str, what: str = 'output') -> str:
-    """Absolute ``path`` after checking that its folder can be made and written (before any work)."""
-    from fwt_sim.schema import ConfigError
-    p = os.path.abspath(path)
-    d = os.path.dirname(p)
-    if os.path.isdir(p):
-        raise ConfigError(f'{path}: the {what} path is a directory; give a file name')
-    try:
-        os.makedirs(d, exist_ok=True)
-    except OSError as exc:
-        raise ConfigError(f'{path}: cannot create the folder of the {what} ({exc.strerror})') from None
-    if not os.access(d, os.W_OK):
-        raise ConfigError(f'{path}: the folder of the {what} is not writable')
-    return p
-
-
 def write_atomic(path: str, data: bytes | str) -> str:
-    """Write ``data`` to ``path`` through a temporary file in the same folder and a rename: a reader
-    sees the old file or the new one, never a part."""
+    """Write ``data`` to ``path`` through a temporary file in the same folder and a rename (the output
+    rule of fwt_sim.files): a reader sees the old file or the new one, never a part."""
+    from fwt_sim.files import atomic_output
     p = os.path.abspath(path)
-    os.makedirs(os.path.dirname(p), exist_ok=True)
     if isinstance(data, str):
         data = data.encode()
-    fd, tmp = tempfile.mkstemp(prefix='.' + os.path.basename(p) + '.', suffix='.tmp', dir=os.path.dirname(p))
-    try:
-        with os.fdopen(fd, 'wb') as fh:
+    with atomic_output(p) as tmp:
+        with open(tmp, 'wb') as fh:
             fh.write(data)
             fh.flush()
             os.fsync(fh.fileno())
-        os.replace(tmp, p)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
-        raise
     return p
 
 

@@ -171,3 +171,84 @@ def test_a_mix_of_variants_is_refused():
     assert require_one_variant({'spar1': same, 'spar2': dict(same)}, 'x') == same
     with pytest.raises(ConfigError, match=r"added_mass: spar1 has 'table1', spar2 has 'strip_theory'"):
         require_one_variant({'spar1': {**same, 'added_mass': 'table1'}, 'spar2': same}, 'fwt compare-spars')
+
+
+# --- bad input (issue 11): duplicate keys, numbers in messages, winds without a steady state ---------
+
+def test_duplicate_yaml_key_is_refused(tmp_path):
+    p = tmp_path / 'dup.yaml'
+    p.write_text('platform: spar1\nwind: {type: constant, speed: 16.0}\nduration: 1.0\nplatform: spar2\n')
+    with pytest.raises(ConfigError, match=r"dup.yaml: not valid YAML \(line 4, column 1\): key 'platform' "
+                                          r"appears twice in one mapping \(first on line 1\)"):
+        load_scenario(str(p))
+
+
+def test_numbers_print_as_numbers():
+    import numpy as np
+    from fwt_sim.schema import Field, check_value
+    with pytest.raises(ConfigError) as e:
+        check_value('f.yaml', 'wind.speed', np.float64(150.2), Field('float', 0.0, 70.0, 'm/s'))
+    assert str(e.value) == "f.yaml: key 'wind.speed': 150.2 is out of range; expected a number in [0, 70] m/s"
+
+
+@pytest.mark.parametrize('wind', ['{type: constant, speed: 0.3}', '{type: step, speed: 0.2, step: 5, time: 1}',
+                                  '{type: constant, speed: 45.0}'])
+def test_wind_without_steady_state_is_a_config_error(tmp_path, wind):
+    """0-0.5 m/s (and winds where the rotor overspeeds at 45 deg) have no steady initial state: a
+    one-line ConfigError naming the scenario key, not a bare ValueError."""
+    from fwt_sim.simulate import run
+    p = tmp_path / 'w.yaml'
+    p.write_text(f'platform: spar1\nwind: {wind}\nduration: 1.0\n')
+    with pytest.raises(ConfigError, match=r"w.yaml: key 'wind': no steady initial state at"):
+        run(load_scenario(str(p)))
+
+
+def test_turbsim_wind_out_of_range(tmp_path):
+    """A TurbSim field whose rotor average exceeds 70 m/s is refused when the scenario's wind is built
+    (the environment node's per-sample check used to be the only one)."""
+    import numpy as np
+    from fwt_env import turbsim as TS
+    from fwt_sim.scenario import build_wind
+    u = np.full((20, 5, 5), 150.0)
+    z = np.zeros_like(u)
+    TS.write_bts(str(tmp_path / 'w.bts'), u, z, z, 40.0, 40.0, 0.5, 10.0, 90.0, 150.0)
+    p = tmp_path / 's.yaml'
+    p.write_text('platform: spar1\nwind: {type: turbsim, file: w.bts}\nduration: 1.0\n')
+    with pytest.raises(ConfigError, match=r'w.bts: the rotor-averaged wind spans 150 .. 150 m/s; expected '
+                                          r'values in \[0, 70\] m/s'):
+        build_wind(load_scenario(str(p)))
+
+
+@pytest.mark.parametrize('block,old,new,needle', [
+    ('Power coefficient', None, '-1e30', r'Power coefficient value -1e\+30 at index \[0, 3\]'),
+    ('Thrust coefficient', None, '1e30', r'Thrust coefficient value 1e\+30 at index \[0, 3\]'),
+])
+def test_rotor_table_out_of_physical_bounds(tmp_path, block, old, new, needle):
+    """A corrupted entry (1e30) in a rotor table is refused with its block and index, not simulated."""
+    src = open(config_path('rotor', 'Cp_Ct_Cq.NREL5MW.txt')).read().splitlines()
+    i = next(n for n, line in enumerate(src) if block.lower() in line.lower())
+    j = next(n for n in range(i + 1, len(src)) if src[n].strip())
+    row = src[j].split()
+    row[3] = new
+    src[j] = '   '.join(row)
+    p = tmp_path / 'table.txt'
+    p.write_text('\n'.join(src) + '\n')
+    with pytest.raises(ConfigError, match=needle):
+        read_rotor_table(str(p))
+
+
+def test_controller_override_errors_name_the_scenario(tmp_path):
+    """A bad gain in a scenario's controller block blames the scenario's key, not the controller file it
+    overrides; a bad controller file (dt: 0) is refused even when the scenario overrides dt."""
+    from fwt_sim.scenario import build_controller
+    p = tmp_path / 's.yaml'
+    p.write_text('platform: spar1\nwind: {type: constant, speed: 16.0}\nduration: 1.0\n'
+                 'controller: {gains: {kp: 50.0, Ti: 7.0}}\n')
+    with pytest.raises(ConfigError, match=r"s.yaml: key 'controller.gains.kp': 50 is out of range"):
+        build_controller(load_scenario(str(p)))
+    ctl = open(config_path('controller', 'nrel5mw_oc3.yaml')).read().replace('dt: 0.05 ', 'dt: 0.0  ')
+    (tmp_path / 'c.yaml').write_text(ctl)
+    p.write_text('platform: spar1\nwind: {type: constant, speed: 16.0}\nduration: 1.0\n'
+                 'controller: {file: c.yaml, dt: 0.05}\n')
+    with pytest.raises(ConfigError, match=r"c.yaml: key 'dt': 0 is out of range"):
+        build_controller(load_scenario(str(p)))
