@@ -139,6 +139,11 @@ def summary_rows(ev: Evidence) -> list[dict]:
         rows.append(_row(f'combi_w_{s}', f'ω_combi (open loop), {N[s]}', t2['combi_omega']['where'],
                          value('table2', 'combi_omega', s), both(lambda v: ev.mode(v, s, 'combi').get('omega')),
                          'rad/s', why=_why_combi_w))
+    ct = leaf('linear', 'combi_omega_text')
+    rows.append(_row('combi_text', 'ω_combi, the text\'s round figure for all spars (mean of fwt\'s three)',
+                     ct['where'], ct['value'],
+                     both(lambda v: sum(ev.mode(v, s, 'combi')['omega'] for s in ev.spars) / len(ev.spars)),
+                     'rad/s', why='the text rounds; its own Table 2 gives 0.19-0.23 rad/s (rows above)'))
     for s in ev.spars:
         rows.append(_row(f'combi_z_{s}', f'ζ_combi (open loop), {N[s]}', t2['combi_zeta']['where'],
                          value('table2', 'combi_zeta', s), both(lambda v: ev.mode(v, s, 'combi').get('zeta')),
