@@ -176,7 +176,8 @@ def summary_rows(ev: Evidence) -> list[dict]:
     for s in ev.spars:
         rows.append(_row(f'J_{s}', f'cost J at the optimum, {N[s]} (Fig. 8 axis 0.6 ... 1)', f8['cost_range']['where'],
                          0.5 * sum(f8['cost_range']['value']), both(lambda v: ev.opt(v, s)['J']), '-', status='read',
-                         why='J is σ² of a 600-s record: fwt\'s turbulence, controller and seeds differ; the order of magnitude agrees'))
+                         why=f"an axis range, not a value; J is a variance over {ev.doc(vs[0])['settings']['duration']:g}-s "
+                         'records of fwt\'s own turbulence seeds: the order of magnitude agrees'))
     f9 = leaf('fig9', 'overshoot')
     for s in ev.spars:
         rows.append(_row(f'eog_ref_{s}', f'EOG rotor-speed overshoot, OC3 gains, {N[s]}', f9['where'], f9['value'],

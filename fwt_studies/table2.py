@@ -27,8 +27,11 @@ def drivetrain(lin, kp: float, Ti: float, theta_k: float, schedule: str = 'paper
 def stability_gains(args) -> tuple[dict, str]:
     """The gains of ``fwt stability``'s Table 2 view, {platform: (kp, Ti)} and where they come from:
     --kp/--ti if given (for every platform); else --gains (a results file of fwt optimize, or
-    'reference'); else the default results file, or, when there is none, the controller file's gains
-    with a note on stderr naming `fwt optimize` (the boundary and the pole maps need no gains)."""
+    'reference'; a file that does not fit is an error); else the default results file.  The boundary
+    and the pole maps need no gains, so a default file that is missing or made from other inputs is not
+    an error here: a note on stderr says why it is not used (and names `fwt optimize`), and the view
+    takes the controller file's gains."""
+    from fwt_sim.schema import ConfigError
     from .gains_file import default_path, for_consumer, reference
     if getattr(args, 'kp', None) is not None or getattr(args, 'ti', None) is not None:
         ref = reference('nrel5mw_oc3')
@@ -36,12 +39,17 @@ def stability_gains(args) -> tuple[dict, str]:
         ti = args.ti if args.ti is not None else ref[1]
         return {p: (kp, ti) for p in args.platforms}, f'k_p = {kp:g} s, T_i = {ti:g} s (given)'
     spec = getattr(args, 'gains', None)
-    if spec is None:
-        spec = default_path()
-        if not os.path.exists(spec):
-            print(f'fwt stability: note: no optimal-gains results file {spec} (`fwt optimize` makes it); the '
-                  f'Table 2 view uses the controller file\'s gains (--gains reference)', file=sys.stderr)
-            spec = 'reference'
-    gains, label, _ = for_consumer(spec, spars=args.platforms, added_mass=args.added_mass,
-                                   interpolation=args.interpolation, what='fwt stability')
-    return gains, label
+    kw = dict(spars=args.platforms, added_mass=args.added_mass, interpolation=args.interpolation,
+              what='fwt stability')
+    if spec is not None:
+        return for_consumer(spec, **kw)[:2]
+    path = default_path()
+    why = f'no optimal-gains results file {path} (`fwt optimize` makes it)'
+    if os.path.exists(path):
+        try:
+            return for_consumer(path, **kw)[:2]
+        except ConfigError as exc:
+            why = f'not used: {exc}'
+    print(f'fwt stability: note: {why}; the Table 2 view uses the controller file\'s gains (--gains reference)',
+          file=sys.stderr)
+    return for_consumer('reference', **kw)[:2]

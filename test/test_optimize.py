@@ -250,6 +250,19 @@ def test_cli_results_file_feeds_gust(tmp_path, capsys, monkeypatch):
     want = doc['optimal']['spar1']['boundary-discon']
     assert (opt_run['kp'], opt_run['Ti']) == (want['kp'], want['Ti'])
     assert 0.0 < opt_run['overshoot'] < 0.5 and opt_run['rms_speed_error'] > 0
+    # the Table 2 view of `fwt stability` reads it by default too
+    st = ['stability', '--platforms', 'spar1', '--ti-min', '20', '--ti-max', '40', '--ti-step', '20',
+          '--kp-count', '3', '--plot-dir', str(tmp_path / 'st'), '--json']
+    assert main(st) == 0
+    p = json.loads(capsys.readouterr().out)['platforms']['spar1']
+    assert (p['gains']['kp'], p['gains']['Ti']) == (want['kp'], want['Ti']) and p['drivetrain']['omega'] > 0
+    # ... and does not use a default file of another variant (a note), but refuses one given explicitly
+    assert main(st + ['--added-mass', 'table1']) == 0
+    cap = capsys.readouterr()
+    assert 'not used' in cap.err and 'variant.added_mass' in cap.err
+    assert json.loads(cap.out)['platforms']['spar1']['gains']['kp'] == pytest.approx(0.006275604, rel=1e-9)
+    assert main(st + ['--added-mass', 'table1', '--gains', res]) == 2
+    assert 'variant.added_mass' in capsys.readouterr().err
     # another variant: refused, naming it
     assert main(['gust', '--spars', 'spar1', '--added-mass', 'table1', '--no-plot']) == 2
     err = capsys.readouterr().err
