@@ -17,10 +17,12 @@ def _overrides(args) -> dict:
         o['transient'] = args.transient
     if args.seeds:
         o['seeds'] = list(range(1, args.seeds + 1))
-    if args.models:
-        o['models'] = args.models
+    if args.models or args.model:
+        models = args.models or [args.model]
+        o['models'] = models
+        o.setdefault('variant', {})['model'] = models[0]
     if args.added_mass:
-        o['variant'] = {'added_mass': args.added_mass}
+        o.setdefault('variant', {})['added_mass'] = args.added_mass
     if args.out:
         o['output'] = args.out
     if args.plot:
@@ -91,8 +93,8 @@ def register(sub) -> None:
     s.add_argument('--transient', type=float_arg(0.0, 1e4, 's'), help='override: initial seconds dropped '
                    'before statistics (default: the study\'s, at most half of --duration)')
     s.add_argument('--seeds', type=int_arg(1, 1000), help='override: number of seeds (1..N)')
-    s.add_argument('--models', nargs='+', choices=MODELS, help='models to run side by side (default: the '
-                   "study's models, or its variant.model)")
+    s.add_argument('--models', nargs='+', choices=MODELS, help='models to run side by side, e.g. 9dof 4dof '
+                   "(default: the study's models, or its variant.model); --model M is --models M")
     s.add_argument('--gains', metavar='FILE|reference', type=text_arg('a results file or reference'), help='the gains: a results file of fwt optimize '
                    '(default: the study\'s gains block, out/optimal_gains.json), or "reference" for the '
                    'controller file\'s gains on every spar')

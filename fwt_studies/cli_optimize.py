@@ -49,7 +49,9 @@ def _overrides(args) -> dict:
     if getattr(args, 'grid', None):
         o['grid'] = {'n_kp': args.grid[0], 'n_Ti': args.grid[1]}
     if getattr(args, 'added_mass', None):
-        o['variant'] = {'added_mass': args.added_mass}
+        o.setdefault('variant', {})['added_mass'] = args.added_mass
+    if getattr(args, 'model', None):
+        o.setdefault('variant', {})['model'] = args.model
     if getattr(args, 'results', None):
         o['results'] = args.results
     if getattr(args, 'optimum', None) and args.command == 'optimize':

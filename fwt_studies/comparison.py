@@ -77,12 +77,13 @@ def _models(value, source, key, base_dir):
 
 
 def _channels(value, source, key, base_dir):
-    from fwt_sim.model import CHANNEL_INDEX
+    from fwt_sim.model import MODEL_CHANNELS
+    names = {c[0] for chans in MODEL_CHANNELS.values() for c in chans}
     if value is None:
         return ['tower_base_moment']
-    if not isinstance(value, list) or not value or any(v not in CHANNEL_INDEX for v in value):
-        raise ConfigError(f"{source}: key '{key}': expected a list of load channels of the model "
-                          f"(e.g. [tower_base_moment]), got {value!r}")
+    if not isinstance(value, list) or not value or any(not isinstance(v, str) or v not in names for v in value):
+        raise ConfigError(f"{source}: key '{key}': expected a list of load channels of the models "
+                          f"(e.g. [tower_base_moment, tower_base_moment_ss]), got {value!r}")
     return value
 
 
@@ -194,6 +195,8 @@ def run_case(spar: str, sea: dict, seed: int, cfg: dict, model: str = '4dof',
            'mean_power': float(np.mean(r['gen_power'][keep])), 'pitch_std': float(np.std(r['pitch'][keep])),
            'analysed_duration': span, 'dels': {}}
     for ch in cfg['del_channels']:
+        if ch not in r.names:
+            continue            # a channel of another model (the side-side moment of the 9-DOF model)
         d = both_dels(r[ch][keep], span, cfg['wohler_exponent'], cfg['equivalent_frequency'])
         rec['dels'][ch] = {'del': d['del'], 'del_unnormalized': d['del_unnormalized']}
         rec['n_eq'] = d['n_eq']
@@ -360,6 +363,9 @@ def summarize(records: list[dict]) -> dict:
                  'n_eq': float(np.mean([r['n_eq'] for r in rs])),
                  'dels': {ch: {k: float(np.mean([r['dels'][ch][k] for r in rs]))
                                for k in ('del', 'del_unnormalized')} for ch in rs[0]['dels']}}
+            if 'tower_base_moment_ss' in d['dels']:
+                d['tower_base_del_ss'] = d['dels']['tower_base_moment_ss']['del']
+                d['tower_base_del_ss_unnormalized'] = d['dels']['tower_base_moment_ss']['del_unnormalized']
             out[model][s] = d
     return out
 
@@ -381,13 +387,16 @@ def plot_comparison(summary: dict, path: str, paper_axes: dict | None = None) ->
     plt = _plt()
     models = list(summary)
     spars = list(dict.fromkeys(s for m in models for s in summary[m]))
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4))
     width = 0.8 / max(1, len(models))
     x = np.arange(len(spars))
     colors = ['tab:blue', 'tab:orange', 'tab:green']
     panels = [('rotor_speed_var', 1.0, r'$\sigma^2(\dot\varphi)$ [(rad/s)$^2$]'),
-              ('tower_base_del_unnormalized', 1e-8, r'DEL $(\sum n_i S_i^m)^{1/m}$ [$10^8$ N m]'),
-              ('tower_base_del', 1e-6, 'DEL 1 Hz-normalized [MN m]')]
+              ('tower_base_del_unnormalized', 1e-8, r'fore-aft DEL $(\sum n_i S_i^m)^{1/m}$ [$10^8$ N m]'),
+              ('tower_base_del', 1e-6, 'fore-aft DEL, 1 Hz-normalized [MN m]')]
+    if any('tower_base_del_ss_unnormalized' in summary[m].get(s, {}) for m in models for s in spars):
+        panels.append(('tower_base_del_ss_unnormalized', 1e-8,
+                       r'side-side DEL $(\sum n_i S_i^m)^{1/m}$ [$10^8$ N m]'))
+    fig, axes = plt.subplots(1, len(panels), figsize=(4.4 * len(panels), 4))
     for ax, (key, f, label) in zip(axes, panels):
         for i, m in enumerate(models):
             vals = [summary[m].get(s, {}).get(key, math.nan) * f for s in spars]
@@ -413,11 +422,16 @@ def print_summary(summary: dict, gains_label: str, stream=None) -> None:
     stream = stream or sys.stdout
     for model, sm in summary.items():
         print(f'{model} model, mean over all runs of a spar (paper Fig. 10); gains: {gains_label}', file=stream)
+        ss = any('tower_base_del_ss' in d for d in sm.values())
         print(f"  {'spar':8s} {'kp [s]':>9} {'Ti [s]':>7} {'σ²(φ̇) [(rad/s)²]':>18} "
-              f"{'DEL 1 Hz [MN m]':>16} {'DEL unnorm. [1e8 N m]':>22} {'power [MW]':>10} {'runs':>5}", file=stream)
+              f"{'DEL 1 Hz [MN m]':>16} {'DEL unnorm. [1e8 N m]':>22}"
+              + (f" {'side-side DEL 1 Hz / unnorm.':>29}" if ss else '')
+              + f" {'power [MW]':>10} {'runs':>5}", file=stream)
         for s, d in sm.items():
+            side = (f" {d['tower_base_del_ss'] / 1e6:15.2f} MN m / {d['tower_base_del_ss_unnormalized'] / 1e8:5.3f}"
+                    if 'tower_base_del_ss' in d else (' ' * 30 if ss else ''))
             print(f"  {s:8s} {d['kp']:9.5g} {d['Ti']:7.4g} {d['rotor_speed_var']:18.4e} "
-                  f"{d['tower_base_del'] / 1e6:16.2f} {d['tower_base_del_unnormalized'] / 1e8:22.3f} "
+                  f"{d['tower_base_del'] / 1e6:16.2f} {d['tower_base_del_unnormalized'] / 1e8:22.3f}{side} "
                   f"{d['mean_power'] / 1e6:10.3f} {d['runs']:5d}", file=stream)
         rk = ranking(sm)
         print(f"  best first: σ²(φ̇) {', '.join(rk['by_rotor_speed_var'])}; DEL {', '.join(rk['by_tower_base_del'])}"

@@ -53,7 +53,7 @@ def resolved_variant(turbine: str, spars, added_mass: str | None, model: str = '
     from fwt_sim.variant import require_one_variant
     t = load_turbine(turbine)
     return require_one_variant({s: {'model': model, 'added_mass': load_platform(s, t, added_mass).added_mass_model}
-                                for s in spars}, what)
+                                for s in spars}, what)   # the same keys as fwt_sim.model.Model.variant
 
 
 def _clean(p: dict) -> dict:

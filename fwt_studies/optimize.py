@@ -251,15 +251,15 @@ def _round_sig(x: float, digits: int = 4) -> float:
     return float(f'{x:.{digits - 1}e}')
 
 
-def _model(turbine: str, platform: str, added_mass: str = 'platform'):
-    key = (turbine, platform, added_mass)
+def _model(turbine: str, platform: str, added_mass: str = 'platform', model: str = '4dof'):
+    key = (turbine, platform, added_mass, model)
     m = _MODELS.get(key)
     if m is None:
         from fwt_sim.model import build_model
         from fwt_sim.platform import load_platform
         from fwt_sim.turbine import load_turbine
         t = load_turbine(turbine)
-        m = build_model(t, load_platform(platform, t, added_mass))
+        m = build_model(t, load_platform(platform, t, added_mass), model=model)
         _MODELS[key] = m
     return m
 
@@ -294,7 +294,8 @@ def boundary_curve(cfg: dict, spar: str, Ti_values, schedule: str | None = None)
     from .linear import linearize, stability_boundary
     params = load_controller_params(_controller_path(cfg), {'dt': cfg['dt']})
     ctl = BaselineController(params)
-    lin = linearize(_model(cfg['turbine'], spar, cfg['variant']['added_mass']), ctl, cfg['wind']['mean'])
+    lin = linearize(_model(cfg['turbine'], spar, cfg['variant']['added_mass'], cfg['variant']['model']), ctl,
+                    cfg['wind']['mean'])
     return stability_boundary(lin, list(Ti_values), params.gain_corner_pitch,
                               schedule=schedule or cfg['grid']['schedule'])
 
@@ -399,7 +400,7 @@ def _simulate(spar: str, kp: float, Ti: float, wind_block: dict, s: dict, durati
     from fwt_sim.simulate import run
     scn = _scenario(spar, kp, Ti, wind_block, s, duration)
     wind = wind if wind is not None else _wind(wind_block)
-    return run(scn, model=_model(s['turbine'], spar, s['added_mass']), controller=build_controller(scn),
+    return run(scn, model=_model(s['turbine'], spar, s['added_mass'], s['model']), controller=build_controller(scn),
                wind=wind)
 
 

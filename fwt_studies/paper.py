@@ -262,7 +262,7 @@ def stage_linear(chain: Chain, variant: str) -> dict:
     """Fig. 4, 6, 7, Table 2 (open loop), RHP zeros and the stability boundary of both schedules."""
     import control
     from .freqplot import bode_wind_to_tower_top, combi_poles, pole_zero_map
-    from .linear import closed_loop, combi_pole, name_modes, stability_boundary
+    from .linear import closed_loop, combi_pole, lin_modes, stability_boundary, surge_pole
     from .plots import plot_boundaries
     c = chain.cfg
     lc = c['linear']
@@ -274,7 +274,7 @@ def stage_linear(chain: Chain, variant: str) -> dict:
             model, ctl, lin = _linear_model(s, c['wind'], variant)
             tk = ctl.params.gain_corner_pitch
             modes = {m.name: {'omega': m.omega, 'zeta': m.zeta, 'eigenvalue': _c(m.eigenvalue)}
-                     for m in reversed(name_modes(lin.A))}        # the lowest of a name wins
+                     for m in reversed(lin_modes(lin))}        # the lowest of a name wins
             loop = control.zeros(lin.ss(['blade_pitch'], ['rotor_speed']))
             gz = control.zeros(lin.ss(['wind'], ['tower_top_abs']))
             rec = {'variant': model.variant, 'pitch0': lin.op.blade_pitch, 'rotor_speed0': lin.op.rotor_speed,
@@ -288,6 +288,11 @@ def stage_linear(chain: Chain, variant: str) -> dict:
             for sched in ('paper', 'discon'):
                 rec['boundary'][sched] = [[t, k] for t, k in stability_boundary(lin, lc['Ti'], tk,
                                                                                  schedule=sched)]
+            # the surge pole (issue 8 §2): open loop and with the controller file's (OC3) gains closed
+            ref = (ctl.params.KP, ctl.params.KP / ctl.params.KI)
+            rec['surge_pole'] = {'open_loop': _c(surge_pole(lin))}
+            for sched in ('paper', 'discon'):
+                rec['surge_pole'][f'oc3_{sched}'] = _c(surge_pole(lin, closed_loop(lin, *ref, tk, sched)[0]))
             bounds[s] = rec['boundary']
             # Fig. 6: closed-loop poles over k_p at T_i = 10 s (eq. 14 schedule, as the paper)
             kps = np.linspace(lc['fig6_kp'][0], lc['fig6_kp'][1], lc['fig6_count'])
@@ -297,7 +302,7 @@ def stage_linear(chain: Chain, variant: str) -> dict:
             for kp in kps:
                 A, _, _ = closed_loop(lin, kp, lc['fig6_Ti'], tk, 'paper')
                 pz[float(kp)] = np.linalg.eigvals(A)
-                ms = name_modes(A)
+                ms = lin_modes(lin, A)
                 byname = {}
                 for m in ms:
                     byname.setdefault(m.name, []).append(m.eigenvalue)
@@ -332,7 +337,7 @@ def stage_linear(chain: Chain, variant: str) -> dict:
             # OC3-Hywind, for which the OC3 gains were made (its own WAMIT added mass: a reference, not one
             # of the compared spars, so it keeps its file's variant)
             _, _, lo = _linear_model('oc3_hywind', c['wind'], 'platform')
-            cm = [m for m in name_modes(lo.A) if m.name == 'combi'][0]
+            cm = [m for m in lin_modes(lo) if m.name == 'combi'][0]
             out['oc3'] = {'combi': {'omega': cm.omega, 'zeta': cm.zeta}}
         f4 = bode_wind_to_tower_top(systems, os.path.join(d, 'fig4_bode.png'))
         label = {'platform': 'strip theory', 'strip_theory': 'strip theory', 'table1': 'Table 1 added mass'}
@@ -401,7 +406,7 @@ def stage_table2(chain: Chain, variant: str, optimized: dict) -> dict:
     the paper's Table 2 implies on fwt's linear model."""
     from fwt_controller.gains import pole_placement_gains
     from .gains_file import SETS
-    from .linear import closed_loop, name_modes, schedule_factor
+    from .linear import closed_loop, lin_modes, schedule_factor, surge_pole
     from .paper_data import value
     from .table2 import drivetrain
     c = chain.cfg
@@ -421,8 +426,9 @@ def stage_table2(chain: Chain, variant: str, optimized: dict) -> dict:
                 for sched in ('paper', 'discon'):
                     e[f'drivetrain_{sched}'] = drivetrain(lin, p['kp'], p['Ti'], tk, sched)
                     A, _, _ = closed_loop(lin, p['kp'], p['Ti'], tk, sched)
-                    cm = [m for m in name_modes(A) if m.name == 'combi']
+                    cm = [m for m in lin_modes(lin, A) if m.name == 'combi']
                     e[f'combi_{sched}'] = {'omega': cm[0].omega, 'zeta': cm[0].zeta} if cm else None
+                    e[f'surge_{sched}'] = _c(surge_pole(lin, A))
                 rec['sets'][name] = e
             # the paper's Table 2 drivetrain (omega, zeta) inverted on fwt's dP/dtheta (eq. 14 schedule)
             w, z = value('table2', 'drivetrain_omega', s), value('table2', 'drivetrain_zeta', s)
@@ -495,7 +501,9 @@ def stage_compare(chain: Chain, variant: str, optimized: dict) -> dict:
         if _reference_gains(chain):
             sets['reference'] = resolve_gains(cfg, 'reference')[0]
         for name, gains in sets.items():
-            res = compare(cfg, gains, cfg['output'], workers=chain.workers, progress=chain.progress)
+            # the contrast with the OC3 gains runs the primary model only (the costly 1-h runs)
+            c = cfg if name == 'own' else {**cfg, 'models': cfg['models'][:1]}
+            res = compare(c, gains, cfg['output'], workers=chain.workers, progress=chain.progress)
             summ = summarize(res['records'])
             out['runs'][name] = {'summary': summ, 'ranking': {m: ranking(sm) for m, sm in summ.items()},
                                  'gains': {s: list(g) for s, g in gains.items()}, 'count': len(res['records'])}

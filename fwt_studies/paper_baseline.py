@@ -63,6 +63,8 @@ def key_numbers(chain: dict) -> dict:
             z = max((c for c in x['rhp_zeros'] if c[1] > 0), key=lambda c: c[1], default=None)
             if z:
                 out['modes'][f'{v}.{s}.rhp_zero.re'], out['modes'][f'{v}.{s}.rhp_zero.im'] = z
+            for k, z in (x.get('surge_pole') or {}).items():
+                out['modes'][f'{v}.{s}.surge_pole.{k}.re'] = z[0]
             for sched, pts in x['boundary'].items():
                 for Ti, kp in pts:
                     if Ti in (pts[0][0], pts[len(pts) // 2][0], pts[-1][0]):
@@ -96,6 +98,10 @@ def key_numbers(chain: dict) -> dict:
                     out[gv][f'{k}.rotor_speed_var'] = x['rotor_speed_var']
                     out[gd][f'{k}.del'] = x['tower_base_del']
                     out[gd][f'{k}.del_unnormalized'] = x['tower_base_del_unnormalized']
+                    for ch, dd in x.get('dels', {}).items():
+                        if ch != 'tower_base_moment':
+                            out[gd][f'{k}.{ch}.del'] = dd['del']
+                            out[gd][f'{k}.{ch}.del_unnormalized'] = dd['del_unnormalized']
     return {g: {k: float(v) for k, v in sorted(vals.items())} for g, vals in out.items()}
 
 

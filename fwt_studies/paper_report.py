@@ -16,6 +16,7 @@ import re
 from .paper_data import SPARS, leaf, paper, value
 
 LABEL = {'platform': 'strip theory', 'strip_theory': 'strip theory', 'table1': 'Table 1 set'}
+MODEL_TEXT = {'4dof': '4-DOF model', '9dof': '9-DOF model'}
 SET_TEXT = {'grid': 'best on the grid', 'boundary-paper': 'on the eq. 14 boundary',
             'boundary-discon': 'on the DISCON-schedule boundary', 'all': 'overall'}
 N = {'spar1': 'spar 1', 'spar2': 'spar 2', 'spar3': 'spar 3'}
@@ -189,20 +190,24 @@ def summary_rows(ev: Evidence) -> list[dict]:
                          'OC3 one and regulates the gust better'))
     f10 = paper()['fig10']
     cv = {v: ev.cmp(v) for v in vs}
-    rows.append(_row('fig10_var', 'largest σ²(φ̇) in Fig. 10 (axis top 0.015)', f10['rotor_speed_var_axis']['where'],
-                     f10['rotor_speed_var_axis']['value'][1],
-                     {v: (max(x['rotor_speed_var'] for x in cv[v]['summary']['4dof'].values()) if cv[v] else None)
-                      for v in vs}, '(rad/s)²', status='read',
-                     why='an axis top, not a value: the bars are below it'))
-    rows.append(_row('fig10_del', 'largest tower-base DEL, unnormalized (Σ n S^m)^(1/m) (axis top 3e8)',
-                     f10['del_axis']['where'], f10['del_axis']['value'][1],
-                     {v: (max(x['tower_base_del_unnormalized'] for x in cv[v]['summary']['4dof'].values())
-                          if cv[v] else None) for v in vs}, 'N m', status='read', why=_why_del))
-    rows.append(_row('fig10_del1hz', 'largest tower-base DEL, 1 Hz-normalized (same axis top)', f10['del_axis']['where'],
-                     f10['del_axis']['value'][1],
-                     {v: (max(x['tower_base_del'] for x in cv[v]['summary']['4dof'].values()) if cv[v] else None)
-                      for v in vs}, 'N m', status='read',
-                     why='the 1 Hz DEL is N_eq^(1/m) = 3540^(1/4) ≈ 7.7 times smaller than the unnormalized sum of a 1-h record: not the paper\'s axis'))
+    models = list(dict.fromkeys(m for v in vs if cv[v] for m in cv[v]['summary']))
+
+    def top(key, m):
+        return {v: (max(x[key] for x in cv[v]['summary'][m].values()) if cv[v] and m in cv[v]['summary'] else None)
+                for v in vs}
+    for m in models:
+        tag = MODEL_TEXT.get(m, m)
+        rows.append(_row(f'fig10_var_{m}', f'largest σ²(φ̇) in Fig. 10, {tag} (axis top 0.015)',
+                         f10['rotor_speed_var_axis']['where'], f10['rotor_speed_var_axis']['value'][1],
+                         top('rotor_speed_var', m), '(rad/s)²', status='read',
+                         why='an axis top, not a value: the bars are below it'))
+        rows.append(_row(f'fig10_del_{m}', f'largest tower-base DEL, unnormalized (Σ n S^m)^(1/m), {tag} (axis top 3e8)',
+                         f10['del_axis']['where'], f10['del_axis']['value'][1], top('tower_base_del_unnormalized', m),
+                         'N m', status='read', why=_why_del if m == '4dof' else _why_del9))
+        rows.append(_row(f'fig10_del1hz_{m}', f'largest tower-base DEL, 1 Hz-normalized, {tag} (same axis top)',
+                         f10['del_axis']['where'], f10['del_axis']['value'][1], top('tower_base_del', m), 'N m',
+                         status='read', why='the 1 Hz DEL is N_eq^(1/m) = 3540^(1/4) ≈ 7.7 times smaller than the '
+                         'unnormalized sum of a 1-h record: not the paper\'s axis'))
     return rows
 
 
@@ -242,7 +247,14 @@ def _why_kp(row, v, p):
 
 
 def _why_del(row, v, p):
-    return 'the 4-DOF model has no side-side, heave or Froude-Krylov response (the paper: 9 DOF)'
+    return 'the 4-DOF model has no side-side, heave or vertical Froude-Krylov response (the paper: 9 DOF)'
+
+
+def _why_del9(row, v, p):
+    if p is not None and p > 0:
+        return ('an axis top, not a value: fwt\'s largest bar exceeds it (the paper\'s stay below); the larger spars\' '
+                'optimal k_p is higher than the paper\'s (Fig. 8 rows), which raises their tower load')
+    return 'an axis top, not a value: the bars are below it, as the paper\'s; the same scale'
 
 
 # ------------------------------------------------------------------------------------ claims
@@ -406,19 +418,24 @@ def claims(ev: Evidence) -> list[dict]:
             per[v] = (None, 'not run for this variant (compare.variants)')
             perd[v] = (None, 'not run for this variant')
             continue
-        rk = c['ranking']['4dof']
+        prim = next(iter(c['summary']))          # the primary model (the study's first: 9-DOF as the paper)
+        rk = c['ranking'][prim]
         ref = ev.cmp(v, 'reference')
 
-        def line(runs, label):
-            sm, r = runs['summary']['4dof'], runs['ranking']['4dof']
+        def line(runs, label, m=None):
+            m = m or prim
+            sm, r = runs['summary'][m], runs['ranking'][m]
             return (f"{label}: σ²(φ̇) = {' / '.join(_num(sm[s]['rotor_speed_var']) for s in sp)} (rad/s)², DEL = "
                     f"{' / '.join(_num(sm[s]['tower_base_del_unnormalized']) for s in sp)} N m (unnormalized) for "
                     f"spars {' / '.join(s[-1] for s in sp)}: lowest σ² {N[r['by_rotor_speed_var'][0]]}, lowest DEL "
                     f"{N[r['by_tower_base_del'][0]]}")
-        text = line(c, 'own optimal gains')
+        text = line(c, f'{MODEL_TEXT.get(prim, prim)}, own optimal gains')
+        for m in c['summary']:
+            if m != prim:
+                text += '; ' + line(c, f'{MODEL_TEXT.get(m, m)}, own optimal gains', m)
         if ref:
-            rr = ref['ranking']['4dof']
-            text += '; ' + line(ref, 'OC3 gains on every spar') + (
+            rr = ref['ranking'][prim]
+            text += '; ' + line(ref, f'{MODEL_TEXT.get(prim, prim)}, OC3 gains on every spar') + (
                 ' (spar 1 best in both, as the paper): the higher optimal k_p of spars 2 and 3, which follow their '
                 'higher linear boundary, buys them the lower rotor-speed variance'
                 if rr['first_best_in_both'] and not rk['first_best_in_both'] else '')
@@ -508,7 +525,7 @@ def build_blocks(chain: dict, baseline_note: str | None = None) -> list:
     B.append(('table', head, body))
     B += _section_design(ev)
     B += _section_linear(ev)
-    B += _section_damping_placeholder()
+    B += _section_damping(ev)
     B += _section_optimize(ev)
     B += _section_table2(ev)
     B += _section_gust(ev)
@@ -586,12 +603,34 @@ def _section_linear(ev):
     return B
 
 
-def _section_damping_placeholder():
-    return [('h', 2, 'Linear hydrodynamic damping (issue 8 §2): pending'),
-            ('p', '_Placeholder._ The surge pole\'s real part, the limit cycle of the negatively damped surge mode and '
-                  'what an equivalent linearized drag changes come with the linear-damping work of the model '
-                  'helper (issue 8 §2). Until then the spars carry no linear damping, as in the paper; the open-loop '
-                  'surge mode is damped (ζ ≈ 0.02) but the θ → φ̇ loop has a right-half-plane zero pair next to it.')]
+def _section_damping(ev):
+    B = [('h', 2, 'Linear hydrodynamic damping and the surge pole (issue 8 §2)')]
+    B.append(('p', 'The paper keeps no linear hydrodynamic damping; nor do fwt\'s spars (OC3-Hywind ships its '
+                   'published AddBLin). With quadratic Morison drag alone the surge mode is damped in open loop by '
+                   'the aerodynamics, and the pitch controller removes that damping and more: Re > 0 below means '
+                   'negatively damped (linear model at 16 m/s).'))
+    head = ['variant', 'spar', 'open loop', 'OC3 gains, eq. 14', 'OC3 gains, DISCON', 'optimal gains, DISCON']
+    body = []
+    for v in ev.variants:
+        for s in ev.spars:
+            sp = ev.lin(v, s).get('surge_pole')
+            if not sp:
+                continue
+            o = ev.t2(v, s)['sets'].get(ev.use(v), {}).get('surge_discon')
+            body.append([LABEL.get(v, v), N[s]] + [f'{sp[k][0]:+.5f} 1/s' for k in ('open_loop', 'oc3_paper', 'oc3_discon')]
+                        + [f'{o[0]:+.5f} 1/s' if o else '—'])
+    B.append(('table', head, body))
+    B.append(('p', 'In the nonlinear model only the quadratic drag bounds the motion: after a wind step spar 1\'s '
+                   'surge grows into a limit cycle at the surge frequency (0.0085 Hz); an equivalent linearized drag '
+                   'at U_a = 0.1 m/s makes the mode neutral, at 0.3 m/s it decays in a few cycles '
+                   '(docs/model.md §7, `python -m fwt_studies.damping`; the figure below is from there, not '
+                   'recomputed by `fwt paper`).'))
+    fig = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), 'docs', 'figures',
+                       'surge_limit_cycle.png')
+    if os.path.exists(fig):
+        B.append(('fig', fig, 'The surge limit cycle of spar 1 after a wind step, with and without an equivalent '
+                              'linear damping (docs/model.md §7).'))
+    return B
 
 
 def _section_optimize(ev):
@@ -683,16 +722,18 @@ def _section_compare(ev):
             + f"), IEC class A, {st['duration']:g} s each, seeds {st['seeds']}, model(s) {', '.join(st['models'])}; "
             f"gains: {st['gains_source']}. DEL with m = {st['wohler_exponent']:g}: normalized to N_eq = "
             f"{st['equivalent_frequency']:g} Hz × analysed duration, and the unnormalized (Σ n_i S_i^m)^(1/m)."))
-        head = ['gains', 'model', 'spar', 'k_p [1e-3 s], T_i [s]', 'σ²(φ̇) [(rad/s)²]', 'DEL 1 Hz [MN m]',
-                'DEL unnormalized [1e8 N m]', 'power [MW]']
+        head = ['gains', 'model', 'spar', 'k_p [1e-3 s], T_i [s]', 'σ²(φ̇) [(rad/s)²]', 'fore-aft DEL 1 Hz [MN m]',
+                'fore-aft DEL unnormalized [1e8 N m]', 'side-side DEL 1 Hz / unnormalized', 'power [MW]']
         body = []
         for which, runs in st['runs'].items():
             for m, sm in runs['summary'].items():
                 for s, x in sm.items():
+                    ss = (f"{x['tower_base_del_ss'] / 1e6:.1f} MN m / {x['tower_base_del_ss_unnormalized'] / 1e8:.2f}e8"
+                          if 'tower_base_del_ss' in x else '—')
                     body.append(['own optimal' if which == 'own' else 'OC3', m, N.get(s, s),
                                  f"{x['kp'] * 1e3:.2f}, {x['Ti']:.3g}", f"{x['rotor_speed_var']:.3e}",
                                  f"{x['tower_base_del'] / 1e6:.1f}", f"{x['tower_base_del_unnormalized'] / 1e8:.2f}",
-                                 f"{x['mean_power'] / 1e6:.2f}"])
+                                 ss, f"{x['mean_power'] / 1e6:.2f}"])
         B.append(('table', head, body))
         B += _fig(ev, f'compare-{v}', 'fig10', f'Fig. 10 ({LABEL.get(v, v)}): rotor-speed variance and tower-base DEL '
                                                '(dotted: the top of the paper\'s axes).')
@@ -700,9 +741,13 @@ def _section_compare(ev):
                    '(m = 4, N_eq = 3540 for the analysed 3540 s of a 1-h run) of fwt\'s 4-DOF model is a few 1e7 N m; the '
                    'unnormalized sum (Σ n_i S_i^m)^(1/m) is N_eq^(1/4) ≈ 7.7 times larger and reaches the paper\'s '
                    'scale: the paper\'s axis matches the unnormalized form (docs/model.md §5).'))
-    B.append(('p', '**9-DOF model: pending.** The paper\'s Fig. 10 uses its 9-DOF model; fwt\'s 9-DOF model (issue 9) is '
-                   'not in yet. When it is, `models: [4dof, 9dof]` in config/studies/fig10.yaml (or --models) draws both '
-                   'side by side here, with no code change.'))
+    B.append(('p', '**9-DOF and 4-DOF side by side.** The paper\'s Fig. 10 uses its 9-DOF model ("vertical Froude-Krylov '
+                   'forces and the horizontal velocity- and acceleration-dependent terms of Morison Equation"); fwt runs '
+                   'its 9-DOF model (issue 9, docs/model.md §6) as the primary one and the planar 4-DOF model beside it '
+                   '(`models:` of config/studies/fig10.yaml), both with the gains optimized on the 4-DOF model, as the '
+                   'paper. With waves along the wind the planar response dominates, so the two models agree closely; '
+                   'the 9-DOF model adds the side-side tower-base DEL (the drivetrain torque reaction and the gyroscopic '
+                   'moments).'))
     return B
 
 

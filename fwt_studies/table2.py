@@ -40,7 +40,7 @@ def stability_gains(args) -> tuple[dict, str]:
         return {p: (kp, ti) for p in args.platforms}, f'k_p = {kp:g} s, T_i = {ti:g} s (given)'
     spec = getattr(args, 'gains', None)
     kw = dict(spars=args.platforms, added_mass=args.added_mass, interpolation=args.interpolation,
-              what='fwt stability')
+              model=getattr(args, 'model', None) or '4dof', what='fwt stability')
     if spec is not None:
         return for_consumer(spec, **kw)[:2]
     path = default_path()

@@ -84,7 +84,26 @@ def test_bad_comparison_config(tmp_path):
                    'duration: 100\ntransient: 10\nseeds: [1]\nwohler_exponent: 4\n')
     r = _cli('compare-spars', '--config', str(cfg))
     assert r.returncode == 2 and "key 'turbulence_class'" in r.stderr and 'Traceback' not in r.stderr
-    # a model fwt does not have yet (the 9-DOF model of issue 9) is refused with the accepted ones
-    cfg.write_text(STUDY + 'models: [4dof, 9dof]\n')
+    # a model fwt does not have is refused with the accepted ones
+    cfg.write_text(STUDY + 'models: [4dof, 12dof]\n')
     r = _cli('compare-spars', '--config', str(cfg))
-    assert r.returncode == 2 and "key 'models'" in r.stderr and '4dof' in r.stderr
+    assert r.returncode == 2 and "key 'models'" in r.stderr and '9dof' in r.stderr
+
+
+def test_9dof_beside_4dof_in_one_study(tmp_path):
+    """`models: [9dof, 4dof]` runs both on the same cases and gains (Fig. 10 side by side); the 9-DOF runs
+    carry the side-side tower-base DEL, the 4-DOF runs, which have no such channel, do not.  With waves
+    along the wind the planar response dominates: the fore-aft DELs of the two models agree within 10 %
+    (the 9-DOF model adds heave, the keel's vertical Froude-Krylov force, roll and the side-side tower)."""
+    cfg = tmp_path / 'c.yaml'
+    cfg.write_text(STUDY.replace('spar1, spar3', 'spar1').replace('120.0', '80.0')
+                   + 'models: [9dof, 4dof]\ndel_channels: [tower_base_moment, tower_base_moment_ss]\n'
+                   'gains: {source: reference}\n')
+    r = _cli('compare-spars', '--config', str(cfg), '--out', str(tmp_path / 'r.jsonl'), '--plot',
+             str(tmp_path / 'f.png'), '--json')
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    s9, s4 = out['summary']['9dof']['spar1'], out['summary']['4dof']['spar1']
+    assert 'tower_base_del_ss' in s9 and s9['tower_base_del_ss'] > 1e5 and 'tower_base_del_ss' not in s4
+    assert abs(s9['tower_base_del'] / s4['tower_base_del'] - 1.0) < 0.1
+    assert (tmp_path / 'f.png').stat().st_size > 10_000

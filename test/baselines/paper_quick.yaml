@@ -5,7 +5,7 @@
 # and its commit message says why the numbers moved (docs/results.md).
 written_by:
   fwt_version: 0.1.0
-  code_sha256: 8c4cb3204e1a78ce8a44e87d2a674955d1416f74efec04da5efa541aaae21f6d
+  code_sha256: a87fe998ec14f75424bf5982ff3d53d6ef9254b593b1ce47d0e86c58c47fb139
 profile: quick
 config:
   path: config/studies/paper.yaml
@@ -66,104 +66,122 @@ values:
     spar3.table1.A11: 7100000.0
     spar3.table1.A55_cm: 21000000000.000004
   modes:
-    platform.spar1.combi.omega: 0.18206160065409802
-    platform.spar1.combi.zeta: 0.10691876017280105
-    platform.spar1.rhp_zero.im: 0.19051835174447126
-    platform.spar1.rhp_zero.re: 0.010206041692333363
-    platform.spar1.surge.omega: 0.053128840780187564
-    platform.spar1.surge.zeta: 0.022930634585157237
-    platform.spar1.tower.omega: 2.94862606946249
-    platform.spar1.tower.zeta: 0.03182585973775459
-    platform.spar2.combi.omega: 0.21523944201273196
-    platform.spar2.combi.zeta: 0.10934870935672622
-    platform.spar2.rhp_zero.im: 0.22425298888003484
-    platform.spar2.rhp_zero.re: 0.011413949938408125
-    platform.spar2.surge.omega: 0.04872247662947637
-    platform.spar2.surge.zeta: 0.019653292956296253
-    platform.spar2.tower.omega: 3.0206783580139267
-    platform.spar2.tower.zeta: 0.03074764050532256
-    platform.spar3.combi.omega: 0.242469321013609
-    platform.spar3.combi.zeta: 0.11050811270853418
-    platform.spar3.rhp_zero.im: 0.25174805336766015
-    platform.spar3.rhp_zero.re: 0.012395637255613835
-    platform.spar3.surge.omega: 0.04517502390483288
-    platform.spar3.surge.zeta: 0.01742917044598462
-    platform.spar3.tower.omega: 3.0845001866944135
-    platform.spar3.tower.zeta: 0.029881947029511205
-    table1.spar1.combi.omega: 0.16270694384844808
-    table1.spar1.combi.zeta: 0.11278031129800771
-    table1.spar1.rhp_zero.im: 0.17131983560294337
-    table1.spar1.rhp_zero.re: 0.010197524373829087
-    table1.spar1.surge.omega: 0.05332240055697571
-    table1.spar1.surge.zeta: 0.018951677296342978
-    table1.spar1.tower.omega: 2.940244740167936
-    table1.spar1.tower.zeta: 0.03204348478388146
-    table1.spar2.combi.omega: 0.17876168268401216
-    table1.spar2.combi.zeta: 0.09987967110231127
-    table1.spar2.rhp_zero.im: 0.18654700422795065
-    table1.spar2.rhp_zero.re: 0.009390323362033175
-    table1.spar2.surge.omega: 0.050936358892444876
-    table1.spar2.surge.zeta: 0.01834925764829224
-    table1.spar2.tower.omega: 2.8648976774752875
-    table1.spar2.tower.zeta: 0.03301042256544211
-    table1.spar3.combi.omega: 0.18936286827325838
-    table1.spar3.combi.zeta: 0.0904619445823265
-    table1.spar3.rhp_zero.im: 0.19646429927175058
-    table1.spar3.rhp_zero.re: 0.008725282063815074
-    table1.spar3.surge.omega: 0.04879455216029856
-    table1.spar3.surge.zeta: 0.017562067433251036
-    table1.spar3.tower.omega: 2.80712479357438
-    table1.spar3.tower.zeta: 0.033864870911470404
+    platform.spar1.combi.omega: 0.18205655193547082
+    platform.spar1.combi.zeta: 0.10690996165153194
+    platform.spar1.rhp_zero.im: 0.19051242649007716
+    platform.spar1.rhp_zero.re: 0.010205013996515792
+    platform.spar1.surge.omega: 0.05312800750983388
+    platform.spar1.surge.zeta: 0.0229306752881912
+    platform.spar1.surge_pole.oc3_discon.re: 0.0008846725269142147
+    platform.spar1.surge_pole.oc3_paper.re: 0.0010394296587860159
+    platform.spar1.surge_pole.open_loop.re: -0.0012182610889165844
+    platform.spar1.tower.omega: 2.9485411668674564
+    platform.spar1.tower.zeta: 0.03182698866369572
+    platform.spar2.combi.omega: 0.21523194009270247
+    platform.spar2.combi.zeta: 0.10933804592599021
+    platform.spar2.rhp_zero.im: 0.2242444227654062
+    platform.spar2.rhp_zero.re: 0.011412559656829841
+    platform.spar2.surge.omega: 0.048721513099371144
+    platform.spar2.surge.zeta: 0.019653174364433208
+    platform.spar2.surge_pole.oc3_discon.re: 0.000737562869431295
+    platform.spar2.surge_pole.oc3_paper.re: 0.0008454680978655302
+    platform.spar2.surge_pole.open_loop.re: -0.0009575323922409577
+    platform.spar2.tower.omega: 3.020555817121793
+    platform.spar2.tower.zeta: 0.030749094179073982
+    platform.spar3.combi.omega: 0.24245944245091494
+    platform.spar3.combi.zeta: 0.11049548674079038
+    platform.spar3.rhp_zero.im: 0.25173692953256105
+    platform.spar3.rhp_zero.re: 0.012393851564500385
+    platform.spar3.surge.omega: 0.04517391910844208
+    platform.spar3.surge.zeta: 0.017428945070090778
+    platform.spar3.surge_pole.oc3_discon.re: 0.0006342153393665119
+    platform.spar3.surge_pole.oc3_paper.re: 0.0007133062685107816
+    platform.spar3.surge_pole.open_loop.re: -0.0007873337547417611
+    platform.spar3.tower.omega: 3.084334005646055
+    platform.spar3.tower.zeta: 0.029883725686895284
+    table1.spar1.combi.omega: 0.16270123365287323
+    table1.spar1.combi.zeta: 0.11276954875744105
+    table1.spar1.rhp_zero.im: 0.17131305206115946
+    table1.spar1.rhp_zero.re: 0.0101963255816198
+    table1.spar1.surge.omega: 0.05332163227895927
+    table1.spar1.surge.zeta: 0.018951992911229728
+    table1.spar1.surge_pole.oc3_discon.re: 0.0007479000504419762
+    table1.spar1.surge_pole.oc3_paper.re: 0.0008704747209943116
+    table1.spar1.surge_pole.open_loop.re: -0.0010105511969660344
+    table1.spar1.tower.omega: 2.9401472566137317
+    table1.spar1.tower.zeta: 0.03204479267393015
+    table1.spar2.combi.omega: 0.17875519072966417
+    table1.spar2.combi.zeta: 0.09986889293984966
+    table1.spar2.rhp_zero.im: 0.18653946142852354
+    table1.spar2.rhp_zero.re: 0.00938908744461494
+    table1.spar2.surge.omega: 0.05093531224377758
+    table1.spar2.surge.zeta: 0.0183493653423928
+    table1.spar2.surge_pole.oc3_discon.re: 0.0007085115660352926
+    table1.spar2.surge_pole.oc3_paper.re: 0.0008178881466336749
+    table1.spar2.surge_pole.open_loop.re: -0.000934630653189928
+    table1.spar2.tower.omega: 2.8648044995951634
+    table1.spar2.tower.zeta: 0.03301185748925018
+    table1.spar3.combi.omega: 0.18935612657080117
+    table1.spar3.combi.zeta: 0.09045102075356458
+    table1.spar3.rhp_zero.im: 0.19645651741123038
+    table1.spar3.rhp_zero.re: 0.008724017583130024
+    table1.spar3.surge.omega: 0.04879320293226963
+    table1.spar3.surge.zeta: 0.01756199988933706
+    table1.spar3.surge_pole.oc3_discon.re: 0.0006656643688250988
+    table1.spar3.surge_pole.oc3_paper.re: 0.0007610288996084858
+    table1.spar3.surge_pole.open_loop.re: -0.0008569062244969199
+    table1.spar3.tower.omega: 2.8070348623197967
+    table1.spar3.tower.zeta: 0.033866408972299554
   boundary:
-    platform.spar1.discon.Ti=115: 0.017506405857925157
-    platform.spar1.discon.Ti=15: 0.014141204796492812
-    platform.spar1.discon.Ti=65: 0.017152227001593683
-    platform.spar1.paper.Ti=115: 0.01058193328852413
-    platform.spar1.paper.Ti=15: 0.008547801755398014
-    platform.spar1.paper.Ti=65: 0.010367846087919942
-    platform.spar2.discon.Ti=115: 0.020025428127075726
-    platform.spar2.discon.Ti=15: 0.016699961096329957
-    platform.spar2.discon.Ti=65: 0.019673630918302057
-    platform.spar2.paper.Ti=115: 0.012103665940294226
-    platform.spar2.paper.Ti=15: 0.010093704315340634
-    platform.spar2.paper.Ti=65: 0.011891034487838924
-    platform.spar3.discon.Ti=115: 0.022125560233128592
-    platform.spar3.discon.Ti=15: 0.01882622643176702
-    platform.spar3.discon.Ti=65: 0.021775119172607812
-    platform.spar3.paper.Ti=115: 0.013372426559484979
-    platform.spar3.paper.Ti=15: 0.01137834828087346
-    platform.spar3.paper.Ti=65: 0.013160624136263548
-    table1.spar1.discon.Ti=115: 0.015990827481790197
-    table1.spar1.discon.Ti=15: 0.012585497594668585
-    table1.spar1.discon.Ti=65: 0.015632813018414057
-    table1.spar1.paper.Ti=115: 0.009665825853684947
-    table1.spar1.paper.Ti=15: 0.007607438014221767
-    table1.spar1.paper.Ti=65: 0.009449420130085661
-    table1.spar2.discon.Ti=115: 0.01719491171037098
-    table1.spar2.discon.Ti=15: 0.013846743532308262
-    table1.spar2.discon.Ti=65: 0.01684230378323256
-    table1.spar2.paper.Ti=115: 0.010392859805263412
-    table1.spar2.paper.Ti=15: 0.008369177256454703
-    table1.spar2.paper.Ti=65: 0.01017973834833481
-    table1.spar3.discon.Ti=115: 0.018005846154364617
-    table1.spar3.discon.Ti=15: 0.014695938625172975
-    table1.spar3.discon.Ti=65: 0.017656832560858145
-    table1.spar3.paper.Ti=115: 0.010882520169223562
-    table1.spar3.paper.Ti=15: 0.008882051264941102
-    table1.spar3.paper.Ti=65: 0.01067158049872457
+    platform.spar1.discon.Ti=115: 0.01750603303719922
+    platform.spar1.discon.Ti=15: 0.01414084322310593
+    platform.spar1.discon.Ti=65: 0.017151855773276332
+    platform.spar1.paper.Ti=115: 0.010581707919722913
+    platform.spar1.paper.Ti=15: 0.008547583187736768
+    platform.spar1.paper.Ti=65: 0.010367621681944831
+    platform.spar2.discon.Ti=115: 0.020024868295381006
+    platform.spar2.discon.Ti=15: 0.016699417035656708
+    platform.spar2.discon.Ti=65: 0.019673073250350406
+    platform.spar2.paper.Ti=115: 0.0121033275465116
+    platform.spar2.paper.Ti=15: 0.010093375457646606
+    platform.spar2.paper.Ti=65: 0.011890697402270308
+    platform.spar3.discon.Ti=115: 0.02212482189133471
+    platform.spar3.discon.Ti=15: 0.0188255088402666
+    platform.spar3.discon.Ti=65: 0.021774383608121558
+    platform.spar3.paper.Ti=115: 0.013371980276582665
+    platform.spar3.paper.Ti=15: 0.011377914544868275
+    platform.spar3.paper.Ti=65: 0.013160179532524128
+    table1.spar1.discon.Ti=115: 0.015990408392213905
+    table1.spar1.discon.Ti=15: 0.012585090920907102
+    table1.spar1.discon.Ti=65: 0.01563239567968149
+    table1.spar1.paper.Ti=115: 0.009665572519347162
+    table1.spar1.paper.Ti=15: 0.007607192186381189
+    table1.spar1.paper.Ti=65: 0.009449167853349117
+    table1.spar2.discon.Ti=115: 0.01719443199324247
+    table1.spar2.discon.Ti=15: 0.013846277146966193
+    table1.spar2.discon.Ti=65: 0.016841825950636307
+    table1.spar2.paper.Ti=115: 0.010392569837209237
+    table1.spar2.paper.Ti=15: 0.008368895350243958
+    table1.spar2.paper.Ti=65: 0.010179449519712048
+    table1.spar3.discon.Ti=115: 0.0180053466351934
+    table1.spar3.discon.Ti=15: 0.014695453732062273
+    table1.spar3.discon.Ti=65: 0.017656335071701924
+    table1.spar3.paper.Ti=115: 0.010882218235099106
+    table1.spar3.paper.Ti=15: 0.008881758176171263
+    table1.spar3.paper.Ti=65: 0.01067127979195872
   reference_runs:
-    platform.spar1.eog.oc3.overshoot: 0.14494123464223407
-    platform.spar1.oc3.J: 2.056132905734345
-    platform.spar2.eog.oc3.overshoot: 0.14383010218145897
-    platform.spar2.oc3.J: 1.6167273151600376
-    platform.spar3.eog.oc3.overshoot: 0.1428345190596152
-    platform.spar3.oc3.J: 1.602154907958442
-    table1.spar1.eog.oc3.overshoot: 0.14523292611126837
-    table1.spar1.oc3.J: 1.8053039282218002
-    table1.spar2.eog.oc3.overshoot: 0.145899941098792
-    table1.spar2.oc3.J: 2.0974193447658105
-    table1.spar3.eog.oc3.overshoot: 0.14646992669220316
-    table1.spar3.oc3.J: 1.8813111074737228
+    platform.spar1.eog.oc3.overshoot: 0.14494209708864125
+    platform.spar1.oc3.J: 2.056123886829675
+    platform.spar2.eog.oc3.overshoot: 0.14383131362547474
+    platform.spar2.oc3.J: 1.616720289772436
+    platform.spar3.eog.oc3.overshoot: 0.142836035299841
+    platform.spar3.oc3.J: 1.6021112882535764
+    table1.spar1.eog.oc3.overshoot: 0.14523390419418591
+    table1.spar1.oc3.J: 1.8050265254558457
+    table1.spar2.eog.oc3.overshoot: 0.14590095914558576
+    table1.spar2.oc3.J: 2.0973933542898453
+    table1.spar3.eog.oc3.overshoot: 0.14647097318733282
+    table1.spar3.oc3.J: 1.881355191547249
   reference_dels: {}
   optimum:
     platform.spar1.all.Ti: 5.0
@@ -177,19 +195,19 @@ values:
     platform.spar2.all.Ti: 5.0
     platform.spar2.all.kp: 0.01796
     platform.spar2.boundary-discon.Ti: 5.0
-    platform.spar2.boundary-discon.kp: 0.01112
+    platform.spar2.boundary-discon.kp: 0.01111
     platform.spar2.boundary-paper.Ti: 100.0
     platform.spar2.boundary-paper.kp: 0.01206
     platform.spar2.grid.Ti: 5.0
     platform.spar2.grid.kp: 0.01796
     platform.spar3.all.Ti: 36.67
-    platform.spar3.all.kp: 0.02868
+    platform.spar3.all.kp: 0.02867
     platform.spar3.boundary-discon.Ti: 100.0
     platform.spar3.boundary-discon.kp: 0.02206
     platform.spar3.boundary-paper.Ti: 100.0
     platform.spar3.boundary-paper.kp: 0.01333
     platform.spar3.grid.Ti: 36.67
-    platform.spar3.grid.kp: 0.02868
+    platform.spar3.grid.kp: 0.02867
     table1.spar1.all.Ti: 100.0
     table1.spar1.all.kp: 0.0207
     table1.spar1.boundary-discon.Ti: 100.0
@@ -215,54 +233,69 @@ values:
     table1.spar3.grid.Ti: 5.0
     table1.spar3.grid.kp: 0.02332
   optimum_runs:
-    platform.4dof.spar1.own.del: 34923338.23681257
-    platform.4dof.spar1.own.del_unnormalized: 168350414.54322976
-    platform.4dof.spar1.own.rotor_speed_var: 0.00896145758996977
-    platform.4dof.spar2.own.del: 55149455.80667279
-    platform.4dof.spar2.own.del_unnormalized: 265851840.5064784
-    platform.4dof.spar2.own.rotor_speed_var: 0.010717952758412244
-    platform.4dof.spar3.own.del: 59159905.1880124
-    platform.4dof.spar3.own.del_unnormalized: 285184494.54072183
-    platform.4dof.spar3.own.rotor_speed_var: 0.008044147244603355
-    platform.spar1.all.J: 0.6465985954158675
-    platform.spar1.boundary-discon.J: 0.9062081635487683
-    platform.spar1.boundary-paper.J: 1.4771782791521268
-    platform.spar1.drivetrain.omega: 0.057076338252980086
-    platform.spar1.drivetrain.zeta: 2.853816912649004
-    platform.spar1.eog.optimal.overshoot: 0.1280704706170599
-    platform.spar1.grid.J: 0.6465985954158675
-    platform.spar2.all.J: 0.4342733874972058
-    platform.spar2.boundary-discon.J: 0.6411433799018419
-    platform.spar2.boundary-paper.J: 1.220298336756573
-    platform.spar2.drivetrain.omega: 0.20379310399389833
-    platform.spar2.drivetrain.zeta: 0.5094827599847458
-    platform.spar2.eog.optimal.overshoot: 0.13840691864433796
-    platform.spar2.grid.J: 0.4342733874972058
-    platform.spar3.all.J: 0.464918937738744
-    platform.spar3.boundary-discon.J: 0.6255362534530622
-    platform.spar3.boundary-paper.J: 1.09964448559778
-    platform.spar3.drivetrain.omega: 0.06417847542844776
-    platform.spar3.drivetrain.zeta: 3.2089237714223886
-    platform.spar3.eog.optimal.overshoot: 0.12072109282776089
-    platform.spar3.grid.J: 0.464918937738744
-    table1.spar1.all.J: 0.732969026942559
-    table1.spar1.boundary-discon.J: 0.9687390435485345
-    table1.spar1.boundary-paper.J: 1.562699340857287
-    table1.spar1.drivetrain.omega: 0.05453237273052472
-    table1.spar1.drivetrain.zeta: 2.7266186365262355
-    table1.spar1.eog.optimal.overshoot: 0.13025146966991308
-    table1.spar1.grid.J: 0.732969026942559
-    table1.spar2.all.J: 0.6938515196977426
-    table1.spar2.boundary-discon.J: 0.9227478267994995
-    table1.spar2.boundary-paper.J: 1.49881985686516
-    table1.spar2.drivetrain.omega: 0.05655887653060761
-    table1.spar2.drivetrain.zeta: 2.8279438265303805
-    table1.spar2.eog.optimal.overshoot: 0.1293077909228677
-    table1.spar2.grid.J: 0.6938515196977426
-    table1.spar3.all.J: 0.3839906981121717
-    table1.spar3.boundary-discon.J: 0.8060455383768513
-    table1.spar3.boundary-paper.J: 1.4014364294463313
-    table1.spar3.drivetrain.omega: 0.05787591384045325
-    table1.spar3.drivetrain.zeta: 2.8937956920226626
-    table1.spar3.eog.optimal.overshoot: 0.12884151008716271
-    table1.spar3.grid.J: 0.3839906981121717
+    platform.4dof.spar1.own.del: 34930084.08604259
+    platform.4dof.spar1.own.del_unnormalized: 168382933.38511762
+    platform.4dof.spar1.own.rotor_speed_var: 0.008963267926000528
+    platform.4dof.spar2.own.del: 54994224.927011795
+    platform.4dof.spar2.own.del_unnormalized: 265103539.10517392
+    platform.4dof.spar2.own.rotor_speed_var: 0.010695629614039704
+    platform.4dof.spar3.own.del: 59065284.77714322
+    platform.4dof.spar3.own.del_unnormalized: 284728370.1780947
+    platform.4dof.spar3.own.rotor_speed_var: 0.008001335393369953
+    platform.9dof.spar1.own.del: 35132918.11531166
+    platform.9dof.spar1.own.del_unnormalized: 169360709.12578055
+    platform.9dof.spar1.own.rotor_speed_var: 0.008926655148164814
+    platform.9dof.spar1.own.tower_base_moment_ss.del: 1322105.6354069875
+    platform.9dof.spar1.own.tower_base_moment_ss.del_unnormalized: 6373303.441997101
+    platform.9dof.spar2.own.del: 57158788.958791174
+    platform.9dof.spar2.own.del_unnormalized: 275537972.6517157
+    platform.9dof.spar2.own.rotor_speed_var: 0.011178158876199587
+    platform.9dof.spar2.own.tower_base_moment_ss.del: 3181909.5907109748
+    platform.9dof.spar2.own.tower_base_moment_ss.del_unnormalized: 15338619.550138453
+    platform.9dof.spar3.own.del: 60298891.39712877
+    platform.9dof.spar3.own.del_unnormalized: 290675057.8758626
+    platform.9dof.spar3.own.rotor_speed_var: 0.008167878377073043
+    platform.9dof.spar3.own.tower_base_moment_ss.del: 4953467.867860709
+    platform.9dof.spar3.own.tower_base_moment_ss.del_unnormalized: 23878541.14421079
+    platform.spar1.all.J: 0.6465230361735224
+    platform.spar1.boundary-discon.J: 0.9062064572962407
+    platform.spar1.boundary-paper.J: 1.4771645697857998
+    platform.spar1.drivetrain.omega: 0.05707633812009953
+    platform.spar1.drivetrain.zeta: 2.853816906004977
+    platform.spar1.eog.optimal.overshoot: 0.12807123957938726
+    platform.spar1.grid.J: 0.6465230361735224
+    platform.spar2.all.J: 0.43385902939325843
+    platform.spar2.boundary-discon.J: 0.6421799617329583
+    platform.spar2.boundary-paper.J: 1.220281994604456
+    platform.spar2.drivetrain.omega: 0.20370144907189877
+    platform.spar2.drivetrain.zeta: 0.5092536226797468
+    platform.spar2.eog.optimal.overshoot: 0.13842049346751684
+    platform.spar2.grid.J: 0.43385902939325843
+    platform.spar3.all.J: 0.46492916301755377
+    platform.spar3.boundary-discon.J: 0.6254816185029486
+    platform.spar3.boundary-paper.J: 1.099629102116262
+    platform.spar3.drivetrain.omega: 0.06417847509219249
+    platform.spar3.drivetrain.zeta: 3.208923754609625
+    platform.spar3.eog.optimal.overshoot: 0.12072239483340219
+    platform.spar3.grid.J: 0.46492916301755377
+    table1.spar1.all.J: 0.7329315574305724
+    table1.spar1.boundary-discon.J: 0.968704267959228
+    table1.spar1.boundary-paper.J: 1.5626657771082533
+    table1.spar1.drivetrain.omega: 0.05453237260356683
+    table1.spar1.drivetrain.zeta: 2.726618630178341
+    table1.spar1.eog.optimal.overshoot: 0.13025237086139674
+    table1.spar1.grid.J: 0.7329315574305724
+    table1.spar2.all.J: 0.693818590605714
+    table1.spar2.boundary-discon.J: 0.9227186456227119
+    table1.spar2.boundary-paper.J: 1.498790575820155
+    table1.spar2.drivetrain.omega: 0.056558876330215384
+    table1.spar2.drivetrain.zeta: 2.827943816510769
+    table1.spar2.eog.optimal.overshoot: 0.12930871095075913
+    table1.spar2.grid.J: 0.693818590605714
+    table1.spar3.all.J: 0.3840708143760485
+    table1.spar3.boundary-discon.J: 0.8060790827834985
+    table1.spar3.boundary-paper.J: 1.4014510288663862
+    table1.spar3.drivetrain.omega: 0.05787591353721947
+    table1.spar3.drivetrain.zeta: 2.8937956768609734
+    table1.spar3.eog.optimal.overshoot: 0.12884247621089884
+    table1.spar3.grid.J: 0.3840708143760485
