@@ -283,7 +283,7 @@ def stage_linear(chain: Chain, variant: str) -> dict:
                    'rhp_zeros': [_c(z) for z in loop if z.real > 1e-9 and abs(z) < 1e3],
                    'wind_zeros': [_c(z) for z in gz if abs(z) < 1e3],
                    'wind_rhp_zeros': [_c(z) for z in gz if z.real > 1e-9 and abs(z) < 1e3],
-                   'dP_dtheta': lin.op.rotor_speed * model.param('J_r') * lin.B[6, 1],
+                   'dP_dtheta': lin.op.rotor_speed * model.param('J_r') * lin.B[lin.rotor_speed_index, 1],
                    'theta_K': tk, 'boundary': {}}
             for sched in ('paper', 'discon'):
                 rec['boundary'][sched] = [[t, k] for t, k in stability_boundary(lin, lc['Ti'], tk,
@@ -433,7 +433,7 @@ def stage_table2(chain: Chain, variant: str, optimized: dict) -> dict:
             # the paper's Table 2 drivetrain (omega, zeta) inverted on fwt's dP/dtheta (eq. 14 schedule)
             w, z = value('table2', 'drivetrain_omega', s), value('table2', 'drivetrain_zeta', s)
             if w is not None:
-                b = float(lin.B[6, 1])
+                b = float(lin.B[lin.rotor_speed_index, 1])
                 om = lin.op.rotor_speed
                 KP, KI = pole_placement_gains(w, z, b * om, 1.0, om, lin.gearbox_ratio)
                 g = schedule_factor(lin.op.blade_pitch, tk, 'paper')

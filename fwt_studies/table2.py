@@ -18,7 +18,7 @@ def drivetrain(lin, kp: float, Ti: float, theta_k: float, schedule: str = 'paper
     from fwt_controller.gains import closed_loop_drivetrain
     from .linear import schedule_factor
     g = schedule_factor(lin.op.blade_pitch, theta_k, schedule)
-    b = float(lin.B[6, 1])                  # ∂φ̈/∂θ = (∂P/∂θ)/(J Ω₀), 1/s² per rad
+    b = float(lin.B[lin.rotor_speed_index, 1])   # ∂φ̈/∂θ = (∂P/∂θ)/(J Ω₀), 1/s² per rad
     om = lin.op.rotor_speed
     w, z = closed_loop_drivetrain(g * kp, g * kp / Ti, b * om, 1.0, om, lin.gearbox_ratio)
     return {'omega': w, 'zeta': z, 'schedule_factor': g}
