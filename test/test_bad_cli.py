@@ -92,6 +92,13 @@ PATH_CASES = [
     (['compare', 'missing', 'afile'], 'missing'),
     (['recover-bag', ''], 'bag'),
     (['recover-bag', 'missing'], 'missing'),
+    (['optimize', '--out', ''], '--out'),
+    (['optimize', '--results', 'adir'], '--results'),
+    (['gust', '--gains', 'missing.json'], 'missing.json'),
+    (['compare-spars', '--out', 'adir'], '--out'),
+    (['compare-spars', '--config', 'missing.yaml'], 'missing.yaml'),
+    (['paper', '--out', 'afile'], '--out'),
+    (['paper', '--config', 'missing.yaml'], 'missing.yaml'),
 ]
 
 

@@ -143,6 +143,11 @@ def _load_comparison(path):
     load_comparison(path)
 
 
+def _load_paper(path):
+    from fwt_studies.paper import load_paper_study
+    load_paper_study(path)
+
+
 def _specs():
     from fwt_controller.baseline import CONTROLLER_SPEC
     from fwt_sim.hydrostatics import DESIGN_SPACE_SPEC
@@ -151,6 +156,7 @@ def _specs():
     from fwt_sim.turbine import TURBINE_SPEC
     from fwt_studies.comparison import COMPARISON_SPEC
     from fwt_studies.optimize import OPTIMIZE_SPEC
+    from fwt_studies.paper import PAPER_SPEC
     return {
         'scenario': (config_path('scenarios', 'default.yaml'), SCENARIO_SPEC, _load_scenario),
         'scenario-turbulent': (config_path('scenarios', 'turbulent.yaml'), SCENARIO_SPEC, _load_scenario),
@@ -161,6 +167,7 @@ def _specs():
         'design_space': (config_path('design_space.yaml'), DESIGN_SPACE_SPEC, _load_design_space),
         'optimize': (config_path('studies', 'optimize.yaml'), OPTIMIZE_SPEC, _load_optimize),
         'comparison': (config_path('studies', 'fig10.yaml'), COMPARISON_SPEC, _load_comparison),
+        'paper': (config_path('studies', 'paper.yaml'), PAPER_SPEC, _load_paper),
     }
 
 
