@@ -103,6 +103,7 @@ def main() -> int:
     over = {'seeds': args.seeds, 'duration': args.duration, 'grid': {'n_kp': n_kp, 'n_Ti': n_Ti}}
     if args.grid_only:
         over['grid'].update({'boundary_points': [], 'include_reference': False})
+        over['optimum'] = 'grid'
     cfg = opt.load_config('optimize', over)
     workers = args.workers or opt.default_workers()
     print(f'load average at start: {os.getloadavg()}')

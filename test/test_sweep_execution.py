@@ -10,7 +10,7 @@ import pytest
 
 from fwt_studies import optimize as opt
 
-TINY = {'spars': ['spar1', 'spar2'], 'seeds': 2, 'duration': 20.0, 'transient': 5.0,
+TINY = {'spars': ['spar1', 'spar2'], 'seeds': 2, 'duration': 20.0, 'transient': 5.0, 'optimum': 'grid',
         'grid': {'n_kp': 2, 'n_Ti': 2, 'boundary_points': []}}
 
 
