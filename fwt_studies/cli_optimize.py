@@ -208,6 +208,10 @@ def cmd_gust(args) -> int:
         over.setdefault('gust', {})['duration'] = args.gust_duration
     cfg = opt_mod.load_config(args.config, over)
     source, given = parse_gains_args(args.gains)
+    stray = sorted(set(given) - set(cfg['spars']))
+    if stray:
+        raise ConfigError(f"--gains {stray[0]}=...: {stray[0]} is not a platform of this run "
+                          f"({', '.join(cfg['spars'])}); add it with --spars or drop the gains")
     png = None if args.no_plot else check_output(args.plot or cfg['gust']['output'], '--plot' if args.plot else
                                                  f"{cfg['_source']}: key 'gust.output'", [cfg['_source']], ('.png',))
     missing = [s for s in cfg['spars'] if s not in given]
@@ -237,11 +241,13 @@ def cmd_gust(args) -> int:
         png = plot_gust(runs, png, cfg)
     g = cfg['gust']
     if args.json:
+        rows = [{k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in r.items()}
+                for r in table]              # JSON has no NaN: undefined figures are null
         print(json.dumps({'gust': {k: g[k] for k in ('mean', 'class', 'turbine_class', 'start_time',
                                                        'duration')},
                           'gains_source': label if opt else source or 'given',
                           'rated_rotor_speed': opt_mod.rated_rotor_speed(cfg),
-                          'runs': table, 'plot': png}, indent=2))
+                          'runs': rows, 'plot': png}, indent=2))
         return 0
     print(f'EOG at {g["mean"]:g} m/s, class {g["turbine_class"]}{g["class"]}, from t = '
           f'{g["start_time"]:g} s, {g["duration"]:g} s simulated; rated rotor speed '
@@ -251,12 +257,18 @@ def cmd_gust(args) -> int:
     print(f'{"spar":8s} {"gains":14s} {"kp [s]":>10} {"Ti [s]":>8} {"max φ̇ [rpm]":>12} '
           f'{"overshoot":>9} {"RMS φ̇ err [rpm]":>16} {"max x_t,isys [m]":>16} {"range [m]":>9} '
           f'{"σ x_t after [m]":>15}')
+    def num(v, width, fmt, scale=1.0):
+        return f'{v * scale:{width}{fmt}}' if math.isfinite(v) else f'{"n/a":>{width}}'
+    undefined = False
     for r in table:
+        undefined |= not (math.isfinite(r['rms_speed_error']) and math.isfinite(r['sigma_tower_top_abs_after']))
         print(f'{r["spar"]:8s} {r["gains"]:14s} {r["kp"]:10.5g} {r["Ti"]:8.4g} '
               f'{r["max_rotor_speed"] * RPM:12.3f} {100 * r["overshoot"]:8.2f}% '
-              f'{r["rms_speed_error"] * RPM:16.4f} {r["max_tower_top_abs"]:16.3f} '
-              f'{r["range_tower_top_abs"]:9.3f} {r["sigma_tower_top_abs_after"]:15.4f}'
+              f'{num(r["rms_speed_error"], 16, ".4f", RPM)} {r["max_tower_top_abs"]:16.3f} '
+              f'{r["range_tower_top_abs"]:9.3f} {num(r["sigma_tower_top_abs_after"], 15, ".4f")}'
               + (f'  stopped: {r["stopped"]}' if r['stopped'] else ''))
+    if undefined:
+        print('n/a: the run ends before the gust or before its aftermath (lengthen --duration)')
     if png:
         print(f'plot: {png}')
     return 0

@@ -114,3 +114,23 @@ def test_bad_path(tmp_path, argv, needle):
     assert len(lines) == 1, r.stderr
     assert needle in lines[-1], r.stderr
     assert sorted(os.listdir(tmp_path)) == before, 'a failed command left files behind'
+
+
+def test_gust_gains_for_a_platform_not_in_the_run(tmp_path):
+    r = subprocess.run([*FWT, 'gust', '--gains', 'spar7=0.01,20'], capture_output=True, text=True, cwd=tmp_path,
+                       timeout=120)
+    assert r.returncode == 2 and 'spar7 is not a platform of this run (spar1, spar2, spar3)' in r.stderr, r.stderr
+
+
+def test_undefined_figures_print_as_na_not_nan(tmp_path):
+    """A gust run shorter than the gust's aftermath has no 'after' statistics: the table says n/a and
+    why, the JSON says null; never a NaN printed as a result."""
+    import json
+    args = [*FWT, 'gust', '--gains', 'reference', '--spars', 'spar1', '--duration', '6', '--start-time', '1',
+            '--no-plot']
+    r = subprocess.run(args, capture_output=True, text=True, cwd=tmp_path, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert 'nan' not in r.stdout.lower() and 'n/a' in r.stdout
+    r = subprocess.run(args + ['--json'], capture_output=True, text=True, cwd=tmp_path, timeout=300)
+    doc = json.loads(r.stdout)
+    assert doc['runs'][0]['sigma_tower_top_abs_after'] is None
