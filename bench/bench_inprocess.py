@@ -1,94 +1,192 @@
 #!/usr/bin/env python3
-"""Real-time factor of the in-process simulation (issue 2: >= 1000x; issue 9/12: 9-DOF >= 1000/2000x with waves).
+"""Real-time factor of the in-process simulation (issue 12: >= 10,000x for the 4-DOF model; 9-DOF >= 2,000x with waves).
 
-1 h at a 16 m/s mean with a turbulent-like wind (IEC class A rotor-effective turbulence,
-seed 1) and the OC3 baseline controller at 20 Hz, RK4 at 25 ms, optionally with the Table 3 sea
-state (JONSWAP Hs 4.3 m, Tp 13.5 s, 500 components). Reports the real-time factor (simulated /
-wall time, median of --repeat runs) and a breakdown of the cost per control step.
+1 h of IEC class A turbulence at a 16 m/s mean (the shipped `turbulent` scenario: spar 1, seed 1) with the
+OC3 baseline controller at 20 Hz and RK4 at 25 ms, in still water and with the Table 3 sea state (JONSWAP
+Hs 4.3 m, Tp 13.5 s). Each case runs --repeat times through `fwt_sim.simulate.run` (the compiled closed loop)
+and once step at a time (engine='stepwise', the path of the node graph) for comparison; both must give the
+same numbers, which is checked here too.
 
-    .venv/bin/python bench/bench_inprocess.py [--model 4dof|9dof] [--waves] [--platform spar1] [--repeat 3]
+Reported per case: the median real-time factor over wall time (what a user sees) and over the process's CPU
+time (less sensitive to other work on a shared machine), and the cost per control step split into the
+compiled kernels. --memory also runs `fwt simulate turbulent` (1 h with waves) in a child process and reports
+its peak resident memory.
+
+    .venv/bin/python bench/bench_inprocess.py [--model 4dof|9dof] [--platform spar1] [--repeat 5] [--duration 3600]
+                                              [--memory]
 """
 import argparse
 import os
+import statistics
+import subprocess
 import sys
 import tempfile
 import time
 
-sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, ROOT)
 
 
-def _per_call(fn, n):
-    """CPU time per call (process time: robust to other load on the machine)."""
-    t0 = time.process_time()
-    for _ in range(n):
-        fn()
-    return (time.process_time() - t0) / n
+def _time_run(run, scn, **kw):
+    c0, w0 = time.process_time(), time.perf_counter()
+    r = run(scn, **kw)
+    return r, time.perf_counter() - w0, time.process_time() - c0
+
+
+def _kernel_breakdown(scn, n: int = 20000, repeat: int = 5) -> dict:
+    """ns per control step of each compiled part of the loop, timed inside compiled loops (as run_steps calls them)."""
+    import numba
+    import numpy as np
+
+    from fwt_controller.baseline import controller_step
+    from fwt_sim import closed_loop as cl
+    from fwt_sim.simulate import make_plant
+
+    model, ctl, wind, plant = make_plant(scn)
+    p, ap, strips = cl.model_arrays(model)
+    i_speed, cidx, clim = cl.plant_checks(plant)
+    x = plant.x.copy()
+    cc, cs = ctl.kernel_constants, ctl.kernel_state.copy()
+    if plant.waves is not None:
+        w = np.array([plant.waves.at(k) for k in range(n + 1)])
+    else:
+        w = np.repeat(model.still_water[None, :], n + 1, axis=0)
+    kin0 = np.empty(plant._kin.shape[0])
+    out0 = np.empty(len(model.channels))
+    B = cl.borrow
+
+    @numba.njit
+    def t_advance(m, x, p, ap, strips, w):
+        s = 0.0
+        xb, pb, apb, wb = B(x), B(p), B(ap), B(w)
+        sb = cl._borrow_strips(strips)
+        for k in range(m):
+            y = cl._advance(xb, pb, apb, sb, 0.05, 2, 16.0, 16.01, 0.2, 43093.55, wb[k], wb[k + 1])
+            s += y[1]
+        return s
+
+    @numba.njit
+    def t_outputs(m, x, p, ap, strips, w, out):
+        xb, pb, apb, wb, ob = B(x), B(p), B(ap), B(w), B(out)
+        sb = cl._borrow_strips(strips)
+        s = 0.0
+        for k in range(m):
+            cl._record(k * 0.05, xb, pb, apb, sb, 16.0, 0.2, 43093.55, wb[k], ob)
+            s += ob[13]
+        return s
+
+    @numba.njit
+    def t_sensors_controller_check(m, x, p, ap, cc, cs, kin, i_speed, cidx, clim):
+        s = 0.0
+        xb, pb, apb, kb = B(x), B(p), B(ap), B(kin)
+        for k in range(m):
+            g, nv = cl._sensors(xb, pb, apb, kb, i_speed)
+            pitch, trq = controller_step(cc, cs, g + 1e-9 * (k % 5), 0.2, nv)
+            s += pitch + cl._check(xb, cidx, clim, i_speed)
+        return s
+
+    def med(fn, *args):
+        fn(10, *args)
+        ts = []
+        for _ in range(repeat):
+            t0 = time.process_time()
+            fn(n, *args)
+            ts.append(time.process_time() - t0)
+        return statistics.median(ts) / n * 1e9
+    out = {'advance (2 RK4 steps = 8 right-hand sides)': med(t_advance, x, p, ap, strips, w),
+           f'outputs (1 load evaluation + {len(model.channels)} channels)': med(t_outputs, x, p, ap, strips, w,
+                                                                                 out0),
+           'sensors + controller + state check': med(t_sensors_controller_check, x, p, ap, cc, cs, kin0, i_speed,
+                                                     cidx, clim)}
+    if plant.waves is not None:
+        from fwt_sim.plant import StripKinematics
+        sk = StripKinematics(plant.waves.sea, model.strip_z, 0.0, scn.dt, pressure_z=model.pressure_z,
+                             rho_g=model.water_rho_g)
+        ts = []
+        for i in range(repeat):
+            t0 = time.process_time()
+            for c in range(10):
+                sk.rows((i * 10 + c) * sk.chunk)
+            ts.append(time.process_time() - t0)
+        out['wave vectors (StripKinematics, per step)'] = statistics.median(ts) / (10 * sk.chunk) * 1e9
+    return out
+
+
+# VmHWM of /proc/self/status, not getrusage: a child started by fork/vfork + exec inherits its parent's
+# ru_maxrss (Linux keeps the larger of the old and the new address space's peak), VmHWM is its own.
+_RSS_WRAPPER = (
+    'import sys\n'
+    'from fwt_studies.cli import main\n'
+    'rc = main(sys.argv[1:])\n'
+    'kib = [ln.split()[1] for ln in open("/proc/self/status") if ln.startswith("VmHWM:")][0]\n'
+    'print("PEAK_RSS_KIB", kib, file=sys.stderr)\n'
+    'sys.exit(rc)\n')
+
+
+def peak_rss_of_fwt(argv) -> float:
+    """Peak resident memory (MiB) of `fwt ARGV` run in a child process (its VmHWM at exit)."""
+    r = subprocess.run([sys.executable, '-c', _RSS_WRAPPER, *argv], cwd=ROOT, capture_output=True, text=True,
+                       env=dict(os.environ, PYTHONPATH=ROOT))
+    if r.returncode != 0:
+        raise RuntimeError(r.stderr[-2000:])
+    line = [ln for ln in r.stderr.splitlines() if ln.startswith('PEAK_RSS_KIB')][-1]
+    return int(line.split()[1]) / 1024.0
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument('--platform', default='spar1')
     ap.add_argument('--model', choices=('4dof', '9dof'), default='4dof')
-    ap.add_argument('--waves', action='store_true', help='Table 3 sea state at 16 m/s (Hs 4.3 m, Tp 13.5 s)')
-    ap.add_argument('--repeat', type=int, default=3)
+    ap.add_argument('--repeat', type=int, default=5)
     ap.add_argument('--duration', type=float, default=3600.0)
+    ap.add_argument('--no-stepwise', action='store_true', help='skip the step-at-a-time comparison run')
+    ap.add_argument('--memory', action='store_true', help='peak RSS of `fwt simulate turbulent` (1 h, waves)')
     args = ap.parse_args()
     import numpy as np
 
-    from fwt_controller.baseline import Measurement
     from fwt_sim.scenario import load_scenario
-    from fwt_sim.simulate import make_plant, run
+    from fwt_sim.simulate import run
 
-    with tempfile.TemporaryDirectory() as tmp:
-        path = os.path.join(tmp, 'bench.yaml')
-        waves = 'waves: {type: jonswap, Hs: 4.3, Tp: 13.5, seed: 1, depth: 320}\n' if args.waves else ''
-        with open(path, 'w') as fh:
-            fh.write(f'name: bench\nplatform: {args.platform}\n'
-                     f'wind: {{type: turbulent, mean: 16.0, class: A, seed: 1, '
-                     f'duration: {args.duration + 10:g}, dt: 0.05}}\n'
-                     f'duration: {args.duration:g}\nsubsteps: 2\nvariant: {{model: {args.model}}}\n{waves}')
-        scn = load_scenario(path)
-        run(load_scenario(path, {'duration': 10.0}))  # compile / load the numba cache
-        rtfs, cpus = [], []
+    print(f'load average at start: {os.getloadavg()}')
+    variant = {'variant': {'model': args.model}}
+    run(load_scenario('turbulent', {'duration': 10.0, **variant}))       # compile or load the numba cache
+    for label, over in (('still water', {'waves': None}), ('Table 3 waves (Hs 4.3 m, Tp 13.5 s)', {})):
+        scn = load_scenario('turbulent', {'platform': args.platform, 'duration': args.duration, **variant,
+                                          **over})
+        n = int(round(args.duration / scn.dt))
+        walls, cpus = [], []
         for _ in range(args.repeat):
-            t0, c0 = time.perf_counter(), time.process_time()
-            r = run(scn)
-            wall, cpu = time.perf_counter() - t0, time.process_time() - c0
-            rtfs.append(args.duration / wall)
-            cpus.append(args.duration / cpu)
-        label = f'{args.model}, {args.platform}' + (', Table 3 waves' if args.waves else ', still water')
-        print(f'in-process, {label}, {args.duration:.0f} s turbulent 16 m/s, 20 Hz controller, '
-              f'RK4 25 ms: real-time factor {np.median(rtfs):.0f}x (runs: '
-              f'{", ".join(f"{x:.0f}" for x in rtfs)}); per CPU second of this process {np.median(cpus):.0f}x '
-              f'(robust to other load on a shared machine); rotor-speed std '
-              f'{np.std(r["rotor_speed"]) * 30 / np.pi:.3f} rpm')
-        # Cost breakdown per control step (medians of 5 batches).
-        model, ctl, wind, plant = make_plant(scn)
-        n = 20000
-        x = plant.x.copy()
-        w = (plant.waves.at(10), plant.waves.at(11)) if plant.waves is not None else None
-        out = np.empty(len(model.channels))
-        m = Measurement(0.0, 122.9, 0.2, 0.0)
-
-        def med(fn):
-            return float(np.median([_per_call(fn, n // 5) for _ in range(5)]))
-        t_adv = med(lambda: model.advance(x, 0.05, 2, 16.0, 16.0, 0.2, 43093.55, w))
-        t_out = med(lambda: model.outputs(0.0, x, 16.0, 0.2, 43093.55, out, w=None if w is None else w[0]))
-        t_ctl = med(lambda: ctl.step(m))
-        t_meas = med(plant.measure)
-        parts = (f'integrate (2 RK4 steps) {t_adv * 1e6:.1f} us, outputs {t_out * 1e6:.1f} us, '
-                 f'measure {t_meas * 1e6:.1f} us, controller {t_ctl * 1e6:.1f} us')
-        if plant.waves is not None:
-            sk = plant.waves
-            ks = iter(range(10**9))
-            t_wav = med(lambda: sk.at(next(ks)))
-            parts += f', wave kinematics {t_wav * 1e6:.1f} us'
-        # the right-hand side alone, in compiled code (advance / 8 evaluations minus the loop)
-        from fwt_sim.model import derivatives
-        dx = np.empty(model.n_state)
-        wv = model.still_water if w is None else w[0]
-        t_rhs = med(lambda: derivatives(x, model.p, model.ap, model.strips, 16.0, 0.2, 43093.55, wv, dx))
-        print(f'per control step: {parts}; one right-hand side called from Python {t_rhs * 1e6:.2f} us')
+            r, w, c = _time_run(run, scn)
+            walls.append(w)
+            cpus.append(c)
+        wall, cpu = statistics.median(walls), statistics.median(cpus)
+        print(f'{label}: {args.model}, {args.platform}, {args.duration:.0f} s turbulent 16 m/s, 20 Hz, RK4 25 ms, '
+              f'compiled loop: '
+              f'{args.duration / wall:.0f}x real time (wall, median of {args.repeat}: '
+              f'{", ".join(f"{args.duration / x:.0f}" for x in walls)}), {args.duration / cpu:.0f}x per CPU second; '
+              f'{cpu / n * 1e6:.2f} us CPU per control step')
+        if not args.no_stepwise:
+            rs, w, c = _time_run(run, scn, engine='stepwise')
+            same = np.array_equal(rs.data, r.data)
+            print(f'    step at a time (Plant + Python controller): {args.duration / w:.0f}x real time (wall), '
+                  f'{c / n * 1e6:.2f} us CPU per step; identical to the compiled loop: {same}')
+            if not same:
+                return 1
+        for part, ns in _kernel_breakdown(scn).items():
+            print(f'    {part:48s} {ns:7.0f} ns per step')
+        print(f'    rotor-speed std {np.std(r["rotor_speed"]) * 30 / np.pi:.3f} rpm')
+    if args.memory:
+        with tempfile.TemporaryDirectory() as tmp:
+            # the first child may compile (after a code change) and LLVM's memory would count; the second not
+            cases = [('1 s', ['--duration', '1'], 'csv'), ('1 s', ['--duration', '1'], 'csv'),
+                     ('1 h', [], 'csv'), ('1 h', [], 'npz'), ('1 h, with the PNG plot', [], 'plot.csv')]
+            for label, extra, ext in cases:
+                plot = [] if ext.startswith('plot') else ['--no-plot']
+                mib = peak_rss_of_fwt(['simulate', 'turbulent', '--model', args.model, '--quiet', *plot, *extra,
+                                       '--output', os.path.join(tmp, f'run.{ext}')])
+                print(f'peak resident memory of `fwt simulate turbulent --model {args.model}` ({label} with waves, '
+                      f'.{ext.split(".")[-1]} output): {mib:.0f} MiB')
+    print(f'load average at end: {os.getloadavg()}')
     return 0
 
 

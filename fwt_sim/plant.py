@@ -161,6 +161,12 @@ class StripKinematics:
                 self._w[:, 2 + 2 * ns:] = 0.0   # no pressure model for a non-Airy sea
         return self._w[k - self._k0]
 
+    def rows(self, k: int) -> np.ndarray:
+        """The wave vectors of steps k .. the last step of the chunk that holds k, one per row, exactly as
+        :meth:`at` gives them (the compiled closed loop, fwt_sim.closed_loop, takes its waves from here)."""
+        self.at(k)
+        return self._w[k - self._k0:]
+
 
 class Plant:
     """State holder around a :class:`Model` with fixed-step integration.

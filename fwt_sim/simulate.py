@@ -17,7 +17,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from .model import CHANNELS
-from .oppoint import operating_point
 from .plant import Plant
 from .scenario import Scenario, build_controller, build_model_for, build_waves, build_wind
 from .schema import ConfigError
@@ -51,6 +50,7 @@ def initial_state(model, controller, wind0: float, mode: str, where: str = 'init
     where: the file and key that set wind0, for the ConfigError when no steady state exists there.
     """
     if mode == 'steady':
+        from .oppoint import operating_point      # here: scipy.optimize takes a second to import
         try:
             op = operating_point(model, controller, wind0)
         except (ValueError, RuntimeError) as exc:  # out of range, or SteadyStateError
@@ -63,17 +63,25 @@ def initial_state(model, controller, wind0: float, mode: str, where: str = 'init
     return x0, 0.0, 0.0
 
 
-def make_plant(scn: Scenario, model=None, controller=None, wind=None, sea=None):
+def initial_wind(scn: Scenario, wind) -> float:
+    """The wind speed (m/s) of the initial state: the scenario's initial_wind, or the wind at t = 0."""
+    return scn.data['initial_wind'] or float(wind.speed(np.array([0.0]))[0])
+
+
+def make_plant(scn: Scenario, model=None, controller=None, wind=None, sea=None, initial=None):
     """Model, controller, wind and a Plant at t = 0 for a scenario; the controller is reset.
 
-    The plant carries the scenario's sea state (``waves:``), if any.
+    The plant carries the scenario's sea state (``waves:``), if any. initial: (x0, pitch0, torque0) of
+    :func:`initial_state` if already known (a sweep solves the steady state once per platform, not per run).
     """
     model = model or build_model_for(scn)
     controller = controller or build_controller(scn)
     wind = wind or build_wind(scn)
-    v0 = scn.data['initial_wind'] or float(wind.speed(np.array([0.0]))[0])
-    where = f"{scn.source}: key '{'initial_wind' if scn.data['initial_wind'] else 'wind'}'"
-    x0, p0, t0 = initial_state(model, controller, v0, scn.data['initial'], where)
+    v0 = initial_wind(scn, wind)
+    if initial is None:
+        where = f"{scn.source}: key '{'initial_wind' if scn.data['initial_wind'] else 'wind'}'"
+        initial = initial_state(model, controller, v0, scn.data['initial'], where)
+    x0, p0, t0 = initial
     from .stepsize import check_step
     check_step(model, x0, v0, p0, t0, scn.dt / scn.data['substeps'],
                f"{scn.source}: keys 'controller.dt', 'substeps'")
@@ -108,16 +116,46 @@ class Progress:
         self.stream.flush()
 
 
-def run(scn: Scenario, progress: bool = False, model=None, controller=None, wind=None) -> Result:
-    """Simulate a scenario in one process and return every channel at every control step."""
-    from fwt_controller.baseline import Measurement
-    model, controller, wind, plant = make_plant(scn, model, controller, wind)
+def run(scn: Scenario, progress: bool = False, model=None, controller=None, wind=None,
+        engine: str = 'compiled', v=None, initial=None) -> Result:
+    """Simulate a scenario in one process and return every channel at every control step.
+
+    engine: 'compiled' (the whole closed loop in compiled code, fwt_sim.closed_loop; the default whenever
+    the controller is a baseline one) or 'stepwise' (Plant and the controller object one step at a time, in
+    Python, as the node graph runs them). Both give the same numbers bit for bit.
+    v: the wind samples on the control grid t_k = k dt, k = 0 .. n, if already computed (a sweep computes
+    them once per seed); otherwise wind.speed(t_k). initial: see :func:`make_plant`.
+    """
+    if engine not in ('compiled', 'stepwise'):
+        raise ValueError(f"engine must be 'compiled' or 'stepwise', got {engine!r}")
+    model, controller, wind, plant = make_plant(scn, model, controller, wind, initial=initial)
     n = int(round(scn.duration / scn.dt))
-    times = plant.t0 + np.arange(n + 1) * scn.dt
-    v = np.asarray(wind.speed(times), dtype=float)
-    data = np.empty((n + 1, len(model.channels)))
+    if v is None:
+        v = wind_samples(wind, plant.t0, scn.dt, n)
     prog = Progress(scn.duration, f'{scn.name}: ') if progress else None
     t_wall = _time.perf_counter()
+    from . import closed_loop
+    if engine == 'compiled' and closed_loop.supports(controller):
+        data, stopped = closed_loop.simulate(plant, controller, v, n,
+                                             progress=prog.update if prog is not None else None)
+    else:
+        data, stopped = _run_stepwise(plant, controller, v, n, prog)
+    if prog is not None:
+        prog.update(plant.time, force=True)
+    return Result(data=data, scenario=scn, wall_time=_time.perf_counter() - t_wall,
+                  stopped_early=stopped, channels=model.channels)
+
+
+def wind_samples(wind, t0: float, dt: float, n: int) -> np.ndarray:
+    """Wind speed (m/s) at t_k = t0 + k dt, k = 0 .. n: ONE vectorised call, as the environment node makes."""
+    times = t0 + np.arange(n + 1) * dt
+    return np.asarray(wind.speed(times), dtype=float)
+
+
+def _run_stepwise(plant, controller, v, n: int, prog):
+    """The step-at-a-time loop (the sequence of fwt_sim.plant): (data, stopped)."""
+    from fwt_controller.baseline import Measurement
+    data = np.empty((n + 1, len(plant.model.channels)))
     stopped = ''
     k = 0
     try:
@@ -137,10 +175,7 @@ def run(scn: Scenario, progress: bool = False, model=None, controller=None, wind
     except RuntimeError as exc:  # PlantError and friends: keep what was computed
         stopped = str(exc)
         data = data[:k + 1]
-    if prog is not None:
-        prog.update(plant.time, force=True)
-    return Result(data=data, scenario=scn, wall_time=_time.perf_counter() - t_wall,
-                  stopped_early=stopped, channels=model.channels)
+    return data, stopped
 
 
 def write_result(result: Result, path: str) -> str:

@@ -70,8 +70,10 @@ def test_stopped_run_keeps_the_complete_result(tmp_path):
     complete file keeps its bytes, the partial result goes to <stem>.partial.csv, the summary says how
     much was simulated (less than asked), and the exit status is 1."""
     scn = tmp_path / 'long.yaml'
+    # substeps: 50 makes a step ~25x dearer, so that the compiled loop (about 10,000x real time) is still
+    # running when the signal comes after 6 s; the partial CSV stays a few MB.
     scn.write_text('name: long\nplatform: spar1\nwind: {type: turbulent, mean: 16.0, class: A, seed: 1, '
-                   'duration: 20000.0, dt: 0.05}\nduration: 20000.0\noutput: res.csv\n')
+                   'duration: 20000.0, dt: 0.05}\nduration: 20000.0\nsubsteps: 50\noutput: res.csv\n')
     r = _fwt('simulate', str(scn), '--duration', '2', '--quiet', '--no-plot', cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     complete = _sha(tmp_path / 'res.csv')
