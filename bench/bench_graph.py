@@ -35,9 +35,25 @@ cores were oversubscribed 2.5-3x during every run), 1 h at 20 Hz = 72 000 steps,
     real time 10x (60 s, no bag): pacing error mean 1.1-2.1 ms, max 53-76 ms under this load
                                   (0.8-0.9 ms and 8-20 ms at load 1.7-3 before)
 
-What bounds it now: not CPU (0.8-1.0 ms of CPU per step keeps 1.1 of the 2 cores busy) but the
-plant -> controller -> plant round trip: two DDS hops, each a Fast DDS receive thread waking and then
-the node's main thread (two context switches per hop), on cores that other processes compete for.
+Measured 2026-12-15 16:35-16:45 UTC on the same VM with nothing else running (load average 0.5 before the
+first run, 1.5-2.8 during them: the graph's own 4 processes), 1 h at 20 Hz, with the recorder:
+
+    default, baseline, three runs:        2054, 2217, 2234 steps/s = 102.7x, 110.8x, 111.7x (median 110.8x;
+                                          96-104x with start-up); CPU 0.70-0.75 ms/step, 1.45-1.47 cores busy
+    turbulent (+ Table 3 waves), baseline: 2195 steps/s  109.8x (93.7x with start-up); CPU 0.81 ms/step
+    turbulent, DISCON node (ROSCO):        2091 steps/s  104.5x; CPU 0.86 ms/step (controller 0.20)
+    turbulent, examples/pi_controller.py:  1562 steps/s   78.1x; CPU 1.11 ms/step (controller 0.42)
+    no bag: default 144.7x, turbulent 161.5x
+    node CPU per step (default): plant 0.36 ms, controller 0.18, recorder 0.15, environment 0.07
+    real time 10x (60 s): achieved 9.992x, pacing error mean 0.41 ms, rms 1.13 ms, max 24 ms
+
+So the >= 80x target of issue 12 holds on an unshared machine (110x with the shipped controllers); on a
+machine whose two cores other jobs oversubscribe 2.5-3x (the block above) it falls to 52-71x.
+
+What bounds it now: CPU and the round trip together. Unshared, 0.70-0.81 ms of CPU per step keeps about 1.5 of
+the 2 cores busy; the rest of each 0.45 ms step is spent waiting on the plant -> controller -> plant round
+trip: two DDS hops, each a Fast DDS receive thread waking and then the node's main thread (two context
+switches per hop), on cores that other processes compete for.
 bench/profile_graph.py gives the per-thread breakdown. What took it there (each measured with
 profile_graph.py and cProfile): pre-serialized CDR templates instead of rclpy message objects
 (fwt_ros/cdr.py: 2 µs instead of 10-30 µs per message), raw subscriptions with fixed-layout reads,

@@ -80,9 +80,9 @@ def register(sub) -> None:
         'IEC class A turbulence with Hs 4.3 / 4.7 / 5.1 m, Tp 13.5 / 15.1 / 14.0 s JONSWAP seas, 1 h\n'
         'each, several seeds. Prints per spar the mean rotor-speed variance and the tower-base\n'
         'damage-equivalent load, normalized (1 Hz, m = 4) and unnormalized (sum n_i S_i^m)^(1/m), and\n'
-        'writes Fig. 10 with one bar per model (--models 4dof 9dof side by side once the 9-DOF model\n'
-        'exists). Runs on all local cores; every finished run is appended to a run log and a rerun\n'
-        'computes only the missing ones.',
+        'writes Fig. 10 with one bar per model: the shipped study runs the 9-DOF model (the paper\'s)\n'
+        'and the 4-DOF model side by side. Runs on all local cores with a progress line; every\n'
+        'finished run is appended to a run log and a rerun computes only the missing ones.',
         epilog='examples:\n  fwt compare-spars                         # shipped study, optimal gains\n'
         '  fwt compare-spars --gains reference       # the controller file\'s (OC3) gains for all\n'
         '  fwt compare-spars --duration 600 --seeds 1 --out out/quick.jsonl')
@@ -108,5 +108,5 @@ def register(sub) -> None:
     s.add_argument('--runs', action='store_true', help='also print every run')
     s.add_argument('--quiet', action='store_true', help='no progress line on stderr')
     s.add_argument('--json', action='store_true', help='print JSON (SI units)')
-    add_variant_args(s)
+    add_variant_args(s, model_default="the study's models (shipped fig10: 9dof and 4dof); same as --models M")
     s.set_defaults(func=cmd_compare_spars)

@@ -44,13 +44,12 @@ def int_arg(lo: int, hi: int):
     return parse
 
 
-def add_variant_args(s) -> None:
+def add_variant_args(s, model_default: str = "the scenario's or study's variant, else 4dof") -> None:
     """--model, --added-mass: the model variant for every platform of the command (fwt_sim.variant)."""
     from fwt_sim.variant import MODELS, added_mass_sets
     s.add_argument('--model', choices=MODELS, default=None,
                    help="degrees of freedom: 4dof (the paper's planar model: surge, pitch, tower fore-aft, rotor) "
-                   "or 9dof (its full model: + sway, heave, roll, yaw, tower side-side); default: the "
-                   "scenario's variant, else 4dof")
+                   f"or 9dof (its full model: + sway, heave, roll, yaw, tower side-side); default: {model_default}")
     s.add_argument('--added-mass', choices=('platform', 'strip_theory', *added_mass_sets()), default=None,
                    help="added-mass variant for every platform: as each platform file says (default), "
                    "strip theory, or a published set of config/added_mass/ (table1: the paper's Table 1)")

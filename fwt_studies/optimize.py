@@ -41,7 +41,6 @@ import io
 import json
 import math
 import os
-import sys
 import time as _time
 from dataclasses import dataclass, field
 
@@ -49,6 +48,7 @@ import numpy as np
 
 from fwt_sim.schema import ConfigError, Field, load_mapping, resolve_named, validate
 from fwt_sim.variant import validate_variant
+from fwt_studies.progress import Progress
 
 __all__ = ['OPTIMIZE_SPEC', 'COLUMNS', 'KEY', 'load_config', 'cost', 'run_stats', 'build_grid',
            'make_tasks', 'evaluate', 'evaluate_batch', 'sweep', 'read_rows', 'summarize', 'optimal_gains',
@@ -605,45 +605,6 @@ class _Writer:
 
 # ------------------------------------------------------------------------------------ sweep
 
-class SweepProgress:
-    """'fwt optimize: 123/900 runs (13.7 %), 2.9 runs/s, elapsed 42 s, ETA 4 min 28 s' on stderr."""
-
-    def __init__(self, total: int, done0: int = 0, stream=None, every: float = 0.5):
-        self.total, self.done0, self.n = total, done0, 0
-        self.stream = stream or sys.stderr
-        self.every = every
-        self.t0 = self.t_last = _time.perf_counter()
-
-    @staticmethod
-    def _fmt(sec: float) -> str:
-        if not math.isfinite(sec):
-            return '?'
-        sec = int(round(sec))
-        if sec < 60:
-            return f'{sec} s'
-        if sec < 3600:
-            return f'{sec // 60} min {sec % 60:02d} s'
-        return f'{sec // 3600} h {sec % 3600 // 60:02d} min'
-
-    def update(self, force: bool = False) -> None:
-        self.n += 1 if not force else 0
-        now = _time.perf_counter()
-        if not force and now - self.t_last < self.every:
-            return
-        self.t_last = now
-        el = now - self.t0
-        rate = self.n / el if el > 0 else 0.0
-        left = self.total - self.done0 - self.n
-        eta = 0.0 if left <= 0 else (left / rate if rate > 0 else math.inf)
-        done = self.done0 + self.n
-        pct = 100.0 * done / self.total if self.total else 100.0
-        self.stream.write(f'\rfwt optimize: {done}/{self.total} runs ({pct:5.1f} %), '
-                          f'{rate:5.2f} runs/s, elapsed {self._fmt(el)}, ETA {self._fmt(eta)}   ')
-        if force:
-            self.stream.write('\n')
-        self.stream.flush()
-
-
 @dataclass
 class SweepResult:
     path: str
@@ -694,7 +655,7 @@ def sweep(cfg: dict, out: str | None = None, workers: int | None = None,
     skipped = len(tasks) - len(todo)
     if limit is not None:
         todo = todo[:limit]
-    prog = SweepProgress(len(tasks), skipped) if progress else None
+    prog = Progress('fwt optimize', len(tasks), skipped) if progress else None
     t0 = _time.perf_counter()
     try:
         winds = sweep_winds(todo)
@@ -714,7 +675,7 @@ def sweep(cfg: dict, out: str | None = None, workers: int | None = None,
     finally:
         writer.close()
         if prog:
-            prog.update(force=True)
+            prog.close()
     wall = _time.perf_counter() - t0
     return SweepResult(out, len(tasks), skipped, len(todo), wall, grids, read_rows(out))
 

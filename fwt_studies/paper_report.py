@@ -475,7 +475,7 @@ def _table_summary(rows, vs) -> tuple[list, list]:
         if len(set(whys.values())) == 1 and (len(whys) == len(vs) or not callable(r['why'])):
             cells.append(next(iter(whys.values())))
         else:
-            cells.append(' '.join(f'{LABEL.get(v, v)}: {w}' for v, w in whys.items()))
+            cells.append('; '.join(f'{LABEL.get(v, v)}: {w}' for v, w in whys.items()))
         body.append(cells)
     return head, body
 
@@ -769,7 +769,8 @@ def _md_inline(t: str) -> str:
     return t.replace('|', '\\|')
 
 
-def to_markdown(blocks) -> str:
+def to_markdown(blocks, base_dir: str | None = None) -> str:
+    """Markdown of the blocks; a figure outside the report folder is linked relative to ``base_dir``."""
     out = []
     for b in blocks:
         if b[0] == 'h':
@@ -783,7 +784,8 @@ def to_markdown(blocks) -> str:
             out.append('| ' + ' | '.join(_md_inline(h) for h in head) + ' |\n|' + '---|' * len(head) + '\n'
                        + '\n'.join('| ' + ' | '.join(_md_inline(str(c)) for c in row) + ' |' for row in body))
         elif b[0] == 'fig':
-            out.append(f'![{b[2]}]({b[1]})\n\n*{b[2]}*')
+            link = os.path.relpath(b[1], base_dir) if base_dir and os.path.isabs(b[1]) else b[1]
+            out.append(f'![{b[2]}]({link})\n\n*{b[2]}*')
         out.append('')
     return '\n'.join(out)
 
@@ -835,7 +837,7 @@ def write_report(chain: dict, out_dir: str, baseline_note: str | None = None) ->
     """Write report.md and report.html into ``out_dir`` (atomically); returns their paths."""
     from .provenance import write_atomic
     blocks = build_blocks(chain, baseline_note)
-    md = write_atomic(os.path.join(out_dir, 'report.md'), to_markdown(blocks))
+    md = write_atomic(os.path.join(out_dir, 'report.md'), to_markdown(blocks, out_dir))
     ht = write_atomic(os.path.join(out_dir, 'report.html'), to_html(blocks, out_dir))
     return md, ht
 
