@@ -40,6 +40,11 @@ CLOCK_PERIOD = 0.02
 #: s a node keeps its publishers after it is done: Fast DDS drops the samples of a writer that leaves
 #: from a reader's queue, and the recorder takes its queue every 20 ms (fwt_ros/recorder_node.py)
 LINGER = 0.5
+# Closing the DDS entities normally takes milliseconds; about once in 20 short runs on an oversubscribed
+# 2-core machine it has not returned at all, with the GIL held (SIGTERM is held during close, so the
+# launcher had to SIGKILL a node that had finished its work). Every file and publisher is flushed before
+# close, so past this the node leaves (exit code 1, tracebacks in its log for the diagnosis).
+CLOSE_TIMEOUT = 5.0
 
 
 class NodeError(RuntimeError):
@@ -464,6 +469,7 @@ def run_node(name: str, body, argv=None) -> int:
             # hold SIGINT/SIGTERM until ours are back, so a signal during shutdown cannot kill the node
             sigs = {signal.SIGINT, signal.SIGTERM}
             signal.pthread_sigmask(signal.SIG_BLOCK, sigs)
+            _exit_if_close_hangs(CLOSE_TIMEOUT)     # after the mask: its thread inherits the mask
             try:
                 rt.close()
             except (Exception, KeyboardInterrupt):  # noqa: BLE001
@@ -480,6 +486,14 @@ def run_node(name: str, body, argv=None) -> int:
         sys.stderr.flush()
     finally:
         os._exit(code)
+
+
+def _exit_if_close_hangs(seconds: float) -> None:
+    """Leave with exit code 1 and every thread's traceback on stderr if closing rclpy and DDS has not
+    finished after ``seconds``. faulthandler's watchdog is a C thread: it fires even when the hang holds
+    the GIL (a Python timer thread could not run then)."""
+    import faulthandler
+    faulthandler.dump_traceback_later(seconds, exit=True)
 
 
 def _linger(seconds: float) -> None:

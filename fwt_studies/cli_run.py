@@ -112,6 +112,8 @@ def cmd_run(args) -> int:
                   discon_in=args.discon_in)
     res = r.result
     print(f'run: {r.state}' + (f': {r.message}' if r.message else ''))
+    for w in r.warnings:
+        print(f'  warning: {w}')
     print(f'  ROS_DOMAIN_ID {r.domain_id} ({r.domain_how})')
     if res:
         t_out = res.get('t_outputs')

@@ -111,6 +111,7 @@ class RunResult:
     domain_how: str = ''
     bag_state: str = 'none'         # none | closed | unclosed (storage file without metadata.yaml)
     user_error: bool = False        # the run failed on a user error inside a node (exit code 2)
+    warnings: list = field(default_factory=list)   # e.g. a node that had to be stopped after a complete run
 
 
 def _tail(path: str, n: int = 5) -> str:
@@ -335,6 +336,7 @@ def run_graph(scenario: str = 'default', bag: str | None = None, controller: str
     interrupted = False
     failed = ''
     user_error = False
+    late, warnings = [], []          # nodes stopped after the plant ended; what to tell the user
 
     def reader(pipe, fh):
         for line in pipe:
@@ -431,6 +433,7 @@ def run_graph(scenario: str = 'default', bag: str | None = None, controller: str
             try:
                 p.wait(max(deadline + extra - time.monotonic(), 0.1))
             except subprocess.TimeoutExpired:
+                late.append(name)
                 _stop(procs, [name], signal.SIGTERM, 15.0)
     except KeyboardInterrupt:
         interrupted = True
@@ -459,6 +462,15 @@ def run_graph(scenario: str = 'default', bag: str | None = None, controller: str
     elif state == 'done':
         rc = 0
         bad = {n: c for n, c in node_rc.items() if c != 0}
+        # A node that had to be stopped after the plant finished did its part: its messages are in the plant's
+        # result and the bag. Only a hang on the way out (rclpy/DDS shutdown, see fwt_ros._node.CLOSE_TIMEOUT)
+        # is left, so it is a warning unless the bag was not closed.
+        settled = {n: c for n, c in bad.items() if n in late and (n != 'recorder' or not bag or
+                                                                  os.path.exists(os.path.join(bag, 'metadata.yaml')))}
+        for n, c in settled.items():
+            warnings.append(f'{n} did not exit after the end of a complete run and was stopped ({_ended(n, c)}); '
+                            f'its work was complete (log: {logs.get(n, "?")})')
+            del bad[n]
         if bad:
             state, rc = 'failed', 1
             message = '; '.join(_ended(n, c) + (f': {_error_line(logs[n])}' if c > 0 else '')
@@ -481,8 +493,8 @@ def run_graph(scenario: str = 'default', bag: str | None = None, controller: str
                 pass
     res = RunResult(rc=rc, state=state, message=message, result=result, bag=bag, wall=wall, node_rc=node_rc,
                     log_dir=log_dir, logs=logs, node_cpu=dict(cpu), domain_id=domain_id, domain_how=domain_how,
-                    bag_state=bag_state, user_error=user_error)
-    if own_logs and rc == 0 and not keep_logs:
+                    bag_state=bag_state, user_error=user_error, warnings=warnings)
+    if own_logs and rc == 0 and not keep_logs and not warnings:
         shutil.rmtree(log_dir, ignore_errors=True)
         res.log_dir, res.logs = '', {}
     return res

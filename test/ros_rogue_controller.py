@@ -7,6 +7,8 @@ usage: python ros_rogue_controller.py MODE K [--ros-args ...]
   MODE die     answer steps 0..K-1, then exit (the controller process ends)
   MODE silent  subscribe, never answer
   MODE besteffort  publish /fwt/command best-effort (a QoS the plant's reliable subscription refuses)
+  MODE stuck   answer correctly, but ignore the final /fwt/status and leave with code 1 only when stopped
+               (a node whose shutdown hangs and ends by its close timeout)
 Before step K it sends a constant, valid command (pitch 0.2 rad, torque 43093.55 N m).
 """
 import math
@@ -71,6 +73,8 @@ def main():
     finally:
         node.destroy_node()
         rclpy.try_shutdown()
+    if mode == 'stuck':
+        sys.exit(1)
 
 
 if __name__ == '__main__':

@@ -241,3 +241,42 @@ def test_no_controller_at_start(tmp_path):
     assert r.rc == 1 and 'no publisher on /fwt/command' in r.message, r.message
     b = read_bag(tmp_path / 'bag')
     assert b.final_status['state'] == 'error' and b.counts['/fwt/outputs'] == 0
+
+
+def test_node_leaves_when_closing_hangs():
+    """A node whose ROS 2 shutdown never returns, with SIGTERM held (as run_node holds it while closing)
+    and the GIL held (as the hang seen in rclpy/Fast DDS does), still ends by itself once the close
+    timeout has passed, with exit code 1 and the tracebacks in its log, instead of waiting for the
+    launcher's SIGKILL. The GIL-holding hang is a regular expression with exponential backtracking
+    (about 2^40 steps: hours); 0.5 s stands in for the 5 s timeout, and 10 s bounds start-up plus the
+    timer on a loaded 2-core machine."""
+    code = ('import re, signal\n'
+            'from fwt_ros._node import _exit_if_close_hangs\n'
+            'signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT, signal.SIGTERM})\n'
+            '_exit_if_close_hangs(0.5)\n'
+            "print('held', flush=True)\n"
+            "re.match(r'(a+)+$', 'a' * 40 + 'b')\n")
+    p = subprocess.Popen([sys.executable, '-c', code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert p.stdout.readline().strip() == 'held'
+        p.send_signal(signal.SIGTERM)              # held: the process must not die of it
+        _out, err = p.communicate(timeout=10)
+    finally:
+        if p.poll() is None:
+            p.kill()
+            p.wait()
+    assert p.returncode == 1, err
+    assert err.startswith('Timeout (0:00:00.500000)!') and 'in match' in err, err   # where it hung
+
+
+def test_node_stopped_after_a_complete_run_is_a_warning(tmp_path):
+    """A controller that finishes its work but does not leave when the run ends (the launcher stops it, and
+    it exits 1, as a node ending by its close timeout does) leaves the run 'done' with exit code 0, a
+    closed bag with every step, and a warning that names the node; the run is not reported failed."""
+    scn = write_scenario(tmp_path, duration=1.0)
+    r = _graph(tmp_path, tmp_path / 'bag', scn=scn, controller_cmd=rogue_cmd('stuck', 0))
+    assert (r.rc, r.state) == (0, 'done'), r.message
+    assert r.node_rc['controller'] == 1
+    assert len(r.warnings) == 1 and r.warnings[0].startswith('controller did not exit after the end'), r.warnings
+    assert r.bag_state == 'closed'
+    assert read_bag(str(tmp_path / 'bag')).counts['/fwt/command'] == 21      # t = 0 ... 1 s at 20 Hz
