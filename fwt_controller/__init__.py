@@ -2,6 +2,7 @@
 
 Plain Python, no ROS imports. SI units throughout: rad, rad/s, N·m, s.
 """
+import fwt_sim  # noqa: F401  - first: it points numba's cache at the current sources (fwt_sim/jitcache.py)
 from .baseline import (BaselineController, BaselineParams, Command, Measurement,
                        load_controller_params)
 from .floating_feedback import NacelleFeedbackController

@@ -97,25 +97,9 @@ def _check(x, idx, lim, i_speed):
 
 # ------------------------------------------------------------------------------------------ the loop
 
-def _dependency_stamp() -> str:
-    """sha256 of the sources whose compiled kernels run_steps links in.
-
-    numba keys the on-disk cache of a function on its own file only; a cached run_steps would keep the old
-    code of a kernel that changed in another file (the model, the controller, ...) and silently part from the
-    step-at-a-time path. This stamp, a closure variable of run_steps, is part of numba's cache key."""
-    import hashlib
-
-    from fwt_controller import baseline
-
-    from . import _eom4, _eom9, aero, borrowed, model, plant
-    h = hashlib.sha256()
-    for mod in (model, plant, borrowed, aero, _eom4, _eom9, baseline):
-        with open(mod.__file__, 'rb') as fh:
-            h.update(fh.read())
-    return h.hexdigest()
-
-
-def _compile_run_steps(stamp: str):
+def _compile_run_steps():
+    # numba's cache of this loop and of the kernels it links in is keyed on all their sources by
+    # fwt_sim/jitcache.py (numba itself keys a function on its own file only)
     @numba.njit(cache=True)
     def run_steps(k_start, k_stop, n, t0, dt, n_sub, x, act, cc, cs, v, w, wave_k0, p, ap, strips, data, kin,
                   i_speed, check_idx, check_lim):
@@ -130,7 +114,6 @@ def _compile_run_steps(stamp: str):
         Returns (status, k): (OK, k_stop) when every step ran; otherwise the step k whose integration failed
         (row k is recorded, x is still the state at t_k) and the reason (BAD_COMMAND, NON_FINITE, OUT_OF_RANGE).
         """
-        stamp_ = stamp                  # in numba's cache key (see _dependency_stamp)  # noqa: F841
         x, act, cc, cs, v, w, p, ap, data, kin, check_idx, check_lim = (
             borrow(x), borrow(act), borrow(cc), borrow(cs), borrow(v), borrow(w), borrow(p), borrow(ap),
             borrow(data), borrow(kin), borrow(check_idx), borrow(check_lim))
@@ -159,7 +142,7 @@ def _compile_run_steps(stamp: str):
     return run_steps
 
 
-run_steps = _compile_run_steps(_dependency_stamp())
+run_steps = _compile_run_steps()
 
 
 def supports(controller) -> bool:

@@ -1,0 +1,95 @@
+"""Where numba keeps the compiled kernels: one cache directory per content of the compiled sources.
+
+numba keys the on-disk cache of a function on its own source file only. A cached function keeps the code of
+every compiled function it calls from another file as it was when it was compiled: after a change to
+``aero.py`` alone, the cached kernels of ``model.py`` ran the old rotor loads (measured: the thrust of a
+changed ``aero.py`` kept appearing after the change was undone). Numbers from a stale kernel are wrong without
+any sign, so the cache directory is named after the sha256 of every source file of the packages with
+compiled code (fwt_sim, fwt_controller): any change to any of them starts from an empty cache (compilation
+costs about 10-45 s of CPU once), and identical sources share one.
+
+The directory is ``$NUMBA_CACHE_DIR/<hash>`` if the user set NUMBA_CACHE_DIR, else
+``$XDG_CACHE_HOME/fwt/numba/<hash>`` (``~/.cache/fwt/numba/<hash>``), else one under the temporary
+directory when neither can be written. Child processes (sweep workers, nodes) inherit it. In fwt's own
+folder, directories of other source versions not used for a day are removed, keeping the newest few.
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import sys
+import tempfile
+import time
+
+PACKAGES = ('fwt_sim', 'fwt_controller')
+KEEP = 4                    # directories of other source versions kept, newest first
+STALE_AFTER = 86400.0       # s: others are removed once unused this long
+
+
+def sources_digest(root: str | None = None) -> str:
+    """sha256 (first 16 hex digits) over the names and contents of the .py files of PACKAGES."""
+    root = root or os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    h = hashlib.sha256()
+    for pkg in PACKAGES:
+        d = os.path.join(root, pkg)
+        try:
+            names = sorted(n for n in os.listdir(d) if n.endswith('.py'))
+        except OSError:
+            continue
+        for n in names:
+            h.update(f'{pkg}/{n}\0'.encode())
+            with open(os.path.join(d, n), 'rb') as fh:
+                h.update(fh.read())
+    return h.hexdigest()[:16]
+
+
+def _usable(path: str) -> bool:
+    try:
+        os.makedirs(path, exist_ok=True)
+        return os.access(path, os.W_OK | os.X_OK)
+    except OSError:
+        return False
+
+
+def _prune(base: str, current: str) -> None:
+    try:
+        others = [os.path.join(base, n) for n in os.listdir(base) if os.path.join(base, n) != current]
+        others = sorted((p for p in others if os.path.isdir(p)), key=os.path.getmtime, reverse=True)
+    except OSError:
+        return
+    now = time.time()
+    for p in others[KEEP:]:
+        try:
+            if now - os.path.getmtime(p) > STALE_AFTER:
+                shutil.rmtree(p, ignore_errors=True)
+        except OSError:
+            pass
+
+
+def configure() -> str:
+    """Point numba's cache at the directory of the current sources (before or after numba is imported);
+    returns it. Idempotent: a child process that inherited the directory keeps it."""
+    digest = sources_digest()
+    user = os.environ.get('NUMBA_CACHE_DIR', '').strip()
+    if user and os.path.basename(os.path.normpath(user)) == digest:
+        path = user                                   # inherited from the fwt process that started us
+    else:
+        xdg = os.environ.get('XDG_CACHE_HOME') or os.path.join(os.path.expanduser('~'), '.cache')
+        base = user or os.path.join(xdg, 'fwt', 'numba')
+        path = os.path.join(base, digest)
+        if not _usable(path):
+            base = os.path.join(tempfile.gettempdir(), f'fwt-numba-{os.getuid()}')
+            path = os.path.join(base, digest)
+            _usable(path)
+        try:
+            os.utime(path)                            # in use: keeps it out of _prune's reach
+        except OSError:
+            pass
+        if not user:                                  # only fwt's own folder: the user's may hold other caches
+            _prune(base, path)
+    os.environ['NUMBA_CACHE_DIR'] = path
+    config = sys.modules.get('numba.core.config')
+    if config is not None:                            # numba read its configuration already
+        config.CACHE_DIR = path
+    return path
