@@ -98,6 +98,7 @@ def _plant(rt) -> None:
     t0_ns = 0
     winds: dict[int, float] = {}
     cmds: dict[int, tuple] = {}
+    warned_twice = [False]
     state = {'k': 0}
 
     def index(t_ns: int, topic: str) -> int:
@@ -123,7 +124,13 @@ def _plant(rt) -> None:
                 raise NodeError(str(exc)) from None
             kk = index(t, T.COMMAND)
             if kk == k or (rtf > 0 and kk <= k):
-                cmds[kk] = (p, q, time.monotonic())
+                if kk not in cmds:
+                    cmds[kk] = (p, q, time.monotonic())
+                elif cmds[kk][:2] != (p, q) and not warned_twice[0]:
+                    # the first answer is applied (and is the one the recorder keeps): deterministic
+                    warned_twice[0] = True
+                    rt.log(f'{T.COMMAND}: a second, different command stamped t = {t / T.NS:.9f} s; the first '
+                           f'one is applied (answer each stamp once; warned once per run)', 'warning')
 
     def qos_problem(topic):
         if topic in rt.qos_incompatible:
@@ -201,10 +208,11 @@ def _plant(rt) -> None:
     except (NodeError, Stop, ConfigError) as exc:
         # the run never started: still tell the other nodes (and the bag) why
         st, msg = (('stopped', f'stopped by {exc} at start-up') if isinstance(exc, Stop) else ('error', str(exc)))
-        pub_status.publish(pk.string(status_text(st, 0.0, 0, msg)))
+        info = {'steps': 0, 'n': n, 'wall': 0.0, 't_outputs': None, 'rtf': 0.0,
+                'mode': 'real_time' if rtf > 0 else 'lockstep'}     # the fields of every final status
+        pub_status.publish(pk.string(status_text(st, 0.0, 0, msg, **info)))
         rt.flush_publishers(1.0)
-        emit('RESULT', state=st, message=msg, t=0.0, steps=0, n=n, wall=0.0, rtf=0.0,
-             mode='real_time' if rtf > 0 else 'lockstep')
+        emit('RESULT', state=st, message=msg, t=0.0, **info)
         raise
 
     ix_thrust = model.channel_index['thrust']

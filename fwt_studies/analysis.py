@@ -127,11 +127,17 @@ def plot_psd(runs: dict, path: str, units: dict, title: str = '', t_from: float 
             if sel.sum() < 8:
                 continue
             f, s = psd(t[sel], np.asarray(o[name])[sel])
-            ax.semilogy(f[1:], s[1:], lw=0.9, label=label)
+            pos = s[1:] > 0
+            if not pos.any():       # a constant signal (e.g. the wind of a constant-wind run): nothing to show
+                ax.text(0.5, 0.5, f'{label}: constant, no spectrum', transform=ax.transAxes, ha='center',
+                        va='center', fontsize=8)
+                continue
+            ax.semilogy(f[1:][pos], s[1:][pos], lw=0.9, label=label)
         ax.set_ylabel(f'{name}\n[({units.get(name, "")})²/Hz]', fontsize=8)
         ax.grid(True, which='both', alpha=0.3)
         ax.set_xlim(0, 0.5)
-    axes[0].legend(fontsize=8)
+    if axes[0].get_legend_handles_labels()[0]:
+        axes[0].legend(fontsize=8)
     axes[-1].set_xlabel('frequency [Hz]')
     if title:
         fig.suptitle(title)

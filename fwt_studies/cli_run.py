@@ -22,7 +22,8 @@ def register(sub) -> None:
                        'separate processes on a private ROS_DOMAIN_ID with loopback-only discovery, run the '
                        'scenario in lockstep (default) or real time, record every topic to a rosbag2 bag '
                        'and print a summary. The bag path must not exist (it is reserved atomically at start: '
-                       'fwt never overwrites a bag).')
+                       'fwt never overwrites a bag). Exit code: 0 done, 1 the run ended in an error or a node '
+                       'failed, 2 a user error (bad option, file or parameter), 130 interrupted (SIGINT/SIGTERM).')
     s.add_argument('scenario', nargs='?', default='default',
                    help='scenario YAML or shipped name (default %(default)s: spar 1, 16 m/s, 10 min)')
     s.add_argument('--bag', help='bag directory to create (default out/bags/<scenario>-<date>); must not exist')
@@ -51,6 +52,9 @@ def register(sub) -> None:
                    help='stop if the controller does not answer within this many seconds (default %(default)s)')
     s.add_argument('--startup-timeout', type=_float_range(0.1, 3600, 's'), default=30.0,
                    help='wait this long for the nodes (an external controller) to appear (default %(default)s)')
+    s.add_argument('--keep-logs', action='store_true', help='keep the node logs (each node\'s stdout and stderr, '
+                   'a --controller-cmd controller\'s too) after a successful run; they are always kept when a '
+                   'run fails or warns, and the summary prints where')
     s.add_argument('--quiet', action='store_true', help='no progress line')
     s.set_defaults(func=cmd_run)
 
@@ -109,7 +113,7 @@ def cmd_run(args) -> int:
                   replay_wind=args.replay_wind, storage=args.storage, domain_id=args.domain_id,
                   duration=args.duration, progress=not args.quiet, command_timeout=args.command_timeout,
                   startup_timeout=args.startup_timeout, controller_cmd=cmd, discon_lib=args.discon_lib,
-                  discon_in=args.discon_in)
+                  discon_in=args.discon_in, keep_logs=args.keep_logs)
     res = r.result
     print(f'run: {r.state}' + (f': {r.message}' if r.message else ''))
     for w in r.warnings:

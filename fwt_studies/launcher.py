@@ -166,9 +166,9 @@ def choose_domain(domain_id: int | None, stream=None) -> tuple[int, str]:
         from fwt_ros.domain import probe_domain
         seen = probe_domain(domain_id, wait=1.0)
         if seen['graph']:
-            raise ConfigError(f'ROS_DOMAIN_ID {domain_id} ({how}): another fwt graph is running there (nodes '
-                              f'{", ".join(seen["nodes"]) or "?"}); choose another --domain-id, or leave it unset '
-                              f'for a free one')
+            who = (f'nodes {", ".join(seen["nodes"])}' if seen['nodes'] else 'a publisher on /fwt/measurement')
+            raise ConfigError(f'ROS_DOMAIN_ID {domain_id} ({how}): another fwt graph is running there ({who}); '
+                              f'choose another --domain-id, or leave it unset for a free one')
         return domain_id, how
     from fwt_ros.domain import probe_domain
     rng = random.Random()

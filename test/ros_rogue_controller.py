@@ -7,6 +7,7 @@ usage: python ros_rogue_controller.py MODE K [--ros-args ...]
   MODE die     answer steps 0..K-1, then exit (the controller process ends)
   MODE silent  subscribe, never answer
   MODE besteffort  publish /fwt/command best-effort (a QoS the plant's reliable subscription refuses)
+  MODE twice   answer every stamp twice: the valid command, then one with pitch + 0.05 rad
   MODE stuck   answer correctly, but ignore the final /fwt/status and leave with code 1 only when stopped
                (a node whose shutdown hangs and ends by its close timeout)
 Before step K it sends a constant, valid command (pitch 0.2 rad, torque 43093.55 N m).
@@ -62,6 +63,13 @@ def main():
         c.effort = [0.0, torque]
         pub.publish(c)
         last[:] = [t, c]
+        if mode == 'twice':
+            c2 = JointState()
+            c2.header.stamp = m.header.stamp
+            c2.name = list(c.name)
+            c2.position = [pitch + 0.05, 0.0]
+            c2.effort = [0.0, torque]
+            pub.publish(c2)
 
     node.create_subscription(JointState, '/fwt/measurement', on_meas, qos)
     try:

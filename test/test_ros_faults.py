@@ -280,3 +280,21 @@ def test_node_stopped_after_a_complete_run_is_a_warning(tmp_path):
     assert len(r.warnings) == 1 and r.warnings[0].startswith('controller did not exit after the end'), r.warnings
     assert r.bag_state == 'closed'
     assert read_bag(str(tmp_path / 'bag')).counts['/fwt/command'] == 21      # t = 0 ... 1 s at 20 Hz
+
+
+def test_second_command_for_a_stamp_is_ignored(tmp_path):
+    """A controller that answers every stamp twice with different pitches (0.2 then 0.25 rad): the plant
+    applies the first one at every step, deterministically; the bag holds that same first command for every
+    stamp, once; the plant's log warns once. (Before, the plant applied whichever it had taken last: a
+    mixture that depended on timing, and the bag disagreed with what was applied.) The measured pitch is
+    the commanded one held over the interval (docs/interfaces.md), so it must never be 0.25 rad."""
+    scn = write_scenario(tmp_path, duration=3.0, wind='{type: constant, speed: 16.0}')
+    r = _graph(tmp_path, tmp_path / 'bag', scn=scn, controller_cmd=rogue_cmd('twice', 0))
+    assert (r.rc, r.state) == (0, 'done'), r.message
+    b = read_bag(str(tmp_path / 'bag'))
+    pitch = np.asarray(b['blade_pitch'])[1:]                 # row 0: the initial state, before any command
+    assert np.all(pitch == 0.2), np.unique(pitch)
+    assert b.counts['/fwt/command'] == 61 and np.all(np.asarray(b.command['pitch']) == 0.2)   # t = 0 ... 3 s
+    with open(r.logs['plant'], encoding='utf-8') as fh:
+        log = fh.read()
+    assert log.count('a second, different command stamped') == 1, log

@@ -216,6 +216,11 @@ def test_qos_mismatch_named(tmp_path):
     scn = write_scenario(tmp_path, duration=5.0)
     r = _graph(tmp_path, scn=scn, controller_cmd=rogue_cmd('besteffort', 0), startup_timeout=10.0)
     assert r.rc == 1 and 'RELIABILITY' in r.message and '/fwt/command' in r.message, r.message
+    # a final status at start-up carries every field docs/interfaces.md promises for a final status
+    final = read_bag(tmp_path / 'bag').final_status
+    assert final['state'] == 'error' and 'RELIABILITY' in final['message']
+    assert {'steps', 'n', 'wall', 'rtf', 'mode', 't_outputs'} <= set(final) and final['steps'] == 0, final
+    assert final['t_outputs'] is None and final['n'] == 100                  # 5 s at 20 Hz
 
 
 def test_two_runs_one_domain_and_one_bag(tmp_path):
