@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from fwt_sim.files import check_names, probe_directory
 from fwt_sim.schema import ConfigError
 
 NS = 1_000_000_000
@@ -407,6 +408,11 @@ def recover_bag(path, out=None) -> tuple[str, int]:
                 raise BagError(f'{dst}: {d} is a regular file, not a directory')
             if not os.access(d, os.W_OK | os.X_OK):
                 raise BagError(f'{dst}: cannot write under {d} (permission denied)')
+            try:
+                probe_directory(str(d), f'-o/--output: {dst}')
+                check_names(str(dst), f'-o/--output: {dst}', str(d))
+            except ConfigError as exc:
+                raise BagError(str(exc)) from None
             break
     dst.parent.mkdir(parents=True, exist_ok=True)
     tmpdir = Path(tempfile.mkdtemp(prefix='.fwt-recover-', dir=str(dst.parent)))

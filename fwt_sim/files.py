@@ -87,7 +87,34 @@ def check_output(path, what: str, inputs=(), suffixes: tuple | None = None, othe
         raise ConfigError(f'{what}: cannot write under {parent} (permission denied)')
     if os.path.exists(p) and not os.access(p, os.W_OK) and not os.access(os.path.dirname(p), os.W_OK):
         raise ConfigError(f'{what}: {p} is not writable')
+    check_names(p, what, parent)
+    probe_directory(parent, what)
     return p
+
+
+def check_names(path: str, what: str, parent: str | None = None) -> None:
+    """Every component of ``path`` fits the file system's name limit, with room for the longest name fwt
+    derives from it (``<stem>.partial<ext>``)."""
+    try:
+        limit = os.pathconf(parent or os.path.dirname(path) or '.', 'PC_NAME_MAX')
+    except (OSError, ValueError):
+        limit = 255
+    for part in path.split(os.sep):
+        if len(os.fsencode(part)) + len('.partial') > limit:
+            raise ConfigError(f'{what}: the name {part[:40]}... is {len(os.fsencode(part))} bytes long; expected '
+                              f'at most {limit - len(".partial")} bytes per path component')
+
+
+def probe_directory(directory: str, what: str) -> None:
+    """Create and remove a file in ``directory``: permission bits do not tell (root passes os.access on
+    /proc, a read-only mount, a full disk)."""
+    try:
+        fd, tmp = tempfile.mkstemp(prefix='.fwt-probe-', dir=directory)
+    except OSError as exc:
+        raise ConfigError(f'{what}: cannot create files under {directory} ({exc.strerror})') from None
+    os.close(fd)
+    with contextlib.suppress(OSError):
+        os.unlink(tmp)
 
 
 def partial_path(path: str) -> str:

@@ -202,10 +202,38 @@ def _construct_unique_mapping(loader, node, deep=False):
 _UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_unique_mapping)
 
 
+#: deepest nesting of mappings and lists a config file may have (fwt's files need 4-5)
+MAX_DEPTH = 32
+
+
+def _depth(data) -> int:
+    """Nesting depth of mappings and lists, iteratively (a recursive walk would itself overflow)."""
+    deepest, stack = 0, [(data, 1)]
+    while stack:
+        x, d = stack.pop()
+        if isinstance(x, dict):
+            items = x.values()
+        elif isinstance(x, list):
+            items = x
+        else:
+            continue
+        deepest = max(deepest, d)
+        if deepest > MAX_DEPTH:
+            return deepest
+        stack.extend((v, d + 1) for v in items)
+    return deepest
+
+
 def parse_yaml(text: str, source: str) -> Any:
     """YAML text to Python, as :func:`load_yaml` (duplicate keys refused, one-line errors)."""
     try:
-        return yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - a SafeLoader subclass
+        data = yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - a SafeLoader subclass
+        if _depth(data) > MAX_DEPTH:
+            raise RecursionError
+        return data
+    except RecursionError:
+        raise ConfigError(f'{source}: not a usable YAML file: nested more than {MAX_DEPTH} levels deep (no fwt '
+                          f'file needs more than a few)') from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, 'problem_mark', None)
         where = f' (line {mark.line + 1}, column {mark.column + 1})' if mark else ''

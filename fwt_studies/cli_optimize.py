@@ -22,11 +22,21 @@ RPM = 30.0 / math.pi
 
 
 def _grid(text: str) -> tuple[int, int]:
+    from .optimize import GRID_MAX
     m = re.fullmatch(r'\s*(\d+)\s*[xX×]\s*(\d+)\s*', text)
-    if not m or not (1 <= int(m.group(1)) <= 1000 and 1 <= int(m.group(2)) <= 1000):
+    if not m or not (1 <= int(m.group(1)) <= GRID_MAX and 1 <= int(m.group(2)) <= GRID_MAX):
         raise argparse.ArgumentTypeError(f'{text!r}: expected NxM, N kp values by M Ti values, '
-                                         f'each in [1, 1000], e.g. 10x10')
+                                         f'each in [1, {GRID_MAX}], e.g. 10x10')
     return int(m.group(1)), int(m.group(2))
+
+
+def _scheduler(text: str) -> str:
+    """A dask.distributed scheduler address: [tcp://|tls://]HOST:PORT, PORT in [1, 65535]."""
+    m = re.fullmatch(r'((?:tcp|tls|inproc|ucx)://)?(\[[0-9a-fA-F:]+\]|[A-Za-z0-9_.-]+):(\d+)', text.strip())
+    if not m or not 1 <= int(m.group(3)) <= 65535:
+        raise argparse.ArgumentTypeError(f'{text!r}: expected a scheduler address [tcp://]HOST:PORT with PORT in '
+                                         f'[1, 65535], e.g. tcp://10.0.0.5:8786')
+    return text.strip()
 
 
 def _spars(text: str) -> list[str]:
@@ -182,16 +192,17 @@ def parse_gains_args(items, flag: str = '--gains') -> tuple[str | None, dict]:
                                   f'file or reference once, and SPAR=KP,TI for single spars')
             source = it
             continue
+        from .gains_file import KP_MAX, TI_MAX, TI_MIN, valid_Ti, valid_kp
         m = re.fullmatch(r'\s*([^=\s]+)\s*=\s*([^,\s]+)\s*,\s*([^,\s]+)\s*', it)
         try:
             if not m:
                 raise ValueError
             kp, Ti = float(m.group(2)), float(m.group(3))
-            if not (0 < kp <= 10 and 0.1 <= Ti <= 1000):
+            if not (valid_kp(kp) and valid_Ti(Ti)):
                 raise ValueError
         except ValueError:
-            raise ConfigError(f'{flag} {it!r}: expected SPAR=KP,TI with kp in (0, 10] s and Ti in '
-                              f'[0.1, 1000] s, e.g. spar1=0.0095,60') from None
+            raise ConfigError(f'{flag} {it!r}: expected SPAR=KP,TI with kp in (0, {KP_MAX:g}] s and Ti in '
+                              f'[{TI_MIN:g}, {TI_MAX:g}] s, e.g. spar1=0.0095,60') from None
         given[m.group(1)] = (kp, Ti)
     return source, given
 
@@ -313,7 +324,7 @@ def register(sub) -> None:
     s.add_argument('--grid', type=_grid, metavar='NxM', help='N kp values by M Ti values (default: config)')
     s.add_argument('--workers', type=_pos_int(1, 4096), help='local worker processes (default: all cores; '
                    '1 = in this process)')
-    s.add_argument('--scheduler', metavar='ADDR', help='dask.distributed scheduler address, e.g. '
+    s.add_argument('--scheduler', metavar='ADDR', type=_scheduler, help='dask.distributed scheduler address, e.g. '
                    'tcp://host:8786, instead of the local pool')
     s.add_argument('--out', metavar='FILE', type=output_arg('.csv'),
                    help='result CSV, appended and resumed (default: config output)')

@@ -11,7 +11,7 @@ import sys
 import time
 
 from fwt_sim.schema import ConfigError
-from .cliargs import float_arg as _float_range, int_arg as _int_range
+from .cliargs import float_arg as _float_range, int_arg as _int_range, output_dir_arg
 
 
 
@@ -62,7 +62,7 @@ def register(sub) -> None:
                        description='Read a bag recorded by fwt run: statistics per signal (mean, std, min, max), '
                        'rotor-speed variance, tower-top displacement; PNG time series and PSD (Welch).')
     s.add_argument('bag', help='bag directory (or .mcap/.db3 file)')
-    s.add_argument('--out', help='directory for the PNG files (default out/analysis/<bag name>)')
+    s.add_argument('--out', type=output_dir_arg(), help='directory for the PNG files (default out/analysis/<bag name>)')
     s.add_argument('--from', dest='t_from', type=_float_range(0, 1e6, 's'), default=0.0,
                    help='ignore the start-up before this time, s (default 0)')
     s.add_argument('--json', action='store_true', help='print JSON (SI units)')
@@ -74,7 +74,7 @@ def register(sub) -> None:
                        'overlay time-series and PSD plots.')
     s.add_argument('bag_a')
     s.add_argument('bag_b')
-    s.add_argument('--out', help='directory for the PNG files (default out/analysis/<A>_vs_<B>)')
+    s.add_argument('--out', type=output_dir_arg(), help='directory for the PNG files (default out/analysis/<A>_vs_<B>)')
     s.add_argument('--from', dest='t_from', type=_float_range(0, 1e6, 's'), default=0.0)
     s.add_argument('--json', action='store_true')
     s.add_argument('--no-plot', action='store_true')
@@ -106,7 +106,11 @@ def cmd_run(args) -> int:
             bag = os.path.join('out', 'bags', f'{name}-{time.strftime("%Y%m%d-%H%M%S")}')
     cmd = None
     if args.controller_cmd is not None:
-        cmd = shlex.split(args.controller_cmd)
+        try:
+            cmd = shlex.split(args.controller_cmd)
+        except ValueError as exc:            # an unterminated quote or escape
+            raise ConfigError(f'--controller-cmd: {args.controller_cmd!r}: {exc}; expected a command line as a '
+                              f'shell would split it') from None
         if not cmd:
             raise ConfigError('--controller-cmd: empty command')
     r = run_graph(args.scenario, bag=bag, controller=args.controller, real_time_factor=args.real_time_factor,

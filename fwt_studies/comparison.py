@@ -25,7 +25,7 @@ import numpy as np
 from fwt_sim.schema import ConfigError, Field, load_mapping, resolve_named, validate
 from fwt_sim.variant import MODELS, validate_variant
 
-from .fatigue import both_dels
+from .fatigue import MIN_RECORD, both_dels, record_error
 
 _LOG_MAGIC = 'fwt compare-spars runs'
 
@@ -122,9 +122,8 @@ def load_comparison(path_or_name: str = 'fig10', overrides: dict | None = None) 
     path = resolve_named(path_or_name, 'studies', 'comparison')
     raw = load_mapping(path, overrides)
     cfg = validate(raw, COMPARISON_SPEC, path, base_dir=os.path.dirname(os.path.abspath(path)))
-    if cfg['transient'] >= cfg['duration']:
-        raise ConfigError(f"{path}: key 'transient': {cfg['transient']:g} s must be below the "
-                          f"duration {cfg['duration']:g} s")
+    if cfg['transient'] > cfg['duration'] - MIN_RECORD:
+        raise ConfigError(record_error(path, overrides, cfg['transient'], cfg['duration']))
     raw_model = (raw.get('variant') or {}).get('model') if isinstance(raw.get('variant'), dict) else None
     if cfg['models'] is None:
         cfg['models'] = [cfg['variant']['model']]

@@ -14,6 +14,20 @@ from __future__ import annotations
 
 import numpy as np
 
+#: shortest record (s) after the transient that the studies compute statistics on: 200 samples at 20 Hz,
+#: several cycles of the tower and rotor modes (a 1-sample "record" gave no variance and no cycles)
+MIN_RECORD = 10.0
+
+
+def record_error(path: str, overrides, transient: float, duration: float) -> str:
+    """The message for a transient that leaves less than MIN_RECORD of the run, naming the command-line
+    options (--transient, --duration) where they set the values, else the study file's keys."""
+    over = overrides or {}
+    t_src = '--transient' if 'transient' in over else f"{path}: key 'transient'"
+    d_src = ' (--duration)' if 'duration' in over else ''
+    return (f'{t_src}: {transient:g} s leaves less than {MIN_RECORD:g} s of the {duration:g} s run{d_src} for '
+            f'statistics; expected a number in [0, {max(duration - MIN_RECORD, 0.0):g}] s')
+
 
 def damage_sum(signal, m: float = 4.0) -> float:
     """Σ_i n_i S_i^m of a load time series (unit of ``signal`` to the power m)."""

@@ -120,6 +120,14 @@ def read(path: str, consumer: str = 'this command') -> dict:
     if doc.get('format_version') != FORMAT_VERSION:
         raise ConfigError(f'{path}: format version {doc.get("format_version")!r}, this fwt reads '
                           f'{FORMAT_VERSION}; rerun `fwt optimize` to rewrite it')
+    opt = doc.get('optimal')
+    if not isinstance(opt, dict) or not all(isinstance(v, dict) and all(isinstance(c, dict) for c in v.values())
+                                            for v in opt.values()):
+        raise ConfigError(f"{path}: key 'optimal': expected platform -> candidate set -> {{kp, Ti, ...}}; "
+                          f'{MAKE_HINT}')
+    for key, kind in (('variant', dict), ('files', dict), ('settings', dict)):
+        if key in doc and not isinstance(doc[key], kind):
+            raise ConfigError(f"{path}: key '{key}': expected a mapping; {MAKE_HINT}")
     return doc
 
 
@@ -169,8 +177,29 @@ def gains(doc: dict, spars, set_name: str | None = None, path: str = '') -> dict
             have = ', '.join(doc['optimal'].get(s, {})) or 'none'
             raise ConfigError(f'{path}: no optimum of {s} in candidate set {name!r} (the file has: {have}); '
                               f'check grid.boundary_points of the sweep or choose another --optimum')
-        out[s] = (float(p['kp']), float(p['Ti']))
+        try:
+            kp, Ti = float(p['kp']), float(p['Ti'])
+        except (KeyError, TypeError, ValueError):
+            kp = Ti = math.nan
+            p = {'kp': p.get('kp'), 'Ti': p.get('Ti')}
+        if not (valid_kp(kp) and valid_Ti(Ti)):
+            raise ConfigError(f"{path}: key 'optimal.{s}.{name}': kp = {p.get('kp')!r}, Ti = {p.get('Ti')!r}; "
+                              f'expected numbers with kp in (0, {KP_MAX:g}] s and Ti in [{TI_MIN:g}, {TI_MAX:g}] s. '
+                              f'{MAKE_HINT}')
+        out[s] = (kp, Ti)
     return out
+
+
+#: accepted PI gains wherever a user or a file gives them (results files, --gains SPAR=KP,TI)
+KP_MAX, TI_MIN, TI_MAX = 10.0, 0.1, 1000.0
+
+
+def valid_kp(kp: float) -> bool:
+    return isinstance(kp, float) and 0.0 < kp <= KP_MAX
+
+
+def valid_Ti(Ti: float) -> bool:
+    return isinstance(Ti, float) and TI_MIN <= Ti <= TI_MAX
 
 
 def reference(controller: str) -> tuple[float, float]:

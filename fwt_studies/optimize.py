@@ -48,7 +48,11 @@ import numpy as np
 
 from fwt_sim.schema import ConfigError, Field, load_mapping, resolve_named, validate
 from fwt_sim.variant import validate_variant
+from fwt_studies.fatigue import MIN_RECORD, record_error
 from fwt_studies.progress import Progress
+
+#: most gain values per axis of a sweep grid: 200 x 200 points per spar and seed already take hours
+GRID_MAX = 200
 
 __all__ = ['OPTIMIZE_SPEC', 'COLUMNS', 'KEY', 'load_config', 'cost', 'run_stats', 'build_grid',
            'make_tasks', 'evaluate', 'evaluate_batch', 'sweep', 'read_rows', 'summarize', 'optimal_gains',
@@ -100,10 +104,10 @@ OPTIMIZE_SPEC = {
         'k_xt': Field('float', 0.0, 1e6, '-', default=1.0),
     },
     'grid': {
-        'n_kp': Field('int', 1, 1000, default=10),
+        'n_kp': Field('int', 1, GRID_MAX, default=10),
         'kp_min_fraction': Field('float', 0.0, 10.0, '-', default=0.1, lo_open=True),
         'kp_max_fraction': Field('float', 0.0, 10.0, '-', default=1.3, lo_open=True),
-        'n_Ti': Field('int', 1, 1000, default=10),
+        'n_Ti': Field('int', 1, GRID_MAX, default=10),
         'Ti_min': Field('float', 0.1, 1000.0, 's', default=5.0),
         'Ti_max': Field('float', 0.1, 1000.0, 's', default=100.0),
         'Ti_spacing': Field('choice', choices=('linear', 'log'), default='linear'),
@@ -146,9 +150,8 @@ def load_config(path_or_name: str = 'optimize', overrides: dict | None = None) -
     path = resolve_named(path_or_name, 'studies', 'sweep file')
     raw = load_mapping(path, overrides)
     cfg = validate(raw, OPTIMIZE_SPEC, path, base_dir=os.path.dirname(os.path.abspath(path)))
-    if cfg['transient'] >= cfg['duration']:
-        raise ConfigError(f"{path}: key 'transient': {cfg['transient']:g} s leaves nothing of the "
-                          f"{cfg['duration']:g} s run; expected a number in [0, {cfg['duration']:g}) s")
+    if cfg['transient'] > cfg['duration'] - MIN_RECORD:
+        raise ConfigError(record_error(path, overrides, cfg['transient'], cfg['duration']))
     n = cfg['duration'] / cfg['dt']
     if abs(n - round(n)) > 1e-9 * max(1.0, n):
         raise ConfigError(f"{path}: key 'duration': {cfg['duration']:g} s is not a whole number of "

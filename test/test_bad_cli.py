@@ -99,6 +99,21 @@ PATH_CASES = [
     (['compare-spars', '--config', 'missing.yaml'], 'missing.yaml'),
     (['paper', '--out', 'afile'], '--out'),
     (['paper', '--config', 'missing.yaml'], 'missing.yaml'),
+    # found by a black-box fuzzer: root passes os.access on /proc, where no file can be created
+    (['design-space', '--plot', '/proc/x.png'], '--plot'),
+    (['simulate', '--duration', '1', '--output', '/proc/x.csv'], '--output'),
+    (['stability', '--platforms', 'spar1', '--plot-dir', '/proc/x'], '--plot-dir'),
+    (['analyze', 'missing', '--out', '/proc/x'], '--out'),
+    (['analyze', 'missing', '--out', 'afile'], '--out'),
+    (['analyze', 'missing', '--out', 'afile/x'], '--out'),
+    (['compare', 'missing', 'missing2', '--out', '/proc/x'], '--out'),
+    (['simulate', '--duration', '1', '--output', 'x' * 300 + '.csv'], '--output'),
+    (['optimize', '--scheduler', 'bogus'], '--scheduler'),
+    (['optimize', '--scheduler', 'tcp://host:99999'], '--scheduler'),
+    (['optimize', '--grid', '1000x1000'], '--grid'),
+    (['optimize', '--transient', '595'], '--transient'),
+    (['compare-spars', '--duration', '60', '--transient', '59.99'], '--transient'),
+    (['run', '--controller-cmd', '"unterminated'], '--controller-cmd'),
 ]
 
 
@@ -134,3 +149,28 @@ def test_undefined_figures_print_as_na_not_nan(tmp_path):
     r = subprocess.run(args + ['--json'], capture_output=True, text=True, cwd=tmp_path, timeout=300)
     doc = json.loads(r.stdout)
     assert doc['runs'][0]['sigma_tower_top_abs_after'] is None
+
+
+def test_results_file_with_non_numeric_gains(tmp_path):
+    """A results file whose optimum has Ti = 'x' (hand-edited): a ConfigError naming the file and the key, not
+    a ValueError from float()."""
+    from fwt_studies import gains_file
+    from fwt_sim.schema import ConfigError
+    doc = {'optimal': {'spar1': {'grid': {'kp': 0.017, 'Ti': 'x'}}}, 'use': 'grid'}
+    with pytest.raises(ConfigError, match=r"r\.json: key 'optimal\.spar1\.grid': kp = 0\.017, Ti = 'x'"):
+        gains_file.gains(doc, ['spar1'], path='r.json')
+    doc['optimal']['spar1']['grid'] = {'kp': -1.0, 'Ti': 30.0}
+    with pytest.raises(ConfigError, match=r'kp in \(0, 10\] s'):
+        gains_file.gains(doc, ['spar1'], path='r.json')
+
+
+def test_deeply_nested_yaml(tmp_path):
+    """YAML nested thousands of levels deep (PyYAML recursed until RecursionError) and 500 levels (parsed,
+    then too deep for the validation): one line naming the file."""
+    for depth in (5000, 500):
+        f = tmp_path / f'deep{depth}.yaml'
+        f.write_text('a: ' + '[' * depth + ']' * depth + '\n')
+        r = subprocess.run([*FWT, 'simulate', str(f), '--no-plot', '--quiet'], capture_output=True, text=True,
+                           cwd=tmp_path, timeout=120)
+        assert r.returncode == 2 and 'Traceback' not in r.stderr, r.stderr
+        assert r.stderr.strip().count('\n') == 0 and f'deep{depth}.yaml' in r.stderr and 'nested' in r.stderr

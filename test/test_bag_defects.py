@@ -121,6 +121,8 @@ def test_recover_never_writes_inside_or_over(tmp_path, good_bag):
     (tmp_path / 'taken').mkdir()
     with pytest.raises(BagError, match='exists already'):
         recover_bag(src, tmp_path / 'taken')
+    with pytest.raises(BagError, match='cannot create files under /proc'):     # root passes os.access there
+        recover_bag(src, '/proc/x')
     out, n = recover_bag(src / 'cut.mcap')               # a storage file: the output goes beside the bag
     assert os.path.dirname(out) == str(tmp_path) and n > 0
 
