@@ -54,13 +54,8 @@ def _fail(path: str, msg: str):
 
 def read_bts(path: str) -> BtsData:
     """Read a TurbSim .bts file.  A missing, truncated or malformed file raises ConfigError naming it."""
-    try:
-        with open(path, 'rb') as fh:
-            raw = fh.read()
-    except FileNotFoundError:
-        _fail(path, 'file not found')
-    except IsADirectoryError:
-        _fail(path, 'is a directory, expected a TurbSim .bts file')
+    from fwt_sim.schema import MAX_BTS_BYTES, read_input
+    raw = read_input(path, 'a TurbSim .bts file', MAX_BTS_BYTES, binary=True)
     if len(raw) < _HEADER.size:
         _fail(path, f'truncated: {len(raw)} bytes, shorter than the {_HEADER.size}-byte .bts header')
     fid, nz, ny, ntwr, nt, dz, dy, dt, uhub, zhub, zbot, su, ou, sv, ov, sw, ow, nchar = \
@@ -78,6 +73,10 @@ def read_bts(path: str) -> BtsData:
             _fail(path, f'header field {name} = {val!r} is invalid (expected a positive number)')
     if not all(np.isfinite(x) for x in (uhub, zhub, zbot, ou, ov, ow)):
         _fail(path, 'header contains a non-finite number')
+    if not uhub > 0.0:          # too high a field is refused with its rotor-averaged speeds (fwt_env.wind)
+        _fail(path, f'header field u_hub = {uhub:g} m/s is invalid (expected a positive mean hub-height speed)')
+    if not 0.0 < zhub <= 1000.0:
+        _fail(path, f'header field z_hub = {zhub:g} m is invalid (expected a hub height in (0, 1000] m)')
     if not 0 <= nchar <= 65536:
         _fail(path, f'description length {nchar} is invalid')
     data_start = _HEADER.size + nchar

@@ -12,7 +12,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from fwt_sim.schema import ConfigError, Field, check_value, validate
+from fwt_sim.schema import MAX_CSV_BYTES, ConfigError, Field, check_value, read_input, validate
 
 from . import gust as _gust
 from . import turbsim as _turbsim
@@ -104,19 +104,14 @@ class TabulatedWind(WindInput):
         return np.interp(tq, self._tt, self._vv)
 
 
+#: the longest time a wind file may span (s): a year; longer times lose the 1-ms resolution of a double
+T_MAX = 3.2e7
+
 _SPLIT = re.compile(r'[,;\s]+')
 
 
 def _read_csv(path: str):
-    try:
-        with open(path, encoding='utf-8') as fh:
-            lines = fh.read().splitlines()
-    except FileNotFoundError:
-        raise ConfigError(f'{path}: file not found') from None
-    except IsADirectoryError:
-        raise ConfigError(f'{path}: is a directory, expected a CSV file') from None
-    except UnicodeDecodeError:
-        raise ConfigError(f'{path}: not a UTF-8 text file') from None
+    lines = read_input(path, 'a CSV file', MAX_CSV_BYTES).splitlines()
     times, speeds = [], []
     seen_row = False
     for n, line in enumerate(lines, start=1):
@@ -142,6 +137,9 @@ def _read_csv(path: str):
         if not 0.0 <= vv <= V_MAX:
             raise ConfigError(f'{path}: line {n}: wind speed {vv:g} m/s is out of range; '
                               f'expected a number in [0, {V_MAX:g}] m/s')
+        if not -T_MAX <= tv <= T_MAX:
+            raise ConfigError(f'{path}: line {n}: time {tv:g} s is out of range; expected a number in '
+                              f'[{-T_MAX:g}, {T_MAX:g}] s')
         if times and not tv > times[-1]:
             raise ConfigError(f'{path}: line {n}: time {tv:g} s is not after the previous time '
                               f'{times[-1]:g} s; times must increase strictly')

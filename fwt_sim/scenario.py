@@ -149,6 +149,16 @@ def _load_scenario(path: str, overrides: dict | None) -> Scenario:
     if abs(n - round(n)) > 1e-9 * max(1.0, n):
         raise ConfigError(f"{path}: key 'duration': {data['duration']:g} s is not a whole number "
                           f'of controller steps dt = {dt:g} s')
+    w = data['wind'].get('_raw', {}) if isinstance(data['wind'], dict) else {}
+    rec = w.get('duration') if isinstance(w, dict) and w.get('type') == 'turbulent' else None
+    if isinstance(rec, (int, float)) and rec < data['duration']:
+        raise ConfigError(f"{path}: key 'wind.duration': the turbulence record of {rec:g} s is shorter than the "
+                          f"{data['duration']:g} s run and would repeat; expected at least {data['duration']:g} s "
+                          f'(or leave it out: the record then spans the run)')
+    name = data['name']
+    if not isinstance(name, str) or not name or name in ('.', '..') or '/' in name or os.sep in name or '\0' in name:
+        raise ConfigError(f"{path}: key 'name': {name!r} is not a plain name (no path separators, not '.' or "
+                          f"'..'); it names the output files")
     try:
         data['output'].format(name=data['name'])
     except (KeyError, IndexError, ValueError, AttributeError) as exc:

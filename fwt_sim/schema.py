@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 import os
+import stat
 from dataclasses import dataclass
 from typing import Any, Mapping
 
@@ -241,22 +242,44 @@ def parse_yaml(text: str, source: str) -> Any:
         raise ConfigError(f'{source}: not valid YAML{where}: {problem}') from None
 
 
-def load_yaml(path: str) -> Any:
-    """Read a YAML file; any I/O or syntax problem becomes a ConfigError naming the file."""
+def read_input(path: str, what: str, max_bytes: int, binary: bool = False):
+    """The contents of an input file (str, or bytes if ``binary``), refusing before reading what is not a
+    regular file (a device such as /dev/zero would be read without end) or is larger than ``max_bytes``.
+    what: the kind of file, for the message ('a YAML file', 'a CSV file', ...)."""
     try:
-        with open(path, encoding='utf-8') as fh:
-            text = fh.read()
+        st = os.stat(path)
     except FileNotFoundError:
         raise ConfigError(f'{path}: file not found') from None
-    except IsADirectoryError:
-        raise ConfigError(f'{path}: is a directory, expected a YAML file') from None
+    except OSError as exc:
+        raise ConfigError(f'{path}: cannot read ({exc.strerror or exc})') from None
+    if stat.S_ISDIR(st.st_mode):
+        raise ConfigError(f'{path}: is a directory, expected {what}')
+    if not stat.S_ISREG(st.st_mode):
+        raise ConfigError(f'{path}: not a regular file (a device, pipe or socket), expected {what}')
+    if st.st_size > max_bytes:
+        raise ConfigError(f'{path}: {st.st_size / 1e6:.1f} MB, larger than the {max_bytes / 1e6:g} MB accepted '
+                          f'for {what}')
+    try:
+        if binary:
+            with open(path, 'rb') as fh:
+                return fh.read()
+        with open(path, encoding='utf-8') as fh:
+            return fh.read()
     except PermissionError:
         raise ConfigError(f'{path}: permission denied') from None
     except UnicodeDecodeError:
         raise ConfigError(f'{path}: not a UTF-8 text file') from None
     except OSError as exc:
         raise ConfigError(f'{path}: cannot read ({exc.strerror or exc})') from None
-    return parse_yaml(text, path)
+
+
+#: largest input files read: YAML configs, wind CSV, TurbSim .bts (a 1-h 31 x 31 full field is 0.4 GB)
+MAX_YAML_BYTES, MAX_CSV_BYTES, MAX_BTS_BYTES = 10_000_000, 500_000_000, 4_000_000_000
+
+
+def load_yaml(path: str) -> Any:
+    """Read a YAML file; any I/O or syntax problem becomes a ConfigError naming the file."""
+    return parse_yaml(read_input(path, 'a YAML file', MAX_YAML_BYTES), path)
 
 
 def merge_overrides(base: dict, over: Mapping) -> dict:

@@ -163,6 +163,17 @@ def load_config(path_or_name: str = 'optimize', overrides: dict | None = None) -
     if g['kp_max_fraction'] < g['kp_min_fraction']:
         raise ConfigError(f"{path}: key 'grid.kp_max_fraction': {g['kp_max_fraction']:g} is below "
                           f"grid.kp_min_fraction {g['kp_min_fraction']:g}")
+    # equal bounds with several points would make identical grid points, which the sweep cannot tell apart
+    if g['n_Ti'] > 1 and g['Ti_max'] == g['Ti_min']:
+        raise ConfigError(f"{path}: key 'grid.n_Ti': {g['n_Ti']} values between equal bounds grid.Ti_min = "
+                          f"grid.Ti_max = {g['Ti_min']:g} s; expected n_Ti = 1 or Ti_max > Ti_min")
+    if g['n_kp'] > 1 and g['kp_max_fraction'] == g['kp_min_fraction']:
+        raise ConfigError(f"{path}: key 'grid.n_kp': {g['n_kp']} values between equal bounds "
+                          f"grid.kp_min_fraction = grid.kp_max_fraction = {g['kp_min_fraction']:g}; expected "
+                          f"n_kp = 1 or kp_max_fraction > kp_min_fraction")
+    if cfg['cost']['k_phi'] == 0 and cfg['cost']['k_xt'] == 0:
+        raise ConfigError(f"{path}: key 'cost': k_phi = k_xt = 0 makes the cost J = 0 for every gain pair; "
+                          f"expected at least one positive weight (paper eq. 15: k_phi = 10, k_xt = 1)")
     if cfg['optimum'].startswith('boundary-') and cfg['optimum'][9:] not in g['boundary_points']:
         raise ConfigError(f"{path}: key 'optimum': {cfg['optimum']!r} needs '{cfg['optimum'][9:]}' in "
                           f"grid.boundary_points (now {g['boundary_points']}); expected one of 'grid', 'all'"

@@ -20,6 +20,14 @@ os.environ.setdefault('ROS_DOMAIN_ID', str(int(os.environ.get('FWT_TEST_DOMAIN_B
 os.environ.setdefault('ROS_LOG_DIR', tempfile.mkdtemp(prefix='fwt-roslog-'))
 os.environ.setdefault('MPLBACKEND', 'Agg')
 
+# A shell that starts pytest in the background (`cmd &` without job control) sets SIGINT to "ignore",
+# and an ignored signal stays ignored across exec: the Ctrl-C tests of `fwt simulate` and `fwt run`
+# would then see their SIGINT dropped. A handled signal is reset to the default by exec, so each child
+# starts as from a terminal.
+import signal  # noqa: E402
+
+signal.signal(signal.SIGINT, signal.default_int_handler)
+
 
 @pytest.fixture(scope='session')
 def turbine():
