@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fwt_sim.files import check_names, probe_directory
+from fwt_sim.files import check_names, enclosing_bag, probe_directory
 from fwt_sim.schema import ConfigError
 
 NS = 1_000_000_000
@@ -402,6 +402,9 @@ def recover_bag(path, out=None) -> tuple[str, int]:
     rr = os.path.realpath(root)
     if os.path.realpath(dst) == rr or os.path.realpath(dst).startswith(rr + os.sep):
         raise BagError(f'{dst}: lies inside the bag being recovered ({root}); choose an output outside it')
+    other = enclosing_bag(str(dst))
+    if other:
+        raise BagError(f'-o/--output: {dst} lies inside the bag directory {other}; choose an output outside it')
     for d in [dst.parent] + list(dst.parent.parents):
         if d.exists():
             if not d.is_dir():
@@ -436,6 +439,9 @@ def recover_bag(path, out=None) -> tuple[str, int]:
                 raise BagError(f'{src}: nothing recoverable ({exc})') from None
         else:
             raise BagError(f'{src}: unknown storage (expected .mcap or .db3)')
+        if not rows:            # nothing to keep: leave nothing behind (a bag of 0 messages helps no one)
+            raise BagError(f'{src}: no complete message to recover (the file is cut or damaged before its '
+                           f'first message); nothing written')
         rows.sort(key=lambda r: r[0])
         staged = tmpdir / dst.name
         w = Writer(staged, version=9, storage_plugin=plugin)

@@ -34,6 +34,18 @@ def _is_bag_dir(path: str) -> bool:
     return any(n in _BAG_MARKERS for n in names) or any(n.endswith(_BAG_SUFFIXES) for n in names)
 
 
+def enclosing_bag(path: str) -> str | None:
+    """The rosbag2 bag directory that ``path`` lies inside (any parent), or None."""
+    d = os.path.dirname(os.path.abspath(path))
+    while True:
+        if os.path.isdir(d) and _is_bag_dir(d):
+            return d
+        up = os.path.dirname(d)
+        if up == d:
+            return None
+        d = up
+
+
 def _same_file(a: str, b: str) -> bool:
     try:
         return os.path.samefile(a, b)
@@ -75,14 +87,9 @@ def check_output(path, what: str, inputs=(), suffixes: tuple | None = None, othe
         parent = up
     if not os.path.isdir(parent):
         raise ConfigError(f'{what}: {p} lies under {parent}, which is a regular file, not a directory')
-    d = os.path.dirname(p)
-    while True:
-        if os.path.isdir(d) and _is_bag_dir(d):
-            raise ConfigError(f'{what}: {p} lies inside the bag directory {d}; give a path outside it')
-        up = os.path.dirname(d)
-        if up == d:
-            break
-        d = up
+    bag = enclosing_bag(p)
+    if bag:
+        raise ConfigError(f'{what}: {p} lies inside the bag directory {bag}; give a path outside it')
     if not os.access(parent, os.W_OK | os.X_OK):
         raise ConfigError(f'{what}: cannot write under {parent} (permission denied)')
     if os.path.exists(p) and not os.access(p, os.W_OK) and not os.access(os.path.dirname(p), os.W_OK):

@@ -19,8 +19,19 @@ def cmd_paper(args) -> int:
     out = args.out or os.path.join('out', 'paper-quick' if args.quick else 'paper')
     for name in ('report.md', 'report.html'):
         check_output(os.path.join(out, name), '--out' if args.out else 'the report', [cfg['_source']])
+    if args.baseline and not args.quick:
+        raise ConfigError('--baseline goes with --quick (the baseline is the quick chain\'s)')
+    baseline = None
     if args.update_baseline:
-        check_output(args.baseline or paper_baseline.BASELINE, '--baseline', [cfg['_source']], ('.yaml',))
+        path = check_output(args.baseline or paper_baseline.BASELINE, '--baseline', [cfg['_source']], ('.yaml',))
+        if os.path.exists(path):        # replace a baseline, never some other YAML file
+            try:
+                paper_baseline.read_baseline(path)
+            except ConfigError as exc:
+                raise ConfigError(f'--baseline: {path} exists and is not a paper baseline ({exc}); give a new '
+                                  f'path or a baseline file to replace') from None
+    elif args.quick:                    # checked before the chain runs, not after
+        baseline = paper_baseline.read_baseline(args.baseline or paper_baseline.BASELINE)
     res = run_chain(cfg, out, quick=args.quick, workers=args.workers, progress=not args.quiet,
                     force=args.force)
     note, rc = None, 0
@@ -32,8 +43,7 @@ def cmd_paper(args) -> int:
                     f'({sum(len(v) for v in numbers.values())} numbers).')
         else:
             try:
-                bad = paper_baseline.compare(numbers, paper_baseline.read_baseline(
-                    args.baseline or paper_baseline.BASELINE))
+                bad = paper_baseline.compare(numbers, baseline)
             except ConfigError as exc:
                 bad, note = None, f'Regression baseline: {exc}'
             if bad is not None:
@@ -84,7 +94,8 @@ def register(sub) -> None:
     s.add_argument('--force', action='store_true', help='recompute every stage, even with unchanged inputs')
     s.add_argument('--update-baseline', action='store_true',
                    help='with --quick: rewrite test/baselines/paper_quick.yaml from this run')
-    s.add_argument('--baseline', metavar='FILE', type=output_arg('.yaml'), help='baseline file (default test/baselines/paper_quick.yaml)')
+    s.add_argument('--baseline', metavar='FILE', type=output_arg('.yaml'), help='baseline file of --quick (default '
+                   'test/baselines/paper_quick.yaml); with --update-baseline a new path or an existing baseline')
     s.add_argument('--summary', action='store_true', help='also print the summary table (paper vs fwt) as Markdown')
     s.add_argument('--quiet', action='store_true', help='no progress lines')
     s.set_defaults(func=cmd_paper)

@@ -185,8 +185,12 @@ def choose_domain(domain_id: int | None, stream=None) -> tuple[int, str]:
 
 def reserve_bag(bag: str) -> str:
     """Create the bag directory now (atomically, mkdir): a second run on the same path fails here."""
+    from fwt_sim.files import enclosing_bag
     bag = os.path.abspath(bag)
     parent = os.path.dirname(bag)
+    inside = enclosing_bag(bag)
+    if inside:
+        raise ConfigError(f'--bag: {bag} lies inside the bag directory {inside}; give a path outside it')
     try:
         os.makedirs(parent, exist_ok=True)
     except OSError as exc:

@@ -108,8 +108,8 @@ def key_numbers(chain: dict) -> dict:
 def read_baseline(path: str = BASELINE) -> dict:
     if not os.path.exists(path):
         raise ConfigError(f'{path}: no baseline; make it with `fwt paper --quick --update-baseline`')
-    with open(path, encoding='utf-8') as fh:
-        doc = yaml.safe_load(fh)
+    from fwt_sim.schema import load_yaml
+    doc = load_yaml(path)               # one-line ConfigError for a binary, directory or broken file
     if not isinstance(doc, dict) or 'values' not in doc or 'tolerances' not in doc:
         raise ConfigError(f'{path}: not a paper baseline (needs tolerances and values)')
     return doc

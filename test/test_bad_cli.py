@@ -174,3 +174,34 @@ def test_deeply_nested_yaml(tmp_path):
                            cwd=tmp_path, timeout=120)
         assert r.returncode == 2 and 'Traceback' not in r.stderr, r.stderr
         assert r.stderr.strip().count('\n') == 0 and f'deep{depth}.yaml' in r.stderr and 'nested' in r.stderr
+
+
+def test_run_bag_inside_another_bag(tmp_path):
+    """`fwt run --bag` inside an existing bag directory is refused before any node starts (it wrote a bag
+    inside the other one)."""
+    (tmp_path / 'abag').mkdir()
+    (tmp_path / 'abag' / 'metadata.yaml').write_text('rosbag2_bagfile_information: {}\n')
+    r = subprocess.run([*FWT, 'run', '--bag', 'abag/inner', '--duration', '1'], capture_output=True, text=True,
+                       cwd=tmp_path, timeout=120)
+    assert r.returncode == 2 and 'lies inside the bag directory' in r.stderr and 'Traceback' not in r.stderr
+    assert sorted(os.listdir(tmp_path / 'abag')) == ['metadata.yaml']
+
+
+def test_paper_baseline_checked_before_the_chain(tmp_path):
+    """`fwt paper --quick --baseline F` reads F before any stage runs: a missing, binary or foreign file is one
+    line (a binary one gave a 31-line YAML traceback after the whole chain; a missing one exited 0), and
+    --update-baseline never replaces a file that is not a baseline (it replaced a copy of a platform file)."""
+    (tmp_path / 'bin.yaml').write_bytes(bytes(range(256)))
+    plat = tmp_path / 'spar1.yaml'
+    plat.write_text(open(os.path.join(os.path.dirname(__file__), '..', 'config', 'platforms', 'spar1.yaml')).read())
+    before = plat.read_bytes()
+    for argv, needle in ((['--baseline', 'missing.yaml'], 'missing.yaml: no baseline'),
+                         (['--baseline', 'bin.yaml'], 'bin.yaml: not a UTF-8 text file'),
+                         (['--baseline', 'spar1.yaml'], 'not a paper baseline'),
+                         (['--baseline', 'spar1.yaml', '--update-baseline'], 'exists and is not a paper baseline')):
+        r = subprocess.run([*FWT, 'paper', '--quick', '--out', 'o', *argv], capture_output=True, text=True,
+                           cwd=tmp_path, timeout=120)
+        lines = r.stderr.strip().splitlines()
+        assert r.returncode == 2 and len(lines) == 1 and needle in lines[0], r.stderr
+        assert not (tmp_path / 'o').exists()              # no stage ran
+    assert plat.read_bytes() == before

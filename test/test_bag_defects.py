@@ -123,6 +123,13 @@ def test_recover_never_writes_inside_or_over(tmp_path, good_bag):
         recover_bag(src, tmp_path / 'taken')
     with pytest.raises(BagError, match='cannot create files under /proc'):     # root passes os.access there
         recover_bag(src, '/proc/x')
+    with pytest.raises(BagError, match='inside the bag directory'):             # into another bag
+        recover_bag(src, good_bag / 'sub')
+    (tmp_path / 'head').mkdir()
+    (tmp_path / 'head' / 'head.mcap').write_bytes((good_bag / mcap).read_bytes()[:40])   # before any message
+    with pytest.raises(BagError, match='no complete message to recover'):
+        recover_bag(tmp_path / 'head', tmp_path / 'head-out')
+    assert not (tmp_path / 'head-out').exists()
     out, n = recover_bag(src / 'cut.mcap')               # a storage file: the output goes beside the bag
     assert os.path.dirname(out) == str(tmp_path) and n > 0
 
