@@ -327,6 +327,13 @@ def waves_from_config(section: Any, source: str, key: str = 'waves', base_dir: s
         sea.heading = cfg['heading']
         return sea
     wp = 2.0 * math.pi / cfg['Tp']
+    steep = 2.0 * math.pi * cfg['Hs'] / (G * cfg['Tp'] ** 2)
+    if steep > 1.0 / 7.0:
+        # the breaking limit H/L = 1/7 in deep water on the peak wave: no such sea exists (DNV-RP-C205
+        # bounds design seas far lower, 1/15 to 1/25)
+        raise ConfigError(f"{source}: key '{key}.Hs': {cfg['Hs']:g} m with Tp = {cfg['Tp']:g} s is a steepness "
+                          f"2 pi Hs/(g Tp^2) = {steep:.3g}, above the breaking limit 1/7; expected Hs at most "
+                          f"{G * cfg['Tp'] ** 2 / (7.0 * 2.0 * math.pi):.3g} m for this Tp")
     if cfg['omega_max'] is not None and cfg['omega_max'] <= 0.5 * wp:
         raise ConfigError(f"{source}: key '{key}.omega_max': {cfg['omega_max']:g} rad/s is below "
                           f"the band start wp/2 = {0.5 * wp:.3g} rad/s; expected a number in "

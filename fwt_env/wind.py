@@ -335,6 +335,9 @@ def wind_from_config(section: Any, source: str, key: str = 'wind', base_dir: str
         if n > _MAX_SAMPLES:
             fail('dt', f"{c['dt']:g} s gives {n:.3g} samples over {c['duration']:g} s; "
                        f"at most {_MAX_SAMPLES:.0e} are accepted")
+        if c['rotor_radius'] >= c['hub_height']:
+            fail('rotor_radius', f"{c['rotor_radius']:g} m reaches below the sea surface from a hub "
+                                 f"{c['hub_height']:g} m high; expected a radius below the hub height")
         return TurbulentWind(c['mean'], c['class'], c['seed'], c['duration'], c['dt'],
                              c['hub_height'], c['rotor_radius'])
     if kind == 'eog':

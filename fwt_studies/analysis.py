@@ -17,6 +17,9 @@ from .plots import _plt, save_figure
 
 #: channels shown in plots and the key-figure table
 MAIN = ('wind', 'rotor_speed', 'blade_pitch', 'gen_power', 'thrust', 'pitch', 'tower_top', 'tower_base_moment')
+#: fewest samples after --from that statistics (variance, spectra) are computed on
+MIN_SAMPLES = 8
+
 PSD_CHANNELS = ('rotor_speed', 'pitch', 'tower_top', 'blade_pitch', 'tower_base_moment')
 
 
@@ -37,10 +40,11 @@ def key_figures(outputs: dict, t_from: float = 0.0) -> dict:
     (m: mean, std, max |x|), platform pitch std (rad), blade-pitch travel (rad), tower-base moment std (N m)."""
     t = np.asarray(outputs['time'])
     sel = t >= t_from
-    if not np.any(sel):
+    if np.count_nonzero(sel) < MIN_SAMPLES:
         from fwt_sim.schema import ConfigError
         last = f'{t[-1]:g} s' if t.size else 'no samples at all'
-        raise ConfigError(f'--from {t_from:g} s: no samples from that time on (the record ends at {last})')
+        raise ConfigError(f'--from {t_from:g} s: {int(np.count_nonzero(sel))} samples from that time on (the record '
+                          f'ends at {last}); expected at least {MIN_SAMPLES} for statistics')
 
     def g(name):
         if name not in outputs:

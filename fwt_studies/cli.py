@@ -36,8 +36,9 @@ def cmd_design_space(args) -> int:
         cfg['radius']['min'] = args.rmin
     if args.rmax is not None:
         cfg['radius']['max'] = args.rmax
-    if cfg['radius']['max'] < cfg['radius']['min']:
-        raise ConfigError(f"--rmax {cfg['radius']['max']:g} is below --rmin {cfg['radius']['min']:g} m")
+    if cfg['radius']['max'] <= cfg['radius']['min']:
+        raise ConfigError(f"--rmax {cfg['radius']['max']:g} m is not above --rmin {cfg['radius']['min']:g} m; "
+                          f"expected a range of radii")
     designs = design_space(cfg, turbine, target_c55=args.c55)
     c55 = args.c55 or cfg['target_C55']
     rows = [dict(radius=d.radius, draft=d.draft, system_mass=d.system_mass,

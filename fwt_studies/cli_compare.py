@@ -4,6 +4,8 @@ from __future__ import annotations
 import argparse
 import json
 
+from fwt_sim.schema import ConfigError
+
 
 def _overrides(args) -> dict:
     o: dict = {}
@@ -17,6 +19,8 @@ def _overrides(args) -> dict:
         o['transient'] = args.transient
     if args.seeds:
         o['seeds'] = list(range(1, args.seeds + 1))
+    if args.models and args.model and args.models != [args.model]:
+        raise ConfigError(f'--model {args.model} and --models {" ".join(args.models)} disagree; give one of them')
     if args.models or args.model:
         models = args.models or [args.model]
         o['models'] = models
@@ -40,6 +44,8 @@ def cmd_compare_spars(args) -> int:
                        ('.jsonl',))
     png = None if args.no_plot else check_output(cfg['plot'], '--plot' if args.plot else
                                                  f"{cfg['source']}: key 'plot'", inputs, ('.png',), [log])
+    if args.optimum and args.gains == 'reference':
+        raise ConfigError('--optimum chooses a candidate set of a results file; --gains reference reads none')
     gains, label = resolve_gains(cfg, args.gains, args.optimum)
     res = compare(cfg, gains, log, workers=args.workers, progress=not (args.json or args.quiet))
     summary = summarize(res['records'])

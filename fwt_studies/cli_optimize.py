@@ -40,9 +40,12 @@ def _scheduler(text: str) -> str:
 
 
 def _spars(text: str) -> list[str]:
-    v = [s.strip() for s in text.split(',') if s.strip()]
-    if not v:
-        raise argparse.ArgumentTypeError('expected a comma-separated list such as spar1,spar2,spar3')
+    v = [s.strip() for s in text.split(',')]
+    if not v or not all(v):
+        raise argparse.ArgumentTypeError(f'{text!r}: expected a comma-separated list of platform names such as '
+                                         f'spar1,spar2,spar3 (no empty items)')
+    if len(set(v)) != len(v):
+        raise argparse.ArgumentTypeError(f'{text!r}: a platform is named twice')
     return v
 
 
@@ -203,6 +206,9 @@ def parse_gains_args(items, flag: str = '--gains') -> tuple[str | None, dict]:
         except ValueError:
             raise ConfigError(f'{flag} {it!r}: expected SPAR=KP,TI with kp in (0, {KP_MAX:g}] s and Ti in '
                               f'[{TI_MIN:g}, {TI_MAX:g}] s, e.g. spar1=0.0095,60') from None
+        if m.group(1) in given and given[m.group(1)] != (kp, Ti):
+            raise ConfigError(f'{flag} {it!r}: {m.group(1)} has gains already ({flag} {m.group(1)}='
+                              f'{given[m.group(1)][0]:g},{given[m.group(1)][1]:g}); give each platform once')
         given[m.group(1)] = (kp, Ti)
     return source, given
 
@@ -219,6 +225,8 @@ def cmd_gust(args) -> int:
         over.setdefault('gust', {})['duration'] = args.gust_duration
     cfg = opt_mod.load_config(args.config, over)
     source, given = parse_gains_args(args.gains)
+    if args.optimum and (source == 'reference' or (given and set(given) >= set(cfg['spars']))):
+        raise ConfigError('--optimum chooses a candidate set of a results file; these --gains read none')
     stray = sorted(set(given) - set(cfg['spars']))
     if stray:
         raise ConfigError(f"--gains {stray[0]}=...: {stray[0]} is not a platform of this run "

@@ -29,10 +29,10 @@ def register(sub) -> None:
     s.add_argument('--bag', help='bag directory to create (default out/bags/<scenario>-<date>); must not exist')
     s.add_argument('--no-bag', action='store_true', help='do not record')
     s.add_argument('--controller', choices=('baseline', 'nacelle_feedback', 'discon', 'external'),
-                   default='baseline',
+                   default=None,
                    help='baseline | nacelle_feedback (fwt controllers), discon (a DISCON library, ROSCO by '
                    'default), external (start nothing: you start your own controller on the printed domain); '
-                   'default %(default)s')
+                   'default baseline')
     s.add_argument('--controller-cmd', metavar='"CMD ARGS..."',
                    help='start this command as the controller, with the run\'s environment (ROS_DOMAIN_ID, ...) '
                    'and "--ros-args --params-file PARAMS" appended')
@@ -104,6 +104,11 @@ def cmd_run(args) -> int:
         else:
             name = load_scenario(args.scenario).name
             bag = os.path.join('out', 'bags', f'{name}-{time.strftime("%Y%m%d-%H%M%S")}')
+    if args.controller_cmd is not None and args.controller is not None:
+        raise ConfigError(f'--controller {args.controller} and --controller-cmd both name the controller; give one')
+    if (args.discon_lib or args.discon_in) and args.controller != 'discon':
+        raise ConfigError('--discon-lib/--discon-in go with --controller discon')
+    args.controller = args.controller or 'baseline'
     cmd = None
     if args.controller_cmd is not None:
         try:

@@ -124,6 +124,13 @@ def load_comparison(path_or_name: str = 'fig10', overrides: dict | None = None) 
     cfg = validate(raw, COMPARISON_SPEC, path, base_dir=os.path.dirname(os.path.abspath(path)))
     if cfg['transient'] > cfg['duration'] - MIN_RECORD:
         raise ConfigError(record_error(path, overrides, cfg['transient'], cfg['duration']))
+    from fwt_controller.baseline import load_controller_params
+    dt = load_controller_params(resolve_named('nrel5mw_oc3', 'controller', 'controller')).dt
+    n = cfg['duration'] / dt
+    if abs(n - round(n)) > 1e-9 * max(1.0, n):
+        where = '--duration' if 'duration' in (overrides or {}) else f"{path}: key 'duration'"
+        raise ConfigError(f"{where}: {cfg['duration']:g} s is not a whole number of controller steps "
+                          f"dt = {dt:g} s")
     raw_model = (raw.get('variant') or {}).get('model') if isinstance(raw.get('variant'), dict) else None
     if cfg['models'] is None:
         cfg['models'] = [cfg['variant']['model']]

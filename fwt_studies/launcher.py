@@ -412,7 +412,9 @@ def run_graph(scenario: str = 'default', bag: str | None = None, controller: str
                     failed = f'{name}: {_error_line(logs[name])}'
                     user_error = True
                 elif rc != 0:
-                    failed = _ended(name, rc) + (f': {_error_line(logs[name])}' if rc > 0 else '')
+                    line = _error_line(logs[name]) if rc > 0 else ''
+                    failed = _ended(name, rc) + (f': {line}' if line else
+                                                 (' (no output in its log)' if rc > 0 else ''))
                 if failed:
                     break
             if failed:
@@ -433,7 +435,9 @@ def run_graph(scenario: str = 'default', bag: str | None = None, controller: str
             if name == 'plant':
                 continue
             p = procs[name]
-            extra = 0.0 if name != 'recorder' else max(30.0, 0.5 * (time.monotonic() - t_wall))
+            # the recorder may drain a backlog after a complete run; after a failure it is stopped sooner
+            # (SIGTERM: it writes what it holds and closes the bag), not after the whole drain window
+            extra = 0.0 if name != 'recorder' else (3.0 if failed else max(30.0, 0.5 * (time.monotonic() - t_wall)))
             try:
                 p.wait(max(deadline + extra - time.monotonic(), 0.1))
             except subprocess.TimeoutExpired:

@@ -34,6 +34,8 @@ def stability_gains(args) -> tuple[dict, str]:
     from fwt_sim.schema import ConfigError
     from .gains_file import default_path, for_consumer, reference
     if getattr(args, 'kp', None) is not None or getattr(args, 'ti', None) is not None:
+        if getattr(args, 'gains', None) is not None:
+            raise ConfigError('give either --kp/--ti (the same gains on every platform) or --gains, not both')
         ref = reference('nrel5mw_oc3')
         kp = args.kp if args.kp is not None else ref[0]
         ti = args.ti if args.ti is not None else ref[1]

@@ -114,6 +114,17 @@ PATH_CASES = [
     (['optimize', '--transient', '595'], '--transient'),
     (['compare-spars', '--duration', '60', '--transient', '59.99'], '--transient'),
     (['run', '--controller-cmd', '"unterminated'], '--controller-cmd'),
+    # conflicting or degenerate options, also from the fuzzer (each was accepted silently)
+    (['run', '--controller', 'discon', '--controller-cmd', 'true'], '--controller-cmd'),
+    (['run', '--discon-in', 'x.IN'], '--discon-in'),
+    (['stability', '--platforms', 'spar1', '--kp', '0.01', '--gains', 'reference'], '--gains'),
+    (['compare-spars', '--models', '4dof', '--model', '9dof'], '--model'),
+    (['compare-spars', '--duration', '60.01'], '--duration'),
+    (['gust', '--gains', 'reference', '--optimum', 'grid'], '--optimum'),
+    (['gust', '--gains', 'spar1=0.01,20', '--gains', 'spar1=0.02,20'], 'spar1 has gains already'),
+    (['design-space', '--rmin', '4', '--rmax', '4'], '--rmax'),
+    (['optimize', '--spars', 'spar1,,spar2'], '--spars'),
+    (['optimize', '--spars', 'spar1,spar1'], '--spars'),
 ]
 
 

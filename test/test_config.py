@@ -252,3 +252,51 @@ def test_controller_override_errors_name_the_scenario(tmp_path):
                  'controller: {file: c.yaml, dt: 0.05}\n')
     with pytest.raises(ConfigError, match=r"c.yaml: key 'dt': 0 is out of range"):
         build_controller(load_scenario(str(p)))
+
+
+@pytest.mark.parametrize('body,needle', [
+    # a turbulence record shorter than the run repeated itself silently
+    ("wind: {type: turbulent, mean: 16, seed: 1, duration: 2, dt: 0.05}\nduration: 60\n",
+     r"key 'wind.duration': the turbulence record of 2 s is shorter than the 60 s run"),
+    # a rotor reaching below the sea surface (rotor-averaging geometry of the turbulent wind)
+    ("wind: {type: turbulent, mean: 16, seed: 1, hub_height: 10, rotor_radius: 63}\nduration: 60\n",
+     r"key 'wind.rotor_radius': 63 m reaches below the sea surface"),
+    # a sea steeper than the breaking limit: Hs 20 m at Tp 3 s
+    ("wind: {type: constant, speed: 16}\nwaves: {type: jonswap, Hs: 20, Tp: 3, seed: 1}\nduration: 60\n",
+     r"key 'waves.Hs': 20 m with Tp = 3 s is a steepness 2 pi Hs/\(g Tp\^2\) = 1.4"),
+    # a name with a path separator wrote outside the output folder
+    ("name: ../esc\nwind: {type: constant, speed: 16}\nduration: 60\n", r"key 'name': '../esc' is not a plain name"),
+])
+def test_cross_key_nonsense_is_refused(tmp_path, body, needle):
+    """Values each in range but impossible together (found by a black-box fuzzer: all ran, exit 0)."""
+    from fwt_sim.scenario import build_waves, build_wind, load_scenario
+    f = tmp_path / 's.yaml'
+    f.write_text('platform: spar1\n' + body)
+    with pytest.raises(ConfigError, match=needle):
+        scn = load_scenario(str(f))
+        build_wind(scn)
+        build_waves(scn)
+
+
+@pytest.mark.parametrize('grid,needle', [
+    ({'grid': {'Ti_min': 100.0, 'Ti_max': 100.0, 'n_Ti': 2}}, r"key 'grid.n_Ti': 2 values between equal bounds"),
+    ({'grid': {'kp_min_fraction': 0.5, 'kp_max_fraction': 0.5, 'n_kp': 3}}, r"key 'grid.n_kp': 3 values"),
+    ({'cost': {'k_phi': 0.0, 'k_xt': 0.0}}, r"key 'cost': k_phi = k_xt = 0 makes the cost J = 0"),
+])
+def test_degenerate_sweeps_are_refused(grid, needle):
+    """Identical grid points (the sweep could not tell them apart: it never finished nor wrote its results)
+    and a cost that is zero for every gain pair (arbitrary 'optimal' gains)."""
+    from fwt_studies.optimize import load_config
+    with pytest.raises(ConfigError, match=needle):
+        load_config('optimize', grid)
+
+
+def test_input_files_must_be_regular_and_bounded(tmp_path):
+    """A wind CSV of /dev/zero was read until the kernel killed the process (24 GB); a directory or a device is
+    refused before reading."""
+    from fwt_sim.scenario import build_wind, load_scenario
+    for path, needle in (('/dev/zero', 'not a regular file'), (str(tmp_path), 'is a directory')):
+        f = tmp_path / 's.yaml'
+        f.write_text(f"platform: spar1\nwind: {{type: csv, file: '{path}'}}\nduration: 60\n")
+        with pytest.raises(ConfigError, match=needle):
+            build_wind(load_scenario(str(f)))
