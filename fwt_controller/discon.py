@@ -77,10 +77,11 @@ def resolve_files(lib: str | None, infile: str | None) -> tuple[str, str]:
         if infile is None:
             raise ConfigError('--discon-in: ROSCO\'s NREL-5MW DISCON.IN is not installed; give a parameter file')
     lib, infile = os.path.abspath(lib), os.path.abspath(infile)
-    if not os.path.isfile(lib):
-        raise ConfigError(f'--discon-lib: {lib}: no such file')
-    if not os.path.isfile(infile):
-        raise ConfigError(f'--discon-in: {infile}: no such file')
+    for opt, f, what in (('--discon-lib', lib, 'a DISCON shared library'), ('--discon-in', infile, 'its parameter file')):
+        if os.path.isdir(f):
+            raise ConfigError(f'{opt}: {f}: is a directory; expected {what}')
+        if not os.path.isfile(f):
+            raise ConfigError(f'{opt}: {f}: no such file; expected {what}')
     with open(lib, 'rb') as fh:
         if fh.read(4) != b'\x7fELF':
             raise ConfigError(f'--discon-lib: {lib}: not a shared library (no ELF header)')

@@ -334,6 +334,21 @@ def config_path(*parts: str) -> str:
     return os.path.join(CONFIG_DIR, *parts)
 
 
+def check_named(values, subdir: str, kind: str, source: str, key: str) -> None:
+    """Every entry of a list of shipped names or YAML paths resolves to a file; a ConfigError names the file
+    and the key that listed a bad one (a study's ``spars``, say)."""
+    for i, v in enumerate(values or []):
+        where = f'{source} {v}' if source.startswith('--') else f"{source}: key '{key}[{i}]'"
+        try:
+            path = resolve_named(v, subdir, kind)
+        except ConfigError as exc:
+            raise ConfigError(f'{where}: {exc}') from None
+        if not os.path.isfile(path):
+            raise ConfigError(f"{where}: {v}: "
+                              f"{'is a directory' if os.path.isdir(path) else 'no such file'}; expected a "
+                              f'shipped {kind} name or a YAML path')
+
+
 def resolve_named(name_or_path: str, subdir: str, kind: str) -> str:
     """Accept either a path to a YAML file or a short name of a shipped one."""
     if not isinstance(name_or_path, str) or not name_or_path.strip():

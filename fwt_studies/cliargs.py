@@ -82,6 +82,8 @@ def named_arg(subdir: str, kind: str):
             path = resolve_named(text, subdir, kind)
         except ConfigError as exc:
             raise argparse.ArgumentTypeError(str(exc)) from None
+        if os.path.isdir(path):
+            raise argparse.ArgumentTypeError(f'{text}: is a directory; expected a shipped {kind} name or a YAML path')
         if not os.path.isfile(path):
             raise argparse.ArgumentTypeError(f'{text}: no such file; expected a shipped {kind} name or a YAML path')
         return text

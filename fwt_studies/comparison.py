@@ -22,7 +22,7 @@ import sys
 
 import numpy as np
 
-from fwt_sim.schema import ConfigError, Field, load_mapping, resolve_named, validate
+from fwt_sim.schema import ConfigError, Field, check_named, load_mapping, resolve_named, validate
 from fwt_sim.variant import MODELS, validate_variant
 
 from .fatigue import MIN_RECORD, both_dels, record_error
@@ -122,6 +122,7 @@ def load_comparison(path_or_name: str = 'fig10', overrides: dict | None = None) 
     path = resolve_named(path_or_name, 'studies', 'comparison')
     raw = load_mapping(path, overrides)
     cfg = validate(raw, COMPARISON_SPEC, path, base_dir=os.path.dirname(os.path.abspath(path)))
+    check_named(cfg['spars'], 'platforms', 'platform', path, 'spars')
     if cfg['transient'] > cfg['duration'] - MIN_RECORD:
         raise ConfigError(record_error(path, overrides, cfg['transient'], cfg['duration']))
     from fwt_controller.baseline import load_controller_params

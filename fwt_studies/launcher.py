@@ -264,7 +264,7 @@ def run_graph(scenario: str = 'default', bag: str | None = None, controller: str
     overrides = {'controller': {'kind': kind}} if kind else {}
     if duration:
         overrides['duration'] = duration
-    scn = load_scenario(scenario, overrides)       # validates before anything starts
+    scn = load_scenario(scenario, overrides, {'duration': '--duration'})   # validates before anything starts
     scn_path = os.path.abspath(scn.source)
     discon = None
     if controller == 'discon':

@@ -46,7 +46,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from fwt_sim.schema import ConfigError, Field, load_mapping, resolve_named, validate
+from fwt_sim.schema import ConfigError, Field, check_named, load_mapping, resolve_named, validate
 from fwt_sim.variant import validate_variant
 from fwt_studies.fatigue import MIN_RECORD, record_error
 from fwt_studies.progress import Progress
@@ -181,6 +181,8 @@ def load_config(path_or_name: str = 'optimize', overrides: dict | None = None) -
     if cfg['gust']['start_time'] >= cfg['gust']['duration']:
         raise ConfigError(f"{path}: key 'gust.start_time': {cfg['gust']['start_time']:g} s is not "
                           f"within the gust run of {cfg['gust']['duration']:g} s")
+    where = '--spars' if 'spars' in (overrides or {}) else path
+    check_named(cfg['spars'], 'platforms', 'platform', where, 'spars')
     cfg['_source'] = path
     return cfg
 

@@ -87,6 +87,8 @@ PAPER_SPEC = {
 def load_paper_study(path_or_name: str = 'paper') -> dict:
     path = resolve_named(path_or_name, 'studies', 'paper study')
     cfg = validate(load_mapping(path), PAPER_SPEC, path, base_dir=os.path.dirname(os.path.abspath(path)))
+    from fwt_sim.schema import check_named
+    check_named(cfg.get('spars'), 'platforms', 'platform', path, 'spars')
     bad = [v for v in cfg['compare']['variants'] if v not in cfg['variants']]
     if bad:
         raise ConfigError(f"{path}: key 'compare.variants': {bad} not in variants {cfg['variants']}")

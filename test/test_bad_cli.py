@@ -125,6 +125,11 @@ PATH_CASES = [
     (['design-space', '--rmin', '4', '--rmax', '4'], '--rmax'),
     (['optimize', '--spars', 'spar1,,spar2'], '--spars'),
     (['optimize', '--spars', 'spar1,spar1'], '--spars'),
+    # messages that did not name the option or the file (fuzzer: UNCLEAR)
+    (['optimize', '--spars', 'spar1,bogus'], "--spars bogus: unknown platform 'bogus'"),
+    (['run', '--duration', '0.07', '--no-bag'], '--duration: 0.07 s is not a whole number'),
+    (['run', '--controller', 'discon', '--discon-lib', 'adir', '--no-bag'], 'adir: is a directory'),
+    (['simulate', '--platform', './adir', '--duration', '1'], 'adir: is a directory'),
 ]
 
 
