@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fwt_sim.files import check_names, enclosing_bag, probe_directory
+from fwt_sim.files import check_names, default_mode, enclosing_bag, probe_directory
 from fwt_sim.schema import ConfigError
 
 NS = 1_000_000_000
@@ -453,6 +453,9 @@ def recover_bag(path, out=None) -> tuple[str, int]:
                 conns[key] = w.add_connection(topic, typ, typestore=ts)
             w.write(conns[key], t, raw)
         w.close()
+        os.chmod(staged, default_mode(directory=True))     # mkdtemp's 0700 would hide the bag from others
+        for f in staged.iterdir():
+            os.chmod(f, default_mode())
         os.replace(staged, dst)
     finally:
         shutil.rmtree(tmpdir, ignore_errors=True)

@@ -124,6 +124,13 @@ def probe_directory(directory: str, what: str) -> None:
         os.unlink(tmp)
 
 
+def default_mode(directory: bool = False) -> int:
+    """The permission bits a plain open() or mkdir() would give under the process's umask."""
+    mask = os.umask(0)
+    os.umask(mask)
+    return (0o777 if directory else 0o666) & ~mask
+
+
 def partial_path(path: str) -> str:
     """Where a stopped run puts its partial result: ``<stem>.partial<ext>`` beside ``path``."""
     stem, ext = os.path.splitext(path)
@@ -141,6 +148,7 @@ def atomic_output(path: str):
     os.close(fd)
     try:
         yield tmp
+        os.chmod(tmp, default_mode())     # mkstemp's 0600 would make every result private to its writer
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(OSError):

@@ -10,7 +10,6 @@ from __future__ import annotations
 import math
 import os
 import sys
-import tempfile
 import time as _time
 from dataclasses import dataclass
 
@@ -184,24 +183,14 @@ def write_result(result: Result, path: str) -> str:
     Values are written with 17 significant digits so that the file round-trips
     bit for bit.
     """
+    from .files import atomic_output
     path = os.path.abspath(path)
-    os.makedirs(os.path.dirname(path), exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix='.tmp-', suffix=os.path.splitext(path)[1] or '.csv',
-                               dir=os.path.dirname(path))
-    os.close(fd)
-    try:
+    with atomic_output(path) as tmp:      # tmp ends in the same extension: np.savez adds none
         if path.endswith('.npz'):
             np.savez(tmp, **{name: result.data[:, i] for i, (name, _, _) in enumerate(result.channels)})
-            if not tmp.endswith('.npz'):
-                tmp += '.npz'
         else:
             header = ','.join(f'{name}[{unit}]' for name, unit, _ in result.channels)
             np.savetxt(tmp, result.data, delimiter=',', header=header, comments='', fmt='%.17g')
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
     return path
 
 

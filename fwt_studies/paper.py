@@ -89,6 +89,16 @@ def load_paper_study(path_or_name: str = 'paper') -> dict:
     cfg = validate(load_mapping(path), PAPER_SPEC, path, base_dir=os.path.dirname(os.path.abspath(path)))
     from fwt_sim.schema import check_named
     check_named(cfg.get('spars'), 'platforms', 'platform', path, 'spars')
+    lo, hi = cfg['linear']['fig6_kp'] if 'linear' in cfg else (0.0, 1.0)
+    if not lo < hi:
+        raise ConfigError(f"{path}: key 'linear.fig6_kp': [{lo:g}, {hi:g}] s is not an increasing range; expected "
+                          f'[smallest, largest] k_p')
+    for key in ('optimize', 'compare'):
+        for block, name in ((cfg[key]['overrides'], f'{key}.overrides'), (cfg['quick'][key], f'quick.{key}')):
+            ignored = sorted(set(block) & {'output', 'results', 'plot'})
+            if ignored:        # the chain writes every file into its own stage folders
+                raise ConfigError(f"{path}: key '{name}.{ignored[0]}': fwt paper writes its files into the stage "
+                                  f'folders of --out; output paths cannot be overridden here')
     bad = [v for v in cfg['compare']['variants'] if v not in cfg['variants']]
     if bad:
         raise ConfigError(f"{path}: key 'compare.variants': {bad} not in variants {cfg['variants']}")

@@ -221,3 +221,22 @@ def test_paper_baseline_checked_before_the_chain(tmp_path):
         assert r.returncode == 2 and len(lines) == 1 and needle in lines[0], r.stderr
         assert not (tmp_path / 'o').exists()              # no stage ran
     assert plat.read_bytes() == before
+
+
+@pytest.mark.parametrize('edit,needle', [
+    (lambda d: d['linear'].update(fig6_kp=[0.05, 0.004]), "key 'linear.fig6_kp': [0.05, 0.004] s is not an increasing"),
+    (lambda d: d['optimize'].setdefault('overrides', {}).update(output='/proc/x.csv'),
+     "key 'optimize.overrides.output': fwt paper writes its files into the stage folders"),
+])
+def test_paper_study_nonsense(tmp_path, edit, needle):
+    """A reversed Fig. 6 k_p range and an output override the chain would ignore (both ran, exit 0)."""
+    import yaml
+    doc = yaml.safe_load(open(os.path.join(os.path.dirname(__file__), '..', 'config', 'studies', 'paper.yaml')))
+    edit(doc)
+    f = tmp_path / 'paper.yaml'
+    f.write_text(yaml.safe_dump(doc))
+    r = subprocess.run([*FWT, 'paper', '--config', str(f), '--out', 'o'], capture_output=True, text=True,
+                       cwd=tmp_path, timeout=120)
+    lines = r.stderr.strip().splitlines()
+    assert r.returncode == 2 and len(lines) == 1 and needle in lines[0], r.stderr
+    assert not (tmp_path / 'o').exists()

@@ -101,3 +101,17 @@ def test_partial_path_and_duplicate_outputs(tmp_path):
         check_output(a, '--plot', others=[a])
     assert check_output(a, '--output') == a
     assert os.path.exists(config_path('scenarios', 'default.yaml'))
+
+
+def test_outputs_get_the_umask_mode_not_mkstemps(tmp_path):
+    """Results written through a temporary file and a rename keep the permissions a plain open() would give
+    (mkstemp's 0600 made every result private to its writer)."""
+    from fwt_sim.files import atomic_output, default_mode
+    old = os.umask(0o022)
+    try:
+        with atomic_output(str(tmp_path / 'r.csv')) as tmp:
+            open(tmp, 'w').write('x\n')
+        assert default_mode() == 0o644
+        assert os.stat(tmp_path / 'r.csv').st_mode & 0o777 == 0o644
+    finally:
+        os.umask(old)
