@@ -6,7 +6,15 @@ import math
 
 
 class OneLineParser(argparse.ArgumentParser):
-    """argparse with one-line errors: ``fwt CMD: error: argument --x: ... (fwt CMD --help)``."""
+    """argparse with one-line errors: ``fwt CMD: error: argument --x: ... (fwt CMD --help)``, and values
+    such as -inf, -nan or -1e5 taken as values (argparse takes them for options: "expected one argument")
+    so that the option's own range check answers."""
+
+    def __init__(self, *args, **kwargs):
+        import re
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = re.compile(
+            r'^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|infinity|nan)$', re.IGNORECASE)
 
     def error(self, message):
         import sys

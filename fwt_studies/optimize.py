@@ -179,8 +179,10 @@ def load_config(path_or_name: str = 'optimize', overrides: dict | None = None) -
                           f"grid.boundary_points (now {g['boundary_points']}); expected one of 'grid', 'all'"
                           + ''.join(f", 'boundary-{b}'" for b in g['boundary_points']))
     if cfg['gust']['start_time'] >= cfg['gust']['duration']:
-        raise ConfigError(f"{path}: key 'gust.start_time': {cfg['gust']['start_time']:g} s is not "
-                          f"within the gust run of {cfg['gust']['duration']:g} s")
+        og = (overrides or {}).get('gust') or {}
+        where = '--start-time' if 'start_time' in og else f"{path}: key 'gust.start_time'"
+        raise ConfigError(f"{where}: {cfg['gust']['start_time']:g} s is not within the gust run of "
+                          f"{cfg['gust']['duration']:g} s{' (--duration)' if 'duration' in og else ''}")
     where = '--spars' if 'spars' in (overrides or {}) else path
     check_named(cfg['spars'], 'platforms', 'platform', where, 'spars')
     cfg['_source'] = path

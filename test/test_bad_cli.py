@@ -130,6 +130,8 @@ PATH_CASES = [
     (['run', '--duration', '0.07', '--no-bag'], '--duration: 0.07 s is not a whole number'),
     (['run', '--controller', 'discon', '--discon-lib', 'adir', '--no-bag'], 'adir: is a directory'),
     (['simulate', '--platform', './adir', '--duration', '1'], 'adir: is a directory'),
+    (['design-space', '--c55', '-inf'], '--c55: -inf is out of range'),       # not 'expected one argument'
+    (['oppoint', '--wind', '-1e5'], '--wind: -100000 is out of range'),
 ]
 
 
