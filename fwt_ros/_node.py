@@ -426,6 +426,52 @@ class PlantWatch:
                             f'the plant is gone (killed or crashed); stopping')
 
 
+def answer_measurements(rt: Runtime, answer, *, sub, sub_status, pub, pk, watch: PlantWatch,
+                        exit_on_end: bool = True, before=None) -> None:
+    """The controller side of the lockstep (docs/interfaces.md), for every controller node: take the new
+    /fwt/measurement messages in stamp order and publish ``answer(t_ns, fields, raw) -> (pitch, torque)`` as
+    /fwt/command with the same stamp; a repeated stamp (heartbeat, start-up re-send) gets the same command
+    again, without stepping the controller; sim time follows the stamps. Returns on the plant's final
+    /fwt/status (if ``exit_on_end``); a plant that falls silent is a NodeError (``watch``).
+
+    fields: (t_ns, generator speed rad/s, pitch rad, nacelle velocity m/s, generator torque N m, nacelle
+    acceleration m/s^2 or None) as topics.Packer.read_measurement gives them; before(): called once per
+    pass, ahead of the measurements (the DISCON node takes its wind samples there)."""
+    from . import cdr
+    from . import topics as T
+    last, cache = -1, None
+    while True:
+        for raw in rt.take_all(sub_status):
+            watch.seen()
+            if exit_on_end and json.loads(cdr.read_string(raw)).get('state') in ('done', 'error', 'stopped'):
+                return
+        if before is not None:
+            before()
+        msgs = rt.take_all(sub)
+        for raw in msgs:
+            try:
+                fields = pk.read_measurement(raw)
+            except T.ContractError as exc:
+                raise NodeError(str(exc)) from None
+            t_ns = fields[0]
+            watch.arm()
+            watch.seen(t_ns / T.NS)
+            if t_ns <= last:
+                if t_ns == last and cache is not None:
+                    pub.publish(cache)          # repeated measurement: the same answer
+                continue
+            pitch, torque = answer(t_ns, fields, raw)
+            cache = pk.command(t_ns, pitch, torque)
+            pub.publish(cache)
+            last = t_ns
+            rt.set_sim_time(t_ns)
+        if not msgs:
+            watch.check()
+            rt.wait(0.5)
+        else:
+            rt.housekeeping()
+
+
 def run_node(name: str, body, argv=None) -> int:
     """Start a Runtime, run ``body(rt)``, map errors to one line on stderr and an exit code.
 

@@ -17,12 +17,11 @@ re-initialised so that the PI output at zero speed error equals the last pitch c
 """
 from __future__ import annotations
 
-import json
 import sys
 from dataclasses import replace
 
 from . import topics as T
-from ._node import NodeError, PlantWatch, ScenarioCheck, run_node, scenario_param
+from ._node import PlantWatch, ScenarioCheck, answer_measurements, run_node, scenario_param
 
 
 def main(argv=None) -> int:
@@ -95,7 +94,6 @@ def _controller(rt, force_kind) -> None:
     from fwt_controller.baseline import Measurement
     from fwt_sim.scenario import build_controller
 
-    from . import cdr
     kind = force_kind or rt.param('kind', 'baseline', choices=('baseline', 'nacelle_feedback'))
     duration = rt.param('duration', 0.0, 0.0, 1e6, 's', doc="override of the scenario's duration (0: keep)")
     scn = scenario_param(rt, {'controller': {'kind': kind}, **({'duration': duration} if duration > 0 else {})})
@@ -115,41 +113,18 @@ def _controller(rt, force_kind) -> None:
                            f'(is the plant running on this ROS_DOMAIN_ID?)') if check.ok else
                   f'no message on {T.SCENARIO} within {startup_timeout:g} s (is the plant running on this '
                   f'ROS_DOMAIN_ID?)')
-    last = -1
-    cache = None
+    def answer(t_ns, fields, _raw):
+        _t, w, pitch, nv, torque, _acc = fields
+        ctl = holder[0]
+        if not holder[1]:
+            ctl.reset(gen_speed=w, pitch=pitch, gen_torque=torque)
+            holder[1] = True
+        c = ctl.step(Measurement(t_ns / T.NS, w, pitch, nv))
+        return c.pitch, c.gen_torque
+
     try:
-        while True:
-            for raw in rt.take_all(sub_status):
-                watch.seen()
-                st = json.loads(cdr.read_string(raw)).get('state')
-                if exit_on_end and st in ('done', 'error', 'stopped'):
-                    return
-            msgs = rt.take_all(sub)
-            for raw in msgs:
-                try:
-                    t_ns, w, pitch, nv, torque, _acc = pk.read_measurement(raw)
-                except T.ContractError as exc:
-                    raise NodeError(str(exc)) from None
-                watch.arm()
-                watch.seen(t_ns / T.NS)
-                if t_ns <= last:
-                    if t_ns == last and cache is not None:
-                        pub.publish(cache)  # repeated measurement (heartbeat, start-up re-send): same answer
-                    continue
-                ctl = holder[0]
-                if not holder[1]:
-                    ctl.reset(gen_speed=w, pitch=pitch, gen_torque=torque)
-                    holder[1] = True
-                c = ctl.step(Measurement(t_ns / T.NS, w, pitch, nv))
-                cache = pk.command(t_ns, c.pitch, c.gen_torque)
-                pub.publish(cache)
-                last = t_ns
-                rt.set_sim_time(t_ns)
-            if not msgs:
-                watch.check()
-                rt.wait(0.5)
-            else:
-                rt.housekeeping()
+        answer_measurements(rt, answer, sub=sub, sub_status=sub_status, pub=pub, pk=pk, watch=watch,
+                            exit_on_end=exit_on_end)
     finally:
         del gains
         rt.flush_publishers(2.0)

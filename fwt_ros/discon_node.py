@@ -12,12 +12,11 @@ plant_timeout, exit_on_plant_end.
 """
 from __future__ import annotations
 
-import json
 import sys
 import tempfile
 
 from . import topics as T
-from ._node import NodeError, PlantWatch, ScenarioCheck, run_node, scenario_param
+from ._node import NodeError, PlantWatch, ScenarioCheck, answer_measurements, run_node, scenario_param
 
 
 def main(argv=None) -> int:
@@ -28,7 +27,6 @@ def _discon(rt) -> None:
     from fwt_controller.discon import DisconController, DisconError
     from fwt_sim.scenario import build_model_for
 
-    from . import cdr
     lib = rt.param('discon_lib', '', doc='DISCON shared library ("" = ROSCO from the rosco wheel)')
     infile = rt.param('discon_in', '', doc='its parameter file ("" = ROSCO NREL-5MW DISCON.IN)')
     work = rt.param('work_dir', '', doc='directory for the files the library writes ("" = a temporary one)')
@@ -61,57 +59,34 @@ def _discon(rt) -> None:
                 t, v = pk.read_wind(r)
             except T.ContractError as exc:
                 raise NodeError(str(exc)) from None
-            if t > last:
+            if t > answered[0]:
                 winds[t] = v
         return False
-    last = -1
-    cache = None
-    t_last = 0.0
+    answered = [-1]                         # stamp of the last answer, ns
+
+    def answer(t_ns, fields, raw):
+        _t, w, pitch, _nv, torque, acc = fields
+        if t_ns not in winds:                   # inputs are published ahead; wait briefly for this one
+            rt.wait_until(lambda: take_winds() or t_ns in winds, 5.0,
+                          f'no {T.WIND} sample stamped t = {t_ns / T.NS:.3f} s within 5 s', poll=0.001)
+        v = winds.pop(t_ns, 0.0)
+        for old in [s for s in winds if s < t_ns]:
+            del winds[old]
+        try:
+            p_cmd, q_cmd = ctl.step(t_ns / T.NS, w, pitch, torque, acc or 0.0, _azimuth(raw, pk), v)
+        except DisconError as exc:
+            raise NodeError(f'DISCON library {ctl.lib}: {exc}') from None
+        for msg in ctl.warnings:
+            rt.log(f'DISCON: {msg}', 'warning')
+        ctl.warnings.clear()
+        answered[0] = t_ns
+        return p_cmd, q_cmd
+
     try:
-        while True:
-            for raw in rt.take_all(sub_status):
-                watch.seen()
-                if exit_on_end and json.loads(cdr.read_string(raw)).get('state') in ('done', 'error', 'stopped'):
-                    return
-            take_winds()
-            msgs = rt.take_all(sub)
-            for i, raw in enumerate(msgs):
-                try:
-                    t_ns, w, pitch, _nv, torque, acc = pk.read_measurement(raw)
-                except T.ContractError as exc:
-                    raise NodeError(str(exc)) from None
-                watch.arm()
-                watch.seen(t_ns / T.NS)
-                if t_ns <= last:
-                    if t_ns == last and cache is not None:
-                        pub.publish(cache)
-                    continue
-                if t_ns not in winds:          # inputs are published ahead; wait briefly for this one
-                    rt.wait_until(lambda: take_winds() or t_ns in winds, 5.0,
-                                  f'no {T.WIND} sample stamped t = {t_ns / T.NS:.3f} s within 5 s', poll=0.001)
-                v = winds.pop(t_ns, 0.0)
-                for old in [s for s in winds if s < t_ns]:
-                    del winds[old]
-                try:
-                    p_cmd, q_cmd = ctl.step(t_ns / T.NS, w, pitch, torque, acc or 0.0,
-                                            _azimuth(raw, pk), v)
-                except DisconError as exc:
-                    raise NodeError(f'DISCON library {ctl.lib}: {exc}') from None
-                for msg in ctl.warnings:
-                    rt.log(f'DISCON: {msg}', 'warning')
-                ctl.warnings.clear()
-                cache = pk.command(t_ns, p_cmd, q_cmd)
-                pub.publish(cache)
-                last = t_ns
-                t_last = t_ns / T.NS
-                rt.set_sim_time(t_ns)
-            if not msgs:
-                watch.check()
-                rt.wait(0.5)
-            else:
-                rt.housekeeping()
+        answer_measurements(rt, answer, sub=sub, sub_status=sub_status, pub=pub, pk=pk, watch=watch,
+                            exit_on_end=exit_on_end, before=take_winds)
     finally:
-        ctl.finish(t_last)
+        ctl.finish(max(answered[0], 0) / T.NS)
         rt.flush_publishers(2.0)
 
 

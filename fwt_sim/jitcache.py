@@ -17,9 +17,7 @@ from __future__ import annotations
 
 import hashlib
 import os
-import shutil
 import sys
-import tempfile
 import time
 
 PACKAGES = ('fwt_sim', 'fwt_controller')
@@ -62,6 +60,7 @@ def _prune(base: str, current: str) -> None:
     for p in others[KEEP:]:
         try:
             if now - os.path.getmtime(p) > STALE_AFTER:
+                import shutil               # here only: every fwt process imports this module
                 shutil.rmtree(p, ignore_errors=True)
         except OSError:
             pass
@@ -79,6 +78,7 @@ def configure() -> str:
         base = user or os.path.join(xdg, 'fwt', 'numba')
         path = os.path.join(base, digest)
         if not _usable(path):
+            import tempfile
             base = os.path.join(tempfile.gettempdir(), f'fwt-numba-{os.getuid()}')
             path = os.path.join(base, digest)
             _usable(path)

@@ -144,11 +144,8 @@ def _load_scenario(path: str, overrides: dict | None) -> Scenario:
     if data['wind'] is None:
         raise ConfigError(f"{path}: key 'wind': missing; expected a mapping such as "
                           '{type: constant, speed: 16.0}')
-    dt = data['controller']['dt']
-    n = data['duration'] / dt
-    if abs(n - round(n)) > 1e-9 * max(1.0, n):
-        raise ConfigError(f"{path}: key 'duration': {data['duration']:g} s is not a whole number "
-                          f'of controller steps dt = {dt:g} s')
+    from .stepsize import check_whole_steps
+    check_whole_steps(data['duration'], data['controller']['dt'], f"{path}: key 'duration'")
     w = data['wind'].get('_raw', {}) if isinstance(data['wind'], dict) else {}
     rec = w.get('duration') if isinstance(w, dict) and w.get('type') == 'turbulent' else None
     if isinstance(rec, (int, float)) and rec < data['duration']:

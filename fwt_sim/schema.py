@@ -227,19 +227,20 @@ def _depth(data) -> int:
 
 def parse_yaml(text: str, source: str) -> Any:
     """YAML text to Python, as :func:`load_yaml` (duplicate keys refused, one-line errors)."""
+    too_deep = (f'{source}: not a usable YAML file: nested more than {MAX_DEPTH} levels deep (no fwt file needs '
+                f'more than a few)')
     try:
         data = yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - a SafeLoader subclass
-        if _depth(data) > MAX_DEPTH:
-            raise RecursionError
-        return data
-    except RecursionError:
-        raise ConfigError(f'{source}: not a usable YAML file: nested more than {MAX_DEPTH} levels deep (no fwt '
-                          f'file needs more than a few)') from None
+    except RecursionError:                              # PyYAML's own recursion, thousands of levels
+        raise ConfigError(too_deep) from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, 'problem_mark', None)
         where = f' (line {mark.line + 1}, column {mark.column + 1})' if mark else ''
         problem = ' '.join(str(getattr(exc, 'problem', None) or exc).split())
         raise ConfigError(f'{source}: not valid YAML{where}: {problem}') from None
+    if _depth(data) > MAX_DEPTH:                        # parsed, but too deep for the validation's recursion
+        raise ConfigError(too_deep)
+    return data
 
 
 def read_input(path: str, what: str, max_bytes: int, binary: bool = False):

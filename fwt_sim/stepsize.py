@@ -15,6 +15,15 @@ import math
 import numpy as np
 
 
+def check_whole_steps(duration: float, dt: float, where: str) -> None:
+    """A run of ``duration`` s must be a whole number of control steps of ``dt`` s (the time grid t_k = k dt
+    of the plant, the recorder and every study ends on it); ConfigError naming ``where`` otherwise."""
+    from .schema import ConfigError
+    n = duration / dt
+    if abs(n - round(n)) > 1e-9 * max(1.0, n):
+        raise ConfigError(f'{where}: {duration:g} s is not a whole number of controller steps dt = {dt:g} s')
+
+
 def rk4_amplification(z: complex) -> float:
     return abs(1 + z + z * z / 2 + z ** 3 / 6 + z ** 4 / 24)
 

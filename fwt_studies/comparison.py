@@ -25,7 +25,7 @@ import numpy as np
 from fwt_sim.schema import ConfigError, Field, check_named, load_mapping, resolve_named, validate
 from fwt_sim.variant import MODELS, validate_variant
 
-from .fatigue import MIN_RECORD, both_dels, record_error
+from .fatigue import both_dels, check_record
 
 _LOG_MAGIC = 'fwt compare-spars runs'
 
@@ -123,15 +123,13 @@ def load_comparison(path_or_name: str = 'fig10', overrides: dict | None = None) 
     raw = load_mapping(path, overrides)
     cfg = validate(raw, COMPARISON_SPEC, path, base_dir=os.path.dirname(os.path.abspath(path)))
     check_named(cfg['spars'], 'platforms', 'platform', path, 'spars')
-    if cfg['transient'] > cfg['duration'] - MIN_RECORD:
-        raise ConfigError(record_error(path, overrides, cfg['transient'], cfg['duration']))
+    check_record(path, overrides, cfg['transient'], cfg['duration'])
     from fwt_controller.baseline import load_controller_params
-    dt = load_controller_params(resolve_named('nrel5mw_oc3', 'controller', 'controller')).dt
-    n = cfg['duration'] / dt
-    if abs(n - round(n)) > 1e-9 * max(1.0, n):
-        where = '--duration' if 'duration' in (overrides or {}) else f"{path}: key 'duration'"
-        raise ConfigError(f"{where}: {cfg['duration']:g} s is not a whole number of controller steps "
-                          f"dt = {dt:g} s")
+    from fwt_sim.scenario import SCENARIO_SPEC        # the runs use the scenarios' default controller file
+    dt = load_controller_params(resolve_named(SCENARIO_SPEC['controller']['file'].default, 'controller',
+                                              'controller')).dt
+    from fwt_sim.stepsize import check_whole_steps
+    check_whole_steps(cfg['duration'], dt, '--duration' if 'duration' in (overrides or {}) else f"{path}: key 'duration'")
     raw_model = (raw.get('variant') or {}).get('model') if isinstance(raw.get('variant'), dict) else None
     if cfg['models'] is None:
         cfg['models'] = [cfg['variant']['model']]

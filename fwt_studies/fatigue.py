@@ -19,14 +19,17 @@ import numpy as np
 MIN_RECORD = 10.0
 
 
-def record_error(path: str, overrides, transient: float, duration: float) -> str:
-    """The message for a transient that leaves less than MIN_RECORD of the run, naming the command-line
-    options (--transient, --duration) where they set the values, else the study file's keys."""
+def check_record(path: str, overrides, transient: float, duration: float) -> None:
+    """A study's transient must leave at least MIN_RECORD of the run for statistics; the ConfigError names
+    the command-line options (--transient, --duration) where they set the values, else the study file's keys."""
+    if transient <= duration - MIN_RECORD:
+        return
+    from fwt_sim.schema import ConfigError
     over = overrides or {}
     t_src = '--transient' if 'transient' in over else f"{path}: key 'transient'"
     d_src = ' (--duration)' if 'duration' in over else ''
-    return (f'{t_src}: {transient:g} s leaves less than {MIN_RECORD:g} s of the {duration:g} s run{d_src} for '
-            f'statistics; expected a number in [0, {max(duration - MIN_RECORD, 0.0):g}] s')
+    raise ConfigError(f'{t_src}: {transient:g} s leaves less than {MIN_RECORD:g} s of the {duration:g} s run{d_src} '
+                      f'for statistics; expected a number in [0, {max(duration - MIN_RECORD, 0.0):g}] s')
 
 
 def damage_sum(signal, m: float = 4.0) -> float:

@@ -47,8 +47,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from fwt_sim.schema import ConfigError, Field, check_named, load_mapping, resolve_named, validate
+from fwt_sim.stepsize import check_whole_steps
 from fwt_sim.variant import validate_variant
-from fwt_studies.fatigue import MIN_RECORD, record_error
+from fwt_studies.fatigue import check_record
 from fwt_studies.progress import Progress
 
 #: most gain values per axis of a sweep grid: 200 x 200 points per spar and seed already take hours
@@ -150,12 +151,9 @@ def load_config(path_or_name: str = 'optimize', overrides: dict | None = None) -
     path = resolve_named(path_or_name, 'studies', 'sweep file')
     raw = load_mapping(path, overrides)
     cfg = validate(raw, OPTIMIZE_SPEC, path, base_dir=os.path.dirname(os.path.abspath(path)))
-    if cfg['transient'] > cfg['duration'] - MIN_RECORD:
-        raise ConfigError(record_error(path, overrides, cfg['transient'], cfg['duration']))
-    n = cfg['duration'] / cfg['dt']
-    if abs(n - round(n)) > 1e-9 * max(1.0, n):
-        raise ConfigError(f"{path}: key 'duration': {cfg['duration']:g} s is not a whole number of "
-                          f"controller steps dt = {cfg['dt']:g} s")
+    check_record(path, overrides, cfg['transient'], cfg['duration'])
+    check_whole_steps(cfg['duration'], cfg['dt'],
+                      '--duration' if 'duration' in (overrides or {}) else f"{path}: key 'duration'")
     g = cfg['grid']
     if g['Ti_max'] < g['Ti_min']:
         raise ConfigError(f"{path}: key 'grid.Ti_max': {g['Ti_max']:g} s is below grid.Ti_min "
