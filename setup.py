@@ -21,9 +21,10 @@ def tree(src: str, dst_root: str):
 setup(
     name=PACKAGE,
     version='0.1.0',
-    packages=find_packages(include=['fwt_sim', 'fwt_sim.*', 'fwt_controller', 'fwt_controller.*',
-                                    'fwt_env', 'fwt_env.*', 'fwt_ros', 'fwt_ros.*',
-                                    'fwt_studies', 'fwt_studies.*']),
+    packages=find_packages(include=['fwt_config', 'fwt_config.*', 'fwt_sim', 'fwt_sim.*',
+                                    'fwt_controller', 'fwt_controller.*', 'fwt_env', 'fwt_env.*',
+                                    'fwt_compose', 'fwt_compose.*', 'fwt_ros', 'fwt_ros.*',
+                                    'fwt_studies', 'fwt_studies.*', 'fwt_cli', 'fwt_cli.*']),
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
         ('share/' + PACKAGE, ['package.xml']),
@@ -39,7 +40,7 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-            'fwt = fwt_studies.cli:main',
+            'fwt = fwt_cli.main:main',
             # ROS 2 nodes (thin adapters, fwt_ros/): `ros2 run fwt <name>`
             'environment = fwt_ros.environment_node:main',
             'plant = fwt_ros.plant_node:main',

@@ -6,7 +6,7 @@
 Runs the scenario (default: the built-in default scenario, spar 1 at 16 m/s, 20 Hz control,
 stretched to --duration seconds) three ways:
 
-1. in process (fwt_sim.simulate.run);
+1. in process (fwt_compose.simulate.run);
 2. node graph with the recorder (environment, controller, plant, recorder: 4 processes);
 3. node graph without recording (environment, controller, plant).
 
@@ -98,8 +98,8 @@ def main() -> int:
     args = ap.parse_args()
 
     from fwt_studies.launcher import run_graph
-    from fwt_sim.scenario import load_scenario
-    from fwt_sim.simulate import run
+    from fwt_compose.scenario import load_scenario
+    from fwt_compose.simulate import run
     scn = load_scenario(args.scenario, {'duration': args.duration})
     ctl = {'controller': 'baseline'}
     if args.controller == 'discon':

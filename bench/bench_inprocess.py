@@ -3,7 +3,7 @@
 
 1 h of IEC class A turbulence at a 16 m/s mean (the shipped `turbulent` scenario: spar 1, seed 1) with the
 OC3 baseline controller at 20 Hz and RK4 at 25 ms, in still water and with the Table 3 sea state (JONSWAP
-Hs 4.3 m, Tp 13.5 s). Each case runs --repeat times through `fwt_sim.simulate.run` (the compiled closed loop)
+Hs 4.3 m, Tp 13.5 s). Each case runs --repeat times through `fwt_compose.simulate.run` (the compiled closed loop)
 and once step at a time (engine='stepwise', the path of the node graph) for comparison; both must give the
 same numbers, which is checked here too.
 
@@ -39,8 +39,8 @@ def _kernel_breakdown(scn, n: int = 20000, repeat: int = 5) -> dict:
     import numpy as np
 
     from fwt_controller.baseline import controller_step
-    from fwt_sim import closed_loop as cl
-    from fwt_sim.simulate import make_plant
+    from fwt_compose import closed_loop as cl
+    from fwt_compose.simulate import make_plant
 
     model, ctl, wind, plant = make_plant(scn)
     p, ap, strips = cl.model_arrays(model)
@@ -99,7 +99,7 @@ def _kernel_breakdown(scn, n: int = 20000, repeat: int = 5) -> dict:
            'sensors + controller + state check': med(t_sensors_controller_check, x, p, ap, cc, cs, kin0, i_speed,
                                                      cidx, clim)}
     if plant.waves is not None:
-        from fwt_sim.plant import StripKinematics
+        from fwt_compose.wave_kinematics import StripKinematics
         sk = StripKinematics(plant.waves.sea, model.strip_z, 0.0, scn.dt, pressure_z=model.pressure_z,
                              rho_g=model.water_rho_g)
         ts = []
@@ -116,7 +116,7 @@ def _kernel_breakdown(scn, n: int = 20000, repeat: int = 5) -> dict:
 # ru_maxrss (Linux keeps the larger of the old and the new address space's peak), VmHWM is its own.
 _RSS_WRAPPER = (
     'import sys\n'
-    'from fwt_studies.cli import main\n'
+    'from fwt_cli.main import main\n'
     'rc = main(sys.argv[1:])\n'
     'kib = [ln.split()[1] for ln in open("/proc/self/status") if ln.startswith("VmHWM:")][0]\n'
     'print("PEAK_RSS_KIB", kib, file=sys.stderr)\n'
@@ -144,8 +144,8 @@ def main() -> int:
     args = ap.parse_args()
     import numpy as np
 
-    from fwt_sim.scenario import load_scenario
-    from fwt_sim.simulate import run
+    from fwt_compose.scenario import load_scenario
+    from fwt_compose.simulate import run
 
     print(f'load average at start: {os.getloadavg()}')
     variant = {'variant': {'model': args.model}}

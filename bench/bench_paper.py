@@ -32,7 +32,7 @@ def main() -> int:
     ap.add_argument('--keep', metavar='DIR', help='output folder to keep (default: a temporary one)')
     args = ap.parse_args()
     out = args.keep or tempfile.mkdtemp(prefix='fwt-bench-paper-')
-    cmd = [sys.executable, '-m', 'fwt_studies.cli', 'paper', '--out', out] + (['--quick'] if args.quick else []) \
+    cmd = [sys.executable, '-m', 'fwt_cli.main', 'paper', '--out', out] + (['--quick'] if args.quick else []) \
         + (['--workers', str(args.workers)] if args.workers else [])
     load0 = os.getloadavg()[0]
     c0, t0 = _cpu(), time.perf_counter()

@@ -181,7 +181,7 @@ def main() -> int:
         with tempfile.TemporaryDirectory() as tmp:
             argv = ['optimize', '--out', os.path.join(tmp, 'm.csv'), '--no-plot', '--quiet', '--seeds',
                     str(args.seeds), '--duration', str(args.duration), '--grid', args.grid]
-            wall_m, main_mib, worker_mib = peak_memory([sys.executable, '-m', 'fwt_studies.cli', *argv], tmp)
+            wall_m, main_mib, worker_mib = peak_memory([sys.executable, '-m', 'fwt_cli.main', *argv], tmp)
             print(f'peak resident memory of `fwt optimize` (full sweep, {wall_m:.0f} s): main process '
                   f'{main_mib:.0f} MiB, largest worker {worker_mib:.0f} MiB')
     print(f'load average at end: {os.getloadavg()}')

@@ -9,7 +9,7 @@ loops is printed in ns per call. The kernels are called twice: on ordinary array
 Python) and on borrowed views (fwt_sim.borrowed, as the compiled closed loop calls them); the difference is
 numba's reference counting. Then the parts of one right-hand side (RHS), a few primitives (an allocation, a
 sin/cos pair, the reference counts of one call), the wave vectors per step, and the Python-side calls of the
-step-at-a-time path (what the compiled closed loop, fwt_sim.closed_loop, removes).
+step-at-a-time path (what the compiled closed loop, fwt_compose.closed_loop, removes).
 
 Findings are summarised in bench/README.md.
 """
@@ -50,9 +50,9 @@ def main() -> int:
     from fwt_sim import model as mdl
     from fwt_sim.aero import rotor_loads
     from fwt_sim.borrowed import borrow as B, hold
-    from fwt_sim.closed_loop import _borrow_strips
-    from fwt_sim.scenario import load_scenario
-    from fwt_sim.simulate import make_plant
+    from fwt_compose.closed_loop import _borrow_strips
+    from fwt_compose.scenario import load_scenario
+    from fwt_compose.simulate import make_plant
 
     over = {'platform': args.platform, 'duration': 10.0, 'variant': {'model': args.model}}
     if args.still_water:
@@ -251,7 +251,7 @@ def main() -> int:
         print(f'  {label:70s} {_median_ns(fn, max(1, n // cost), rep, kargs):9.0f} ns')
 
     if plant.waves is not None:
-        from fwt_sim.plant import StripKinematics
+        from fwt_compose.wave_kinematics import StripKinematics
         sk = StripKinematics(plant.waves.sea, model.strip_z, 0.0, scn.dt, pressure_z=model.pressure_z,
                              rho_g=model.water_rho_g)
         ts = []

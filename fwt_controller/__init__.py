@@ -1,8 +1,12 @@
-"""fwt controllers: the NREL 5-MW baseline (DISCON and its OC3-Hywind variant) and a floating variant.
+"""fwt_controller: the controllers: the NREL 5-MW baseline (DISCON and its OC3-Hywind variant), a floating
+variant (nacelle feedback), the gain rules and a host for Bladed-style DISCON libraries.
 
-Plain Python, no ROS imports. SI units throughout: rad, rad/s, N·m, s.
+Plain Python and numba, no ROS. SI units throughout: rad, rad/s, N·m, s. Imports only fwt_config: never
+the plant (fwt_sim), the inputs (fwt_env) or anything above them.
 """
-import fwt_sim  # noqa: F401  - first: it points numba's cache at the current sources (fwt_sim/jitcache.py)
+from fwt_config import jitcache as _jitcache
+
+_jitcache.configure()     # before any kernel is compiled or loaded (fwt_config/jitcache.py says why)
 from .baseline import (BaselineController, BaselineParams, Command, Measurement,
                        load_controller_params)
 from .floating_feedback import NacelleFeedbackController

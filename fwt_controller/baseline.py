@@ -56,7 +56,7 @@ from typing import Any, Mapping
 import numba
 import numpy as np
 
-from fwt_sim.schema import ConfigError, Field, check_value, load_yaml, validate
+from fwt_config.schema import ConfigError, Field, check_value, load_yaml, validate
 
 from .gains import kp_ki_to_kp_ti, kp_ti_to_kp_ki
 
@@ -367,7 +367,7 @@ def load_controller_params(path: str, overrides: Mapping | None = None,
 # ---------------------------------------------------------------------------------------------------------------
 # The controller step as a compiled kernel over two small arrays. It is the ONLY implementation of the control law:
 # BaselineController.step (the controller node, the step-at-a-time simulation) calls it from Python, and the
-# compiled closed loop of the studies (fwt_sim.closed_loop) calls it from compiled code, so both compute the same
+# compiled closed loop of the studies (fwt_compose.closed_loop) calls it from compiled code, so both compute the same
 # bits by construction. fastmath stays off (IEEE order of operations, no fused multiply-add).
 
 #: Index of each constant in the kernel's constants array (BaselineController.kernel_constants).
@@ -470,7 +470,7 @@ class BaselineController:
     last torque at the torque law's value.
 
     The law itself is the compiled :func:`controller_step`, over :attr:`kernel_constants` and the live
-    :attr:`kernel_state`; the compiled closed loop (fwt_sim.closed_loop) advances the same state array.
+    :attr:`kernel_state`; the compiled closed loop (fwt_compose.closed_loop) advances the same state array.
     """
 
     # The nacelle-velocity gain lives here as zero so that NacelleFeedbackController reuses step() unchanged.

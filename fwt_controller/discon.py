@@ -40,7 +40,7 @@ import ctypes
 import math
 import os
 
-from fwt_sim.schema import ConfigError
+from fwt_config.schema import ConfigError
 
 SWAP_SIZE = 3500        # > 1018 (extended interface) with room; ROSCO reads up to about 3300
 MSG_SIZE = 1024

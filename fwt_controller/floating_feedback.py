@@ -36,7 +36,7 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from fwt_sim.schema import check_value
+from fwt_config.schema import check_value
 
 from .baseline import CONTROLLER_SPEC, BaselineController, BaselineParams
 

@@ -1,5 +1,9 @@
-"""Environmental inputs of fwt: wind (steady, step, ramp, CSV, IEC turbulence, EOG, TurbSim)
-and waves (JONSWAP irregular sea, regular Airy wave, still water).  numpy/scipy only."""
+"""fwt_env: the environmental inputs: wind (steady, step, ramp, CSV, IEC turbulence, EOG, TurbSim) and
+waves (JONSWAP irregular sea, regular Airy wave, still water).
+
+numpy/scipy only. Imports only fwt_config: never the plant (fwt_sim), the controllers (fwt_controller) or
+anything above them.
+"""
 from .gust import eog, eog_amplitude, eog_shape
 from .turbulence import (generate, ntm_sigma, rotor_averaging_factor,
                          rotor_effective_spectrum)

@@ -24,7 +24,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from fwt_sim.schema import ConfigError
+from fwt_config.schema import ConfigError
 
 _HEADER = struct.Struct('<h4i6f6fi')   # up to and including nchar
 _INT16_MIN, _INT16_MAX = -32768.0, 32767.0
@@ -54,7 +54,7 @@ def _fail(path: str, msg: str):
 
 def read_bts(path: str) -> BtsData:
     """Read a TurbSim .bts file.  A missing, truncated or malformed file raises ConfigError naming it."""
-    from fwt_sim.schema import MAX_BTS_BYTES, read_input
+    from fwt_config.schema import MAX_BTS_BYTES, read_input
     raw = read_input(path, 'a TurbSim .bts file', MAX_BTS_BYTES, binary=True)
     if len(raw) < _HEADER.size:
         _fail(path, f'truncated: {len(raw)} bytes, shorter than the {_HEADER.size}-byte .bts header')

@@ -25,7 +25,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from fwt_sim.schema import ConfigError, Field, check_value, validate
+from fwt_config.schema import ConfigError, Field, check_value, validate
 
 #: standard gravity, m/s^2 (as in the OpenFAST OC3-Hywind deck)
 G = 9.80665

@@ -12,7 +12,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from fwt_sim.schema import MAX_CSV_BYTES, ConfigError, Field, check_value, read_input, validate
+from fwt_config.schema import MAX_CSV_BYTES, ConfigError, Field, check_value, read_input, validate
 
 from . import gust as _gust
 from . import turbsim as _turbsim

@@ -31,7 +31,7 @@ import signal
 import sys
 import time
 
-from fwt_sim.schema import ConfigError
+from fwt_config.schema import ConfigError
 
 #: wall-time periods of the non-blocking executor pass (parameter services, QoS events) and of the
 #: node-clock update, s
@@ -321,7 +321,7 @@ def _range_text(lo, hi, unit, choices):
 
 def scenario_param(rt: Runtime, overrides: dict | None = None):
     """The scenario named by the ``scenario`` parameter (path or shipped name), with overrides."""
-    from fwt_sim.scenario import load_scenario
+    from fwt_compose.scenario import load_scenario
     name = rt.param('scenario', 'default', doc='scenario YAML path or shipped name')
     return load_scenario(name, overrides)
 

@@ -22,8 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
-from fwt_sim.files import check_names, default_mode, enclosing_bag, probe_directory
-from fwt_sim.schema import ConfigError
+from fwt_config.files import check_names, default_mode, enclosing_bag, probe_directory
+from fwt_config.schema import ConfigError
 
 NS = 1_000_000_000
 MCAP_MAGIC = b'\x89MCAP0\r\n'

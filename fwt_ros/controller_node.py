@@ -5,7 +5,7 @@ fwt_controller.floating_feedback).
 Only the topic contract (docs/interfaces.md): for every /fwt/measurement stamped t_k,
 publish one /fwt/command stamped t_k. The controller state is reset from the first
 measurement (generator speed, applied pitch, applied generator torque), exactly as
-fwt_sim.simulate resets it from the initial state.
+fwt_compose.simulate resets it from the initial state.
 
 The gains are ROS parameters that can be changed during a run (``ros2 param set
 /controller kp 0.008`` or the SetParameters service): ``kp`` (s) and ``Ti`` (s), the
@@ -59,7 +59,7 @@ class Gains:
 
     def _on_set(self, params):
         from rcl_interfaces.msg import SetParametersResult
-        from fwt_sim.schema import ConfigError, check_value
+        from fwt_config.schema import ConfigError, check_value
         new = dict(self.values)
         for prm in params:
             if prm.name not in self.names:
@@ -92,7 +92,7 @@ class Gains:
 
 def _controller(rt, force_kind) -> None:
     from fwt_controller.baseline import Measurement
-    from fwt_sim.scenario import build_controller
+    from fwt_compose.scenario import build_controller
 
     kind = force_kind or rt.param('kind', 'baseline', choices=('baseline', 'nacelle_feedback'))
     duration = rt.param('duration', 0.0, 0.0, 1e6, 's', doc="override of the scenario's duration (0: keep)")

@@ -25,7 +25,7 @@ def main(argv=None) -> int:
 
 def _discon(rt) -> None:
     from fwt_controller.discon import DisconController, DisconError
-    from fwt_sim.scenario import build_model_for
+    from fwt_compose.scenario import build_model_for
 
     lib = rt.param('discon_lib', '', doc='DISCON shared library ("" = ROSCO from the rosco wheel)')
     infile = rt.param('discon_in', '', doc='its parameter file ("" = ROSCO NREL-5MW DISCON.IN)')

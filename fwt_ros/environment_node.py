@@ -6,7 +6,7 @@
   at the platform (x = 0), and /fwt/sea_state (std_msgs/String, latched, once): JSON of the
   sea state, only if the scenario has a ``waves`` block.
 
-The samples are the ones fwt_sim.simulate.run uses (the same vectorised call on the same
+The samples are the ones fwt_compose.simulate.run uses (the same vectorised call on the same
 time grid), so the graph and the in-process run see bit-identical inputs. Inputs are
 exogenous, so the node publishes ahead of the plant: it keeps ``lookahead`` seconds of
 samples published beyond the latest /clock it has seen, and is not on the lockstep
@@ -91,8 +91,8 @@ def feed(rt, streams, lookahead: float, startup_timeout: float, exit_on_end: boo
 
 
 def _environment(rt) -> None:
-    from fwt_sim.scenario import build_waves, build_wind
-    from fwt_sim.schema import ConfigError
+    from fwt_compose.scenario import build_waves, build_wind
+    from fwt_config.schema import ConfigError
     duration = rt.param('duration', 0.0, 0.0, 1e6, 's')
     scn = scenario_param(rt, {'duration': duration} if duration > 0 else None)
     lookahead = rt.param('lookahead', 10.0, 0.0, 1e6, 's')
@@ -101,7 +101,7 @@ def _environment(rt) -> None:
     poll = rt.param('poll_period', 0.01, 0.0, 1.0, 's')
     plant_timeout = rt.param('plant_timeout', 3.0, 0.0, 3600.0, 's', doc='0: never give up on the plant')
     n = int(round(scn.duration / scn.dt))
-    times = 0.0 + np.arange(n + 1) * scn.dt          # the grid of fwt_sim.simulate.run (t0 = 0)
+    times = 0.0 + np.arange(n + 1) * scn.dt          # the grid of fwt_compose.simulate.run (t0 = 0)
     v = np.asarray(build_wind(scn).speed(times), dtype=float)
     bad = np.flatnonzero(~np.isfinite(v) | (v < 0) | (v > 70.0))
     if bad.size:

@@ -1,7 +1,7 @@
 """ROS 2 node ``plant``: steps fwt_sim.plant.Plant and owns the simulated clock.
 
 Thin adapter: receive (wind, command), call Plant.measure/record/step, publish. The step
-order is exactly the one of fwt_sim.simulate.run, so the node graph reproduces the
+order is exactly the one of fwt_compose.simulate.run, so the node graph reproduces the
 in-process trajectories:
 
     measure(t_k) -> /fwt/measurement(t_k) -> controller -> /fwt/command(t_k)
@@ -53,9 +53,9 @@ def main(argv=None) -> int:
 
 def _plant(rt) -> None:
     from fwt_sim.plant import PlantError
-    from fwt_sim.scenario import build_controller, build_model_for
-    from fwt_sim.schema import ConfigError
-    from fwt_sim.simulate import make_plant
+    from fwt_compose.scenario import build_controller, build_model_for
+    from fwt_config.schema import ConfigError
+    from fwt_compose.simulate import make_plant
 
     duration = rt.param('duration', 0.0, 0.0, 1e6, 's', doc="override of the scenario's duration (0: keep)")
     scn = scenario_param(rt, {'duration': duration} if duration > 0 else None)
@@ -178,7 +178,7 @@ def _plant(rt) -> None:
             take_inputs()
         model, controller, _w, plant = make_plant(scn, model=model, controller=controller, wind=_Const(winds[0]))
         plant.wind = winds[0]
-        # v0 = initial_wind or wind sample 0, as fwt_sim.simulate.make_plant does with the scenario's wind
+        # v0 = initial_wind or wind sample 0, as fwt_compose.simulate.make_plant does with the scenario's wind
 
         def controller_ready():
             check_startup()

@@ -24,7 +24,7 @@ def main(argv=None) -> int:
 
 def _player(rt) -> None:
     from .bag import read_raw
-    from fwt_sim.schema import ConfigError
+    from fwt_config.schema import ConfigError
 
     from .environment_node import feed
     path = rt.param('bag', '')

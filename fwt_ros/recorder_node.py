@@ -79,7 +79,7 @@ def open_writer(path: str, storage: str, reserved: bool):
 def _recorder(rt) -> None:
     from . import cdr
     from .bag import deserialize, typestore
-    from fwt_sim.schema import ConfigError
+    from fwt_config.schema import ConfigError
     path = rt.param('bag', '')
     if not path:
         raise ConfigError("parameter 'bag' is required (path of the bag directory to create)")

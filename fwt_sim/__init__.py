@@ -1,14 +1,12 @@
-"""fwt_sim: the floating wind turbine plant (reduced nonlinear model of Sandner et al., OMAE 2014).
+"""fwt_sim: the floating wind turbine plant (reduced nonlinear models of Sandner et al., OMAE 2014).
 
-Modules: schema (validated YAML), aero (rotor tables, eq. 11-12), tower (equivalent tower),
-turbine, hydrostatics (eq. 1-2, hull mass model), platform (hulls, added mass, Morison strips),
-derive (symbolic EOM, eq. 4-7) and _eom4 (generated code), model (forces and RK4),
-plant (stepping object), oppoint (steady state), scenario, simulate; jitcache (where numba's
-compiled kernels are kept).
-The studies and the command line are in fwt_studies; nothing here imports them.
+Holds the turbine and hull data (aero, tower, turbine, hydrostatics, platform), the equations of motion
+(derive and the generated _eom4/_eom9, model: forces and RK4), the stepping plant (plant), the steady
+state (oppoint), the model variants (variant) and the RK4 step limit (stepsize). Imports only fwt_config:
+never the inputs (fwt_env), the controllers (fwt_controller) or anything above them.
 """
 __version__ = '0.1.0'
 
-from . import jitcache as _jitcache
+from fwt_config import jitcache as _jitcache
 
-_jitcache.configure()     # before any kernel is compiled or loaded (fwt_sim/jitcache.py says why)
+_jitcache.configure()     # before any kernel is compiled or loaded (fwt_config/jitcache.py says why)

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import numba
 import numpy as np
 
-from .schema import ConfigError
+from fwt_config.schema import ConfigError
 
 
 @dataclass(frozen=True)

@@ -29,7 +29,7 @@ import math
 from dataclasses import dataclass
 
 
-from .schema import ConfigError, Field, load_validated, resolve_named
+from fwt_config.schema import ConfigError, Field, load_validated, resolve_named
 
 HULL_MODEL_SPEC = {
     'wall_thickness': Field('float', 0.001, 1.0, 'm'),

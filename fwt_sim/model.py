@@ -39,7 +39,7 @@ STRIPS_FIELDS (its ``hydro`` array laid out as HYDRO_FIELDS), ``w`` the wave vec
 [cos χ, sin χ, u (n_strips), u̇ (n_strips), p_dyn (n_pressure)] (χ: wave heading from +x; u, u̇:
 horizontal water velocity and acceleration along the heading at the strips; p_dyn: dynamic
 pressure at the pressure points, Pa; still water: Model.still_water; waves:
-fwt_sim.plant.StripKinematics.at).  Model.p, Model.ap, Model.strips hold the packed arguments;
+fwt_compose.wave_kinematics.StripKinematics.at).  Model.p, Model.ap, Model.strips hold the packed arguments;
 the model is chosen by the length of x (8: 4-DOF, 18: 9-DOF).  No allocation happens inside the
 right-hand side: advance allocates its scratch once per call.
 """

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .hydrostatics import MassPart, hull_parts, load_design_space, turbine_parts
-from .schema import ConfigError, Field, check_value, load_validated, resolve_named
+from fwt_config.schema import ConfigError, Field, check_value, load_validated, resolve_named
 
 
 def _hull_spec(value, source, key, base_dir):
@@ -58,7 +58,7 @@ def _hull_spec(value, source, key, base_dir):
                                   f'previous section ends (z = {out[-1][1]:g} m)')
             out.append(tuple(s))
         return {'sections': out}
-    from .schema import validate
+    from fwt_config.schema import validate
     v = validate(value, {'radius': Field('float', 0.1, 100.0, 'm'),
                          'draft': Field('float', 1.0, 3000.0, 'm'),
                          'top_z': Field('float', 0.0, 200.0, 'm')}, source, key + '.', base_dir)
@@ -70,7 +70,7 @@ def _mass_spec(value, source, key, base_dir):
     if value == 'hull':
         return 'hull'
     if isinstance(value, dict):
-        from .schema import validate
+        from fwt_config.schema import validate
         return validate(value, {'mass': Field('float', 1.0, 1e10, 'kg'),
                                 'cm_z': Field('float', -3000.0, 200.0, 'm'),
                                 'pitch_inertia': Field('float', 0.0, 1e14, 'kg m^2'),
@@ -84,7 +84,7 @@ def _added_mass_spec(value, source, key, base_dir):
     if value == 'strip_theory':
         return 'strip_theory'
     if isinstance(value, dict):
-        from .schema import validate
+        from fwt_config.schema import validate
         v = validate(value, {'A11': Field('float', 0.0, 1e10, 'kg'),
                              'A15': Field('float', -1e13, 1e13, 'kg m'),
                              'A55': Field('float', 0.0, 1e15, 'kg m^2'),
@@ -303,7 +303,7 @@ def equivalent_linear_damping(platform, water_density: float, velocity_amplitude
 
 def _added_mass_set(name: str) -> tuple[dict, str]:
     """A published added-mass set of config/added_mass/ (validated like a platform's own values)."""
-    from .schema import config_path, load_yaml
+    from fwt_config.schema import config_path, load_yaml
     path = config_path('added_mass', name + '.yaml')
     raw = load_yaml(path)
     if not isinstance(raw, dict):

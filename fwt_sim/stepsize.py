@@ -6,7 +6,7 @@ solution of a decaying mode stays bounded only while |R(λh)| ≤ 1 (on the imag
 state derivative at the initial state (central differences, the model as it is integrated); modes
 that grow physically (Re λ > 0, e.g. a negatively damped platform) are left to the simulation itself.
 A scenario whose step h = controller.dt / substeps exceeds the limit is refused before it runs
-(fwt_sim.simulate.make_plant), instead of diverging into a PlantError after many steps.
+(fwt_compose.simulate.make_plant), instead of diverging into a PlantError after many steps.
 """
 from __future__ import annotations
 
@@ -18,7 +18,7 @@ import numpy as np
 def check_whole_steps(duration: float, dt: float, where: str) -> None:
     """A run of ``duration`` s must be a whole number of control steps of ``dt`` s (the time grid t_k = k dt
     of the plant, the recorder and every study ends on it); ConfigError naming ``where`` otherwise."""
-    from .schema import ConfigError
+    from fwt_config.schema import ConfigError
     n = duration / dt
     if abs(n - round(n)) > 1e-9 * max(1.0, n):
         raise ConfigError(f'{where}: {duration:g} s is not a whole number of controller steps dt = {dt:g} s')
@@ -62,7 +62,7 @@ def max_stable_step(eigenvalues) -> tuple[float, complex | None]:
 
 def check_step(model, x0, wind: float, pitch: float, gen_torque: float, h: float, where: str) -> None:
     """ConfigError (naming ``where``) if the RK4 step h is not stable for the model at x0."""
-    from .schema import ConfigError
+    from fwt_config.schema import ConfigError
     lam = np.linalg.eigvals(jacobian(model, x0, wind, pitch, gen_torque))
     h_max, worst = max_stable_step(lam)
     if h > h_max:

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .schema import Field
+from fwt_config.schema import Field
 
 TOWER_SPEC = {
     'base_z': Field('float', -50.0, 200.0, 'm', 'tower base above MSL'),

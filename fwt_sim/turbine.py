@@ -4,7 +4,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .aero import RotorTable, read_rotor_table, refined
-from .schema import ConfigError, Field, load_validated, resolve_named
+from fwt_config.schema import ConfigError, Field, load_validated, resolve_named
 from .tower import TOWER_SPEC, TowerProperties, tower_properties
 
 TURBINE_SPEC = {

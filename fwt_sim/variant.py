@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import os
 
-from .schema import ConfigError, Field, check_value, config_path, validate
+from fwt_config.schema import ConfigError, Field, check_value, config_path, validate
 
 MODELS = ('4dof', '9dof')
 DEFAULT = {'model': '4dof', 'added_mass': 'platform'}

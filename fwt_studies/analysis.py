@@ -41,14 +41,14 @@ def key_figures(outputs: dict, t_from: float = 0.0) -> dict:
     t = np.asarray(outputs['time'])
     sel = t >= t_from
     if np.count_nonzero(sel) < MIN_SAMPLES:
-        from fwt_sim.schema import ConfigError
+        from fwt_config.schema import ConfigError
         last = f'{t[-1]:g} s' if t.size else 'no samples at all'
         raise ConfigError(f'--from {t_from:g} s: {int(np.count_nonzero(sel))} samples from that time on (the record '
                           f'ends at {last}); expected at least {MIN_SAMPLES} for statistics')
 
     def g(name):
         if name not in outputs:
-            from fwt_sim.schema import ConfigError
+            from fwt_config.schema import ConfigError
             raise ConfigError(f"/fwt/outputs has no '{name}' channel (it lists {', '.join(sorted(outputs))}); "
                               'not a bag of an fwt plant?')
         return np.asarray(outputs[name])[sel]

@@ -22,7 +22,7 @@ import sys
 
 import numpy as np
 
-from fwt_sim.schema import ConfigError, Field, check_named, load_mapping, resolve_named, validate
+from fwt_config.schema import ConfigError, Field, check_named, load_mapping, resolve_named, validate
 from fwt_sim.variant import MODELS, validate_variant
 
 from .fatigue import both_dels, check_record
@@ -125,7 +125,7 @@ def load_comparison(path_or_name: str = 'fig10', overrides: dict | None = None) 
     check_named(cfg['spars'], 'platforms', 'platform', path, 'spars')
     check_record(path, overrides, cfg['transient'], cfg['duration'])
     from fwt_controller.baseline import load_controller_params
-    from fwt_sim.scenario import SCENARIO_SPEC        # the runs use the scenarios' default controller file
+    from fwt_compose.scenario import SCENARIO_SPEC        # the runs use the scenarios' default controller file
     dt = load_controller_params(resolve_named(SCENARIO_SPEC['controller']['file'].default, 'controller',
                                               'controller')).dt
     from fwt_sim.stepsize import check_whole_steps
@@ -168,7 +168,7 @@ def resolve_gains(cfg: dict, spec: str | None = None, optimum: str | None = None
 # ------------------------------------------------------------------------------------ one run
 
 def _scenario(spar: str, sea: dict, seed: int, cfg: dict, model: str, gains: tuple):
-    from fwt_sim.scenario import SCENARIO_SPEC, Scenario
+    from fwt_compose.scenario import SCENARIO_SPEC, Scenario
     raw = {'name': f'{spar}_{sea["wind"]:g}_{seed}', 'platform': spar,
            'wind': {'type': 'turbulent', 'mean': sea['wind'], 'class': cfg['turbulence_class'],
                     'seed': int(seed), 'duration': cfg['duration'] + 60.0, 'dt': 0.05},
@@ -186,7 +186,7 @@ def run_case(spar: str, sea: dict, seed: int, cfg: dict, model: str = '4dof',
     """One simulation: its record (SI): rotor_speed_var [(rad/s)²], per DEL channel the normalized
     and unnormalized DEL [N m], n_eq [-], mean_power [W], pitch_std [rad].  gains: (kp, Ti), default
     the controller file's."""
-    from fwt_sim.simulate import run
+    from fwt_compose.simulate import run
     from .gains_file import reference
     gains = gains or reference('nrel5mw_oc3')
     r = run(_scenario(spar, sea, seed, cfg, model, gains))

@@ -42,8 +42,8 @@ def surge_limit_cycle(duration: float = 8100.0, scenario: str = 'default', model
     """Run each damping case; returns rows (label, t, surge, [σ per window], surge-pole real part)."""
     from fwt_sim.model import build_model
     from fwt_sim.oppoint import operating_point
-    from fwt_sim.scenario import build_controller, build_model_for, load_scenario
-    from fwt_sim.simulate import run
+    from fwt_compose.scenario import build_controller, build_model_for, load_scenario
+    from fwt_compose.simulate import run
     from .linear import closed_loop, linearize, surge_pole
     scn = load_scenario(scenario, {'duration': duration, 'variant': {'model': model}})
     base = build_model_for(scn)

@@ -13,7 +13,7 @@ import numpy as np
 
 from fwt_sim.hydrostatics import (combine, cylinder_added_inertia, hull_parts, restoring_c55,
                                   turbine_parts)
-from fwt_sim.schema import ConfigError
+from fwt_config.schema import ConfigError
 
 
 @dataclass(frozen=True)

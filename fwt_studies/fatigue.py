@@ -24,7 +24,7 @@ def check_record(path: str, overrides, transient: float, duration: float) -> Non
     the command-line options (--transient, --duration) where they set the values, else the study file's keys."""
     if transient <= duration - MIN_RECORD:
         return
-    from fwt_sim.schema import ConfigError
+    from fwt_config.schema import ConfigError
     over = overrides or {}
     t_src = '--transient' if 'transient' in over else f"{path}: key 'transient'"
     d_src = ' (--duration)' if 'duration' in over else ''

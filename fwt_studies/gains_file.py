@@ -28,7 +28,7 @@ import json
 import math
 import os
 
-from fwt_sim.schema import ConfigError
+from fwt_config.schema import ConfigError
 
 FORMAT = 'fwt optimal gains'
 FORMAT_VERSION = 1
@@ -205,7 +205,7 @@ def valid_Ti(Ti: float) -> bool:
 def reference(controller: str) -> tuple[float, float]:
     """(kp, Ti) of a controller file (the OC3 gains of the shipped nrel5mw_oc3)."""
     from fwt_controller.baseline import load_controller_params
-    from fwt_sim.schema import resolve_named
+    from fwt_config.schema import resolve_named
     p = load_controller_params(resolve_named(controller, 'controller', 'controller'))
     return float(p.KP), float(p.KP / p.KI)
 

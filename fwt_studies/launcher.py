@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 
 import yaml
 
-from fwt_sim.schema import ConfigError
+from fwt_config.schema import ConfigError
 
 FAST_DISCOVERY_XML = """<?xml version="1.0" encoding="UTF-8" ?>
 <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
@@ -185,7 +185,7 @@ def choose_domain(domain_id: int | None, stream=None) -> tuple[int, str]:
 
 def reserve_bag(bag: str) -> str:
     """Create the bag directory now (atomically, mkdir): a second run on the same path fails here."""
-    from fwt_sim.files import enclosing_bag
+    from fwt_config.files import enclosing_bag
     bag = os.path.abspath(bag)
     parent = os.path.dirname(bag)
     inside = enclosing_bag(bag)
@@ -246,7 +246,7 @@ def run_graph(scenario: str = 'default', bag: str | None = None, controller: str
     (it gets the run's environment and ``--ros-args --params-file PARAMS``).
     domain_id: None = an exported ROS_DOMAIN_ID, else a random free domain.
     """
-    from fwt_sim.scenario import load_scenario
+    from fwt_compose.scenario import load_scenario
     stream = stream or sys.stderr
     if controller not in CONTROLLERS:
         raise ConfigError(f"--controller: '{controller}' is not accepted; expected one of "

@@ -18,7 +18,7 @@ paper's own candidates), or all points; ``optimum`` names the set the next studi
 
 Execution
 ---------
-* Every run goes through the compiled closed loop (fwt_sim.closed_loop).  A process builds each model,
+* Every run goes through the compiled closed loop (fwt_compose.closed_loop).  A process builds each model,
   reads the controller file and solves each platform's steady state once and keeps them; the turbulence
   records are generated once per seed in the submitting process (see sweep_winds).
 * Local: a process pool on all cores (``spawn`` start method; each worker loads the numba cache once).
@@ -46,7 +46,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from fwt_sim.schema import ConfigError, Field, check_named, load_mapping, resolve_named, validate
+from fwt_config.schema import ConfigError, Field, check_named, load_mapping, resolve_named, validate
 from fwt_sim.stepsize import check_whole_steps
 from fwt_sim.variant import validate_variant
 from fwt_studies.fatigue import check_record
@@ -372,7 +372,7 @@ def task_key(d: dict) -> tuple:
 # ------------------------------------------------------------------------------------ one run
 
 def _scenario(spar: str, kp: float, Ti: float, wind_block: dict, s: dict, duration: float):
-    from fwt_sim.scenario import SCENARIO_SPEC, Scenario
+    from fwt_compose.scenario import SCENARIO_SPEC, Scenario
     raw = {'name': f'optimize-{os.path.basename(spar)}', 'turbine': s['turbine'], 'platform': spar,
            'controller': {'file': s['controller'], 'kind': 'baseline',
                           'gains': {'kp': kp, 'Ti': Ti}, 'dt': s['dt']},
@@ -422,7 +422,7 @@ def _initial(s: dict, spar: str, controller, v0: float):
     key = _initial_key(s, spar, v0)
     hit = _INITIAL.get(key)
     if hit is None:
-        from fwt_sim.simulate import initial_state
+        from fwt_compose.simulate import initial_state
         hit = _INITIAL[key] = initial_state(_model(s['turbine'], spar, s['added_mass'], s['model']), controller,
                                             v0, 'steady')
     return hit
@@ -439,8 +439,8 @@ def _simulate(spar: str, kp: float, Ti: float, wind_block: dict, s: dict, durati
               wind=None):
     """One run of ``spar`` with gains (kp, Ti), in the compiled closed loop. Per process, the model, the controller
     file, the steady state and the wind record are built once and shared by all runs."""
-    from fwt_sim.scenario import build_controller
-    from fwt_sim.simulate import initial_wind, run
+    from fwt_compose.scenario import build_controller
+    from fwt_compose.simulate import initial_wind, run
     scn = _scenario(spar, kp, Ti, wind_block, s, duration)
     wind = wind if wind is not None else _wind(wind_block)
     controller = build_controller(scn)
@@ -478,8 +478,8 @@ def evaluate_batch(tasks: list[dict], wind=None, model=None, initial=None) -> li
 
 def batch_context(batch: list[dict], wind) -> tuple:
     """(model, initial) of a batch's spar, built or solved in this process (kept for the next batches)."""
-    from fwt_sim.scenario import build_controller
-    from fwt_sim.simulate import initial_wind
+    from fwt_compose.scenario import build_controller
+    from fwt_compose.simulate import initial_wind
     t = batch[0]
     s = t['settings']
     wb = _wind_block(s, t['seed'])
@@ -508,8 +508,8 @@ def batches(todo: list[dict], size: int = BATCH) -> list[list[dict]]:
 def warm_up() -> None:
     """Compile (or load from numba's cache) the closed loop in this process, before workers start: on a fresh
     install the workers then load the compiled code instead of each compiling it."""
-    from fwt_sim.scenario import load_scenario
-    from fwt_sim.simulate import run
+    from fwt_compose.scenario import load_scenario
+    from fwt_compose.simulate import run
     run(load_scenario('default', {'duration': 0.1}))
 
 

@@ -24,7 +24,7 @@ import time
 
 import numpy as np
 
-from fwt_sim.schema import ConfigError, Field, load_mapping, resolve_named, validate
+from fwt_config.schema import ConfigError, Field, load_mapping, resolve_named, validate
 
 from . import provenance
 
@@ -87,7 +87,7 @@ PAPER_SPEC = {
 def load_paper_study(path_or_name: str = 'paper') -> dict:
     path = resolve_named(path_or_name, 'studies', 'paper study')
     cfg = validate(load_mapping(path), PAPER_SPEC, path, base_dir=os.path.dirname(os.path.abspath(path)))
-    from fwt_sim.schema import check_named
+    from fwt_config.schema import check_named
     check_named(cfg.get('spars'), 'platforms', 'platform', path, 'spars')
     lo, hi = cfg['linear']['fig6_kp'] if 'linear' in cfg else (0.0, 1.0)
     if not lo < hi:
@@ -128,7 +128,7 @@ def _check_studies(cfg: dict) -> None:
 
 
 def _merge(a: dict, b: dict) -> dict:
-    from fwt_sim.schema import merge_overrides
+    from fwt_config.schema import merge_overrides
     return merge_overrides(copy.deepcopy(a), copy.deepcopy(b))
 
 

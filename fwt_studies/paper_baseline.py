@@ -14,7 +14,7 @@ import os
 
 import yaml
 
-from fwt_sim.schema import ConfigError
+from fwt_config.schema import ConfigError
 
 _ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BASELINE = os.path.join(_ROOT, 'test', 'baselines', 'paper_quick.yaml')
@@ -108,7 +108,7 @@ def key_numbers(chain: dict) -> dict:
 def read_baseline(path: str = BASELINE) -> dict:
     if not os.path.exists(path):
         raise ConfigError(f'{path}: no baseline; make it with `fwt paper --quick --update-baseline`')
-    from fwt_sim.schema import load_yaml
+    from fwt_config.schema import load_yaml
     doc = load_yaml(path)               # one-line ConfigError for a binary, directory or broken file
     if not isinstance(doc, dict) or 'values' not in doc or 'tolerances' not in doc:
         raise ConfigError(f'{path}: not a paper baseline (needs tolerances and values)')

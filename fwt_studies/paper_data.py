@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import functools
 
-from fwt_sim.schema import ConfigError, config_path, load_yaml
+from fwt_config.schema import ConfigError, config_path, load_yaml
 
 SPARS = ('spar1', 'spar2', 'spar3')
 

@@ -15,9 +15,9 @@ def _plt():
 
 
 def save_figure(fig, path: str, dpi: int = 110) -> str:
-    """Write ``fig`` as PNG to ``path`` (temp file + rename, fwt_sim.files), close it, return the path."""
+    """Write ``fig`` as PNG to ``path`` (temp file + rename, fwt_config.files), close it, return the path."""
     import matplotlib.pyplot as plt
-    from fwt_sim.files import atomic_output
+    from fwt_config.files import atomic_output
     path = os.path.abspath(path)
     try:
         fig.tight_layout()

@@ -11,12 +11,12 @@ import hashlib
 import json
 import os
 
-from fwt_sim.schema import config_path, resolve_named
+from fwt_config.schema import config_path, resolve_named
 
 _ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 #: the packages whose source changes numbers (the report renderer is left out: it only formats them)
-_CODE_PACKAGES = ('fwt_sim', 'fwt_controller', 'fwt_env', 'fwt_studies')
-_CODE_EXCLUDE = ('paper_report.py', 'cli_paper.py')
+_CODE_PACKAGES = ('fwt_config', 'fwt_sim', 'fwt_controller', 'fwt_env', 'fwt_compose', 'fwt_studies', 'fwt_cli')
+_CODE_EXCLUDE = ('fwt_studies/paper_report.py', 'fwt_cli/paper.py')
 _CODE_HASH: str | None = None
 
 
@@ -59,7 +59,7 @@ def fwt_version() -> str:
 
 
 def code_hash() -> str:
-    """SHA-256 over fwt's Python source (fwt_sim, fwt_controller, fwt_env, fwt_studies) and the pinned
+    """SHA-256 over fwt's Python source (the packages of _CODE_PACKAGES; the nodes are left out) and the pinned
     requirements: any change of code or dependency versions that could move a number changes it."""
     global _CODE_HASH
     if _CODE_HASH is None:
@@ -67,7 +67,7 @@ def code_hash() -> str:
         for pkg in _CODE_PACKAGES:
             d = os.path.join(_ROOT, pkg)
             for name in sorted(os.listdir(d)):
-                if name.endswith('.py') and name not in _CODE_EXCLUDE:
+                if name.endswith('.py') and f'{pkg}/{name}' not in _CODE_EXCLUDE:
                     h.update(f'{pkg}/{name}\0'.encode())
                     with open(os.path.join(d, name), 'rb') as fh:
                         h.update(fh.read())
@@ -92,7 +92,7 @@ def plant_files(turbine: str, platforms, controller: str, added_mass: str | None
     The hull mass model (config/design_space.yaml) is listed because the spars of Table 1 take their
     mass from it (``mass_model: hull``).
     """
-    from fwt_sim.schema import load_yaml
+    from fwt_config.schema import load_yaml
     from fwt_sim.variant import added_mass_sets
     tpath = resolve_named(turbine, 'turbine', 'turbine')
     out = {'turbine': file_record(tpath)}
@@ -138,8 +138,8 @@ def diff_files(have: dict, want: dict, spars=None) -> list[str]:
 
 def write_atomic(path: str, data: bytes | str) -> str:
     """Write ``data`` to ``path`` through a temporary file in the same folder and a rename (the output
-    rule of fwt_sim.files): a reader sees the old file or the new one, never a part."""
-    from fwt_sim.files import atomic_output
+    rule of fwt_config.files): a reader sees the old file or the new one, never a part."""
+    from fwt_config.files import atomic_output
     p = os.path.abspath(path)
     if isinstance(data, str):
         data = data.encode()

@@ -31,7 +31,7 @@ def stability_gains(args) -> tuple[dict, str]:
     and the pole maps need no gains, so a default file that is missing or made from other inputs is not
     an error here: a note on stderr says why it is not used (and names `fwt optimize`), and the view
     takes the controller file's gains."""
-    from fwt_sim.schema import ConfigError
+    from fwt_config.schema import ConfigError
     from .gains_file import default_path, for_consumer, reference
     if getattr(args, 'kp', None) is not None or getattr(args, 'ti', None) is not None:
         if getattr(args, 'gains', None) is not None:

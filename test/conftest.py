@@ -47,5 +47,5 @@ def models(turbine):
 @pytest.fixture(scope='session')
 def oc3_controller():
     from fwt_controller.baseline import BaselineController, load_controller_params
-    from fwt_sim.schema import config_path
+    from fwt_config.schema import config_path
     return BaselineController(load_controller_params(config_path('controller', 'nrel5mw_oc3.yaml')))

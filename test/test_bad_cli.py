@@ -1,6 +1,6 @@
 """Systematic bad command-line input (issue 11), generated from the live argparse tree.
 
-1. Every numeric option (the range-checked types of fwt_studies/cliargs.py carry their bounds) gets
+1. Every numeric option (the range-checked types of fwt_cli/args.py carry their bounds) gets
    values below and above its range, NaN, infinity, a word, an empty string, and a fraction for
    integers; every option with choices gets an unknown choice.  Each must exit with status 2 and ONE
    line on stderr naming the option, before any work (run in-process: argparse fails while parsing).
@@ -19,9 +19,9 @@ import sys
 
 import pytest
 
-from fwt_studies.cli import build_parser, main
+from fwt_cli.main import build_parser, main
 
-FWT = [sys.executable, '-m', 'fwt_studies.cli']
+FWT = [sys.executable, '-m', 'fwt_cli.main']
 
 
 def _subcommands():
@@ -173,7 +173,7 @@ def test_results_file_with_non_numeric_gains(tmp_path):
     """A results file whose optimum has Ti = 'x' (hand-edited): a ConfigError naming the file and the key, not
     a ValueError from float()."""
     from fwt_studies import gains_file
-    from fwt_sim.schema import ConfigError
+    from fwt_config.schema import ConfigError
     doc = {'optimal': {'spar1': {'grid': {'kp': 0.017, 'Ti': 'x'}}}, 'use': 'grid'}
     with pytest.raises(ConfigError, match=r"r\.json: key 'optimal\.spar1\.grid': kp = 0\.017, Ti = 'x'"):
         gains_file.gains(doc, ['spar1'], path='r.json')

@@ -1,6 +1,6 @@
 """Systematic bad input (issue 11): generated malformed values for every key of every config kind.
 
-The cases are generated from the live specs (fwt_sim.schema Field trees), so a new key is fuzzed as
+The cases are generated from the live specs (fwt_config.schema Field trees), so a new key is fuzzed as
 soon as it exists.  For each leaf of a shipped, valid file the generator writes mutated copies (wrong
 type, NaN, infinities, below/above the accepted range, empty string, null, an unknown sibling key, the
 key deleted, a duplicate key) and loads them through the same functions a command uses, up to a built
@@ -16,7 +16,7 @@ import os
 import pytest
 import yaml
 
-from fwt_sim.schema import ConfigError, Field, config_path
+from fwt_config.schema import ConfigError, Field, config_path
 
 # --------------------------------------------------------------------------------------- generators
 
@@ -99,8 +99,8 @@ def _mutations(base: dict, spec: dict):
 # --------------------------------------------------------------------------------------- loaders
 
 def _load_scenario(path):
-    from fwt_sim.scenario import load_scenario
-    from fwt_sim.simulate import make_plant
+    from fwt_compose.scenario import load_scenario
+    from fwt_compose.simulate import make_plant
     scn = load_scenario(path)
     model, controller, wind, plant = make_plant(scn)
     plant.step(float(wind.speed(0.0 * plant.time + plant.t0)), float(wind.speed(plant.t0 + plant.dt)),
@@ -152,7 +152,7 @@ def _specs():
     from fwt_controller.baseline import CONTROLLER_SPEC
     from fwt_sim.hydrostatics import DESIGN_SPACE_SPEC
     from fwt_sim.platform import PLATFORM_SPEC
-    from fwt_sim.scenario import SCENARIO_SPEC
+    from fwt_compose.scenario import SCENARIO_SPEC
     from fwt_sim.turbine import TURBINE_SPEC
     from fwt_studies.comparison import COMPARISON_SPEC
     from fwt_studies.optimize import OPTIMIZE_SPEC

@@ -18,7 +18,7 @@ import pytest
 
 from fwt_ros.bag import MCAP_MAGIC, BagError, read_bag, recover_bag, typestore
 
-FWT = [sys.executable, '-m', 'fwt_studies.cli']
+FWT = [sys.executable, '-m', 'fwt_cli.main']
 N_MSG = 3000
 
 

@@ -1,4 +1,4 @@
-"""The compiled closed loop (fwt_sim.closed_loop) against the step-at-a-time path (Plant + Python controller,
+"""The compiled closed loop (fwt_compose.closed_loop) against the step-at-a-time path (Plant + Python controller,
 the path of the node graph).
 
 Both call the same compiled kernels (model: advance, outputs, kinematics; controller: controller_step) in the
@@ -18,10 +18,10 @@ import pytest
 
 from fwt_controller.baseline import (BaselineController, Measurement, controller_step,
                                      load_controller_params)
-from fwt_sim import closed_loop
-from fwt_sim.scenario import build_controller, load_scenario
-from fwt_sim.schema import resolve_named
-from fwt_sim.simulate import make_plant, read_result, run, wind_samples
+from fwt_compose import closed_loop
+from fwt_compose.scenario import build_controller, load_scenario
+from fwt_config.schema import resolve_named
+from fwt_compose.simulate import make_plant, read_result, run, wind_samples
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -95,7 +95,7 @@ def test_blocks_do_not_change_the_numbers_and_the_objects_end_in_the_same_state(
         if waves:
             plant_s.waves.chunk = size
         v = wind_samples(wind, 0.0, scn.dt, n)
-        from fwt_sim.simulate import _run_stepwise
+        from fwt_compose.simulate import _run_stepwise
         ref, _ = _run_stepwise(plant_s, ctl_s, v, n, None)
         _, ctl, _, plant = make_plant(scn)
         if waves:
@@ -146,7 +146,7 @@ def test_sigint_stops_a_long_fwt_simulate_and_keeps_what_was_computed(tmp_path):
     computed (as the partial result), which equal a run of that length."""
     out = tmp_path / 'long.npz'
     env = dict(os.environ, PYTHONPATH=ROOT)
-    p = subprocess.Popen([sys.executable, '-m', 'fwt_studies.cli', 'simulate', 'default', '--duration', '100000',
+    p = subprocess.Popen([sys.executable, '-m', 'fwt_cli.main', 'simulate', 'default', '--duration', '100000',
                           '--output', str(out), '--no-plot'], env=env, cwd=str(tmp_path),
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
@@ -166,7 +166,7 @@ def test_sigint_stops_a_long_fwt_simulate_and_keeps_what_was_computed(tmp_path):
             p.wait()
     assert p.returncode == 1, stderr[-2000:]
     assert 'stopped early: interrupted at t = ' in stdout
-    from fwt_sim.files import partial_path
+    from fwt_config.files import partial_path
     part = partial_path(str(out))                   # a stopped run never writes the complete-result path
     assert f'partial result: {part}' in stdout and not out.exists()
     d = read_result(part)

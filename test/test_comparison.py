@@ -14,7 +14,7 @@ STUDY = ('spars: [spar1, spar3]\nturbulence_class: B\nsea_states: [{wind: 18.0, 
 
 
 def _cli(*args, cwd=None):
-    return subprocess.run([sys.executable, '-m', 'fwt_studies.cli', *args], capture_output=True, text=True,
+    return subprocess.run([sys.executable, '-m', 'fwt_cli.main', *args], capture_output=True, text=True,
                           cwd=cwd)
 
 

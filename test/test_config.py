@@ -7,8 +7,8 @@ import pytest
 
 from fwt_sim.aero import read_rotor_table
 from fwt_sim.platform import load_platform
-from fwt_sim.scenario import load_scenario
-from fwt_sim.schema import ConfigError, config_path
+from fwt_compose.scenario import load_scenario
+from fwt_config.schema import ConfigError, config_path
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -90,12 +90,12 @@ def test_scenario_duration_must_be_whole_steps(tmp_path):
 
 def test_cli_user_error_has_no_traceback(tmp_path):
     path = _write(tmp_path, 'bad.yaml', _platform_text(**{'draft: 138.5': 'draft: 9000'}))
-    r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'oppoint', '--platform', path,
+    r = subprocess.run([sys.executable, '-m', 'fwt_cli.main', 'oppoint', '--platform', path,
                         '--wind', '16'], capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 2
     assert 'Traceback' not in r.stderr
     assert "key 'hull.draft'" in r.stderr and 'bad.yaml' in r.stderr
-    r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'oppoint', '--wind', '40'],
+    r = subprocess.run([sys.executable, '-m', 'fwt_cli.main', 'oppoint', '--wind', '40'],
                        capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 2 and 'expected [3, 25] m/s' in r.stderr and 'Traceback' not in r.stderr
 
@@ -103,7 +103,7 @@ def test_cli_user_error_has_no_traceback(tmp_path):
 def test_every_shipped_scenario_loads_and_builds():
     """Each file in config/scenarios is a valid scenario whose inputs build."""
     import os
-    from fwt_sim.scenario import build_controller, build_waves, build_wind
+    from fwt_compose.scenario import build_controller, build_waves, build_wind
     folder = config_path('scenarios')
     names = sorted(f[:-5] for f in os.listdir(folder) if f.endswith('.yaml'))
     assert 'default' in names
@@ -152,7 +152,7 @@ def test_table1_variant_applies_to_every_spar(turbine):
 
 
 def test_scenario_variant_block(tmp_path):
-    from fwt_sim.scenario import build_model_for
+    from fwt_compose.scenario import build_model_for
     path = tmp_path / 's.yaml'
     path.write_text('platform: spar2\nwind: {type: constant, speed: 16.0}\nduration: 1.0\n'
                     'variant: {added_mass: table1}\n')
@@ -185,7 +185,7 @@ def test_duplicate_yaml_key_is_refused(tmp_path):
 
 def test_numbers_print_as_numbers():
     import numpy as np
-    from fwt_sim.schema import Field, check_value
+    from fwt_config.schema import Field, check_value
     with pytest.raises(ConfigError) as e:
         check_value('f.yaml', 'wind.speed', np.float64(150.2), Field('float', 0.0, 70.0, 'm/s'))
     assert str(e.value) == "f.yaml: key 'wind.speed': 150.2 is out of range; expected a number in [0, 70] m/s"
@@ -196,7 +196,7 @@ def test_numbers_print_as_numbers():
 def test_wind_without_steady_state_is_a_config_error(tmp_path, wind):
     """0-0.5 m/s (and winds where the rotor overspeeds at 45 deg) have no steady initial state: a
     one-line ConfigError naming the scenario key, not a bare ValueError."""
-    from fwt_sim.simulate import run
+    from fwt_compose.simulate import run
     p = tmp_path / 'w.yaml'
     p.write_text(f'platform: spar1\nwind: {wind}\nduration: 1.0\n')
     with pytest.raises(ConfigError, match=r"w.yaml: key 'wind': no steady initial state at"):
@@ -208,7 +208,7 @@ def test_turbsim_wind_out_of_range(tmp_path):
     (the environment node's per-sample check used to be the only one)."""
     import numpy as np
     from fwt_env import turbsim as TS
-    from fwt_sim.scenario import build_wind
+    from fwt_compose.scenario import build_wind
     u = np.full((20, 5, 5), 150.0)
     z = np.zeros_like(u)
     TS.write_bts(str(tmp_path / 'w.bts'), u, z, z, 40.0, 40.0, 0.5, 10.0, 90.0, 150.0)
@@ -240,7 +240,7 @@ def test_rotor_table_out_of_physical_bounds(tmp_path, block, old, new, needle):
 def test_controller_override_errors_name_the_scenario(tmp_path):
     """A bad gain in a scenario's controller block blames the scenario's key, not the controller file it
     overrides; a bad controller file (dt: 0) is refused even when the scenario overrides dt."""
-    from fwt_sim.scenario import build_controller
+    from fwt_compose.scenario import build_controller
     p = tmp_path / 's.yaml'
     p.write_text('platform: spar1\nwind: {type: constant, speed: 16.0}\nduration: 1.0\n'
                  'controller: {gains: {kp: 50.0, Ti: 7.0}}\n')
@@ -269,7 +269,7 @@ def test_controller_override_errors_name_the_scenario(tmp_path):
 ])
 def test_cross_key_nonsense_is_refused(tmp_path, body, needle):
     """Values each in range but impossible together (found by a black-box fuzzer: all ran, exit 0)."""
-    from fwt_sim.scenario import build_waves, build_wind, load_scenario
+    from fwt_compose.scenario import build_waves, build_wind, load_scenario
     f = tmp_path / 's.yaml'
     f.write_text('platform: spar1\n' + body)
     with pytest.raises(ConfigError, match=needle):
@@ -294,7 +294,7 @@ def test_degenerate_sweeps_are_refused(grid, needle):
 def test_input_files_must_be_regular_and_bounded(tmp_path):
     """A wind CSV of /dev/zero was read until the kernel killed the process (24 GB); a directory or a device is
     refused before reading."""
-    from fwt_sim.scenario import build_wind, load_scenario
+    from fwt_compose.scenario import build_wind, load_scenario
     for path, needle in (('/dev/zero', 'not a regular file'), (str(tmp_path), 'is a directory')):
         f = tmp_path / 's.yaml'
         f.write_text(f"platform: spar1\nwind: {{type: csv, file: '{path}'}}\nduration: 60\n")

@@ -15,7 +15,7 @@ import pytest
 from fwt_controller import (BaselineController, BaselineParams, Command, Measurement, NacelleFeedbackController,
                             closed_loop_drivetrain, kp_ki_to_kp_ti, kp_ti_to_kp_ki, load_controller_params,
                             nacelle_feedback_gain, pole_placement_gains)
-from fwt_sim.schema import ConfigError
+from fwt_config.schema import ConfigError
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 OC3 = os.path.join(ROOT, 'config', 'controller', 'nrel5mw_oc3.yaml')

@@ -51,7 +51,7 @@ def test_cli_design_space_writes_plot(tmp_path):
     import subprocess
     import sys
     png = tmp_path / 'fig1.png'
-    r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'design-space', '--plot', str(png)],
+    r = subprocess.run([sys.executable, '-m', 'fwt_cli.main', 'design-space', '--plot', str(png)],
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert png.stat().st_size > 10_000

@@ -1,4 +1,4 @@
-"""numba's cache directory follows the content of every compiled source (fwt_sim/jitcache.py).
+"""numba's cache directory follows the content of every compiled source (fwt_config/jitcache.py).
 
 numba keys a cached function on its own file only, so a kernel of model.py kept the old code of aero.py
 after aero.py changed. These tests check the key: any byte of any compiled package changes the directory,
@@ -11,7 +11,7 @@ import shutil
 import subprocess
 import sys
 
-from fwt_sim import jitcache
+from fwt_config import jitcache
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 

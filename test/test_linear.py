@@ -164,13 +164,13 @@ def test_cli_linearize_and_stability_json_and_plots(tmp_path):
     import json
     import subprocess
     import sys
-    r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'linearize', '--platforms', 'spar2',
+    r = subprocess.run([sys.executable, '-m', 'fwt_cli.main', 'linearize', '--platforms', 'spar2',
                         '--json', '--plot', str(tmp_path / 'bode.png')], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     rep = json.loads(r.stdout)['reports'][0]
     assert {m['name'] for m in rep['modes']} >= {'surge', 'combi', 'tower', 'rotor'}
     assert len(rep['rhp_zeros']) >= 2 and (tmp_path / 'bode.png').stat().st_size > 10_000
-    r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'stability', '--platforms', 'spar3',
+    r = subprocess.run([sys.executable, '-m', 'fwt_cli.main', 'stability', '--platforms', 'spar3',
                         '--ti-min', '20', '--ti-max', '60', '--ti-step', '20', '--kp-count', '6',
                         '--plot-dir', str(tmp_path), '--json'], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
@@ -188,7 +188,7 @@ def test_cli_tune_reproduces_nrel_and_oc3_gains():
     import subprocess
     import sys
     for omega, KP, KI in ((0.6, 0.01882681, 0.008068634), (0.2, 0.006275604, 0.0008965149)):
-        r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'tune', '--dpdtheta=-25.52e6',
+        r = subprocess.run([sys.executable, '-m', 'fwt_cli.main', 'tune', '--dpdtheta=-25.52e6',
                             '--omega', str(omega), '--json'], capture_output=True, text=True)
         assert r.returncode == 0, r.stderr
         out = json.loads(r.stdout)
@@ -268,7 +268,7 @@ def test_cli_linearize_and_stability_9dof_json(tmp_path):
     import json
     import subprocess
     import sys
-    r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'linearize', '--platforms', 'spar2', '--model',
+    r = subprocess.run([sys.executable, '-m', 'fwt_cli.main', 'linearize', '--platforms', 'spar2', '--model',
                         '9dof', '--json', '--plot', str(tmp_path / 'bode.png')], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     rep = json.loads(r.stdout)['reports'][0]
@@ -276,7 +276,7 @@ def test_cli_linearize_and_stability_9dof_json(tmp_path):
     assert {m['name'] for m in rep['modes']} >= {'surge', 'sway', 'heave', 'roll', 'combi', 'yaw', 'tower',
                                                  'tower_ss', 'rotor'}
     assert rep['surge_pole_open_loop'][0] < 0 < rep['surge_pole_closed_loop']['eigenvalue'][0]
-    r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'stability', '--platforms', 'spar2', '--model',
+    r = subprocess.run([sys.executable, '-m', 'fwt_cli.main', 'stability', '--platforms', 'spar2', '--model',
                         '9dof', '--ti-min', '20', '--ti-max', '60', '--ti-step', '40', '--kp-count', '4',
                         '--plot-dir', str(tmp_path), '--json'], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr

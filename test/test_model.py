@@ -7,7 +7,7 @@ import pytest
 from fwt_sim.aero import interp2, read_rotor_table, rotor_loads
 from fwt_sim.model import build_model
 from fwt_sim.platform import load_platform
-from fwt_sim.schema import config_path
+from fwt_config.schema import config_path
 
 
 @pytest.mark.parametrize('model', ['4dof', '9dof'])
@@ -190,8 +190,8 @@ def test_morison_wave_forces_on_the_hull_at_rest(turbine):
 def test_irregular_waves_excite_the_platform(tmp_path):
     """Under JONSWAP waves (Hs 4.3 m, Tp 13.5 s, Table 3) and steady wind, platform pitch and
     tower-base moment vary where still water keeps them constant; runs repeat bit for bit."""
-    from fwt_sim.scenario import load_scenario
-    from fwt_sim.simulate import run
+    from fwt_compose.scenario import load_scenario
+    from fwt_compose.simulate import run
     body = 'platform: spar1\nwind: {type: constant, speed: 16.0}\nduration: 200.0\n'
     (tmp_path / 'calm.yaml').write_text(body)
     (tmp_path / 'sea.yaml').write_text(body + 'waves: {type: jonswap, Hs: 4.3, Tp: 13.5, seed: 3, '
@@ -212,7 +212,7 @@ def test_strip_kinematics_equal_the_airy_sea():
     pressure at the Froude-Krylov points is ρ g Σ a cosh(k(z+h))/cosh(kh) cos θ: at the surface
     (z = 0) it is ρ g η, checked against fwt_env's elevation to the same 1e-10."""
     from fwt_env.waves import IrregularSea
-    from fwt_sim.plant import StripKinematics
+    from fwt_compose.wave_kinematics import StripKinematics
     sea = IrregularSea(4.3, 13.5, 320.0, seed=4)
     z = np.linspace(-120.0, -1.0, 40)
     rho_g = 1025.0 * 9.80665

@@ -24,8 +24,8 @@ def oc3_9(turbine):
 
 
 def _run(scn_path_or_name, overrides, model=None):
-    from fwt_sim.scenario import load_scenario
-    from fwt_sim.simulate import run
+    from fwt_compose.scenario import load_scenario
+    from fwt_compose.simulate import run
     scn = load_scenario(scn_path_or_name, overrides)
     return run(scn, model=model)
 
@@ -37,7 +37,7 @@ def test_locked_9dof_reproduces_the_4dof_trajectories(turbine, scenario, duratio
     each channel's range.  The two generated codes evaluate the same expressions in a different
     order (round-off 1e-16); the closed loop carries that to ~1e-14 of the range here, so 1e-9 is
     tight while any physical difference (a missing term at the 1e-6 level) fails."""
-    from fwt_sim.scenario import build_model_for, load_scenario
+    from fwt_compose.scenario import build_model_for, load_scenario
     ov = {'duration': duration}
     r4 = _run(scenario, ov)
     m4 = build_model_for(load_scenario(scenario, ov))
@@ -327,7 +327,7 @@ def test_planar_symmetry_without_torque_reaction_and_gyroscopic_moments(tmp_path
     nothing acts out of the x-z plane, so sway, roll, yaw and side-side stay exactly zero (every
     out-of-plane term is a product with a zero).  With the gyroscopic coupling on, the pitch motion
     turns the spin into a yaw and roll moment and the symmetry breaks, as it should."""
-    from fwt_sim.scenario import build_model_for, load_scenario
+    from fwt_compose.scenario import build_model_for, load_scenario
     # from rest (exactly in-plane; a steady-state solve would leave 1e-87 out of plane)
     path = _wave_scenario(tmp_path, 0.0, 'initial: rest\n')
     base = build_model_for(load_scenario(path))
@@ -345,9 +345,9 @@ def test_9dof_scenario_end_to_end(tmp_path):
     """``variant: {model: 9dof}`` in a scenario: the model reports it, the steady state is a state of
     the 9-DOF model, the result and its CSV carry every channel of the 4-DOF model plus the new ones;
     a bad model name is a one-line error naming the key and the choices."""
-    from fwt_sim.schema import ConfigError
-    from fwt_sim.scenario import build_model_for, load_scenario
-    from fwt_sim.simulate import read_result, run, write_result
+    from fwt_config.schema import ConfigError
+    from fwt_compose.scenario import build_model_for, load_scenario
+    from fwt_compose.simulate import read_result, run, write_result
     from fwt_sim.model import CHANNELS, CHANNELS_9DOF_EXTRA
     path = tmp_path / 's.yaml'
     path.write_text('platform: oc3_hywind\nwind: {type: constant, speed: 16.0}\nduration: 20.0\n'

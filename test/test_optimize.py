@@ -15,8 +15,8 @@ import pytest
 from fwt_studies import gust
 from fwt_studies import optimize as opt
 from fwt_sim.model import CHANNEL_INDEX, CHANNELS
-from fwt_sim.schema import ConfigError
-from fwt_sim.simulate import Result
+from fwt_config.schema import ConfigError
+from fwt_compose.simulate import Result
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -149,7 +149,7 @@ def test_resume_after_sigkill(tiny_cfg, serial_rows, tmp_path):
                           'orig = o.evaluate\n'
                           'def slow(*a):\n    time.sleep(0.4); return orig(*a)\n'
                           'o.evaluate = slow\n'
-                          'from fwt_studies.cli import main; sys.exit(main(sys.argv[1:]))',
+                          'from fwt_cli.main import main; sys.exit(main(sys.argv[1:]))',
                           'optimize', '--config', cfg_path, '--workers', '1', '--out', path,
                           '--quiet', '--no-plot'], env=env, cwd=str(tmp_path),
                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -214,7 +214,7 @@ def test_gust_overshoot(tmp_path):
 def test_cli_results_file_feeds_gust(tmp_path, capsys, monkeypatch):
     """`fwt optimize` writes the results file (docs/results.md); `fwt gust` reads it by default, refuses
     one from another variant or other platform files, and says which command makes a missing one."""
-    from fwt_studies.cli import main
+    from fwt_cli.main import main
     from fwt_studies.provenance import sha256_file
     monkeypatch.chdir(tmp_path)
     rc = main(['optimize', '--spars', 'spar1', '--grid', '2x2', '--seeds', '1', '--duration', '30',
@@ -283,7 +283,7 @@ def test_cli_results_file_feeds_gust(tmp_path, capsys, monkeypatch):
 
 def test_cli_errors(capsys):
     """User errors: one line, exit status 2."""
-    from fwt_studies.cli import main
+    from fwt_cli.main import main
     assert main(['optimize', '--duration', '10', '--transient', '20']) == 2
     assert 'transient' in capsys.readouterr().err
     assert main(['gust', '--gains', 'spar1=abc']) == 2

@@ -1,4 +1,4 @@
-"""The output-file rule (fwt_sim/files.py, README "Output files") on `fwt simulate`: paths are checked
+"""The output-file rule (fwt_config/files.py, README "Output files") on `fwt simulate`: paths are checked
 before any work, inputs are never overwritten, a stopped run never replaces a complete result and its
 summary states the simulated time really reached.  Every case checks the exit status, that stderr is
 one line naming the option, and the checksums of the files that must not change."""
@@ -11,10 +11,10 @@ import time
 
 import pytest
 
-from fwt_sim.files import check_output, partial_path
-from fwt_sim.schema import ConfigError, config_path
+from fwt_config.files import check_output, partial_path
+from fwt_config.schema import ConfigError, config_path
 
-FWT = [sys.executable, '-m', 'fwt_studies.cli']
+FWT = [sys.executable, '-m', 'fwt_cli.main']
 
 
 def _sha(path):
@@ -58,7 +58,7 @@ def test_simulate_never_overwrites_its_scenario(tmp_path):
         assert r.returncode == 2
         assert 'expected a file ending in .csv or .npz' in r.stderr
     # the same check on the input list itself: a scenario's own file is one of its inputs
-    from fwt_sim.scenario import load_scenario
+    from fwt_compose.scenario import load_scenario
     s = load_scenario(str(scn))
     with pytest.raises(ConfigError, match='is an input of this run'):
         check_output(s.input_files()[1], '--output', s.input_files())
@@ -106,7 +106,7 @@ def test_partial_path_and_duplicate_outputs(tmp_path):
 def test_outputs_get_the_umask_mode_not_mkstemps(tmp_path):
     """Results written through a temporary file and a rename keep the permissions a plain open() would give
     (mkstemp's 0600 made every result private to its writer)."""
-    from fwt_sim.files import atomic_output, default_mode
+    from fwt_config.files import atomic_output, default_mode
     old = os.umask(0o022)
     try:
         with atomic_output(str(tmp_path / 'r.csv')) as tmp:

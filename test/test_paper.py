@@ -18,7 +18,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 def quick(tmp_path_factory):
     """One real `fwt paper --quick` in a fresh folder (a subprocess: the command a user and CI run)."""
     out = tmp_path_factory.mktemp('paper') / 'q'
-    r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'paper', '--quick', '--out', str(out)],
+    r = subprocess.run([sys.executable, '-m', 'fwt_cli.main', 'paper', '--quick', '--out', str(out)],
                        capture_output=True, text=True)
     return out, r
 
@@ -43,7 +43,7 @@ def test_quick_chain_matches_the_baseline(quick):
 
 def test_second_call_reuses_every_stage(quick):
     out, _ = quick
-    r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'paper', '--quick', '--out', str(out)],
+    r = subprocess.run([sys.executable, '-m', 'fwt_cli.main', 'paper', '--quick', '--out', str(out)],
                        capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert re.search(r'0 stages computed, (\d+) reused', r.stdout)
@@ -114,9 +114,9 @@ def test_baseline_compare_names_what_moved():
 def test_bad_paper_study(tmp_path):
     bad = tmp_path / 'p.yaml'
     bad.write_text('spars: [spar1]\nvariants: [platform, nosuchset]\nlinear: {Ti: [15.0]}\n')
-    r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'paper', '--config', str(bad), '--out',
+    r = subprocess.run([sys.executable, '-m', 'fwt_cli.main', 'paper', '--config', str(bad), '--out',
                         str(tmp_path / 'o')], capture_output=True, text=True)
     assert r.returncode == 2 and "key 'variants[1]'" in r.stderr and 'Traceback' not in r.stderr
-    r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'paper', '--update-baseline'],
+    r = subprocess.run([sys.executable, '-m', 'fwt_cli.main', 'paper', '--update-baseline'],
                        capture_output=True, text=True)
     assert r.returncode == 2 and '--quick' in r.stderr

@@ -2,7 +2,7 @@
 
 As test/test_ros_graph.py for the 4-DOF model: each run uses its own ROS_DOMAIN_ID and LOCALHOST
 discovery (ros_helpers.domain_id).  The plant node runs the same float64 operations in the same
-order as fwt_sim.simulate.run and float64 crosses the messages unchanged, so every channel must agree
+order as fwt_compose.simulate.run and float64 crosses the messages unchanged, so every channel must agree
 to 1e-9 (in practice bit for bit).  The scenario has Table 3 waves from 30 deg, so that every
 coordinate moves and the wave vector (heading, strip kinematics, keel pressure) is exercised.
 """
@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from fwt_ros.bag import read_bag
-from fwt_sim.scenario import load_scenario
-from fwt_sim.simulate import run
+from fwt_compose.scenario import load_scenario
+from fwt_compose.simulate import run
 from ros_helpers import domain_id, write_scenario
 
 TOL = 1e-9

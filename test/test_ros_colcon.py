@@ -102,7 +102,7 @@ def test_ros2_run_resolution_and_graph(install, tmp_path):
         assert b.final_status['state'] == 'done' and b.counts['/fwt/outputs'] == 41
     assert np.array_equal(b1.wind[1], b2.wind[1])
     # the environment also published the sea state's elevation, sample for sample
-    from fwt_sim.scenario import build_waves, load_scenario
+    from fwt_compose.scenario import build_waves, load_scenario
     eta = build_waves(load_scenario(scn)).elevation(np.arange(41) * 0.05)
     assert b1.counts['/fwt/wave_elevation'] == 41 and np.array_equal(b1.wave_elevation[1], eta)
     assert np.ptp(eta) > 0.1          # a real sea state (Hs = 4 m), not still water

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from fwt_ros.bag import BagError, read_bag, recover_bag
-from fwt_sim.scenario import load_scenario
+from fwt_compose.scenario import load_scenario
 from ros_helpers import (domain_id, read, remove_domain_port_files, rogue_cmd, shm_existing, shm_of, start_node,
                          stop_all, write_scenario)
 
@@ -95,7 +95,7 @@ def test_bad_parameters(tmp_path):
 def test_cli_user_errors(tmp_path):
     """CLI user errors: status 2 and one line, no traceback."""
     def fwt(*a):
-        return subprocess.run([sys.executable, '-m', 'fwt_studies.cli', *a], capture_output=True, text=True,
+        return subprocess.run([sys.executable, '-m', 'fwt_cli.main', *a], capture_output=True, text=True,
                               timeout=120)
     r = fwt('run', '--real-time-factor', '-1')
     assert r.returncode == 2 and 'expected [0, 1000]' in r.stderr
@@ -180,7 +180,7 @@ def test_sigkilled_recorder_recover(tmp_path, storage):
     rebuilds it; it holds every step up to the last flush/commit (0.2 s period) and they equal the
     in-process run to 1e-9."""
     from fwt_studies.launcher import ros_env
-    from fwt_sim.simulate import run
+    from fwt_compose.simulate import run
     scn = write_scenario(tmp_path, name='long', duration=600.0)
     dom = domain_id()
     env = ros_env(dom, str(tmp_path / 'log'))
@@ -217,7 +217,7 @@ def test_sigkilled_recorder_recover(tmp_path, storage):
     assert not (bag / 'metadata.yaml').exists()
     with pytest.raises(BagError, match='fwt recover-bag'):
         read_bag(bag)
-    out = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'recover-bag', str(bag)], capture_output=True,
+    out = subprocess.run([sys.executable, '-m', 'fwt_cli.main', 'recover-bag', str(bag)], capture_output=True,
                          text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     fixed = str(bag) + '-recovered'

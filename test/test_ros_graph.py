@@ -2,7 +2,7 @@
 
 Every run uses its own ROS_DOMAIN_ID and LOCALHOST discovery (ros_helpers.domain_id).
 Tolerances: the graph runs the same float64 operations in the same order as
-fwt_sim.simulate.run and float64 crosses the messages unchanged, so the trajectories
+fwt_compose.simulate.run and float64 crosses the messages unchanged, so the trajectories
 must agree to 1e-9 (the issue's bound; in practice they are bit-identical).
 """
 from __future__ import annotations
@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 
 from fwt_ros.bag import read_bag
-from fwt_sim.scenario import load_scenario
-from fwt_sim.simulate import run
+from fwt_compose.scenario import load_scenario
+from fwt_compose.simulate import run
 from ros_helpers import domain_id, write_scenario
 
 TOL = 1e-9
@@ -46,7 +46,7 @@ def work(tmp_path_factory):
 
 
 def test_graph_matches_in_process_run(work):
-    """Every channel of the graph run equals fwt_sim.simulate.run to 1e-9; every step topic holds
+    """Every channel of the graph run equals fwt_compose.simulate.run to 1e-9; every step topic holds
     one message per control step (n + 1 = 401), none lost, none duplicated."""
     b = read_bag(work['bag_a'])
     ref = run(load_scenario(work['scn']))
@@ -62,7 +62,7 @@ def test_bag_round_trip_fields(work):
     """The decoded fields of every topic are the physical quantities of the in-process run:
     wind samples are the scenario's (bit-identical), commands are the applied actuator values,
     state/loads/measurement equal the corresponding output channels (exact float64 copies)."""
-    from fwt_sim.scenario import build_wind
+    from fwt_compose.scenario import build_wind
     scn = load_scenario(work['scn'])
     b = read_bag(work['bag_a'])
     ref = run(scn)
@@ -110,7 +110,7 @@ def test_swap_and_replay(work):
     assert dpitch > 1e-5, dpitch
     # CLI: compare and analyze read the bags without ROS
     env = dict(os.environ)
-    out = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'compare', str(work['bag_a']), str(bag_b),
+    out = subprocess.run([sys.executable, '-m', 'fwt_cli.main', 'compare', str(work['bag_a']), str(bag_b),
                           '--out', str(work['dir'] / 'cmp')], capture_output=True, text=True, env=env, timeout=120)
     assert out.returncode == 0, out.stderr
     assert 'same disturbance: yes (401 wind samples identical)' in out.stdout
@@ -123,7 +123,7 @@ def test_analyze_cli(work):
     """fwt analyze prints the statistics; the rotor-speed variance it reports equals numpy's
     variance of the recorded rotor speed (same samples, relative 1e-12 for formatting-free JSON)."""
     import json
-    out = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'analyze', str(work['bag_a']), '--json',
+    out = subprocess.run([sys.executable, '-m', 'fwt_cli.main', 'analyze', str(work['bag_a']), '--json',
                           '--out', str(work['dir'] / 'an')], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     d = json.loads(out.stdout)
@@ -143,7 +143,7 @@ def test_fwt_run_cli_default_scenario(tmp_path):
     --duration): exit 0, a summary with 40 of 40 steps, and a bag whose outputs equal the in-process
     run of the same scenario to 1e-9."""
     bag = tmp_path / 'bag'
-    out = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'run', '--duration', '2', '--quiet', '--bag', str(bag),
+    out = subprocess.run([sys.executable, '-m', 'fwt_cli.main', 'run', '--duration', '2', '--quiet', '--bag', str(bag),
                           '--domain-id', str(domain_id())], capture_output=True, text=True, timeout=180)
     assert out.returncode == 0, out.stdout + out.stderr
     assert 'run: done' in out.stdout and '40 of 40 steps' in out.stdout and 'messages (mcap)' in out.stdout

@@ -24,7 +24,7 @@ RATED = 1.2671          # rotor speed at rated, rad/s (1173.7 rpm / 97 gearbox: 
 
 
 def fwt(*args, env=None, timeout=240):
-    return subprocess.run([sys.executable, '-m', 'fwt_studies.cli', *args], capture_output=True, text=True,
+    return subprocess.run([sys.executable, '-m', 'fwt_cli.main', *args], capture_output=True, text=True,
                           timeout=timeout, env=env)
 
 
@@ -49,8 +49,8 @@ def test_example_controller_hosted(tmp_path):
     assert 'run: done' in r.stdout and 'ROS_DOMAIN_ID' in r.stdout
     b = read_bag(bag)
     assert b.counts['/fwt/outputs'] == 601 and b.counts['/fwt/command'] == 601
-    from fwt_sim.scenario import load_scenario
-    from fwt_sim.simulate import run
+    from fwt_compose.scenario import load_scenario
+    from fwt_compose.simulate import run
     ref = run(load_scenario(scn))
     assert np.max(np.abs(b['rotor_speed'] - ref['rotor_speed'])) / RATED < 0.005
     assert 'Traceback' not in read(str(bag) + '.logs/controller.log') if os.path.exists(str(bag) + '.logs') else True
@@ -61,7 +61,7 @@ def test_external_controller(tmp_path):
     and waits; the example started by hand on that domain completes the run."""
     scn = write_scenario(tmp_path, duration=5.0)
     dom = domain_id()
-    p = subprocess.Popen([sys.executable, '-m', 'fwt_studies.cli', 'run', scn, '--bag', str(tmp_path / 'bag'),
+    p = subprocess.Popen([sys.executable, '-m', 'fwt_cli.main', 'run', scn, '--bag', str(tmp_path / 'bag'),
                           '--domain-id', str(dom), '--quiet', '--controller', 'external'],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     ctl = None
@@ -97,8 +97,8 @@ def test_rosco_regulates_spar1(tmp_path, wind):
     the rotor-speed excursion from rated stays within 1.5x the baseline's on the same wind (same gains
     in ROSCO's schedule, but ROSCO's own filters and floating feedback) and the platform pitch bounded
     (|pitch| < 8 deg)."""
-    from fwt_sim.scenario import load_scenario
-    from fwt_sim.simulate import run
+    from fwt_compose.scenario import load_scenario
+    from fwt_compose.simulate import run
     scn = write_scenario(tmp_path, duration=60.0, wind=wind)
     r = _graph(tmp_path, scn=scn, controller='discon', discon_in=SPAR_IN)
     assert r.rc == 0, (r.message, {k: read(v)[-1500:] for k, v in r.logs.items()})
@@ -142,7 +142,7 @@ def test_parameter_services_and_gain_change(tmp_path):
     (/parameter_events, stamped in sim time within the run)."""
     scn = write_scenario(tmp_path, duration=40.0)
     dom = domain_id()
-    p = subprocess.Popen([sys.executable, '-m', 'fwt_studies.cli', 'run', scn, '--bag', str(tmp_path / 'bag'),
+    p = subprocess.Popen([sys.executable, '-m', 'fwt_cli.main', 'run', scn, '--bag', str(tmp_path / 'bag'),
                           '--domain-id', str(dom), '--quiet', '--real-time-factor', '4'],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
@@ -175,7 +175,7 @@ def test_plant_killed(tmp_path):
     """SIGKILL the plant mid-run: fwt run names it ("plant killed by signal 9"), every other node notices
     within a few seconds and exits, and the bag is closed and readable up to the kill."""
     scn = write_scenario(tmp_path, duration=600.0)
-    p = subprocess.Popen([sys.executable, '-m', 'fwt_studies.cli', 'run', scn, '--bag', str(tmp_path / 'bag'),
+    p = subprocess.Popen([sys.executable, '-m', 'fwt_cli.main', 'run', scn, '--bag', str(tmp_path / 'bag'),
                           '--domain-id', str(domain_id()), '--quiet', '--real-time-factor', '10'],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
@@ -230,7 +230,7 @@ def test_two_runs_one_domain_and_one_bag(tmp_path):
     scn = write_scenario(tmp_path, duration=60.0)
     dom = domain_id()
     bag = tmp_path / 'bag'
-    a = subprocess.Popen([sys.executable, '-m', 'fwt_studies.cli', 'run', scn, '--bag', str(bag), '--domain-id',
+    a = subprocess.Popen([sys.executable, '-m', 'fwt_cli.main', 'run', scn, '--bag', str(bag), '--domain-id',
                           str(dom), '--quiet', '--real-time-factor', '5'], stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True)
     try:

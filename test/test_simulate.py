@@ -5,8 +5,8 @@ import sys
 import numpy as np
 import pytest
 
-from fwt_sim.scenario import load_scenario
-from fwt_sim.simulate import read_result, run, write_result
+from fwt_compose.scenario import load_scenario
+from fwt_compose.simulate import read_result, run, write_result
 
 RATED_ROTOR = 122.9096 / 97.0  # rad/s, PC_RefSpd / N
 
@@ -84,7 +84,7 @@ def test_integration_step_is_converged(tmp_path):
 
 def test_cli_simulate_default_scenario(tmp_path):
     out = tmp_path / 'run.csv'
-    r = subprocess.run([sys.executable, '-m', 'fwt_studies.cli', 'simulate', '--duration', '30',
+    r = subprocess.run([sys.executable, '-m', 'fwt_cli.main', 'simulate', '--duration', '30',
                         '--output', str(out), '--quiet'], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert 'rotor speed' in r.stdout and 'real time' in r.stdout
@@ -97,7 +97,7 @@ def test_measurement_nacelle_motion_equals_the_output_channels(tmp_path):
     """Plant.measure() takes the nacelle position and velocity from the kinematics alone; they
     are the same numbers as the tower_top_abs and nacelle_velocity channels (bit for bit)."""
     from fwt_sim.model import CHANNEL_INDEX
-    from fwt_sim.simulate import make_plant
+    from fwt_compose.simulate import make_plant
     scn = _scenario(tmp_path, 'platform: spar3\nwind: {type: step, speed: 16, step: 2, time: 1}\n'
                               'duration: 5.0\n')
     _, ctl, _, plant = make_plant(scn)

@@ -23,9 +23,9 @@ def _row_the_long_way(task):
     """The row of a task without any of the sweep's caches: scenario, model, controller and steady state built
     from the files, the step-at-a-time loop, the same statistics."""
     from fwt_controller.baseline import load_controller_params
-    from fwt_sim.scenario import build_controller, build_model_for, build_wind
-    from fwt_sim.schema import resolve_named
-    from fwt_sim.simulate import run
+    from fwt_compose.scenario import build_controller, build_model_for, build_wind
+    from fwt_config.schema import resolve_named
+    from fwt_compose.simulate import run
     s = task['settings']
     scn = opt._scenario(task['spar'], task['kp'], task['Ti'], opt._wind_block(s, task['seed']), s, s['duration'])
     res = run(scn, model=build_model_for(scn), controller=build_controller(scn), wind=build_wind(scn),
@@ -62,8 +62,8 @@ def test_steady_state_is_shared_by_the_gain_pairs_of_a_platform(cfg):
     """The cached initial state is the steady state solved afresh with any other gains."""
     from fwt_sim.model import build_model
     from fwt_sim.platform import load_platform
-    from fwt_sim.scenario import build_controller
-    from fwt_sim.simulate import initial_state
+    from fwt_compose.scenario import build_controller
+    from fwt_compose.simulate import initial_state
     from fwt_sim.turbine import load_turbine
     s = opt.settings_signature(cfg)
     wb = opt._wind_block(s, 1)

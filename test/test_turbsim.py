@@ -6,7 +6,7 @@ import pytest
 
 from fwt_env import turbsim as TS
 from fwt_env.wind import TurbSimWind, wind_from_config
-from fwt_sim.schema import ConfigError
+from fwt_config.schema import ConfigError
 
 NT, NY, NZ, NTWR = 6, 5, 7, 3
 DY, DZ, DT, ZBOT, ZHUB, UHUB = 10.0, 8.0, 0.25, 66.0, 90.0, 12.0

@@ -6,7 +6,7 @@ import pytest
 from scipy import integrate
 
 from fwt_env import waves as W
-from fwt_sim.schema import ConfigError
+from fwt_config.schema import ConfigError
 
 G = W.G
 SRC = 'scen.yaml'

@@ -6,7 +6,7 @@ from scipy.optimize import minimize_scalar
 from fwt_env import gust
 from fwt_env.wind import (WIND_TYPES, ConstantWind, CsvWind, GustWind, RampWind, StepWind,
                           TurbulentWind, wind_from_config)
-from fwt_sim.schema import ConfigError
+from fwt_config.schema import ConfigError
 
 SRC = 'scen.yaml'
 

@@ -7,17 +7,17 @@ import math
 import numpy as np
 
 
-from .paper_data import linear_reference
+from fwt_studies.paper_data import linear_reference
 
 PAPER = linear_reference()  # Table 2 and text of Sandner et al. 2014, from config/paper/sandner2014.yaml
 
 
 def _setup(platform, wind, controller='nrel5mw_oc3', interpolation=None, added_mass=None, model=None):
     from fwt_controller.baseline import BaselineController, load_controller_params
-    from .linear import linearize
+    from fwt_studies.linear import linearize
     from fwt_sim.model import build_model
     from fwt_sim.platform import load_platform
-    from fwt_sim.schema import resolve_named
+    from fwt_config.schema import resolve_named
     from fwt_sim.turbine import load_turbine
     turbine = load_turbine('nrel5mw', interpolation)
     mdl = build_model(turbine, load_platform(platform, turbine, added_mass), model=model or '4dof')
@@ -33,7 +33,7 @@ def linear_report(platform: str, wind: float, interpolation=None, added_mass=Non
     The surge pole is given in open loop and with the PI closed at (kp, Ti) (default: the OC3 gains):
     with quadratic Morison drag alone its real part is positive in closed loop (issue 8 §2)."""
     import control
-    from .linear import closed_loop, lin_modes, surge_pole
+    from fwt_studies.linear import closed_loop, lin_modes, surge_pole
     model, ctl, lin = _setup(platform, wind, interpolation=interpolation, added_mass=added_mass, model=model)
     g = lin.ss(['wind'], ['tower_top_abs'])
     zeros = control.zeros(g)
@@ -61,7 +61,7 @@ def linear_report(platform: str, wind: float, interpolation=None, added_mass=Non
 
 
 def cmd_linearize(args) -> int:
-    from .freqplot import bode_wind_to_tower_top
+    from fwt_studies.freqplot import bode_wind_to_tower_top
     reports = [linear_report(p, args.wind, args.interpolation, args.added_mass, args.model) for p in args.platforms]
     systems = []
     for p in args.platforms:
@@ -100,7 +100,7 @@ def cmd_linearize(args) -> int:
                  if sc['eigenvalue'][0] > 0 else ''))
     if args.schedule_table:
         from fwt_controller.gains import pole_placement_gains
-        from .linear import implied_schedule
+        from fwt_studies.linear import implied_schedule
         model, ctl, lin = _setup(args.platforms[0], args.wind, interpolation=args.interpolation,
                                  added_mass=args.added_mass, model=args.model)
         rows, dp0, tk = implied_schedule(model, ctl)
@@ -127,7 +127,7 @@ def cmd_linearize(args) -> int:
 
 def stability_report(platform: str, wind: float, Ti_values, kp_values, Ti_pz: float,
                      schedule: str, interpolation=None, added_mass=None, model=None):
-    from .linear import closed_loop, combi_pole, mode, stability_boundary
+    from fwt_studies.linear import closed_loop, combi_pole, mode, stability_boundary
     model, ctl, lin = _setup(platform, wind, interpolation=interpolation, added_mass=added_mass, model=model)
     tk = ctl.params.gain_corner_pitch
     boundary = stability_boundary(lin, Ti_values, tk, schedule=schedule)
@@ -144,9 +144,9 @@ def stability_report(platform: str, wind: float, Ti_values, kp_values, Ti_pz: fl
 
 def cmd_stability(args) -> int:
     import control
-    from .freqplot import boundary_plot, combi_poles, pole_zero_map
-    from .linear import closed_loop, lin_modes, surge_pole
-    from fwt_sim.schema import ConfigError
+    from fwt_studies.freqplot import boundary_plot, combi_poles, pole_zero_map
+    from fwt_studies.linear import closed_loop, lin_modes, surge_pole
+    from fwt_config.schema import ConfigError
     if args.ti_max < args.ti_min:
         raise ConfigError(f'--ti-max {args.ti_max:g} s is below --ti-min {args.ti_min:g} s')
     if args.kp_max < args.kp_min:
@@ -154,8 +154,8 @@ def cmd_stability(args) -> int:
     if (args.ti_max - args.ti_min) / args.ti_step > 1000:
         raise ConfigError(f'--ti-step {args.ti_step:g} s gives more than 1000 values of T_i between '
                           f'{args.ti_min:g} and {args.ti_max:g} s; expected at most 1000')
-    from .gains_file import reference
-    from .table2 import drivetrain, stability_gains
+    from fwt_studies.gains_file import reference
+    from fwt_studies.table2 import drivetrain, stability_gains
     gains, gains_label = stability_gains(args)
     Ti_values = np.arange(args.ti_min, args.ti_max + 1e-9, args.ti_step)
     kp_values = np.linspace(args.kp_min, args.kp_max, args.kp_count)
@@ -220,7 +220,7 @@ def cmd_stability(args) -> int:
 def cmd_tune(args) -> int:
     """Bandwidth (pole-placement) design, ROSCO/NREL style, checked on the coupled linear model."""
     from fwt_controller.gains import closed_loop_drivetrain, kp_ki_to_kp_ti, pole_placement_gains
-    from .linear import closed_loop, lin_modes
+    from fwt_studies.linear import closed_loop, lin_modes
     model, ctl, lin = _setup(args.platform, args.wind, interpolation=args.interpolation,
                              added_mass=args.added_mass, model=args.model)
     J = model.param('J_r')
@@ -264,17 +264,17 @@ def cmd_tune(args) -> int:
 
 
 def _float(lo, hi, unit):
-    from .cliargs import float_arg
+    from .args import float_arg
     return float_arg(lo, hi, unit)
 
 
 def _int(lo, hi):
-    from .cliargs import int_arg
+    from .args import int_arg
     return int_arg(lo, hi)
 
 
 def register(sub) -> None:
-    from .cliargs import add_variant_args, named_arg, output_arg, output_dir_arg
+    from .args import add_variant_args, named_arg, output_arg, output_dir_arg
     s = sub.add_parser('linearize', help='linearized open-loop model: modes, poles/zeros, Bode (Fig. 4)',
                        description='Linearize the nonlinear model about its steady state (eq. 8-13); '
                        'print the named modes beside the paper\'s values, the poles and zeros of '

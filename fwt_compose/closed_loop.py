@@ -12,8 +12,8 @@ order, so they give the same numbers bit for bit, for the 4-DOF and the 9-DOF mo
 * the wind: the samples ``wind.speed(t_k)`` on the control grid, from the same vectorised call as the
   step-at-a-time run and the environment node (a linear interpolation of a wind record per sample point,
   evaluated once per run);
-* the waves: the wave vectors of the plant's :class:`fwt_sim.plant.StripKinematics`, chunk by chunk as
-  :meth:`~fwt_sim.plant.StripKinematics.at` gives them.
+* the waves: the wave vectors of the plant's :class:`fwt_compose.wave_kinematics.StripKinematics`, chunk by chunk as
+  :meth:`~fwt_compose.wave_kinematics.StripKinematics.at` gives them.
 
 One control step k is the sequence of fwt_sim.plant: measure at t_k (generator speed, applied pitch, nacelle
 velocity), controller, record every channel with the new command and v_k, integrate to t_k+1 with the command
@@ -36,9 +36,9 @@ import numpy as np
 
 from fwt_controller.baseline import controller_step
 
-from .borrowed import borrow
-from .model import advance, nacelle_motion, outputs
-from .plant import Plant, PlantError, _state_ok
+from fwt_sim.borrowed import borrow
+from fwt_sim.model import advance, nacelle_motion, outputs
+from fwt_sim.plant import Plant, PlantError, _state_ok
 
 #: Steps per compiled block in still water (about 15 ms of work: Ctrl-C and progress stay responsive).
 BLOCK = 4096
@@ -99,7 +99,7 @@ def _check(x, idx, lim, i_speed):
 
 def _compile_run_steps():
     # numba's cache of this loop and of the kernels it links in is keyed on all their sources by
-    # fwt_sim/jitcache.py (numba itself keys a function on its own file only)
+    # fwt_config/jitcache.py (numba itself keys a function on its own file only)
     @numba.njit(cache=True)
     def run_steps(k_start, k_stop, n, t0, dt, n_sub, x, act, cc, cs, v, w, wave_k0, p, ap, strips, data, kin,
                   i_speed, check_idx, check_lim):
@@ -228,4 +228,4 @@ def _replay_failure(plant: Plant, x, act, k: int, v, row) -> str:
     except PlantError as exc:
         return str(exc)
     raise AssertionError(f'the compiled loop stopped at step {k} but Plant.step accepts it: the two paths '
-                         f'disagree (fwt_sim.closed_loop._check against fwt_sim.plant.Plant.step)')
+                         f'disagree (fwt_compose.closed_loop._check against fwt_sim.plant.Plant.step)')

@@ -12,8 +12,8 @@ import math
 import os
 import sys
 
-from .cliargs import OneLineParser, add_variant_args, float_arg as _positive_float, named_arg, output_arg
-from fwt_sim.schema import ConfigError
+from .args import OneLineParser, add_variant_args, float_arg as _positive_float, named_arg, output_arg
+from fwt_config.schema import ConfigError
 
 
 
@@ -26,8 +26,8 @@ def _turbine_platform(args):
 
 def cmd_design_space(args) -> int:
     from fwt_sim.hydrostatics import load_design_space, turbine_parts
-    from .design_space import design_space
-    from .plots import plot_design_space
+    from fwt_studies.design_space import design_space
+    from fwt_studies.plots import plot_design_space
     from fwt_sim.platform import load_platform
     from fwt_sim.turbine import load_turbine
     cfg = load_design_space(args.config)
@@ -66,7 +66,7 @@ def cmd_design_space(args) -> int:
 
 def _controller_for(args):
     from fwt_controller.baseline import BaselineController, load_controller_params
-    from fwt_sim.schema import resolve_named
+    from fwt_config.schema import resolve_named
     path = resolve_named(args.controller, 'controller', 'controller')
     return BaselineController(load_controller_params(path))
 
@@ -133,10 +133,10 @@ def _scenario_overrides(args) -> dict:
 
 
 def cmd_simulate(args) -> int:
-    from fwt_sim.files import check_output, partial_path
-    from fwt_sim.scenario import load_scenario
-    from fwt_sim.simulate import read_result, run, summary, write_result
-    from .plots import plot_time_series
+    from fwt_config.files import check_output, partial_path
+    from fwt_compose.scenario import load_scenario
+    from fwt_compose.simulate import read_result, run, summary, write_result
+    from fwt_studies.plots import plot_time_series
     scn = load_scenario(args.scenario, _scenario_overrides(args), SCENARIO_OPTION_LABELS)
     where = '--output' if args.output is not None else f"{scn.source}: key 'output'"
     inputs = scn.input_files()
@@ -146,7 +146,7 @@ def cmd_simulate(args) -> int:
         png = check_output(os.path.splitext(path)[0] + '.png', f'the plot beside {where}', inputs, others=[path])
     result = run(scn, progress=not args.quiet)
     stopped = bool(result.stopped_early)
-    if stopped:  # never replace a complete result with a partial one (fwt_sim/files.py, rule 3)
+    if stopped:  # never replace a complete result with a partial one (fwt_config/files.py, rule 3)
         path = partial_path(path)
         png = partial_path(png) if png else None
     reached = float(result.data[-1, 0] - result.data[0, 0]) if len(result.data) else 0.0
@@ -224,8 +224,8 @@ def build_parser() -> argparse.ArgumentParser:
     # Subcommands of the other areas register themselves here (node graph, bags, linear
     # analysis, optimization); each module owns its parser and handler.
     import importlib
-    for mod in ('fwt_studies.cli_run', 'fwt_studies.cli_linear', 'fwt_studies.cli_optimize',
-                'fwt_studies.cli_compare', 'fwt_studies.cli_paper'):
+    for mod in ('fwt_cli.run', 'fwt_cli.linear', 'fwt_cli.optimize',
+                'fwt_cli.compare', 'fwt_cli.paper'):
         try:
             m = importlib.import_module(mod)
         except ModuleNotFoundError as exc:

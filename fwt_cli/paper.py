@@ -8,11 +8,11 @@ import sys
 
 
 def cmd_paper(args) -> int:
-    from fwt_sim.schema import ConfigError
-    from . import paper_baseline, paper_report
-    from .paper import load_paper_study, run_chain
-    from fwt_sim.files import check_output
-    from .provenance import display_path
+    from fwt_config.schema import ConfigError
+    from fwt_studies import paper_baseline, paper_report
+    from fwt_studies.paper import load_paper_study, run_chain
+    from fwt_config.files import check_output
+    from fwt_studies.provenance import display_path
     if args.update_baseline and not args.quick:
         raise ConfigError('--update-baseline goes with --quick (the baseline is the quick chain\'s)')
     cfg = load_paper_study(args.config)
@@ -68,7 +68,7 @@ def cmd_paper(args) -> int:
 
 
 def register(sub) -> None:
-    from .cliargs import int_arg, named_arg, output_arg, output_dir_arg
+    from .args import int_arg, named_arg, output_arg, output_dir_arg
     s = sub.add_parser(
         'paper', help='the whole paper in one command: the chain and a report beside every number',
         formatter_class=argparse.RawDescriptionHelpFormatter,

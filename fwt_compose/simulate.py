@@ -15,10 +15,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .model import CHANNELS
-from .plant import Plant
+from fwt_config.schema import ConfigError
+from fwt_sim.model import CHANNELS
+from fwt_sim.plant import Plant
+
 from .scenario import Scenario, build_controller, build_model_for, build_waves, build_wind
-from .schema import ConfigError
+from .wave_kinematics import strip_kinematics
 
 
 @dataclass
@@ -49,7 +51,7 @@ def initial_state(model, controller, wind0: float, mode: str, where: str = 'init
     where: the file and key that set wind0, for the ConfigError when no steady state exists there.
     """
     if mode == 'steady':
-        from .oppoint import operating_point      # here: scipy.optimize takes a second to import
+        from fwt_sim.oppoint import operating_point      # here: scipy.optimize takes a second to import
         try:
             op = operating_point(model, controller, wind0)
         except (ValueError, RuntimeError) as exc:  # out of range, or SteadyStateError
@@ -81,13 +83,13 @@ def make_plant(scn: Scenario, model=None, controller=None, wind=None, sea=None, 
         where = f"{scn.source}: key '{'initial_wind' if scn.data['initial_wind'] else 'wind'}'"
         initial = initial_state(model, controller, v0, scn.data['initial'], where)
     x0, p0, t0 = initial
-    from .stepsize import check_step
+    from fwt_sim.stepsize import check_step
     check_step(model, x0, v0, p0, t0, scn.dt / scn.data['substeps'],
                f"{scn.source}: keys 'controller.dt', 'substeps'")
     controller.reset(gen_speed=x0[model.n_dof + model.dof('rotor_azimuth')] * model.gearbox_ratio, pitch=p0,
                      gen_torque=t0)
     sea = sea if sea is not None else build_waves(scn)
-    plant = Plant(model, scn.dt, scn.data['substeps'], x0, p0, t0, sea=sea)
+    plant = Plant(model, scn.dt, scn.data['substeps'], x0, p0, t0, waves=strip_kinematics(sea, model, 0.0, scn.dt))
     return model, controller, wind, plant
 
 
@@ -119,7 +121,7 @@ def run(scn: Scenario, progress: bool = False, model=None, controller=None, wind
         engine: str = 'compiled', v=None, initial=None) -> Result:
     """Simulate a scenario in one process and return every channel at every control step.
 
-    engine: 'compiled' (the whole closed loop in compiled code, fwt_sim.closed_loop; the default whenever
+    engine: 'compiled' (the whole closed loop in compiled code, fwt_compose.closed_loop; the default whenever
     the controller is a baseline one) or 'stepwise' (Plant and the controller object one step at a time, in
     Python, as the node graph runs them). Both give the same numbers bit for bit.
     v: the wind samples on the control grid t_k = k dt, k = 0 .. n, if already computed (a sweep computes
@@ -183,7 +185,7 @@ def write_result(result: Result, path: str) -> str:
     Values are written with 17 significant digits so that the file round-trips
     bit for bit.
     """
-    from .files import atomic_output
+    from fwt_config.files import atomic_output
     path = os.path.abspath(path)
     with atomic_output(path) as tmp:      # tmp ends in the same extension: np.savez adds none
         if path.endswith('.npz'):

@@ -1,6 +1,6 @@
-"""``fwt run``, ``fwt analyze``, ``fwt compare`` and ``fwt recover-bag`` (registered by fwt_studies/cli.py).
+"""``fwt run``, ``fwt analyze``, ``fwt compare`` and ``fwt recover-bag`` (registered by fwt_cli/main.py).
 
-User errors raise fwt_sim.schema.ConfigError, which the CLI prints as one line.
+User errors raise fwt_config.schema.ConfigError, which the CLI prints as one line.
 """
 from __future__ import annotations
 
@@ -10,8 +10,8 @@ import os
 import sys
 import time
 
-from fwt_sim.schema import ConfigError
-from .cliargs import float_arg as _float_range, int_arg as _int_range, output_dir_arg
+from fwt_config.schema import ConfigError
+from .args import float_arg as _float_range, int_arg as _int_range, output_dir_arg
 
 
 
@@ -91,8 +91,8 @@ def register(sub) -> None:
 def cmd_run(args) -> int:
     import shlex
 
-    from .launcher import run_graph
-    from fwt_sim.scenario import load_scenario
+    from fwt_studies.launcher import run_graph
+    from fwt_compose.scenario import load_scenario
     if args.no_bag and args.bag:
         raise ConfigError('--bag and --no-bag exclude each other')
     if args.bag == '':
@@ -159,7 +159,7 @@ def _default_out(*bags) -> str:
 
 
 def _main_rows(stats, units):
-    from .analysis import MAIN, _SCALE
+    from fwt_studies.analysis import MAIN, _SCALE
     rows = []
     for name in MAIN:
         if name not in stats:
@@ -171,7 +171,7 @@ def _main_rows(stats, units):
 
 
 def cmd_analyze(args) -> int:
-    from .analysis import key_figures, plot_psd, plot_time_series, statistics
+    from fwt_studies.analysis import key_figures, plot_psd, plot_time_series, statistics
     from fwt_ros.bag import read_bag
     b = read_bag(args.bag)
     if not b.outputs or b.outputs['time'].size == 0:
@@ -210,7 +210,7 @@ def cmd_analyze(args) -> int:
 
 def cmd_compare(args) -> int:
     import numpy as np
-    from .analysis import compare_table, key_figures, plot_psd, plot_time_series
+    from fwt_studies.analysis import compare_table, key_figures, plot_psd, plot_time_series
     from fwt_ros.bag import read_bag
     a, b = read_bag(args.bag_a), read_bag(args.bag_b)
     for path, d in ((args.bag_a, a), (args.bag_b, b)):

@@ -81,7 +81,7 @@ def named_arg(subdir: str, kind: str):
     """argparse type: a shipped name of config/<subdir>/ or a path to an existing YAML file."""
     import os
 
-    from fwt_sim.schema import ConfigError, resolve_named
+    from fwt_config.schema import ConfigError, resolve_named
 
     def parse(text: str) -> str:
         if not text.strip():
@@ -99,9 +99,9 @@ def named_arg(subdir: str, kind: str):
 
 
 def output_arg(*suffixes: str):
-    """argparse type: an output file path that passes fwt_sim.files.check_output (rule 1, README)."""
-    from fwt_sim.files import check_output
-    from fwt_sim.schema import ConfigError
+    """argparse type: an output file path that passes fwt_config.files.check_output (rule 1, README)."""
+    from fwt_config.files import check_output
+    from fwt_config.schema import ConfigError
 
     def parse(text: str) -> str:
         try:
@@ -114,8 +114,8 @@ def output_arg(*suffixes: str):
 
 def output_dir_arg():
     """argparse type: a directory for output files: not empty, not a file, creatable."""
-    from fwt_sim.files import check_output
-    from fwt_sim.schema import ConfigError
+    from fwt_config.files import check_output
+    from fwt_config.schema import ConfigError
     import os
 
     def parse(text: str) -> str:

@@ -5,7 +5,7 @@ every compiled function it calls from another file as it was when it was compile
 ``aero.py`` alone, the cached kernels of ``model.py`` ran the old rotor loads (measured: the thrust of a
 changed ``aero.py`` kept appearing after the change was undone). Numbers from a stale kernel are wrong without
 any sign, so the cache directory is named after the sha256 of every source file of the packages with
-compiled code (fwt_sim, fwt_controller): any change to any of them starts from an empty cache (compilation
+compiled code (fwt_sim, fwt_controller, fwt_compose): any change to any of them starts from an empty cache (compilation
 costs about 10-45 s of CPU once), and identical sources share one.
 
 The directory is ``$NUMBA_CACHE_DIR/<hash>`` if the user set NUMBA_CACHE_DIR, else
@@ -20,7 +20,7 @@ import os
 import sys
 import time
 
-PACKAGES = ('fwt_sim', 'fwt_controller')
+PACKAGES = ('fwt_sim', 'fwt_controller', 'fwt_compose')
 KEEP = 4                    # directories of other source versions kept, newest first
 STALE_AFTER = 86400.0       # s: others are removed once unused this long
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from fwt_sim.schema import ConfigError
+from fwt_config.schema import ConfigError
 
 
 def _overrides(args) -> dict:
@@ -13,7 +13,7 @@ def _overrides(args) -> dict:
         o['duration'] = args.duration
         if args.transient is None:
             # keep the study's transient, but never more than half of a shorter run
-            from .comparison import load_comparison
+            from fwt_studies.comparison import load_comparison
             o['transient'] = min(load_comparison(args.config)['transient'], 0.5 * args.duration)
     if args.transient is not None:
         o['transient'] = args.transient
@@ -35,9 +35,9 @@ def _overrides(args) -> dict:
 
 
 def cmd_compare_spars(args) -> int:
-    from .comparison import (compare, load_comparison, plot_comparison, print_summary, ranking,
+    from fwt_studies.comparison import (compare, load_comparison, plot_comparison, print_summary, ranking,
                              resolve_gains, summarize)
-    from fwt_sim.files import check_output
+    from fwt_config.files import check_output
     cfg = load_comparison(args.config, _overrides(args))
     inputs = [cfg['source']]
     log = check_output(cfg['output'], '--out' if args.out else f"{cfg['source']}: key 'output'", inputs,
@@ -75,7 +75,7 @@ def cmd_compare_spars(args) -> int:
 
 
 def register(sub) -> None:
-    from .cliargs import add_variant_args, float_arg, int_arg, named_arg, output_arg, text_arg
+    from .args import add_variant_args, float_arg, int_arg, named_arg, output_arg, text_arg
     from fwt_sim.variant import MODELS
     s = sub.add_parser(
         'compare-spars', help='spars under turbulent wind and irregular waves, own optimal gains (Fig. 10)',

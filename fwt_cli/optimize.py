@@ -3,7 +3,7 @@
 ``fwt optimize`` writes the optimal gains per spar and candidate set to the results file
 (fwt_studies.gains_file, docs/results.md); ``fwt gust`` reads it by default.
 
-Registered by fwt_studies/cli.py through :func:`register`.  User errors raise ConfigError (one line,
+Registered by fwt_cli/main.py through :func:`register`.  User errors raise ConfigError (one line,
 exit status 2).
 """
 from __future__ import annotations
@@ -14,15 +14,15 @@ import math
 import os
 import re
 
-from fwt_sim.schema import ConfigError
-from .cliargs import (add_variant_args, float_arg as _pos_float, int_arg as _pos_int, named_arg, output_arg,
+from fwt_config.schema import ConfigError
+from .args import (add_variant_args, float_arg as _pos_float, int_arg as _pos_int, named_arg, output_arg,
                       text_arg)
 
 RPM = 30.0 / math.pi
 
 
 def _grid(text: str) -> tuple[int, int]:
-    from .optimize import GRID_MAX
+    from fwt_studies.optimize import GRID_MAX
     m = re.fullmatch(r'\s*(\d+)\s*[xX×]\s*(\d+)\s*', text)
     if not m or not (1 <= int(m.group(1)) <= GRID_MAX and 1 <= int(m.group(2)) <= GRID_MAX):
         raise argparse.ArgumentTypeError(f'{text!r}: expected NxM, N kp values by M Ti values, '
@@ -109,9 +109,9 @@ def _trend(cfg, opt: dict) -> str:
 
 
 def cmd_optimize(args) -> int:
-    from . import gains_file
-    from . import optimize as opt_mod
-    from fwt_sim.files import check_output
+    from fwt_studies import gains_file
+    from fwt_studies import optimize as opt_mod
+    from fwt_config.files import check_output
     cfg = opt_mod.load_config(args.config, _overrides(args))
     out = args.out or cfg['output']
     if args.workers is not None and args.scheduler:
@@ -195,7 +195,7 @@ def parse_gains_args(items, flag: str = '--gains') -> tuple[str | None, dict]:
                                   f'file or reference once, and SPAR=KP,TI for single spars')
             source = it
             continue
-        from .gains_file import KP_MAX, TI_MAX, TI_MIN, valid_Ti, valid_kp
+        from fwt_studies.gains_file import KP_MAX, TI_MAX, TI_MIN, valid_Ti, valid_kp
         m = re.fullmatch(r'\s*([^=\s]+)\s*=\s*([^,\s]+)\s*,\s*([^,\s]+)\s*', it)
         try:
             if not m:
@@ -214,10 +214,10 @@ def parse_gains_args(items, flag: str = '--gains') -> tuple[str | None, dict]:
 
 
 def cmd_gust(args) -> int:
-    from . import gains_file
-    from . import optimize as opt_mod
-    from .gust import gust_metrics, plot_gust, run_gust
-    from fwt_sim.files import check_output
+    from fwt_studies import gains_file
+    from fwt_studies import optimize as opt_mod
+    from fwt_studies.gust import gust_metrics, plot_gust, run_gust
+    from fwt_config.files import check_output
     over = _overrides(args)
     if args.start_time is not None:
         over.setdefault('gust', {})['start_time'] = args.start_time

@@ -11,8 +11,8 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 
-from .schema import ConfigError, Field, load_mapping, resolve_named, validate
-from .variant import validate_variant
+from fwt_config.schema import ConfigError, Field, load_mapping, resolve_named, validate
+from fwt_sim.variant import validate_variant
 
 
 def _any_mapping(value, source, key, base_dir):
@@ -69,8 +69,8 @@ class Scenario:
     def input_files(self) -> list[str]:
         """Absolute paths of the files this scenario reads: itself, the turbine (and its rotor table),
         platform and controller files, a published added-mass set, a wind file.  Outputs must not be
-        any of them (fwt_sim.files)."""
-        from .schema import config_path
+        any of them (fwt_config.files)."""
+        from fwt_config.schema import config_path
         d = self.data
         out = [self.source]
         for name, sub, kind in ((d['turbine'], 'turbine', 'turbine'), (d['platform'], 'platforms', 'platform'),
@@ -144,7 +144,7 @@ def _load_scenario(path: str, overrides: dict | None) -> Scenario:
     if data['wind'] is None:
         raise ConfigError(f"{path}: key 'wind': missing; expected a mapping such as "
                           '{type: constant, speed: 16.0}')
-    from .stepsize import check_whole_steps
+    from fwt_sim.stepsize import check_whole_steps
     check_whole_steps(data['duration'], data['controller']['dt'], f"{path}: key 'duration'")
     w = data['wind'].get('_raw', {}) if isinstance(data['wind'], dict) else {}
     rec = w.get('duration') if isinstance(w, dict) and w.get('type') == 'turbulent' else None
@@ -175,7 +175,7 @@ def build_waves(scn: Scenario):
     if w is None:
         return None
     from fwt_env.waves import waves_from_config
-    from .turbine import load_turbine
+    from fwt_sim.turbine import load_turbine
     turbine = load_turbine(scn.data['turbine'])
     return waves_from_config(w['_raw'], w['_source'], w['_key'], w['_base_dir'],
                              site_depth=turbine.env['water_depth'],
@@ -211,9 +211,9 @@ def build_controller(scn: Scenario):
 
 
 def build_model_for(scn: Scenario):
-    from .model import build_model
-    from .platform import load_platform
-    from .turbine import load_turbine
+    from fwt_sim.model import build_model
+    from fwt_sim.platform import load_platform
+    from fwt_sim.turbine import load_turbine
     turbine = load_turbine(scn.data['turbine'])
     platform = load_platform(scn.data['platform'], turbine, scn.data['variant']['added_mass'])
     return build_model(turbine, platform, model=scn.data['variant']['model'])
