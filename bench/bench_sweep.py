@@ -76,10 +76,10 @@ def _cpu() -> float:
 
 
 def _compare(rows, path) -> str:
-    from fwt_studies import optimize as opt
-    ref = {opt.task_key(r): r for r in opt.read_rows(path)}
-    diff = [r for r in rows if opt.task_key(r) in ref and ref[opt.task_key(r)] != r]
-    common = sum(opt.task_key(r) in ref for r in rows)
+    from fwt_studies import sweep_file
+    ref = {sweep_file.task_key(r): r for r in sweep_file.read_rows(path)}
+    diff = [r for r in rows if sweep_file.task_key(r) in ref and ref[sweep_file.task_key(r)] != r]
+    common = sum(sweep_file.task_key(r) in ref for r in rows)
     return f'{common} rows in common with {path}, {len(diff)} differ'
 
 
@@ -98,14 +98,14 @@ def main() -> int:
     ap.add_argument('--serial-sample', type=int, default=12, help='runs timed in one process')
     args = ap.parse_args()
 
-    from fwt_studies import optimize as opt
+    from fwt_studies import optimum, sweep_config, sweep_file, sweep_grid, sweep_run, sweep_task
     n_kp, n_Ti = (int(x) for x in args.grid.lower().split('x'))
     over = {'seeds': args.seeds, 'duration': args.duration, 'grid': {'n_kp': n_kp, 'n_Ti': n_Ti}}
     if args.grid_only:
         over['grid'].update({'boundary_points': [], 'include_reference': False})
         over['optimum'] = 'grid'
-    cfg = opt.load_config('optimize', over)
-    workers = args.workers or opt.default_workers()
+    cfg = sweep_config.load_config('optimize', over)
+    workers = args.workers or sweep_run.default_workers()
     print(f'load average at start: {os.getloadavg()}')
 
     with tempfile.TemporaryDirectory() as tmp:
@@ -115,7 +115,7 @@ def main() -> int:
             if os.path.exists(out):
                 os.unlink(out)
             c0, t0 = _cpu(), time.perf_counter()
-            res = opt.sweep(cfg, out, workers=workers, progress=True)
+            res = sweep_run.sweep(cfg, out, workers=workers, progress=True)
             walls.append(time.perf_counter() - t0)
             cpus.append(_cpu() - c0)
         wall = statistics.median(walls)
@@ -124,21 +124,21 @@ def main() -> int:
         rows = res.rows
         # fixed costs, in this process: grids (linearization, stability boundaries) and turbulence records
         t0 = time.perf_counter()
-        grids = {s: opt.build_grid(cfg, s) for s in cfg['spars']}
+        grids = {s: sweep_grid.build_grid(cfg, s) for s in cfg['spars']}
         t_grid = time.perf_counter() - t0
-        tasks = opt.make_tasks(cfg, grids)
-        opt._WINDS.clear()
+        tasks = sweep_grid.make_tasks(cfg, grids)
+        sweep_task._WINDS.clear()
         t0 = time.perf_counter()
-        winds = opt.sweep_winds(tasks)
+        winds = sweep_task.sweep_winds(tasks)
         t_wind = time.perf_counter() - t0
         # single-core cost per run, in this process (models, steady states, wind warm)
         sample = tasks[:max(1, args.serial_sample)]
-        opt.evaluate(sample[0], winds[sample[0]['seed']])
+        sweep_task.evaluate(sample[0], winds[sample[0]['seed']])
         t0 = time.process_time()
         for t in sample:
-            opt.evaluate(t, winds[t['seed']])
+            sweep_task.evaluate(t, winds[t['seed']])
         per_run = (time.process_time() - t0) / len(sample)     # CPU time: other work does not count
-        best = opt.optimal_gains(rows, cfg['spars'])
+        best = optimum.optimal_gains(rows, cfg['spars'])
         dask_wall = None
         if args.dask:
             import distributed
@@ -146,11 +146,11 @@ def main() -> int:
             with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host='127.0.0.1',
                                           dashboard_address=None) as cluster:
                 t0 = time.perf_counter()
-                rd = opt.sweep(cfg, os.path.join(tmp, 'dask.csv'), scheduler=cluster.scheduler_address,
+                rd = sweep_run.sweep(cfg, os.path.join(tmp, 'dask.csv'), scheduler=cluster.scheduler_address,
                                progress=True)
                 dask_wall = time.perf_counter() - t0
             dask_cpu = _cpu() - dc0
-            key = opt.task_key
+            key = sweep_file.task_key
             dask_same = sorted(rd.rows, key=key) == sorted(rows, key=key)
 
     sim_h = n * cfg['duration'] / 3600.0
@@ -158,7 +158,7 @@ def main() -> int:
     per_spar_seed = n // (len(cfg['spars']) * cfg['seeds'])
     print(f'full sweep: {len(cfg["spars"])} spars x {per_spar_seed} gain pairs x {cfg["seeds"]} seeds x '
           f'{cfg["duration"]:g} s = {n} runs ({sim_h:.0f} h simulated) on {workers} worker processes '
-          f'({opt.default_workers()} cores): wall time {wall:.1f} s (median of {len(walls)}: '
+          f'({sweep_run.default_workers()} cores): wall time {wall:.1f} s (median of {len(walls)}: '
           f'{", ".join(f"{w:.1f}" for w in walls)}), {n / wall:.1f} runs/s, {sim_h * 3600 / wall:.0f}x real time')
     print(f'CPU time of the sweep, all processes: {cpu:.1f} s (median; {", ".join(f"{c:.1f}" for c in cpus)}), '
           f'i.e. {cpu / workers:.1f} s of wall time on {workers} otherwise idle cores; on this shared machine '

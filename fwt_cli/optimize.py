@@ -22,7 +22,7 @@ RPM = 30.0 / math.pi
 
 
 def _grid(text: str) -> tuple[int, int]:
-    from fwt_studies.optimize import GRID_MAX
+    from fwt_studies.sweep_config import GRID_MAX
     m = re.fullmatch(r'\s*(\d+)\s*[xX×]\s*(\d+)\s*', text)
     if not m or not (1 <= int(m.group(1)) <= GRID_MAX and 1 <= int(m.group(2)) <= GRID_MAX):
         raise argparse.ArgumentTypeError(f'{text!r}: expected NxM, N kp values by M Ti values, '
@@ -109,10 +109,9 @@ def _trend(cfg, opt: dict) -> str:
 
 
 def cmd_optimize(args) -> int:
-    from fwt_studies import gains_file
-    from fwt_studies import optimize as opt_mod
+    from fwt_studies import gains_file, optimum, sweep_config, sweep_file, sweep_plots, sweep_run
     from fwt_config.files import check_output
-    cfg = opt_mod.load_config(args.config, _overrides(args))
+    cfg = sweep_config.load_config(args.config, _overrides(args))
     out = args.out or cfg['output']
     if args.workers is not None and args.scheduler:
         raise ConfigError('give either --workers (local pool) or --scheduler (Dask cluster), not both')
@@ -123,7 +122,7 @@ def cmd_optimize(args) -> int:
     png = None if args.no_plot else check_output(args.plot or os.path.splitext(out)[0] + '.png', '--plot', [src],
                                                  ('.png',), [out, results])
     try:
-        res = opt_mod.sweep(cfg, out, workers=args.workers, scheduler=args.scheduler,
+        res = sweep_run.sweep(cfg, out, workers=args.workers, scheduler=args.scheduler,
                             progress=not args.quiet)
     except KeyboardInterrupt:
         import sys
@@ -131,16 +130,16 @@ def cmd_optimize(args) -> int:
               f'same command to resume', file=sys.stderr)
         raise
     rows = [r for r in res.rows if r['spar'] in cfg['spars']]
-    missing = res.total - len({opt_mod.task_key(r) for r in rows})
-    sets = opt_mod.candidate_sets(res.grids, cfg)
-    optima = {name: opt_mod.optimal_gains(rows, cfg['spars'], among=among)
+    missing = res.total - len({sweep_file.task_key(r) for r in rows})
+    sets = optimum.candidate_sets(res.grids, cfg)
+    optima = {name: optimum.optimal_gains(rows, cfg['spars'], among=among)
               for name, among in sets.items()}
     opt = optima['all']
-    ref = opt_mod.reference_gains(cfg)
-    summ = opt_mod.summarize(rows)
+    ref = sweep_config.reference_gains(cfg)
+    summ = optimum.summarize(rows)
     ref_pts = {s: p for s in summ for p in summ[s] if (p['kp'], p['Ti']) == ref}
     if png and rows:
-        png = opt_mod.plot_cost_surface(rows, png, cfg, res.grids)
+        png = sweep_plots.plot_cost_surface(rows, png, cfg, res.grids)
     # Only a complete sweep hands its optima on: a partial one would pass on a different optimum.
     written = gains_file.write_from_sweep(cfg, res, results) if missing <= 0 else None
     if args.json:
@@ -214,8 +213,7 @@ def parse_gains_args(items, flag: str = '--gains') -> tuple[str | None, dict]:
 
 
 def cmd_gust(args) -> int:
-    from fwt_studies import gains_file
-    from fwt_studies import optimize as opt_mod
+    from fwt_studies import gains_file, sweep_config
     from fwt_studies.gust import gust_metrics, plot_gust, run_gust
     from fwt_config.files import check_output
     over = _overrides(args)
@@ -223,7 +221,7 @@ def cmd_gust(args) -> int:
         over.setdefault('gust', {})['start_time'] = args.start_time
     if args.gust_duration is not None:
         over.setdefault('gust', {})['duration'] = args.gust_duration
-    cfg = opt_mod.load_config(args.config, over)
+    cfg = sweep_config.load_config(args.config, over)
     source, given = parse_gains_args(args.gains)
     if args.optimum and (source == 'reference' or (given and set(given) >= set(cfg['spars']))):
         raise ConfigError('--optimum chooses a candidate set of a results file; these --gains read none')
@@ -238,12 +236,12 @@ def cmd_gust(args) -> int:
     if missing and source != 'reference':
         # The gust runs the sweep's plant and controller: the file must come from the same ones and
         # the same integration settings.
-        sig = opt_mod.settings_signature(cfg)
+        sig = sweep_config.settings_signature(cfg)
         opt, label, _ = gains_file.for_consumer(
             source or cfg['results'], spars=missing, turbine=cfg['turbine'], controller=cfg['controller'],
             added_mass=cfg['variant']['added_mass'], model=cfg['variant']['model'], what='fwt gust',
             set_name=args.optimum, settings={k: sig[k] for k in ('dt', 'substeps')})
-    ref = opt_mod.reference_gains(cfg)
+    ref = sweep_config.reference_gains(cfg)
     runs, table = [], []
     ref_label = 'OC3 gains' if cfg['controller'] == 'nrel5mw_oc3' else 'file gains'
     for spar in cfg['spars']:
@@ -265,12 +263,12 @@ def cmd_gust(args) -> int:
         print(json.dumps({'gust': {k: g[k] for k in ('mean', 'class', 'turbine_class', 'start_time',
                                                        'duration')},
                           'gains_source': label if opt else source or 'given',
-                          'rated_rotor_speed': opt_mod.rated_rotor_speed(cfg),
+                          'rated_rotor_speed': sweep_config.rated_rotor_speed(cfg),
                           'runs': rows, 'plot': png}, indent=2))
         return 0
     print(f'EOG at {g["mean"]:g} m/s, class {g["turbine_class"]}{g["class"]}, from t = '
           f'{g["start_time"]:g} s, {g["duration"]:g} s simulated; rated rotor speed '
-          f'{opt_mod.rated_rotor_speed(cfg) * RPM:.3f} rpm')
+          f'{sweep_config.rated_rotor_speed(cfg) * RPM:.3f} rpm')
     if opt:
         print(f'optimal gains from {label}')
     print(f'{"spar":8s} {"gains":14s} {"kp [s]":>10} {"Ti [s]":>8} {"max φ̇ [rpm]":>12} '

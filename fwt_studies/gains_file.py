@@ -6,7 +6,7 @@ One JSON object (written atomically: temporary file, then rename) with
 * ``format`` / ``format_version``: 'fwt optimal gains' / 1;
 * ``written_by``: fwt version and the SHA-256 of fwt's source (:func:`provenance.code_record`);
 * ``study``: the sweep file (path, SHA-256), ``sweep_file``: the CSV of the runs;
-* ``settings``: the sweep settings that change a run's numbers (fwt_studies.optimize.settings_signature);
+* ``settings``: the sweep settings that change a run's numbers (fwt_studies.sweep_config.settings_signature);
 * ``variant``: the resolved model variant, one for every spar ({'model', 'added_mass'});
 * ``interpolation``: the rotor-table interpolation;
 * ``files``: turbine, rotor table, hull mass model, controller, added-mass set and platform files with
@@ -40,7 +40,7 @@ MAKE_HINT = '`fwt optimize` makes it'
 
 def default_path() -> str:
     """The results file of the shipped sweep (``results`` of config/studies/optimize.yaml)."""
-    from .optimize import load_config
+    from .sweep_config import load_config
     return load_config('optimize')['results']
 
 
@@ -62,12 +62,12 @@ def _clean(p: dict) -> dict:
 
 def build(cfg: dict, grids: dict, rows: list, sweep_path: str, variant: dict) -> dict:
     """The results document of a finished sweep (see the module docstring)."""
-    from . import optimize as opt
+    from . import optimum, sweep_config
     from .provenance import code_record, display_path, file_record, plant_files
-    sets = opt.candidate_sets(grids, cfg)
-    optima = {name: opt.optimal_gains(rows, cfg['spars'], among=among) for name, among in sets.items()}
-    ref = opt.reference_gains(cfg)
-    summ = opt.summarize(rows)
+    sets = optimum.candidate_sets(grids, cfg)
+    optima = {name: optimum.optimal_gains(rows, cfg['spars'], among=among) for name, among in sets.items()}
+    ref = sweep_config.reference_gains(cfg)
+    summ = optimum.summarize(rows)
     ref_pts = {s: p for s in summ for p in summ[s] if (p['kp'], p['Ti']) == ref}
     from fwt_sim.turbine import load_turbine
     g = cfg['grid']
@@ -76,7 +76,7 @@ def build(cfg: dict, grids: dict, rows: list, sweep_path: str, variant: dict) ->
         'written_by': code_record(),
         'study': file_record(cfg['_source']),
         'sweep_file': {'path': display_path(sweep_path), 'rows': len(rows)},
-        'settings': opt.settings_signature(cfg),
+        'settings': sweep_config.settings_signature(cfg),
         'variant': variant,
         'interpolation': load_turbine(cfg['turbine']).rotor['interpolation'],
         'files': plant_files(cfg['turbine'], cfg['spars'], cfg['controller'], cfg['variant']['added_mass']),
@@ -234,7 +234,7 @@ def for_consumer(spec: str | None, *, spars, turbine: str = 'nrel5mw', controlle
 
 
 def write_from_sweep(cfg: dict, res, path: str) -> str:
-    """Build and write the results file of a finished sweep (``res``: fwt_studies.optimize.SweepResult)."""
+    """Build and write the results file of a finished sweep (``res``: fwt_studies.sweep_run.SweepResult)."""
     variant = resolved_variant(cfg['turbine'], cfg['spars'], cfg['variant']['added_mass'],
                                cfg['variant']['model'], f"{cfg['_source']}")
     rows = [r for r in res.rows if r['spar'] in cfg['spars']]

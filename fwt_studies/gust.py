@@ -2,7 +2,7 @@
 
 IEC 61400-1 EOG at the sweep file's ``gust`` settings (16 m/s, class IA in the shipped
 config/studies/optimize.yaml), the same plant, controller and integration settings as the gain sweep
-(fwt_studies.optimize), run once per spar and gain pair.  Each run gives the rotor-speed overshoot
+(fwt_studies.sweep_config, sweep_task), run once per spar and gain pair.  Each run gives the rotor-speed overshoot
 max φ̇/Ω_rated − 1 (the paper: about 15 %), how well the rotor speed is tracked (RMS error from rated
 after the gust starts) and how quickly the platform settles (σ of x_t,isys after the gust is over).
 """
@@ -12,7 +12,8 @@ import math
 
 import numpy as np
 
-from .optimize import _simulate, rated_rotor_speed, settings_signature
+from .sweep_config import rated_rotor_speed, settings_signature
+from .sweep_task import simulate
 
 __all__ = ['run_gust', 'gust_metrics', 'plot_gust']
 
@@ -24,7 +25,7 @@ def run_gust(cfg: dict, spar: str, kp: float, Ti: float, duration: float | None 
     s = settings_signature(cfg)
     wind = {'type': 'eog', 'mean': g['mean'], 'class': g['class'],
             'turbine_class': g['turbine_class'], 'start_time': g['start_time']}
-    res = _simulate(spar, kp, Ti, wind, s, duration or g['duration'])
+    res = simulate(spar, kp, Ti, wind, s, duration or g['duration'])
     over = float(np.max(res['rotor_speed'])) / rated_rotor_speed(cfg) - 1.0
     return res, over
 

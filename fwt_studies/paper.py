@@ -111,7 +111,7 @@ def _check_studies(cfg: dict) -> None:
     """Validate the studies with the paper's overrides (full and quick) before any work: a bad key of
     paper.yaml is named there, not later in the middle of the chain."""
     from .comparison import load_comparison
-    from .optimize import load_config
+    from .sweep_config import load_config
     path = cfg['_source']
     for quick in (False, True):
         for key, study, loader, extra in (
@@ -366,7 +366,7 @@ def stage_linear(chain: Chain, variant: str) -> dict:
 def optimize_config(chain: Chain, variant: str, d: str | None = None) -> dict:
     """The validated sweep config of the optimize stage (the study file with the paper's and, for
     --quick, the quick overrides, the variant and the stage's own output paths)."""
-    from .optimize import load_config
+    from .sweep_config import load_config
     c = chain.cfg
     over = _merge(c['optimize']['overrides'], c['quick']['optimize'] if chain.quick else {})
     over = _merge(over, {'spars': c['spars'], 'variant': {'added_mass': variant},
@@ -384,19 +384,19 @@ def _sweep_inputs(cfg: dict) -> dict:
 def stage_optimize(chain: Chain, variant: str) -> dict:
     """Fig. 8: the gain sweep, its results file and the optima of every candidate set."""
     from . import gains_file
-    from . import optimize as opt
+    from . import optimum, sweep_file, sweep_plots, sweep_run
 
     def fn(d):
         cfg = optimize_config(chain, variant, d)
-        res = opt.sweep(cfg, cfg['output'], workers=chain.workers, progress=chain.progress)
+        res = sweep_run.sweep(cfg, cfg['output'], workers=chain.workers, progress=chain.progress)
         rows = [r for r in res.rows if r['spar'] in cfg['spars']]
-        if res.total - len({opt.task_key(r) for r in rows}) > 0:
+        if res.total - len({sweep_file.task_key(r) for r in rows}) > 0:
             raise RuntimeError('the sweep is incomplete')
         path = gains_file.write_from_sweep(cfg, res, cfg['results'])
         with open(path) as fh:
             doc = json.load(fh)
-        png = opt.plot_cost_surface(rows, os.path.join(d, 'fig8_cost.png'), cfg, res.grids)
-        summ = opt.summarize(rows)
+        png = sweep_plots.plot_cost_surface(rows, os.path.join(d, 'fig8_cost.png'), cfg, res.grids)
+        summ = optimum.summarize(rows)
         beyond = {}
         for s, g in res.grids.items():
             crit = {t: k for t, k in g.boundary}            # the sweep's schedule (discon) at the Ti axis
@@ -460,7 +460,7 @@ def stage_table2(chain: Chain, variant: str, optimized: dict) -> dict:
 def stage_gust(chain: Chain, variant: str, optimized: dict) -> dict:
     """Fig. 9: the EOG with the OC3 gains and with each spar's optimal gains."""
     from .gust import gust_metrics, plot_gust, run_gust
-    from .optimize import reference_gains
+    from .sweep_config import reference_gains
 
     def fn(d):
         cfg = optimize_config(chain, variant)

@@ -134,7 +134,7 @@ def _load_design_space(path):
 
 
 def _load_optimize(path):
-    from fwt_studies.optimize import load_config
+    from fwt_studies.sweep_config import load_config
     load_config(path)
 
 
@@ -155,7 +155,7 @@ def _specs():
     from fwt_compose.scenario import SCENARIO_SPEC
     from fwt_sim.turbine import TURBINE_SPEC
     from fwt_studies.comparison import COMPARISON_SPEC
-    from fwt_studies.optimize import OPTIMIZE_SPEC
+    from fwt_studies.sweep_config import OPTIMIZE_SPEC
     from fwt_studies.paper import PAPER_SPEC
     return {
         'scenario': (config_path('scenarios', 'default.yaml'), SCENARIO_SPEC, _load_scenario),

@@ -286,7 +286,7 @@ def test_cross_key_nonsense_is_refused(tmp_path, body, needle):
 def test_degenerate_sweeps_are_refused(grid, needle):
     """Identical grid points (the sweep could not tell them apart: it never finished nor wrote its results)
     and a cost that is zero for every gain pair (arbitrary 'optimal' gains)."""
-    from fwt_studies.optimize import load_config
+    from fwt_studies.sweep_config import load_config
     with pytest.raises(ConfigError, match=needle):
         load_config('optimize', grid)
 

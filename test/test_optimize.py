@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from fwt_studies import gust
-from fwt_studies import optimize as opt
+from fwt_studies import optimum, sweep_config, sweep_cost, sweep_file, sweep_grid, sweep_plots, sweep_run
 from fwt_sim.model import CHANNEL_INDEX, CHANNELS
 from fwt_config.schema import ConfigError
 from fwt_compose.simulate import Result
@@ -26,19 +26,19 @@ TINY = {'spars': ['spar1'], 'seeds': 2, 'duration': 30.0, 'transient': 5.0, 'opt
 
 @pytest.fixture(scope='module')
 def tiny_cfg():
-    return opt.load_config('optimize', TINY)
+    return sweep_config.load_config('optimize', TINY)
 
 
 @pytest.fixture(scope='module')
 def serial_rows(tiny_cfg, tmp_path_factory):
     path = str(tmp_path_factory.mktemp('serial') / 'sweep.csv')
-    res = opt.sweep(tiny_cfg, path, workers=1)
+    res = sweep_run.sweep(tiny_cfg, path, workers=1)
     assert res.computed == res.total == 10       # (2 x 2 grid + OC3 gains) x 2 seeds
-    return sorted(res.rows, key=opt.task_key)
+    return sorted(res.rows, key=sweep_file.task_key)
 
 
 def _sorted(rows):
-    return sorted(rows, key=opt.task_key)
+    return sorted(rows, key=sweep_file.task_key)
 
 
 def test_cost_by_hand():
@@ -55,7 +55,7 @@ def test_cost_by_hand():
     data[:, CHANNEL_INDEX['gen_power']] = 5e6 + 1e3 * t
     res = Result(data=data)
     rated = 1.2671
-    st = opt.run_stats(res, transient=10.0, rated=rated, k_phi=10.0, k_xt=1.0)
+    st = sweep_cost.run_stats(res, transient=10.0, rated=rated, k_phi=10.0, k_xt=1.0)
     sel = t >= 10.0
     ws, xs = w[sel], xt[sel]
     m = len(ws)
@@ -70,32 +70,32 @@ def test_cost_by_hand():
     assert st['mean_power'] == pytest.approx(np.mean(5e6 + 1e3 * t[sel]), rel=1e-12)
     assert st['status'] == 'ok'
     # eq. 15 weights
-    assert opt.cost(ws, xs, 1.0, 0.0) == pytest.approx(var(list(ws)), rel=1e-12)
+    assert sweep_cost.cost(ws, xs, 1.0, 0.0) == pytest.approx(var(list(ws)), rel=1e-12)
     # a run that left its physical range is infinitely bad
     res.stopped_early = 'the system left its physical range after t = 80.000 s (rotor speed 50 rpm)'
-    st2 = opt.run_stats(res, 10.0, rated)
+    st2 = sweep_cost.run_stats(res, 10.0, rated)
     assert st2['J'] == math.inf and st2['status'].startswith('stopped:') and ',' not in st2['status']
 
 
 def test_grid_covers_linear_boundary_plus_margin():
-    cfg = opt.load_config('optimize')
+    cfg = sweep_config.load_config('optimize')
     assert cfg['spars'] == ['spar1', 'spar2', 'spar3']
     for spar in cfg['spars']:
-        g = opt.build_grid(cfg, spar)
+        g = sweep_grid.build_grid(cfg, spar)
         assert len(g.kp) == 10 and len(g.Ti) == 10
         kmax = max(k for _, k in g.boundary)
         assert g.kp_boundary_max == kmax
         assert max(g.kp) >= 1.3 * kmax * (1 - 1e-3)               # margin beyond the boundary
         for sched in ('paper', 'discon'):
-            b = opt.boundary_curve(cfg, spar, g.Ti, sched)
+            b = sweep_grid.boundary_curve(cfg, spar, g.Ti, sched)
             ks = [k for _, k in b]
             assert all(math.isfinite(k) for k in ks)
             assert min(g.kp) < min(ks) and max(g.kp) > 1.25 * max(ks)   # stable and unstable side
             assert len(g.boundary_points[sched]) == len(g.Ti)
         # the Ti axis spans the paper's Fig. 8 range
         assert min(g.Ti) <= 5.0 and max(g.Ti) >= 100.0
-        tasks = opt.make_tasks(cfg, {spar: g for spar in cfg['spars']})
-        keys = {opt.task_key(t) for t in tasks}
+        tasks = sweep_grid.make_tasks(cfg, {spar: g for spar in cfg['spars']})
+        keys = {sweep_file.task_key(t) for t in tasks}
         assert len(keys) == len(tasks)                             # no duplicate runs
         per = len(tasks) // (3 * cfg['seeds'])
         assert per == 100 + 2 * 10 + 1                             # grid + 2 boundaries + OC3
@@ -103,32 +103,32 @@ def test_grid_covers_linear_boundary_plus_margin():
 
 def test_resume_after_torn_line(tiny_cfg, serial_rows, tmp_path):
     path = str(tmp_path / 'sweep.csv')
-    r1 = opt.sweep(tiny_cfg, path, workers=1, limit=4)
+    r1 = sweep_run.sweep(tiny_cfg, path, workers=1, limit=4)
     assert r1.computed == 4 and len(r1.rows) == 4
     # a kill in the middle of a write: the last line is cut half-way
     with open(path, 'rb') as fh:
         data = fh.read()
     with open(path, 'wb') as fh:
         fh.write(data[:-25])
-    assert len(opt.read_rows(path)) == 3
-    r2 = opt.sweep(tiny_cfg, path, workers=1)
+    assert len(sweep_file.read_rows(path)) == 3
+    r2 = sweep_run.sweep(tiny_cfg, path, workers=1)
     assert r2.skipped == 3 and r2.computed == 7
     with open(path) as fh:
         lines = fh.read().splitlines()
     assert len(lines) == 2 + 10                                    # settings, header, one row per run
     assert _sorted(r2.rows) == serial_rows
     # a third run computes nothing
-    r3 = opt.sweep(tiny_cfg, path, workers=1)
+    r3 = sweep_run.sweep(tiny_cfg, path, workers=1)
     assert r3.computed == 0 and _sorted(r3.rows) == serial_rows
     # other settings on the same file are refused
-    other = opt.load_config('optimize', {**TINY, 'duration': 40.0})
+    other = sweep_config.load_config('optimize', {**TINY, 'duration': 40.0})
     with pytest.raises(ConfigError, match='other settings'):
-        opt.sweep(other, path, workers=1)
+        sweep_run.sweep(other, path, workers=1)
     # a file that is not a sweep file is left alone
     foreign = tmp_path / 'foreign.csv'
     foreign.write_text('a,b\n1,2')
     with pytest.raises(ConfigError, match='not an fwt optimize sweep file'):
-        opt.sweep(tiny_cfg, str(foreign), workers=1)
+        sweep_run.sweep(tiny_cfg, str(foreign), workers=1)
     assert foreign.read_text() == 'a,b\n1,2'
 
 
@@ -137,7 +137,7 @@ def test_resume_after_sigkill(tiny_cfg, serial_rows, tmp_path):
     path = str(tmp_path / 'killed.csv')
     cfg_path = str(tmp_path / 'tiny.yaml')
     import yaml
-    with open(opt.load_config('optimize')['_source']) as fh:
+    with open(sweep_config.load_config('optimize')['_source']) as fh:
         raw = yaml.safe_load(fh)
     raw.update({k: v for k, v in TINY.items() if k != 'grid'})
     raw['grid'].update(TINY['grid'])
@@ -145,7 +145,7 @@ def test_resume_after_sigkill(tiny_cfg, serial_rows, tmp_path):
         yaml.safe_dump(raw, fh)
     env = dict(os.environ, PYTHONPATH=ROOT)
     p = subprocess.Popen([sys.executable, '-c',
-                          'import sys, time; import fwt_studies.optimize as o\n'
+                          'import sys, time; import fwt_studies.sweep_run as o\n'
                           'orig = o.evaluate\n'
                           'def slow(*a):\n    time.sleep(0.4); return orig(*a)\n'
                           'o.evaluate = slow\n'
@@ -156,22 +156,22 @@ def test_resume_after_sigkill(tiny_cfg, serial_rows, tmp_path):
     try:
         t0 = time.time()
         while time.time() - t0 < 30 and p.poll() is None:
-            if os.path.exists(path) and len(opt.read_rows(path)) >= 3:
+            if os.path.exists(path) and len(sweep_file.read_rows(path)) >= 3:
                 break
             time.sleep(0.05)
         os.kill(p.pid, signal.SIGKILL)
     finally:
         p.wait()
-    n_before = len(opt.read_rows(path))
+    n_before = len(sweep_file.read_rows(path))
     assert 3 <= n_before < 10
-    cfg = opt.load_config(cfg_path)
-    res = opt.sweep(cfg, path, workers=1)
+    cfg = sweep_config.load_config(cfg_path)
+    res = sweep_run.sweep(cfg, path, workers=1)
     assert res.skipped == n_before and res.computed == 10 - n_before
     assert _sorted(res.rows) == serial_rows
 
 
 def test_parallel_pool_equals_serial(tiny_cfg, serial_rows, tmp_path):
-    res = opt.sweep(tiny_cfg, str(tmp_path / 'pool.csv'), workers=2)
+    res = sweep_run.sweep(tiny_cfg, str(tmp_path / 'pool.csv'), workers=2)
     assert res.computed == 10
     assert _sorted(res.rows) == serial_rows                        # every float identical
 
@@ -180,27 +180,27 @@ def test_dask_local_cluster_equals_local(tiny_cfg, serial_rows, tmp_path):
     distributed = pytest.importorskip('distributed')
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   host='127.0.0.1', dashboard_address=None) as cluster:
-        res = opt.sweep(tiny_cfg, str(tmp_path / 'dask.csv'), scheduler=cluster.scheduler_address)
+        res = sweep_run.sweep(tiny_cfg, str(tmp_path / 'dask.csv'), scheduler=cluster.scheduler_address)
     assert res.computed == 10
     assert _sorted(res.rows) == serial_rows
 
 
 def test_optimal_gains_and_plot(tiny_cfg, serial_rows, tmp_path):
-    best = opt.optimal_gains(serial_rows)
-    pts = opt.summarize(serial_rows)['spar1']
+    best = optimum.optimal_gains(serial_rows)
+    pts = optimum.summarize(serial_rows)['spar1']
     assert len(pts) == 5 and all(p['n_seeds'] == 2 for p in pts)
     assert best['spar1']['J'] == min(p['J'] for p in pts)
     for p in pts:
         js = [r['J'] for r in serial_rows if (r['kp'], r['Ti']) == (p['kp'], p['Ti'])]
         assert p['J'] == pytest.approx(np.mean(js), rel=1e-12)
-    png = opt.plot_cost_surface(serial_rows, str(tmp_path / 'cost.png'), tiny_cfg)
+    png = sweep_plots.plot_cost_surface(serial_rows, str(tmp_path / 'cost.png'), tiny_cfg)
     assert os.path.getsize(png) > 10_000
 
 
 def test_gust_overshoot(tmp_path):
-    cfg = opt.load_config('optimize', {'spars': ['spar1'],
+    cfg = sweep_config.load_config('optimize', {'spars': ['spar1'],
                                         'gust': {'start_time': 10.0, 'duration': 40.0}})
-    kp, Ti = opt.reference_gains(cfg)
+    kp, Ti = sweep_config.reference_gains(cfg)
     assert (kp, Ti) == pytest.approx((0.006275604, 7.0), rel=1e-6)
     res, over = gust.run_gust(cfg, 'spar1', kp, Ti)
     assert not res.stopped_early
@@ -233,8 +233,8 @@ def test_cli_results_file_feeds_gust(tmp_path, capsys, monkeypatch):
         os.path.join(ROOT, 'config', 'platforms', 'spar1.yaml'))
     assert doc['seeds'] == [1] and doc['settings']['duration'] == 30.0 and doc['use'] == 'boundary-discon'
     # each candidate set's optimum is the lowest seed-mean J of its points (exact: same floats)
-    rows = opt.read_rows(str(tmp_path / 'out' / 'optimize.csv'))
-    summ = {(p['kp'], p['Ti']): p['J'] for p in opt.summarize(rows)['spar1']}
+    rows = sweep_file.read_rows(str(tmp_path / 'out' / 'optimize.csv'))
+    summ = {(p['kp'], p['Ti']): p['J'] for p in optimum.summarize(rows)['spar1']}
     per = doc['grid']['per_spar']['spar1']
     members = {'grid': [(k, t) for t in per['Ti'] for k in per['kp']],
                'boundary-paper': [(k, t) for t, k in per['boundary']['paper']],

@@ -8,7 +8,7 @@ step-at-a-time loop (the node graph's path) and the same statistics. Short runs 
 import numpy as np
 import pytest
 
-from fwt_studies import optimize as opt
+from fwt_studies import sweep_config, sweep_cost, sweep_grid, sweep_run, sweep_task
 
 TINY = {'spars': ['spar1', 'spar2'], 'seeds': 2, 'duration': 20.0, 'transient': 5.0, 'optimum': 'grid',
         'grid': {'n_kp': 2, 'n_Ti': 2, 'boundary_points': []}}
@@ -16,7 +16,7 @@ TINY = {'spars': ['spar1', 'spar2'], 'seeds': 2, 'duration': 20.0, 'transient': 
 
 @pytest.fixture(scope='module')
 def cfg():
-    return opt.load_config('optimize', TINY)
+    return sweep_config.load_config('optimize', TINY)
 
 
 def _row_the_long_way(task):
@@ -27,26 +27,26 @@ def _row_the_long_way(task):
     from fwt_config.schema import resolve_named
     from fwt_compose.simulate import run
     s = task['settings']
-    scn = opt._scenario(task['spar'], task['kp'], task['Ti'], opt._wind_block(s, task['seed']), s, s['duration'])
+    scn = sweep_task._scenario(task['spar'], task['kp'], task['Ti'], sweep_task._wind_block(s, task['seed']), s, s['duration'])
     res = run(scn, model=build_model_for(scn), controller=build_controller(scn), wind=build_wind(scn),
               engine='stepwise')
     p = load_controller_params(resolve_named(s['controller'], 'controller', 'controller'))
-    stats = opt.run_stats(res, s['transient'], p.rated_gen_speed / p.gearbox_ratio, s['k_phi'], s['k_xt'])
+    stats = sweep_cost.run_stats(res, s['transient'], p.rated_gen_speed / p.gearbox_ratio, s['k_phi'], s['k_xt'])
     return {'spar': task['spar'], 'kp': float(task['kp']), 'Ti': float(task['Ti']), 'seed': int(task['seed']),
             **stats}
 
 
 def test_sweep_rows_equal_the_plain_path_bit_for_bit(cfg):
-    tasks = opt.make_tasks(cfg)
+    tasks = sweep_grid.make_tasks(cfg)
     pick = [tasks[0], tasks[3], tasks[-1]]          # both spars, both seeds, grid and OC3 gains
-    winds = opt.sweep_winds(pick)
+    winds = sweep_task.sweep_winds(pick)
     for t in pick:
-        assert opt.evaluate(t, winds[t['seed']]) == _row_the_long_way(t)
+        assert sweep_task.evaluate(t, winds[t['seed']]) == _row_the_long_way(t)
 
 
 def test_batches_keep_order_and_group_one_spar_and_seed(cfg):
-    tasks = opt.make_tasks(cfg)
-    bs = opt.batches(tasks, size=3)
+    tasks = sweep_grid.make_tasks(cfg)
+    bs = sweep_run.batches(tasks, size=3)
     assert [t for b in bs for t in b] == tasks
     for b in bs:
         assert 1 <= len(b) <= 3
@@ -54,8 +54,8 @@ def test_batches_keep_order_and_group_one_spar_and_seed(cfg):
     # a new batch starts only where the (spar, seed) changes or the batch is full
     for a, b in zip(bs, bs[1:]):
         assert len(a) == 3 or (a[0]['spar'], a[0]['seed']) != (b[0]['spar'], b[0]['seed'])
-    winds = opt.sweep_winds(bs[0])
-    assert opt.evaluate_batch(bs[0], winds[bs[0][0]['seed']]) == [opt.evaluate(t, winds[t['seed']]) for t in bs[0]]
+    winds = sweep_task.sweep_winds(bs[0])
+    assert sweep_task.evaluate_batch(bs[0], winds[bs[0][0]['seed']]) == [sweep_task.evaluate(t, winds[t['seed']]) for t in bs[0]]
 
 
 def test_steady_state_is_shared_by_the_gain_pairs_of_a_platform(cfg):
@@ -65,10 +65,10 @@ def test_steady_state_is_shared_by_the_gain_pairs_of_a_platform(cfg):
     from fwt_compose.scenario import build_controller
     from fwt_compose.simulate import initial_state
     from fwt_sim.turbine import load_turbine
-    s = opt.settings_signature(cfg)
-    wb = opt._wind_block(s, 1)
-    a = opt._initial(s, 'spar2', build_controller(opt._scenario('spar2', 0.004, 10.0, wb, s, 20.0)), 16.0)
+    s = sweep_config.settings_signature(cfg)
+    wb = sweep_task._wind_block(s, 1)
+    a = sweep_task._initial(s, 'spar2', build_controller(sweep_task._scenario('spar2', 0.004, 10.0, wb, s, 20.0)), 16.0)
     t = load_turbine('nrel5mw')
     b = initial_state(build_model(t, load_platform('spar2', t)),
-                      build_controller(opt._scenario('spar2', 0.03, 90.0, wb, s, 20.0)), 16.0, 'steady')
+                      build_controller(sweep_task._scenario('spar2', 0.03, 90.0, wb, s, 20.0)), 16.0, 'steady')
     assert np.array_equal(a[0], b[0]) and a[1:] == b[1:]
