@@ -92,17 +92,9 @@ def sweep(cfg: dict, out: str | None = None, workers: int | None = None,
     sig = settings_signature(cfg)
     grids = {s: build_grid(cfg, s) for s in cfg['spars']}
     tasks = make_tasks(cfg, grids)
-    done = set()
     writer = SweepWriter(out)                 # the lock first: nobody else appends while we repair
     try:
-        if os.path.getsize(out) > 0:
-            old, rows = read_sweep_file(out, repair=True)
-            if old is not None and old != json.loads(json.dumps(sig)):
-                diff = sorted(k for k in set(old) | set(sig) if old.get(k) != sig.get(k))
-                raise ConfigError(f'{out}: was written with other settings ({", ".join(diff)}: '
-                                  f'{", ".join(f"{old.get(k)!r} vs {sig.get(k)!r}" for k in diff)}); '
-                                  f'give another --out or remove the file')
-            done = {task_key(r) for r in rows}
+        done = _resume(out, sig)
         writer.header(sig)
     except BaseException:
         writer.close()
@@ -134,6 +126,20 @@ def sweep(cfg: dict, out: str | None = None, workers: int | None = None,
             prog.close()
     wall = _time.perf_counter() - t0
     return SweepResult(out, len(tasks), skipped, len(todo), wall, grids, read_rows(out))
+
+
+def _resume(out: str, sig: dict) -> set:
+    """The task keys already in the sweep file ``out`` (a torn last line cut off); refused if the file was
+    written with other settings than ``sig``."""
+    if os.path.getsize(out) == 0:
+        return set()
+    old, rows = read_sweep_file(out, repair=True)
+    if old is not None and old != json.loads(json.dumps(sig)):
+        diff = sorted(k for k in set(old) | set(sig) if old.get(k) != sig.get(k))
+        raise ConfigError(f'{out}: was written with other settings ({", ".join(diff)}: '
+                          f'{", ".join(f"{old.get(k)!r} vs {sig.get(k)!r}" for k in diff)}); '
+                          f'give another --out or remove the file')
+    return {task_key(r) for r in rows}
 
 
 def _run_pool(todo, winds, writer, prog, workers: int) -> None:
