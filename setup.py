@@ -25,13 +25,15 @@ setup(
                                     'fwt_controller', 'fwt_controller.*', 'fwt_env', 'fwt_env.*',
                                     'fwt_compose', 'fwt_compose.*', 'fwt_ros', 'fwt_ros.*',
                                     'fwt_studies', 'fwt_studies.*', 'fwt_cli', 'fwt_cli.*']),
+    # the templates of the paper report (fwt_studies/paper_report.py), installed beside the module
+    package_data={'fwt_studies': ['templates/*.j2']},
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
         ('share/' + PACKAGE, ['package.xml']),
         *tree('config', 'config'),
         *tree('launch', 'launch'),
     ],
-    install_requires=['numpy', 'scipy', 'pyyaml', 'numba', 'matplotlib'],
+    install_requires=['numpy', 'scipy', 'pyyaml', 'numba', 'matplotlib', 'jinja2'],
     zip_safe=True,
     maintainer='fwt developers',
     maintainer_email='fwt@example.org',

@@ -14,7 +14,9 @@ import os
 from fwt_config.schema import config_path, resolve_named
 
 _ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-#: the packages whose source changes numbers (the report renderer is left out: it only formats them)
+#: the packages whose source changes numbers.  The report renderer is left out: it only formats what
+#: fwt_studies/report_numbers.py (hashed) decides; its templates (fwt_studies/templates/*.j2) are not read either,
+#: since only each package's own .py files are.
 _CODE_PACKAGES = ('fwt_config', 'fwt_sim', 'fwt_controller', 'fwt_env', 'fwt_compose', 'fwt_studies', 'fwt_cli')
 _CODE_EXCLUDE = ('fwt_studies/paper_report.py', 'fwt_cli/paper.py')
 _CODE_HASH: str | None = None

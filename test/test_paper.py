@@ -52,7 +52,7 @@ def test_second_call_reuses_every_stage(quick):
 
 def test_report_covers_every_table_figure_and_claim(quick):
     from fwt_studies.paper_data import paper
-    from fwt_studies.paper_report import Evidence, claims
+    from fwt_studies.report_numbers import Evidence, claims
     out, _ = quick
     md = (out / 'report.md').read_text()
     for what in ('Table 1', 'Fig. 1', 'Fig. 4', 'Fig. 6', 'Fig. 7', 'Table 2', 'Fig. 8', 'Fig. 9', 'Table 3',
