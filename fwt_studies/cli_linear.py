@@ -127,17 +127,17 @@ def cmd_linearize(args) -> int:
 
 def stability_report(platform: str, wind: float, Ti_values, kp_values, Ti_pz: float,
                      schedule: str, interpolation=None, added_mass=None, model=None):
-    from .linear import closed_loop, combi_pole, mode, stability_boundary
+    from .linear import boundary_details, closed_loop, combi_track, mode
     model, ctl, lin = _setup(platform, wind, interpolation=interpolation, added_mass=added_mass, model=model)
     tk = ctl.params.gain_corner_pitch
-    boundary = stability_boundary(lin, Ti_values, tk, schedule=schedule)
+    boundary = boundary_details(lin, Ti_values, tk, schedule=schedule)
     pz = {}
     for kp in kp_values:
         A, _, _ = closed_loop(lin, kp, Ti_pz, tk, schedule)
         pz[float(kp)] = np.linalg.eigvals(A)
     curves = []
     for Ti in Ti_values:
-        curves.append((Ti, [combi_pole(lin, kp, Ti, tk, schedule) for kp in kp_values]))
+        curves.append((Ti, list(combi_track(lin, kp_values, Ti, tk, schedule))))
     ol = mode(lin.A, 'combi', lin.coordinates)
     return lin, boundary, pz, curves, ol, tk
 
@@ -174,7 +174,7 @@ def cmd_stability(args) -> int:
                                    f'{kp_values[-1]:g} s, $T_i$ = {args.ti_pz:g} s (Fig. 6)'))
         plots.append(combi_poles(curves, f'{stem}_combi.png',
                                  f'{p}: combi pole over $k_p$ for each $T_i$ (Fig. 7)'))
-        boundaries.append((p, boundary))
+        boundaries.append((p, [(b['Ti'], b['kp']) for b in boundary]))
         # Table 2: closed-loop drivetrain (real or complex) poles for the chosen gains.
         A, _, _ = closed_loop(lin, *gains[p], tk, args.schedule)
         cl = lin_modes(lin, A)
@@ -184,7 +184,8 @@ def cmd_stability(args) -> int:
             gains=dict(kp=gains[p][0], Ti=gains[p][1], source=gains_label),
             drivetrain=drivetrain(lin, *gains[p], tk, args.schedule),
             surge_pole_open_loop=[s_ol.real, s_ol.imag], surge_pole_closed_loop=[s_cl.real, s_cl.imag],
-            boundary=[dict(Ti=a, kp=b) for a, b in boundary],
+            boundary=[dict(Ti=b['Ti'], kp=b['kp'], mode=b['mode'], kp_rightmost=b['rightmost'])
+                      for b in boundary],
             closed_loop_modes=[dict(name=m.name, omega=m.omega, zeta=m.zeta,
                                     eigenvalue=[m.eigenvalue.real, m.eigenvalue.imag]) for m in cl])
     plots.append(boundary_plot(boundaries, f'{args.plot_dir}/stability_boundary.png',
@@ -193,12 +194,23 @@ def cmd_stability(args) -> int:
     if args.json:
         print(json.dumps(out, indent=1))
         return 0
-    print(f'Stability boundary of the combi mode at {args.wind:g} m/s '
-          f'(gain schedule: {args.schedule}); k_p [s] on the imaginary axis:')
+    print(f'Stability boundary at {args.wind:g} m/s (gain schedule: {args.schedule}); k_p [s] that puts '
+          'the combi mode (*: another platform mode) on the imaginary axis:')
     print(f"  {'Ti [s]':>7} " + ' '.join(f'{p:>11}' for p in args.platforms))
+    others = set()
     for i, Ti in enumerate(Ti_values):
-        row = ' '.join(f"{out['platforms'][p]['boundary'][i]['kp']:11.5f}" for p in args.platforms)
-        print(f'  {Ti:7.1f} {row}')
+        cells = []
+        for p in args.platforms:
+            b = out['platforms'][p]['boundary'][i]
+            mark = '*' if b['mode'] not in (None, 'combi') else ' '
+            if mark == '*':
+                others.add(b['mode'])
+            cells.append(f"{b['kp']:10.5f}{mark}")
+        print(f"  {Ti:7.1f} {' '.join(cells)}")
+    if others:
+        print(f"  * the branch that crosses starts as the open-loop {', '.join(sorted(others))} mode: near the "
+              'combi frequency it exchanged character with the combi mode (modes followed by continuity, '
+              'docs/model.md §6)')
     print(f'Closed loop with the gains of {gains_label} (Table 2 view):')
     for p in args.platforms:
         d = out['platforms'][p]

@@ -348,49 +348,214 @@ def mode(A: np.ndarray, name: str, coords=None) -> Mode:
     raise KeyError(name)
 
 
-def _combi_omega(lin: LinearModel) -> float:
-    c = getattr(lin, '_combi_omega', None)
-    if c is None:
-        c = mode(lin.A, 'combi', lin.coordinates).omega
-        lin._combi_omega = c
-    return c
+#: Tracking a closed-loop mode over k_p by the overlap of its eigenvectors (MAC) between steps: an
+#: eigenvector is compared through its platform and tower positions, each divided by its typical amplitude
+#: (_SCALE), so that shapes in metres and radians weigh alike (the rotor speed and the integrator state are
+#: left out: in SI their entries dwarf the rest and are nearly parallel in every slow mode).
+_TRACK_H_MAX = 1e-3        # s, largest k_p step of the tracker
+_TRACK_H_MIN = 1e-9        # s, smallest step (a step this small is taken even if still ambiguous)
+#: open-loop damping ratio below which a mode counts as marginal: undamped with quadratic drag alone
+#: (the spars' sway, roll, yaw, heave in the 9-DOF model); left out of the rightmost-real-part check
+MARGINAL_ZETA = 1e-3
+#: slow drift modes left out of the rightmost-real-part check: the closed loop removes their aerodynamic
+#: damping and with quadratic drag alone (the paper's spars) surge's real part is positive from small gains
+#: on (k_p ≈ 0.005 s for spar 1; issue 8 §2, docs/model.md §7), a separate limitation, not the boundary
+DRIFT_MODES = ('surge', 'sway')
+
+
+def _shape(lin: LinearModel):
+    npos = len(lin.coordinates) - len(set(lin.coordinates))
+    return npos, np.array([1.0 / _SCALE[c] for c in lin.coordinates[:npos]])
+
+
+def _overlap(u: np.ndarray, V: np.ndarray, shape) -> np.ndarray:
+    """MAC |u^H v| / (|u| |v|) of the scaled positions of eigenvector u with each column of V."""
+    npos, wts = shape
+    a = u[:npos] * wts
+    B = V[:npos] * wts[:, None]
+    return np.abs(a.conj() @ B) / (np.linalg.norm(a) * np.linalg.norm(B, axis=0) + 1e-300)
+
+
+def _eig_cl(lin, kp, Ti, theta_k, schedule):
+    A, _, _ = closed_loop(lin, kp, Ti, theta_k, schedule)
+    return np.linalg.eig(A)
+
+
+def _march(lin, vecs, k0: float, k1: float, Ti, theta_k, schedule, shape):
+    """Continue the oscillatory modes whose eigenvectors at k_p = k0 are ``vecs`` to k_p = k1 > k0 by
+    eigenvector overlap.  A step is taken when each mode's best match is unambiguous, its mismatch
+    1 - MAC under a quarter of the runner-up's (two modes that exchange character have nearly parallel
+    shapes near the exchange: MAC 0.92 for OC3-Hywind's heave and pitch); otherwise the step is halved.
+    Only the member of each pair with positive imaginary part is a candidate (an eigenvector and its
+    conjugate have the same scaled magnitudes).  Returns (eigenvalues, eigenvectors of the modes, all
+    eigenvalues, their indices among them) at k1."""
+    k, h = k0, _TRACK_H_MAX
+    while True:
+        kn = min(k + h, k1) if k1 > k0 else k1
+        w, V = _eig_cl(lin, kn, Ti, theta_k, schedule)
+        upper = w.imag > 1e-9
+        picks, ok = [], True
+        for u in vecs:
+            m = np.where(upper, _overlap(u, V, shape), 0.0)
+            o = np.argsort(-m)
+            best, second = m[o[0]], (m[o[1]] if len(o) > 1 else 0.0)
+            if best < 0.9 or (1.0 - best) > 0.25 * (1.0 - second) or o[0] in picks:
+                ok = False
+            picks.append(int(o[0]))
+        if not ok and kn - k > _TRACK_H_MIN:
+            h = 0.5 * (kn - k)
+            continue
+        vecs = [V[:, i] for i in picks]
+        if kn >= k1:
+            return w[picks], vecs, w, picks
+        k, h = kn, min(2.0 * h, _TRACK_H_MAX)
+
+
+def _start(lin: LinearModel, Ti, theta_k, schedule, names):
+    """Eigenvectors at k_p = 0 (the open loop with the integrator state) of the named open-loop modes."""
+    w, V = _eig_cl(lin, 0.0, Ti, theta_k, schedule)
+    vecs = []
+    for m in lin_modes(lin):
+        if m.name in names:
+            vecs.append(V[:, int(np.argmin(np.where(w.imag > 1e-9, np.abs(w - m.eigenvalue), np.inf)))])
+    return vecs
+
+
+def _excluded_names(lin: LinearModel) -> list[str]:
+    """The open-loop modes left out of the rightmost-real-part check: the drift modes and the marginal
+    ones (ζ below MARGINAL_ZETA), never the combi mode."""
+    return [m.name for m in lin_modes(lin) if m.name != 'combi' and abs(m.eigenvalue.imag) > 1e-9
+            and (m.name in DRIFT_MODES or m.zeta < MARGINAL_ZETA)]
+
+
+def combi_track(lin: LinearModel, kps, Ti: float, theta_k: float, schedule='paper') -> np.ndarray:
+    """The combined platform mode's closed-loop eigenvalue (positive imaginary part) at each k_p of
+    ``kps`` (s, >= 0), followed by continuity from the open-loop combi mode at k_p = 0 (eigenvector
+    overlap, :func:`_march`).  Where two modes exchange character (the 9-DOF OC3-Hywind: pitch and heave,
+    both near 0.20 rad/s) this is the branch that starts as the combi mode, not the one nearest its
+    frequency."""
+    kps = np.atleast_1d(np.asarray(kps, dtype=float))
+    shape = _shape(lin)
+    vecs = _start(lin, Ti, theta_k, schedule, ('combi',))
+    out = np.empty(len(kps), dtype=complex)
+    k = 0.0
+    for j in np.argsort(kps, kind='stable'):
+        lam, vecs, _, _ = _march(lin, vecs, k, float(kps[j]), Ti, theta_k, schedule, shape)
+        out[j], k = lam[0], float(kps[j])
+    return out
 
 
 def combi_pole(lin: LinearModel, kp: float, Ti: float, theta_k: float, schedule='paper') -> complex:
-    """The combined platform mode's closed-loop eigenvalue (positive imaginary part).
+    """The combined platform mode's closed-loop eigenvalue (positive imaginary part) at one k_p, followed
+    by continuity from the open-loop combi mode (:func:`combi_track`)."""
+    return complex(combi_track(lin, [kp], Ti, theta_k, schedule)[0])
 
-    Tracked as the complex eigenvalue nearest in frequency to the open-loop combi mode
-    that is not the surge or tower mode.
-    """
-    A, _, _ = closed_loop(lin, kp, Ti, theta_k, schedule)
-    w = np.linalg.eigvals(A)
-    ol = _combi_omega(lin)
-    cand = [x for x in w if x.imag > 1e-6 and 0.3 * ol < abs(x) < 3.0 * ol]
-    if not cand:
-        raise RuntimeError('combi mode not found')
-    return min(cand, key=lambda x: abs(abs(x) - ol))
+
+def _rightmost(w, picks_excluded) -> float:
+    """Largest real part of the eigenvalues w but the excluded modes' (and their conjugates)."""
+    keep = np.ones(len(w), dtype=bool)
+    for i in picks_excluded:
+        keep &= np.abs(w - w[i]) > 1e-12
+        keep &= np.abs(w - np.conj(w[i])) > 1e-12
+    return float(np.max(w.real[keep]))
+
+
+def rightmost_real(lin: LinearModel, kp: float, Ti: float, theta_k: float, schedule='paper') -> float:
+    """Largest real part (1/s) of the closed-loop eigenvalues at (k_p, T_i), leaving out the drift modes
+    and the marginal ones (:func:`_excluded_names`, followed by continuity from k_p = 0).  Negative:
+    every other mode of the loop is stable."""
+    names = _excluded_names(lin)
+    vecs = _start(lin, Ti, theta_k, schedule, names)
+    if not vecs:
+        A, _, _ = closed_loop(lin, kp, Ti, theta_k, schedule)
+        return float(np.max(np.linalg.eigvals(A).real))
+    _, _, w, picks = _march(lin, vecs, 0.0, kp, Ti, theta_k, schedule, _shape(lin))
+    return _rightmost(w, picks)
+
+
+#: the k_p grid on which the boundary's sign change is looked for (finer at small k_p), s
+def _kp_grid(kp_max):
+    return np.concatenate([np.linspace(1e-4, 0.02, 21), np.linspace(0.02, kp_max, 40)[1:]])
+
+
+def boundary_crossings(lin: LinearModel, Ti: float, theta_k: float, kp_max: float = 0.2,
+                       schedule='paper', xtol: float = 1e-10) -> dict:
+    """Where the closed loop at T_i loses stability as k_p grows from 0 (s), two ways.
+
+    'kp': the smallest k_p at which one of the oscillatory modes, each followed by continuity from its
+    open-loop eigenvector at k_p = 0 (:func:`_march`), crosses the imaginary axis; 'mode': the open-loop
+    name of that branch ('combi' for the 4-DOF model; for the 9-DOF OC3-Hywind above T_i ≈ 20 s the branch
+    that starts as heave and, after exchanging character with the combi mode near k_p = 0.03 s, carries
+    the platform pitch, docs/model.md §6); 'combi': where the branch that starts as the combi mode
+    crosses (NaN if it stays stable).  'rightmost': the sign change of the rightmost real part of all
+    eigenvalues but the drift and marginal modes (:func:`rightmost_real`), the cross-check of 'kp'.
+    Each sign change is found on a grid (:func:`_kp_grid`) and refined by brentq to ``xtol`` with the
+    modes continued from the left end of its grid interval; NaN: no crossing from stable to unstable on
+    (0, kp_max].  The drift and marginal modes are followed too (to leave them out) but never decide."""
+    from scipy.optimize import brentq
+    shape = _shape(lin)
+    excl = set(_excluded_names(lin))
+    ol = [m for m in lin_modes(lin) if abs(m.eigenvalue.imag) > 1e-9]
+    names = [m.name for m in ol if m.name not in excl] + [m.name for m in ol if m.name in excl]
+    nkeep = len(names) - len([n for n in names if n in excl])
+    w0, V0 = _eig_cl(lin, 0.0, Ti, theta_k, schedule)
+    lam_of = {m.name: m.eigenvalue for m in ol}
+    vecs = [V0[:, int(np.argmin(np.where(w0.imag > 1e-9, np.abs(w0 - lam_of[n]), np.inf)))] for n in names]
+
+    def values(vs, k0, k):
+        """(real parts of the kept branches..., rightmost real part), eigenvectors at k"""
+        lam, vs2, w, picks = _march(lin, vs, k0, k, Ti, theta_k, schedule, shape)
+        return list(lam[:nkeep].real) + [_rightmost(w, picks[nkeep:])], vs2
+
+    out = {'kp': math.nan, 'mode': None, 'combi': math.nan, 'rightmost': math.nan}
+    ic = names.index('combi')
+    k_prev, prev = 0.0, None
+    for k in _kp_grid(kp_max):
+        cur, vnew = values(vecs, k_prev, k)
+        if prev is not None:
+            def root(i, v=vecs, k0=k_prev, k1=k):
+                return brentq(lambda x: values(v, k0, x)[0][i], k0, k1, xtol=xtol)
+            if math.isnan(out['kp']):
+                roots = [(root(i), names[i]) for i in range(nkeep) if prev[i] < 0.0 <= cur[i]]
+                if roots:
+                    out['kp'], out['mode'] = min(roots)
+            if math.isnan(out['combi']) and prev[ic] < 0.0 <= cur[ic]:
+                out['combi'] = root(ic)
+            if math.isnan(out['rightmost']) and prev[-1] < 0.0 <= cur[-1]:
+                out['rightmost'] = root(nkeep)
+        prev, vecs, k_prev = cur, vnew, k
+        if not (math.isnan(out['kp']) or math.isnan(out['combi']) or math.isnan(out['rightmost'])):
+            break
+    return out
 
 
 def stability_boundary(lin: LinearModel, Ti_values, theta_k: float, kp_max: float = 0.2,
                        schedule='paper') -> list[tuple[float, float]]:
-    """For each T_i the proportional gain k_p that puts the combi pole on the imaginary axis.
+    """For each T_i the proportional gain k_p at which the closed loop loses stability: a platform mode
+    (the combi mode, or the mode it exchanged character with) on the imaginary axis.
 
-    Root finding (brentq) on Re(λ_combi(k_p)) between 0 and kp_max; NaN where the combi
-    mode stays stable (or unstable) over the whole range.
+    Each oscillatory mode is followed by continuity over k_p from its open-loop eigenvector, not by
+    frequency (two modes near the combi frequency may exchange character: OC3-Hywind's pitch and heave in
+    the 9-DOF model, docs/model.md §6); the first sign change of a real part on (0, kp_max] is refined
+    by brentq (xtol 1e-10 s); NaN where no mode goes from stable to unstable (:func:`boundary_crossings`).
+    Cross-check: the rightmost eigenvalue of the whole loop but the drift and marginal modes crosses at
+    the same k_p; a warning names the T_i where it does not (a real eigenvalue crossed first).
     """
-    from scipy.optimize import brentq
+    return [(b['Ti'], b['kp']) for b in boundary_details(lin, Ti_values, theta_k, kp_max, schedule)]
+
+
+def boundary_details(lin: LinearModel, Ti_values, theta_k: float, kp_max: float = 0.2,
+                     schedule='paper') -> list[dict]:
+    """:func:`boundary_crossings` at each T_i, as dicts with 'Ti' added (see :func:`stability_boundary`)."""
+    import warnings
     out = []
     for Ti in Ti_values:
-        def re(kp):
-            return combi_pole(lin, kp, Ti, theta_k, schedule).real
-        grid = np.concatenate([np.linspace(1e-4, 0.02, 21), np.linspace(0.02, kp_max, 40)[1:]])
-        vals = [re(k) for k in grid]
-        kp_c = math.nan
-        for i in range(len(grid) - 1):
-            if vals[i] < 0.0 <= vals[i + 1]:
-                kp_c = brentq(re, grid[i], grid[i + 1], xtol=1e-9)
-                break
-        out.append((float(Ti), kp_c))
+        c = boundary_crossings(lin, float(Ti), theta_k, kp_max, schedule)
+        a, b = c['kp'], c['rightmost']
+        if not (math.isnan(a) and math.isnan(b)) and not abs(a - b) <= 1e-8:
+            warnings.warn(f'T_i = {float(Ti):g} s: the first platform mode crosses the imaginary axis at '
+                          f'k_p = {a:.6g} s, the rightmost eigenvalue at {b:.6g} s', stacklevel=2)
+        out.append(dict(Ti=float(Ti), **c))
     return out
 
 

@@ -274,7 +274,7 @@ def stage_linear(chain: Chain, variant: str) -> dict:
     """Fig. 4, 6, 7, Table 2 (open loop), RHP zeros and the stability boundary of both schedules."""
     import control
     from .freqplot import bode_wind_to_tower_top, combi_poles, pole_zero_map
-    from .linear import closed_loop, combi_pole, lin_modes, stability_boundary, surge_pole
+    from .linear import closed_loop, combi_track, lin_modes, stability_boundary, surge_pole
     from .plots import plot_boundaries
     c = chain.cfg
     lc = c['linear']
@@ -311,7 +311,8 @@ def stage_linear(chain: Chain, variant: str) -> dict:
             track = {'kp': kps.tolist(), 'surge': [], 'combi': [], 'tower': [], 'rotor_slow': [],
                      'rotor_fast': []}
             pz = {}
-            for kp in kps:
+            combi = combi_track(lin, kps, lc['fig6_Ti'], tk, 'paper')
+            for kp, lam_c in zip(kps, combi):
                 A, _, _ = closed_loop(lin, kp, lc['fig6_Ti'], tk, 'paper')
                 pz[float(kp)] = np.linalg.eigvals(A)
                 ms = lin_modes(lin, A)
@@ -320,7 +321,7 @@ def stage_linear(chain: Chain, variant: str) -> dict:
                     byname.setdefault(m.name, []).append(m.eigenvalue)
                 track['surge'].append(_c(byname['surge'][0]))
                 track['tower'].append(_c(byname['tower'][0]))
-                track['combi'].append(_c(combi_pole(lin, kp, lc['fig6_Ti'], tk, 'paper')))
+                track['combi'].append(_c(lam_c))
                 reals = sorted((e.real for n in ('rotor', 'real', 'integrator') for e in byname.get(n, [])
                                 if abs(e.imag) < 1e-9), reverse=True)
                 track['rotor_slow'].append(reals[0] if reals else math.nan)
@@ -332,7 +333,7 @@ def stage_linear(chain: Chain, variant: str) -> dict:
                 if not math.isfinite(kc):
                     continue
                 ks = np.linspace(0.8 * kc, 1.2 * kc, 9)
-                poles = [combi_pole(lin, k, Ti, tk, 'paper') for k in ks]
+                poles = list(combi_track(lin, ks, Ti, tk, 'paper'))
                 curves.append((Ti, poles))
                 f7[repr(Ti)] = {'kp': ks.tolist(), 'poles': [_c(p) for p in poles]}
             rec['fig7'] = f7

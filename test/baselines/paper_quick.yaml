@@ -5,7 +5,7 @@
 # and its commit message says why the numbers moved (docs/results.md).
 written_by:
   fwt_version: 0.1.0
-  code_sha256: a87fe998ec14f75424bf5982ff3d53d6ef9254b593b1ce47d0e86c58c47fb139
+  code_sha256: 4994d05d1d705ebb9c725ed9f79cfe3dd153beed006b8f67acfd4b1faf887738
 profile: quick
 config:
   path: config/studies/paper.yaml
@@ -66,122 +66,122 @@ values:
     spar3.table1.A11: 7100000.0
     spar3.table1.A55_cm: 21000000000.000004
   modes:
-    platform.spar1.combi.omega: 0.18205655193547082
-    platform.spar1.combi.zeta: 0.10690996165153194
-    platform.spar1.rhp_zero.im: 0.19051242649007716
-    platform.spar1.rhp_zero.re: 0.010205013996515792
-    platform.spar1.surge.omega: 0.05312800750983388
-    platform.spar1.surge.zeta: 0.0229306752881912
-    platform.spar1.surge_pole.oc3_discon.re: 0.0008846725269142147
-    platform.spar1.surge_pole.oc3_paper.re: 0.0010394296587860159
-    platform.spar1.surge_pole.open_loop.re: -0.0012182610889165844
-    platform.spar1.tower.omega: 2.9485411668674564
-    platform.spar1.tower.zeta: 0.03182698866369572
-    platform.spar2.combi.omega: 0.21523194009270247
-    platform.spar2.combi.zeta: 0.10933804592599021
-    platform.spar2.rhp_zero.im: 0.2242444227654062
-    platform.spar2.rhp_zero.re: 0.011412559656829841
-    platform.spar2.surge.omega: 0.048721513099371144
-    platform.spar2.surge.zeta: 0.019653174364433208
-    platform.spar2.surge_pole.oc3_discon.re: 0.000737562869431295
-    platform.spar2.surge_pole.oc3_paper.re: 0.0008454680978655302
-    platform.spar2.surge_pole.open_loop.re: -0.0009575323922409577
-    platform.spar2.tower.omega: 3.020555817121793
-    platform.spar2.tower.zeta: 0.030749094179073982
-    platform.spar3.combi.omega: 0.24245944245091494
-    platform.spar3.combi.zeta: 0.11049548674079038
-    platform.spar3.rhp_zero.im: 0.25173692953256105
-    platform.spar3.rhp_zero.re: 0.012393851564500385
-    platform.spar3.surge.omega: 0.04517391910844208
-    platform.spar3.surge.zeta: 0.017428945070090778
-    platform.spar3.surge_pole.oc3_discon.re: 0.0006342153393665119
-    platform.spar3.surge_pole.oc3_paper.re: 0.0007133062685107816
-    platform.spar3.surge_pole.open_loop.re: -0.0007873337547417611
-    platform.spar3.tower.omega: 3.084334005646055
-    platform.spar3.tower.zeta: 0.029883725686895284
-    table1.spar1.combi.omega: 0.16270123365287323
-    table1.spar1.combi.zeta: 0.11276954875744105
-    table1.spar1.rhp_zero.im: 0.17131305206115946
-    table1.spar1.rhp_zero.re: 0.0101963255816198
-    table1.spar1.surge.omega: 0.05332163227895927
-    table1.spar1.surge.zeta: 0.018951992911229728
-    table1.spar1.surge_pole.oc3_discon.re: 0.0007479000504419762
-    table1.spar1.surge_pole.oc3_paper.re: 0.0008704747209943116
-    table1.spar1.surge_pole.open_loop.re: -0.0010105511969660344
-    table1.spar1.tower.omega: 2.9401472566137317
-    table1.spar1.tower.zeta: 0.03204479267393015
-    table1.spar2.combi.omega: 0.17875519072966417
-    table1.spar2.combi.zeta: 0.09986889293984966
-    table1.spar2.rhp_zero.im: 0.18653946142852354
-    table1.spar2.rhp_zero.re: 0.00938908744461494
-    table1.spar2.surge.omega: 0.05093531224377758
-    table1.spar2.surge.zeta: 0.0183493653423928
-    table1.spar2.surge_pole.oc3_discon.re: 0.0007085115660352926
-    table1.spar2.surge_pole.oc3_paper.re: 0.0008178881466336749
-    table1.spar2.surge_pole.open_loop.re: -0.000934630653189928
-    table1.spar2.tower.omega: 2.8648044995951634
-    table1.spar2.tower.zeta: 0.03301185748925018
-    table1.spar3.combi.omega: 0.18935612657080117
-    table1.spar3.combi.zeta: 0.09045102075356458
-    table1.spar3.rhp_zero.im: 0.19645651741123038
-    table1.spar3.rhp_zero.re: 0.008724017583130024
-    table1.spar3.surge.omega: 0.04879320293226963
-    table1.spar3.surge.zeta: 0.01756199988933706
-    table1.spar3.surge_pole.oc3_discon.re: 0.0006656643688250988
-    table1.spar3.surge_pole.oc3_paper.re: 0.0007610288996084858
-    table1.spar3.surge_pole.open_loop.re: -0.0008569062244969199
-    table1.spar3.tower.omega: 2.8070348623197967
-    table1.spar3.tower.zeta: 0.033866408972299554
+    platform.spar1.combi.omega: 0.18205655193534567
+    platform.spar1.combi.zeta: 0.1069099616514894
+    platform.spar1.rhp_zero.im: 0.1905124264899541
+    platform.spar1.rhp_zero.re: 0.010205013996535835
+    platform.spar1.surge.omega: 0.05312800750984016
+    platform.spar1.surge.zeta: 0.022930675288114825
+    platform.spar1.surge_pole.oc3_discon.re: 0.0008846725269117826
+    platform.spar1.surge_pole.oc3_paper.re: 0.0010394296587829168
+    platform.spar1.surge_pole.open_loop.re: -0.0012182610889126706
+    platform.spar1.tower.omega: 2.9485411668683135
+    platform.spar1.tower.zeta: 0.0318269886632076
+    platform.spar2.combi.omega: 0.21523194009283025
+    platform.spar2.combi.zeta: 0.10933804592595302
+    platform.spar2.rhp_zero.im: 0.22424442276553114
+    platform.spar2.rhp_zero.re: 0.011412559656829963
+    platform.spar2.surge.omega: 0.0487215130993537
+    platform.spar2.surge.zeta: 0.019653174364441948
+    platform.spar2.surge_pole.oc3_discon.re: 0.0007375628694314953
+    platform.spar2.surge_pole.oc3_paper.re: 0.0008454680978652825
+    platform.spar2.surge_pole.open_loop.re: -0.0009575323922410407
+    platform.spar2.tower.omega: 3.0205558171221707
+    platform.spar2.tower.zeta: 0.03074909417907004
+    platform.spar3.combi.omega: 0.24245944245105652
+    platform.spar3.combi.zeta: 0.11049548674075355
+    platform.spar3.rhp_zero.im: 0.25173692953269944
+    platform.spar3.rhp_zero.re: 0.012393851564500851
+    platform.spar3.surge.omega: 0.04517391910845829
+    platform.spar3.surge.zeta: 0.01742894507008248
+    platform.spar3.surge_pole.oc3_discon.re: 0.0006342153393664256
+    platform.spar3.surge_pole.oc3_paper.re: 0.0007133062685104581
+    platform.spar3.surge_pole.open_loop.re: -0.0007873337547416688
+    platform.spar3.tower.omega: 3.084334005645876
+    platform.spar3.tower.zeta: 0.02988372568689685
+    table1.spar1.combi.omega: 0.16270123365304792
+    table1.spar1.combi.zeta: 0.11276954875732823
+    table1.spar1.rhp_zero.im: 0.17131305206133088
+    table1.spar1.rhp_zero.re: 0.01019632558161527
+    table1.spar1.surge.omega: 0.0533216322789628
+    table1.spar1.surge.zeta: 0.01895199291133106
+    table1.spar1.surge_pole.oc3_discon.re: 0.0007479000504454917
+    table1.spar1.surge_pole.oc3_paper.re: 0.000870474720998703
+    table1.spar1.surge_pole.open_loop.re: -0.0010105511969715044
+    table1.spar1.tower.omega: 2.940147256613729
+    table1.spar1.tower.zeta: 0.03204479267393018
+    table1.spar2.combi.omega: 0.1787551907298367
+    table1.spar2.combi.zeta: 0.0998688929397951
+    table1.spar2.rhp_zero.im: 0.18653946142869393
+    table1.spar2.rhp_zero.re: 0.009389087444614258
+    table1.spar2.surge.omega: 0.05093531224377786
+    table1.spar2.surge.zeta: 0.018349365342406256
+    table1.spar2.surge_pole.oc3_discon.re: 0.0007085115660359414
+    table1.spar2.surge_pole.oc3_paper.re: 0.0008178881466342405
+    table1.spar2.surge_pole.open_loop.re: -0.0009346306531906184
+    table1.spar2.tower.omega: 2.8648044995955164
+    table1.spar2.tower.zeta: 0.033011857489246024
+    table1.spar3.combi.omega: 0.18935612657087283
+    table1.spar3.combi.zeta: 0.09045102075351154
+    table1.spar3.rhp_zero.im: 0.1964565174112997
+    table1.spar3.rhp_zero.re: 0.008724017583127228
+    table1.spar3.surge.omega: 0.048793202932270414
+    table1.spar3.surge.zeta: 0.0175619998894054
+    table1.spar3.surge_pole.oc3_discon.re: 0.0006656643688274753
+    table1.spar3.surge_pole.oc3_paper.re: 0.0007610288996113138
+    table1.spar3.surge_pole.open_loop.re: -0.0008569062245002683
+    table1.spar3.tower.omega: 2.807034862319796
+    table1.spar3.tower.zeta: 0.03386640897229932
   boundary:
-    platform.spar1.discon.Ti=115: 0.01750603303719922
-    platform.spar1.discon.Ti=15: 0.01414084322310593
-    platform.spar1.discon.Ti=65: 0.017151855773276332
-    platform.spar1.paper.Ti=115: 0.010581707919722913
-    platform.spar1.paper.Ti=15: 0.008547583187736768
-    platform.spar1.paper.Ti=65: 0.010367621681944831
-    platform.spar2.discon.Ti=115: 0.020024868295381006
-    platform.spar2.discon.Ti=15: 0.016699417035656708
-    platform.spar2.discon.Ti=65: 0.019673073250350406
-    platform.spar2.paper.Ti=115: 0.0121033275465116
-    platform.spar2.paper.Ti=15: 0.010093375457646606
-    platform.spar2.paper.Ti=65: 0.011890697402270308
-    platform.spar3.discon.Ti=115: 0.02212482189133471
-    platform.spar3.discon.Ti=15: 0.0188255088402666
-    platform.spar3.discon.Ti=65: 0.021774383608121558
-    platform.spar3.paper.Ti=115: 0.013371980276582665
-    platform.spar3.paper.Ti=15: 0.011377914544868275
-    platform.spar3.paper.Ti=65: 0.013160179532524128
-    table1.spar1.discon.Ti=115: 0.015990408392213905
-    table1.spar1.discon.Ti=15: 0.012585090920907102
-    table1.spar1.discon.Ti=65: 0.01563239567968149
-    table1.spar1.paper.Ti=115: 0.009665572519347162
-    table1.spar1.paper.Ti=15: 0.007607192186381189
-    table1.spar1.paper.Ti=65: 0.009449167853349117
-    table1.spar2.discon.Ti=115: 0.01719443199324247
-    table1.spar2.discon.Ti=15: 0.013846277146966193
-    table1.spar2.discon.Ti=65: 0.016841825950636307
-    table1.spar2.paper.Ti=115: 0.010392569837209237
-    table1.spar2.paper.Ti=15: 0.008368895350243958
-    table1.spar2.paper.Ti=65: 0.010179449519712048
-    table1.spar3.discon.Ti=115: 0.0180053466351934
-    table1.spar3.discon.Ti=15: 0.014695453732062273
-    table1.spar3.discon.Ti=65: 0.017656335071701924
-    table1.spar3.paper.Ti=115: 0.010882218235099106
-    table1.spar3.paper.Ti=15: 0.008881758176171263
-    table1.spar3.paper.Ti=65: 0.01067127979195872
+    platform.spar1.discon.Ti=115: 0.017506033037149326
+    platform.spar1.discon.Ti=15: 0.014140843223068847
+    platform.spar1.discon.Ti=65: 0.01715185577322842
+    platform.spar1.paper.Ti=115: 0.010581707919692781
+    platform.spar1.paper.Ti=15: 0.008547583120251853
+    platform.spar1.paper.Ti=65: 0.010367621681915764
+    platform.spar2.discon.Ti=115: 0.0200248682953911
+    platform.spar2.discon.Ti=15: 0.016699417035667068
+    platform.spar2.discon.Ti=65: 0.01967307325036041
+    platform.spar2.paper.Ti=115: 0.012103327546517592
+    platform.spar2.paper.Ti=15: 0.010093375457652638
+    platform.spar2.paper.Ti=65: 0.011890697402275984
+    platform.spar3.discon.Ti=115: 0.022124821891346444
+    platform.spar3.discon.Ti=15: 0.018825508840278043
+    platform.spar3.discon.Ti=65: 0.02177438360813201
+    platform.spar3.paper.Ti=115: 0.013371980276589802
+    platform.spar3.paper.Ti=15: 0.011377914544875198
+    platform.spar3.paper.Ti=65: 0.013160179532530495
+    table1.spar1.discon.Ti=115: 0.015990408452373324
+    table1.spar1.discon.Ti=15: 0.01258509092092081
+    table1.spar1.discon.Ti=65: 0.015632395679694596
+    table1.spar1.paper.Ti=115: 0.009665572519355322
+    table1.spar1.paper.Ti=15: 0.007607192085786522
+    table1.spar1.paper.Ti=65: 0.00944916785335717
+    table1.spar2.discon.Ti=115: 0.01719443199325594
+    table1.spar2.discon.Ti=15: 0.013846277146979682
+    table1.spar2.discon.Ti=65: 0.016841825950648787
+    table1.spar2.paper.Ti=115: 0.010392569837216831
+    table1.spar2.paper.Ti=15: 0.008368895350252089
+    table1.spar2.paper.Ti=65: 0.010179449519720295
+    table1.spar3.discon.Ti=115: 0.018005346635200044
+    table1.spar3.discon.Ti=15: 0.01469545373206806
+    table1.spar3.discon.Ti=65: 0.017656335071707666
+    table1.spar3.paper.Ti=115: 0.01088221823510279
+    table1.spar3.paper.Ti=15: 0.008881758176175042
+    table1.spar3.paper.Ti=65: 0.010671279791962187
   reference_runs:
-    platform.spar1.eog.oc3.overshoot: 0.14494209708864125
-    platform.spar1.oc3.J: 2.056123886829675
+    platform.spar1.eog.oc3.overshoot: 0.14494209708864103
+    platform.spar1.oc3.J: 2.056123886829677
     platform.spar2.eog.oc3.overshoot: 0.14383131362547474
-    platform.spar2.oc3.J: 1.616720289772436
-    platform.spar3.eog.oc3.overshoot: 0.142836035299841
-    platform.spar3.oc3.J: 1.6021112882535764
-    table1.spar1.eog.oc3.overshoot: 0.14523390419418591
-    table1.spar1.oc3.J: 1.8050265254558457
+    platform.spar2.oc3.J: 1.6167202897724355
+    platform.spar3.eog.oc3.overshoot: 0.14283603529984124
+    platform.spar3.oc3.J: 1.6021112882535757
+    table1.spar1.eog.oc3.overshoot: 0.1452339041941857
+    table1.spar1.oc3.J: 1.8050265254558422
     table1.spar2.eog.oc3.overshoot: 0.14590095914558576
-    table1.spar2.oc3.J: 2.0973933542898453
-    table1.spar3.eog.oc3.overshoot: 0.14647097318733282
-    table1.spar3.oc3.J: 1.881355191547249
+    table1.spar2.oc3.J: 2.097393354289846
+    table1.spar3.eog.oc3.overshoot: 0.14647097318733304
+    table1.spar3.oc3.J: 1.88135519154725
   reference_dels: {}
   optimum:
     platform.spar1.all.Ti: 5.0
@@ -194,8 +194,8 @@ values:
     platform.spar1.grid.kp: 0.02267
     platform.spar2.all.Ti: 5.0
     platform.spar2.all.kp: 0.01796
-    platform.spar2.boundary-discon.Ti: 5.0
-    platform.spar2.boundary-discon.kp: 0.01111
+    platform.spar2.boundary-discon.Ti: 36.67
+    platform.spar2.boundary-discon.kp: 0.01902
     platform.spar2.boundary-paper.Ti: 100.0
     platform.spar2.boundary-paper.kp: 0.01206
     platform.spar2.grid.Ti: 5.0
@@ -233,69 +233,69 @@ values:
     table1.spar3.grid.Ti: 5.0
     table1.spar3.grid.kp: 0.02332
   optimum_runs:
-    platform.4dof.spar1.own.del: 34930084.08604259
+    platform.4dof.spar1.own.del: 34930084.08604258
     platform.4dof.spar1.own.del_unnormalized: 168382933.38511762
-    platform.4dof.spar1.own.rotor_speed_var: 0.008963267926000528
-    platform.4dof.spar2.own.del: 54994224.927011795
-    platform.4dof.spar2.own.del_unnormalized: 265103539.10517392
-    platform.4dof.spar2.own.rotor_speed_var: 0.010695629614039704
-    platform.4dof.spar3.own.del: 59065284.77714322
-    platform.4dof.spar3.own.del_unnormalized: 284728370.1780947
-    platform.4dof.spar3.own.rotor_speed_var: 0.008001335393369953
-    platform.9dof.spar1.own.del: 35132918.11531166
-    platform.9dof.spar1.own.del_unnormalized: 169360709.12578055
-    platform.9dof.spar1.own.rotor_speed_var: 0.008926655148164814
-    platform.9dof.spar1.own.tower_base_moment_ss.del: 1322105.6354069875
-    platform.9dof.spar1.own.tower_base_moment_ss.del_unnormalized: 6373303.441997101
-    platform.9dof.spar2.own.del: 57158788.958791174
-    platform.9dof.spar2.own.del_unnormalized: 275537972.6517157
-    platform.9dof.spar2.own.rotor_speed_var: 0.011178158876199587
-    platform.9dof.spar2.own.tower_base_moment_ss.del: 3181909.5907109748
-    platform.9dof.spar2.own.tower_base_moment_ss.del_unnormalized: 15338619.550138453
-    platform.9dof.spar3.own.del: 60298891.39712877
-    platform.9dof.spar3.own.del_unnormalized: 290675057.8758626
+    platform.4dof.spar1.own.rotor_speed_var: 0.008963267926000535
+    platform.4dof.spar2.own.del: 49267292.20418594
+    platform.4dof.spar2.own.del_unnormalized: 237496456.08775964
+    platform.4dof.spar2.own.rotor_speed_var: 0.008407919438383649
+    platform.4dof.spar3.own.del: 59065284.77714324
+    platform.4dof.spar3.own.del_unnormalized: 284728370.1780948
+    platform.4dof.spar3.own.rotor_speed_var: 0.008001335393369965
+    platform.9dof.spar1.own.del: 35132918.11531163
+    platform.9dof.spar1.own.del_unnormalized: 169360709.12578043
+    platform.9dof.spar1.own.rotor_speed_var: 0.008926655148164807
+    platform.9dof.spar1.own.tower_base_moment_ss.del: 1322105.635406987
+    platform.9dof.spar1.own.tower_base_moment_ss.del_unnormalized: 6373303.441997099
+    platform.9dof.spar2.own.del: 49279748.38682111
+    platform.9dof.spar2.own.del_unnormalized: 237556501.9944836
+    platform.9dof.spar2.own.rotor_speed_var: 0.008272942647338116
+    platform.9dof.spar2.own.tower_base_moment_ss.del: 2823537.0945309196
+    platform.9dof.spar2.own.tower_base_moment_ss.del_unnormalized: 13611059.662143314
+    platform.9dof.spar3.own.del: 60298891.39712876
+    platform.9dof.spar3.own.del_unnormalized: 290675057.87586254
     platform.9dof.spar3.own.rotor_speed_var: 0.008167878377073043
-    platform.9dof.spar3.own.tower_base_moment_ss.del: 4953467.867860709
-    platform.9dof.spar3.own.tower_base_moment_ss.del_unnormalized: 23878541.14421079
-    platform.spar1.all.J: 0.6465230361735224
-    platform.spar1.boundary-discon.J: 0.9062064572962407
-    platform.spar1.boundary-paper.J: 1.4771645697857998
+    platform.9dof.spar3.own.tower_base_moment_ss.del: 4953467.867860723
+    platform.9dof.spar3.own.tower_base_moment_ss.del_unnormalized: 23878541.144210856
+    platform.spar1.all.J: 0.646523036173524
+    platform.spar1.boundary-discon.J: 0.9062064572962406
+    platform.spar1.boundary-paper.J: 1.4771645697857996
     platform.spar1.drivetrain.omega: 0.05707633812009953
     platform.spar1.drivetrain.zeta: 2.853816906004977
-    platform.spar1.eog.optimal.overshoot: 0.12807123957938726
-    platform.spar1.grid.J: 0.6465230361735224
-    platform.spar2.all.J: 0.43385902939325843
-    platform.spar2.boundary-discon.J: 0.6421799617329583
-    platform.spar2.boundary-paper.J: 1.220281994604456
-    platform.spar2.drivetrain.omega: 0.20370144907189877
-    platform.spar2.drivetrain.zeta: 0.5092536226797468
-    platform.spar2.eog.optimal.overshoot: 0.13842049346751684
-    platform.spar2.grid.J: 0.43385902939325843
-    platform.spar3.all.J: 0.46492916301755377
-    platform.spar3.boundary-discon.J: 0.6254816185029486
-    platform.spar3.boundary-paper.J: 1.099629102116262
+    platform.spar1.eog.optimal.overshoot: 0.12807123957938682
+    platform.spar1.grid.J: 0.646523036173524
+    platform.spar2.all.J: 0.43385902939325993
+    platform.spar2.boundary-discon.J: 0.6691553946894954
+    platform.spar2.boundary-paper.J: 1.2202819946044552
+    platform.spar2.drivetrain.omega: 0.0984174010999838
+    platform.spar2.drivetrain.zeta: 1.8044830491682031
+    platform.spar2.eog.optimal.overshoot: 0.1255264509348193
+    platform.spar2.grid.J: 0.43385902939325993
+    platform.spar3.all.J: 0.4649291630175556
+    platform.spar3.boundary-discon.J: 0.6254816185029466
+    platform.spar3.boundary-paper.J: 1.0996291021162614
     platform.spar3.drivetrain.omega: 0.06417847509219249
     platform.spar3.drivetrain.zeta: 3.208923754609625
-    platform.spar3.eog.optimal.overshoot: 0.12072239483340219
-    platform.spar3.grid.J: 0.46492916301755377
-    table1.spar1.all.J: 0.7329315574305724
-    table1.spar1.boundary-discon.J: 0.968704267959228
-    table1.spar1.boundary-paper.J: 1.5626657771082533
+    platform.spar3.eog.optimal.overshoot: 0.12072239483340197
+    platform.spar3.grid.J: 0.4649291630175556
+    table1.spar1.all.J: 0.7329315574305717
+    table1.spar1.boundary-discon.J: 0.9687042679592289
+    table1.spar1.boundary-paper.J: 1.5626657771082537
     table1.spar1.drivetrain.omega: 0.05453237260356683
     table1.spar1.drivetrain.zeta: 2.726618630178341
     table1.spar1.eog.optimal.overshoot: 0.13025237086139674
-    table1.spar1.grid.J: 0.7329315574305724
-    table1.spar2.all.J: 0.693818590605714
-    table1.spar2.boundary-discon.J: 0.9227186456227119
-    table1.spar2.boundary-paper.J: 1.498790575820155
+    table1.spar1.grid.J: 0.7329315574305717
+    table1.spar2.all.J: 0.6938185906057157
+    table1.spar2.boundary-discon.J: 0.9227186456227136
+    table1.spar2.boundary-paper.J: 1.4987905758201545
     table1.spar2.drivetrain.omega: 0.056558876330215384
     table1.spar2.drivetrain.zeta: 2.827943816510769
-    table1.spar2.eog.optimal.overshoot: 0.12930871095075913
-    table1.spar2.grid.J: 0.693818590605714
-    table1.spar3.all.J: 0.3840708143760485
-    table1.spar3.boundary-discon.J: 0.8060790827834985
-    table1.spar3.boundary-paper.J: 1.4014510288663862
+    table1.spar2.eog.optimal.overshoot: 0.1293087109507589
+    table1.spar2.grid.J: 0.6938185906057157
+    table1.spar3.all.J: 0.3840708143760481
+    table1.spar3.boundary-discon.J: 0.8060790827834982
+    table1.spar3.boundary-paper.J: 1.401451028866386
     table1.spar3.drivetrain.omega: 0.05787591353721947
     table1.spar3.drivetrain.zeta: 2.8937956768609734
     table1.spar3.eog.optimal.overshoot: 0.12884247621089884
-    table1.spar3.grid.J: 0.3840708143760485
+    table1.spar3.grid.J: 0.3840708143760481
