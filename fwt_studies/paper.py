@@ -507,7 +507,10 @@ def stage_compare(chain: Chain, variant: str, optimized: dict) -> dict:
 
     def fn(d):
         cfg = compare_config(chain, variant, d)
-        own, label = resolve_gains(cfg, os.path.join(chain.out, optimized['results_file']))
+        path = os.path.join(chain.out, optimized['results_file'])
+        own, label = resolve_gains(cfg, path)
+        # the report names files relative to the output folder (which may be moved or shared)
+        label = label.replace(path, optimized['results_file'])
         out = {'gains_source': label, 'models': cfg['models'], 'seeds': cfg['seeds'],
                'duration': cfg['duration'], 'sea_states': cfg['sea_states'], 'runs': {}}
         sets = {'own': own}

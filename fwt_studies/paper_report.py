@@ -711,6 +711,13 @@ def _section_gust(ev):
     return B
 
 
+def _relative(ev, text: str) -> str:
+    """``text`` with the output folder's absolute path taken out of the file names in it (paths in the
+    report are relative to the output folder; a compare stage computed before that rule stored one)."""
+    out = ev.c.get('out')
+    return text.replace(out.rstrip(os.sep) + os.sep, '') if out else text
+
+
 def _section_compare(ev):
     B = [('h', 2, 'Table 3 and Fig. 10: the spars under wind and waves, each with its own gains')]
     for v in ev.variants:
@@ -720,7 +727,7 @@ def _section_compare(ev):
         B.append(('p', f"{LABEL.get(v, v)}: Table 3 cases (" + ', '.join(
             f"{x['wind']:g} m/s with Hs {x['Hs']:g} m, Tp {x['Tp']:g} s" for x in st['sea_states'])
             + f"), IEC class A, {st['duration']:g} s each, seeds {st['seeds']}, model(s) {', '.join(st['models'])}; "
-            f"gains: {st['gains_source']}. DEL with m = {st['wohler_exponent']:g}: normalized to N_eq = "
+            f"gains: {_relative(ev, st['gains_source'])}. DEL with m = {st['wohler_exponent']:g}: normalized to N_eq = "
             f"{st['equivalent_frequency']:g} Hz × analysed duration, and the unnormalized (Σ n_i S_i^m)^(1/m)."))
         head = ['gains', 'model', 'spar', 'k_p [1e-3 s], T_i [s]', 'σ²(φ̇) [(rad/s)²]', 'fore-aft DEL 1 Hz [MN m]',
                 'fore-aft DEL unnormalized [1e8 N m]', 'side-side DEL 1 Hz / unnormalized', 'power [MW]']
@@ -837,6 +844,16 @@ def write_report(chain: dict, out_dir: str, baseline_note: str | None = None) ->
     """Write report.md and report.html into ``out_dir`` (atomically); returns their paths."""
     from .provenance import write_atomic
     blocks = build_blocks(chain, baseline_note)
+    # a figure from outside the output folder (docs/figures) is copied in: every path the report names
+    # is inside the folder and relative to it, so the folder can be moved or shared as it is
+    root = os.path.abspath(out_dir)
+    for i, b in enumerate(blocks):
+        if b[0] == 'fig' and os.path.isabs(b[1]) and os.path.commonpath([root, os.path.abspath(b[1])]) != root:
+            dst = os.path.join(root, 'figures', os.path.basename(b[1]))
+            os.makedirs(os.path.dirname(dst), exist_ok=True)
+            with open(b[1], 'rb') as fh:
+                write_atomic(dst, fh.read())
+            blocks[i] = (b[0], dst) + tuple(b[2:])
     md = write_atomic(os.path.join(out_dir, 'report.md'), to_markdown(blocks, out_dir))
     ht = write_atomic(os.path.join(out_dir, 'report.html'), to_html(blocks, out_dir))
     return md, ht

@@ -74,6 +74,25 @@ def test_report_covers_every_table_figure_and_claim(quick):
     assert 'EOG rotor-speed overshoot, OC3 gains, spar 1 | 0.15 |' in md
 
 
+def test_report_names_no_absolute_path(quick):
+    """Paths in the report are relative to the output folder and inside it (the folder can be moved or
+    shared): report.md holds neither the folder's absolute path (as given or resolved) nor the source tree's
+    or the temporary directory's; every file it links or names exists under the folder.  The HTML is checked
+    the same way with its embedded images taken out (base64 may spell anything)."""
+    import tempfile
+    out, r = quick
+    assert r.returncode == 0, r.stdout + r.stderr
+    md = (out / 'report.md').read_text()
+    html = re.sub(r'data:image/png;base64,[A-Za-z0-9+/=]+', '', (out / 'report.html').read_text())
+    for text in (md, html):
+        for bad in {str(out), os.path.realpath(out), ROOT, os.path.realpath(ROOT), '/work/',
+                    tempfile.gettempdir().rstrip(os.sep) + os.sep}:
+            assert bad not in text, bad
+    gains = re.findall(r'gains: (\S+?\.json)', md)      # Table 3's optimal-gains file (was absolute)
+    links = re.findall(r'!\[[^\]]*\]\(([^)]+)\)', md) + gains
+    assert gains and all(not os.path.isabs(p) and '..' not in p.split('/') and (out / p).is_file() for p in links)
+
+
 def test_stage_reuse_follows_the_inputs_hash(tmp_path):
     """A stage is reused when its inputs hash is unchanged and recomputed (from an emptied folder) when
     it changed; an interrupted stage keeps its folder for the resume."""
