@@ -56,18 +56,34 @@ def _environment(base_dir: str | None):
     return env
 
 
-def render(chain: dict, out_dir: str, baseline_note: str | None = None) -> tuple[str, str]:
-    """(Markdown, HTML) text of the report of a chain run whose files are under ``out_dir``."""
+def render(ctx: dict, out_dir: str) -> tuple[str, str]:
+    """(Markdown, HTML) text of the report of context ``ctx`` (report_context) whose files are under ``out_dir``."""
     env = _environment(out_dir)
-    ctx = report_context(chain, baseline_note)
     md = env.get_template('report.md.j2').render(ctx).rstrip('\n') + '\n'
     return md, env.get_template('report.html.j2').render(ctx)
+
+
+def _copy_in(path: str, out_dir: str) -> str:
+    """A figure from outside the output folder (docs/figures) copied into <out_dir>/figures/ (atomically): every
+    path the report names is inside the folder and relative to it, so the folder can be moved or shared as it is."""
+    from .provenance import write_atomic
+    root = os.path.abspath(out_dir)
+    if not os.path.isabs(path) or os.path.commonpath([root, os.path.abspath(path)]) == root:
+        return path
+    dst = os.path.join(root, 'figures', os.path.basename(path))
+    os.makedirs(os.path.dirname(dst), exist_ok=True)
+    with open(path, 'rb') as fh:
+        write_atomic(dst, fh.read())
+    return dst
 
 
 def write_report(chain: dict, out_dir: str, baseline_note: str | None = None) -> tuple[str, str]:
     """Write report.md and report.html into ``out_dir`` (atomically); returns their paths."""
     from .provenance import write_atomic
-    md, ht = render(chain, out_dir, baseline_note)
+    ctx = report_context(chain, baseline_note)
+    if ctx['damping']['figure']:
+        ctx['damping']['figure'] = _copy_in(ctx['damping']['figure'], out_dir)
+    md, ht = render(ctx, out_dir)
     return (write_atomic(os.path.join(out_dir, 'report.md'), md),
             write_atomic(os.path.join(out_dir, 'report.html'), ht))
 

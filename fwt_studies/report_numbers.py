@@ -597,6 +597,13 @@ def summary_table(chain: dict) -> tuple[list, list]:
     return _table_summary(summary_rows(ev), ev.variants)
 
 
+def _relative(chain: dict, text: str) -> str:
+    """``text`` with the output folder's absolute path taken out of the file names in it (paths in the
+    report are relative to the output folder; a compare stage computed before that rule stored one)."""
+    out = chain.get('out')
+    return text.replace(out.rstrip(os.sep) + os.sep, '') if out else text
+
+
 def report_context(chain: dict, baseline_note: str | None = None) -> dict:
     """Everything the report templates show, section by section: numbers (SI units as in the stage data, unless
     a key names another), the summary and claims tables as cells, and the figures' paths."""
@@ -649,6 +656,7 @@ def report_context(chain: dict, baseline_note: str | None = None) -> dict:
         'gust': [dict(ev.gust(v, s)[lab], variant=v, spar=s, gains='OC3' if lab == 'reference' else 'optimal',
                       rms_speed_error_rpm=ev.gust(v, s)[lab]['rms_speed_error'] * 30 / math.pi)
                  for v in vs for s in sp for lab in ('reference', 'optimal')],
-        'compare': [dict(st[f'compare-{v}'], variant=v) for v in vs if st.get(f'compare-{v}')],
+        'compare': [dict(st[f'compare-{v}'], variant=v, gains_source=_relative(chain, st[f'compare-{v}']['gains_source']))
+                    for v in vs if st.get(f'compare-{v}')],
         'baseline_note': baseline_note,
     }
