@@ -21,6 +21,12 @@ hydrostatics, mooring).  The applied loads Q are written here once, in 3-D, for 
   Water kinematics are horizontal, along the wave heading, at the undisplaced strip;
 * the vertical Froude-Krylov force of the incident wave, Σ p_dyn ΔA over the horizontal faces of
   the hull (keel, tapers), along the hull axis;
+* the axial (end) drag of those faces, ½ ρ C_d,end A_end |w_r| w_r along the hull axis (RAFT's CdEnd,
+  HydroDyn's AxCd), w_r = −v_O·a₃ the axial relative velocity of the axis (still water below the
+  keel: the wave vector has no vertical water velocity, whose e^{−k|z|} decay leaves < 12 % of the
+  surface value at a 120 m keel for a 15 s swell and < 1 % at 10 s).  Only where heave is a free
+  coordinate: the 4-DOF model (and the 9-DOF one with heave locked) stays the paper's cross-flow
+  model, the term's projection on surge through the pitch angle being ∝ sin³β;
 * linear hydrodynamic damping, a 6 × 6 matrix B in platform axes about a point on the axis;
 * tower dampers c_t ẋ_t, c_ts ẏ_t; drivetrain: rigid.
 
@@ -67,9 +73,10 @@ _K = {name: i for i, name in enumerate(_eom4.KIN_SCALARS)}
 
 #: ap vector: rotor radius, air density, gearbox ratio, tower fore-aft damping, generator efficiency,
 #: tower side-side damping, torque-reaction switch (1: the drivetrain reacts on the nacelle),
-#: linear-damping reference height z_B, any-linear-damping flag, any-locked-DOF flag.
+#: linear-damping reference height z_B, any-linear-damping flag, any-locked-DOF flag, axial end-drag
+#: factor ½ρC_d,end A_end (kg/m; 0 without a free heave coordinate).
 AP_NAMES = ('R', 'rho_air', 'N_gear', 'c_t', 'eta_gen', 'c_ts', 'torque_reaction', 'z_B', 'has_B',
-            'has_locked')
+            'has_locked', 'k_end')
 #: strips tuple: rotor table (tsr grid, pitch grid, cp, ct), the hydrodynamic arrays in one float
 #: vector ``hydro`` (HYDRO_FIELDS) and the integer ``layout`` (LAYOUT_FIELDS, then the output channel
 #: of each state entry).  Few arrays: each costs time when Python calls a kernel.
@@ -302,6 +309,13 @@ def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w0, w1, alpha, M, f, k, 
     Fx += fk * a3x
     Fy += fk * a3y
     Fz += fk * a3z
+    if ap[10] != 0.0:
+        # axial end drag: every point of the axis moves along it at va (ω × a3 is normal to the axis);
+        # the faces are on the axis, so no moment about O
+        fa = -ap[10] * abs(va) * va
+        Fx += fa * a3x
+        Fy += fa * a3y
+        Fz += fa * a3z
     if ap[8] != 0.0:
         # linear damping about z_B in platform axes
         zb = ap[7]
@@ -713,7 +727,8 @@ def build_model(turbine, platform, overrides: dict | None = None, model: str = '
     drivetrain torque is reacted by the ground, not by the nacelle), 'gyroscopic' (0: no spin
     coupling, J_x = 0), 'froude_krylov' (0: no vertical Froude-Krylov force), 'morison_inertia'
     (0: no Morison inertia term), 'linear_damping' (a 6 × 6 matrix about 'linear_damping_z', in
-    place of the platform's).
+    place of the platform's), 'end_drag_coefficient' (C_d,end of the axial end drag in place of the
+    platform's; the term acts only where heave is a free coordinate).
     """
     if model not in MODEL_NAMES:
         raise ValueError(f"model {model!r}: expected one of {', '.join(MODEL_NAMES)}")
@@ -775,14 +790,17 @@ def build_model(turbine, platform, overrides: dict | None = None, model: str = '
     mi_on = float(overrides.pop('morison_inertia', 1.0))
     B = np.array(overrides.pop('linear_damping', platform.linear_damping), dtype=float).reshape(6, 6)
     zB = float(overrides.pop('linear_damping_z', platform.linear_damping_z))
+    cd_end = float(overrides.pop('end_drag_coefficient', platform.end_drag_coefficient))
     if overrides:
         raise KeyError(f'unknown model overrides: {sorted(overrides)}')
     unknown = [c for c in locked if c not in names]
     if unknown:
         raise ValueError(f"cannot lock {unknown}: the {model} model's coordinates are {', '.join(names)}")
     free = np.array([0.0 if c in locked else 1.0 for c in names])
+    heave_free = 'platform_heave' in names and 'platform_heave' not in locked
+    k_end = 0.5 * rho * cd_end * platform.end_area if heave_free else 0.0
     ap = np.array([rot['radius'], rho_air, N, c_t, rot['generator_efficiency'], c_ts, react, zB,
-                   1.0 if np.any(B != 0.0) else 0.0, 1.0 if locked else 0.0], dtype=float)
+                   1.0 if np.any(B != 0.0) else 0.0, 1.0 if locked else 0.0, k_end], dtype=float)
     kd = 0.5 * rho * cd * platform.strip_d * platform.strip_dz
     ki = mi_on * rho * (1.0 + platform.added_mass_coefficient) * math.pi / 4 * platform.strip_d**2 * \
         platform.strip_dz

@@ -14,7 +14,14 @@ strip_theory``): A11 = ∫ρπr²C_M dz, A15 = ∫ρπr²C_M z dz, A55 = ∫ρπ
 submerged hull, about MSL.  Given values are moved to the MSL reference point with the
 rigid-body transformation A15' = A15 + d·A11, A55' = A55 + 2d·A15 + d²·A11 (d = z_about).
 Heave added mass A33: given, or the circular-disc value (8/3) ρ a³ of the keel (DNV-RP-C205
-Table A-2, a the keel radius); yaw added inertia A66 = 0 (axisymmetric hull in potential flow).
+Table A-2, a the keel radius) or, with ``hydrodynamics.end_added_mass_coefficient`` C_a,end, RAFT's
+end added mass ρ C_a,end Σ (π/12)|d_lower³ − d_upper³| over the horizontal faces below MSL (the keel
+gives (2/3)πa³, a hemisphere; raft/raft_member.py); yaw added inertia A66 = 0 (axisymmetric hull in
+potential flow).
+
+Axial (end) drag (``hydrodynamics.end_drag_coefficient`` C_d,end, RAFT's CdEnd, HydroDyn's AxCd):
+½ ρ C_d,end A_end |w_r| w_r along the hull axis, A_end = Σ|ΔA| the horizontal faces below MSL (the
+keel; tapers and steps), w_r the axial relative velocity (fwt_sim/model.py; docs/model.md §8).
 
 Mooring (``mooring``): a vertical pretension F_v and a linear 6 × 6 stiffness K about a point P on
 the platform axis (``reference_z``: a height in m or ``system_cm``), entries ``K11`` ... ``K66`` by
@@ -155,6 +162,8 @@ PLATFORM_SPEC = {
     'hydrodynamics': {
         'drag_coefficient': Field('float', 0.0, 5.0, '-'),
         'added_mass_coefficient': Field('float', 0.0, 5.0, '-'),
+        'end_drag_coefficient': Field('float', 0.0, 5.0, '-', default=0.0),
+        'end_added_mass_coefficient': Field('float', 0.0, 5.0, '-', default=None),
         'strips': Field('int', 2, 2000),
         'linear_damping': _linear_damping_spec,
     },
@@ -200,6 +209,8 @@ class Platform:
     linear_damping_z: float = 0.0             # m, reference point of linear_damping
     pressure_z: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)     # m
     pressure_area: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)  # m², signed
+    end_drag_coefficient: float = 0.0         # C_d,end of the axial (end) drag, -
+    end_area: float = 0.0                     # A_end = Σ|ΔA| of the horizontal faces below MSL, m²
     parts: tuple = ()
 
     @property
@@ -264,6 +275,31 @@ def pressure_points(sections, n_taper: int = 4):
                 areas.append(math.pi * (dd[i + 1]**2 - dd[i]**2) / 4)
         prev_top_d = d1
     return np.array(zs), np.array(areas)
+
+
+def end_volume(sections) -> float:
+    """RAFT's reference volume of the end added mass, Σ (π/12)|d_lower³ − d_upper³| over the horizontal
+    faces below MSL (m³): (2/3)πa³ for the keel of radius a, the same per step or taper (a taper as
+    one face from its lower to its upper diameter, cut at MSL)."""
+    zb, _, db, _ = sections[0]
+    vol = math.pi / 12.0 * db**3
+    prev_top_d = db
+    for z0, z1, d0, d1 in sections:
+        if z0 >= 0.0:
+            break
+        if z0 > zb:
+            vol += math.pi / 12.0 * abs(prev_top_d**3 - d0**3)
+        dt = d0 + (min(z1, 0.0) - z0) / (z1 - z0) * (d1 - d0)
+        vol += math.pi / 12.0 * abs(dt**3 - d0**3)
+        prev_top_d = d1
+    return vol
+
+
+def end_heave_damping(platform, water_density: float, velocity_amplitude: float) -> float:
+    """Linear heave damping (N s/m) equivalent to the axial end drag ½ρC_d,end A_end |w|w at a harmonic
+    axial velocity of amplitude U_a (m/s): b = (8/3π) ½ρC_d,end A_end U_a (Borgman, as the strips)."""
+    return 8.0 / (3.0 * math.pi) * 0.5 * water_density * platform.end_drag_coefficient * platform.end_area \
+        * velocity_amplitude
 
 
 def morison_strips(sections, n: int):
@@ -368,6 +404,11 @@ def load_platform(name_or_path: str, turbine, added_mass: str | None = None) -> 
     a_keel = secs[0][2] / 2
     a33 = 8.0 / 3.0 * rho * a_keel**3
     a33_origin = f'circular disc (8/3) rho a^3 of the keel, a = {a_keel:g} m (DNV-RP-C205 Table A-2)'
+    ca_end = hyd['end_added_mass_coefficient']
+    if ca_end is not None:
+        a33 = ca_end * rho * end_volume(secs)
+        a33_origin = (f"end added mass rho C_a,end (2/3) pi a^3 (RAFT), C_a,end = {ca_end:g} "
+                      f"(hydrodynamics.end_added_mass_coefficient of {path})")
     if am == 'strip_theory':
         added = strip_added_mass(zs, ds_, dzs, rho, hyd['added_mass_coefficient'])
         origin = f"strip theory, C_M = {hyd['added_mass_coefficient']:g}"
@@ -378,6 +419,9 @@ def load_platform(name_or_path: str, turbine, added_mass: str | None = None) -> 
         added = (a11, a15 + about * a11, a55 + 2 * about * a15 + about**2 * a11)
         origin = f"given in {am_source} about z = {about:.3f} m"
         if am.get('A33') is not None:
+            if ca_end is not None:
+                raise ConfigError(f"{path}: key 'hydrodynamics.end_added_mass_coefficient': the heave added "
+                                  f"mass A33 is given in {am_source} (added_mass.A33); give one of the two")
             a33, a33_origin = am['A33'], f'given in {am_source}'
     moor = cfg['mooring']
     lin = hyd['linear_damping']
@@ -394,4 +438,6 @@ def load_platform(name_or_path: str, turbine, added_mass: str | None = None) -> 
                     mooring_reference=moor['reference_z'], mooring_matrix=moor['stiffness'],
                     mooring_pretension=moor['vertical_pretension'],
                     linear_damping=lin['matrix'], linear_damping_z=lin['reference_z'],
-                    pressure_z=pzs, pressure_area=pas, parts=tuple(parts))
+                    pressure_z=pzs, pressure_area=pas,
+                    end_drag_coefficient=hyd['end_drag_coefficient'],
+                    end_area=float(np.sum(np.abs(pas))), parts=tuple(parts))

@@ -20,6 +20,9 @@ added_mass:                 # [BMI] hydro_M (WAMIT, infinite frequency), about M
 hydrodynamics:
   drag_coefficient: 0.6     # [HD-OC3] SimplCd
   added_mass_coefficient: 1.0
+  end_drag_coefficient: 0.0 # [HD-OC3] AxCd = 0 (axial coefficients of the joints, the keel's joint 1 included):
+                            # OC3-Hywind's heave damping is AddBLin B33 below ([RAFT]'s OC3spar.yaml puts
+                            # CdEnd = 0.6 on the same hull instead). A33 is the WAMIT value (added_mass.A33)
   strips: 40
   linear_damping:           # [HD-OC3] AddBLin, about the platform reference point (MSL), platform axes
     reference_z: 0.0

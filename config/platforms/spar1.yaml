@@ -15,6 +15,12 @@ added_mass: strip_theory    # C_M = 1 strip theory about MSL, as spars 2 and 3 a
 hydrodynamics:
   drag_coefficient: 0.6     # Morison C_D, Table 1
   added_mass_coefficient: 1.0   # C_M, paper
+  end_drag_coefficient: 0.6 # C_d,end of the keel's axial drag 0.5 rho C_d,end pi a^2 |w| w (heave): [RAFT]
+                            # CdEnd (designs/OC3spar.yaml; the default of raft/raft_member.py); the paper
+                            # has none (its model has no heave). docs/model.md §8
+  # end_added_mass_coefficient not set: A33 stays the circular-disc value (8/3) rho a^3 = 174,933 kg
+  # (fwt_sim/platform.py). [RAFT]'s CaEnd = 0.6, rho 0.6 (2/3) pi a^3 = 82,435 kg, would also move the
+  # 4-DOF results (A33 enters its surge inertia as A33 sin^2(pitch)); docs/model.md §8
   strips: 40                # number of Morison strips along the draft
 mooring:                    # linear 6x6 stiffness about the system CM (fwt_sim/platform.py; docs/model.md §6)
   reference_z: system_cm    # the paper applies c11 at the system CM
