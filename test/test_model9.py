@@ -14,8 +14,8 @@ EXTRA = ('platform_sway', 'platform_heave', 'platform_roll', 'platform_yaw', 'to
 #: linearization, Hz (quoted in the pybmodes test file tests/test_floating_weight_restoring.py).
 JONKMAN_2010_HZ = {'platform_surge': 0.0080, 'platform_sway': 0.0080, 'platform_heave': 0.0324,
                    'platform_roll': 0.0342, 'platform_pitch': 0.0343, 'platform_yaw': 0.1210}
-OFF = {'drag_coefficient': 0.0, 'tower_damping': 0.0, 'tower_damping_ss': 0.0, 'air_density': 0.0,
-       'linear_damping': np.zeros((6, 6))}
+OFF = {'drag_coefficient': 0.0, 'end_drag_coefficient': 0.0, 'tower_damping': 0.0, 'tower_damping_ss': 0.0,
+       'air_density': 0.0, 'linear_damping': np.zeros((6, 6))}
 
 
 @pytest.fixture(scope='module')
