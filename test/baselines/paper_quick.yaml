@@ -5,7 +5,7 @@
 # and its commit message says why the numbers moved (docs/results.md).
 written_by:
   fwt_version: 0.1.0
-  code_sha256: a87fe998ec14f75424bf5982ff3d53d6ef9254b593b1ce47d0e86c58c47fb139
+  code_sha256: 674d44b7999c48c487cbf2b667e988a2b03c1c73bfd56c3ae0143c1befeb74d0
 profile: quick
 config:
   path: config/studies/paper.yaml
@@ -242,21 +242,21 @@ values:
     platform.4dof.spar3.own.del: 59065284.77714322
     platform.4dof.spar3.own.del_unnormalized: 284728370.1780947
     platform.4dof.spar3.own.rotor_speed_var: 0.008001335393369953
-    platform.9dof.spar1.own.del: 35132918.11531166
-    platform.9dof.spar1.own.del_unnormalized: 169360709.12578055
-    platform.9dof.spar1.own.rotor_speed_var: 0.008926655148164814
-    platform.9dof.spar1.own.tower_base_moment_ss.del: 1322105.6354069875
-    platform.9dof.spar1.own.tower_base_moment_ss.del_unnormalized: 6373303.441997101
-    platform.9dof.spar2.own.del: 57158788.958791174
-    platform.9dof.spar2.own.del_unnormalized: 275537972.6517157
-    platform.9dof.spar2.own.rotor_speed_var: 0.011178158876199587
-    platform.9dof.spar2.own.tower_base_moment_ss.del: 3181909.5907109748
-    platform.9dof.spar2.own.tower_base_moment_ss.del_unnormalized: 15338619.550138453
-    platform.9dof.spar3.own.del: 60298891.39712877
-    platform.9dof.spar3.own.del_unnormalized: 290675057.8758626
-    platform.9dof.spar3.own.rotor_speed_var: 0.008167878377073043
-    platform.9dof.spar3.own.tower_base_moment_ss.del: 4953467.867860709
-    platform.9dof.spar3.own.tower_base_moment_ss.del_unnormalized: 23878541.14421079
+    platform.9dof.spar1.own.del: 35130490.75477659
+    platform.9dof.spar1.own.del_unnormalized: 169349007.86315918
+    platform.9dof.spar1.own.rotor_speed_var: 0.008927285363946276
+    platform.9dof.spar1.own.tower_base_moment_ss.del: 1321744.76201928
+    platform.9dof.spar1.own.tower_base_moment_ss.del_unnormalized: 6371563.826385151
+    platform.9dof.spar2.own.del: 56724208.13682196
+    platform.9dof.spar2.own.del_unnormalized: 273443045.1555254
+    platform.9dof.spar2.own.rotor_speed_var: 0.011058845615769164
+    platform.9dof.spar2.own.tower_base_moment_ss.del: 3154533.9755677623
+    platform.9dof.spar2.own.tower_base_moment_ss.del_unnormalized: 15206653.466985563
+    platform.9dof.spar3.own.del: 60044620.222604655
+    platform.9dof.spar3.own.del_unnormalized: 289449325.74947596
+    platform.9dof.spar3.own.rotor_speed_var: 0.008111617153164651
+    platform.9dof.spar3.own.tower_base_moment_ss.del: 4710295.733291029
+    platform.9dof.spar3.own.tower_base_moment_ss.del_unnormalized: 22706312.722558502
     platform.spar1.all.J: 0.6465230361735224
     platform.spar1.boundary-discon.J: 0.9062064572962407
     platform.spar1.boundary-paper.J: 1.4771645697857998
