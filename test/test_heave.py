@@ -29,7 +29,7 @@ def test_platform_files_carry_the_end_coefficients(turbine):
 
 def _oc3_variant(tmp_path, hydro_extra, keep_a33=False):
     import yaml
-    from fwt_sim.schema import config_path
+    from fwt_config.schema import config_path
     raw = yaml.safe_load(open(config_path('platforms', 'oc3_hywind.yaml')))
     if not keep_a33:
         del raw['added_mass']['A33']
@@ -167,8 +167,8 @@ def test_heave_under_wind_alone(turbine, capsys):
     without the drag 1.13). The end drag alone does not bring the heave far below 0.4 m: a linear heave
     damping as OC3-Hywind's AddBLin B33 = 1.3e5 N s/m (ζ = 3.4 % on spar 1) does, to below 0.15 m
     (measured 0.110 m, halves 0.119 and 0.101 m)."""
-    from fwt_sim.scenario import build_model_for, load_scenario
-    from fwt_sim.simulate import run
+    from fwt_compose.scenario import build_model_for, load_scenario
+    from fwt_compose.simulate import run
     scn = load_scenario('turbulent', {'waves': {'type': 'none'}, 'variant': {'model': '9dof'}, 'duration': 3600.0,
                                       'wind': {'type': 'turbulent', 'mean': 16.0, 'class': 'A', 'seed': 1,
                                                'duration': 3660.0, 'dt': 0.05}})
