@@ -21,8 +21,8 @@ hydrostatics, mooring).  The applied loads Q are written here once, in 3-D, for 
   Water kinematics are horizontal, along the wave heading, at the undisplaced strip;
 * the vertical Froude-Krylov force of the incident wave, Σ p_dyn ΔA over the horizontal faces of
   the hull (keel, tapers), along the hull axis;
-* the axial (end) drag of those faces, ½ ρ C_d,end A_end |w_r| w_r along the hull axis (RAFT's CdEnd,
-  HydroDyn's AxCd), w_r = −v_O·a₃ the axial relative velocity of the axis (still water below the
+* the axial (end) drag of those faces, ½ ρ C_d,end A_end |w_r| w_r along the hull axis (RAFT's CdEnd;
+  HydroDyn's AxCd = 2 C_d,end), w_r = −v_O·a₃ the axial relative velocity of the axis (still water below the
   keel: the wave vector has no vertical water velocity, whose e^{−k|z|} decay leaves < 12 % of the
   surface value at a 120 m keel for a 15 s swell and < 1 % at 10 s).  Only where heave is a free
   coordinate: the 4-DOF model (and the 9-DOF one with heave locked) stays the paper's cross-flow

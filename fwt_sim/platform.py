@@ -19,7 +19,7 @@ end added mass ρ C_a,end Σ (π/12)|d_lower³ − d_upper³| over the horizonta
 gives (2/3)πa³, a hemisphere; raft/raft_member.py); yaw added inertia A66 = 0 (axisymmetric hull in
 potential flow).
 
-Axial (end) drag (``hydrodynamics.end_drag_coefficient`` C_d,end, RAFT's CdEnd, HydroDyn's AxCd):
+Axial (end) drag (``hydrodynamics.end_drag_coefficient`` C_d,end, RAFT's CdEnd; HydroDyn's AxCd = 2 C_d,end):
 ½ ρ C_d,end A_end |w_r| w_r along the hull axis, A_end = Σ|ΔA| the horizontal faces below MSL (the
 keel; tapers and steps), w_r the axial relative velocity (fwt_sim/model.py; docs/model.md §8).
 
