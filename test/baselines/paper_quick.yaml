@@ -5,7 +5,7 @@
 # and its commit message says why the numbers moved (docs/results.md).
 written_by:
   fwt_version: 0.1.0
-  code_sha256: 4994d05d1d705ebb9c725ed9f79cfe3dd153beed006b8f67acfd4b1faf887738
+  code_sha256: 6a29881780a5e4b63a9c4070b1642251e28b2e1b93f63d1fb85f29943c5de057
 profile: quick
 config:
   path: config/studies/paper.yaml
@@ -242,21 +242,21 @@ values:
     platform.4dof.spar3.own.del: 59065284.77714324
     platform.4dof.spar3.own.del_unnormalized: 284728370.1780948
     platform.4dof.spar3.own.rotor_speed_var: 0.008001335393369965
-    platform.9dof.spar1.own.del: 35132918.11531163
-    platform.9dof.spar1.own.del_unnormalized: 169360709.12578043
-    platform.9dof.spar1.own.rotor_speed_var: 0.008926655148164807
-    platform.9dof.spar1.own.tower_base_moment_ss.del: 1322105.635406987
-    platform.9dof.spar1.own.tower_base_moment_ss.del_unnormalized: 6373303.441997099
-    platform.9dof.spar2.own.del: 49279748.38682111
-    platform.9dof.spar2.own.del_unnormalized: 237556501.9944836
-    platform.9dof.spar2.own.rotor_speed_var: 0.008272942647338116
-    platform.9dof.spar2.own.tower_base_moment_ss.del: 2823537.0945309196
-    platform.9dof.spar2.own.tower_base_moment_ss.del_unnormalized: 13611059.662143314
-    platform.9dof.spar3.own.del: 60298891.39712876
-    platform.9dof.spar3.own.del_unnormalized: 290675057.87586254
-    platform.9dof.spar3.own.rotor_speed_var: 0.008167878377073043
-    platform.9dof.spar3.own.tower_base_moment_ss.del: 4953467.867860723
-    platform.9dof.spar3.own.tower_base_moment_ss.del_unnormalized: 23878541.144210856
+    platform.9dof.spar1.own.del: 35130490.75477659
+    platform.9dof.spar1.own.del_unnormalized: 169349007.86315918
+    platform.9dof.spar1.own.rotor_speed_var: 0.008927285363946276
+    platform.9dof.spar1.own.tower_base_moment_ss.del: 1321744.76201928
+    platform.9dof.spar1.own.tower_base_moment_ss.del_unnormalized: 6371563.826385151
+    platform.9dof.spar2.own.del: 49241051.65085319
+    platform.9dof.spar2.own.del_unnormalized: 237369961.65010145
+    platform.9dof.spar2.own.rotor_speed_var: 0.008297912428915012
+    platform.9dof.spar2.own.tower_base_moment_ss.del: 2823982.817525444
+    platform.9dof.spar2.own.tower_base_moment_ss.del_unnormalized: 13613208.301267982
+    platform.9dof.spar3.own.del: 60044620.222604655
+    platform.9dof.spar3.own.del_unnormalized: 289449325.74947596
+    platform.9dof.spar3.own.rotor_speed_var: 0.008111617153164651
+    platform.9dof.spar3.own.tower_base_moment_ss.del: 4710295.733291029
+    platform.9dof.spar3.own.tower_base_moment_ss.del_unnormalized: 22706312.722558502
     platform.spar1.all.J: 0.646523036173524
     platform.spar1.boundary-discon.J: 0.9062064572962406
     platform.spar1.boundary-paper.J: 1.4771645697857996
