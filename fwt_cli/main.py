@@ -73,10 +73,16 @@ def _controller_for(args):
 
 def cmd_oppoint(args) -> int:
     from fwt_sim.model import build_model
-    from fwt_sim.oppoint import operating_point
+    from fwt_sim.oppoint import NoEquilibriumError, SteadyStateError, operating_point
     turbine, platform = _turbine_platform(args)
     model = build_model(turbine, platform, model=args.model or '4dof')
-    op = operating_point(model, _controller_for(args), args.wind)
+    try:
+        op = operating_point(model, _controller_for(args), args.wind)
+    except NoEquilibriumError as exc:   # the platform's own fault: the message names its file and key
+        raise ConfigError(str(exc)) from None
+    except SteadyStateError as exc:
+        raise ConfigError(f'--wind {args.wind:g}: {exc} ({model.model} model, platform {platform.source})') \
+            from None
     if args.json:
         print(json.dumps(op.as_dict(), indent=2))
         return 0

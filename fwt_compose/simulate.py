@@ -51,9 +51,12 @@ def initial_state(model, controller, wind0: float, mode: str, where: str = 'init
     where: the file and key that set wind0, for the ConfigError when no steady state exists there.
     """
     if mode == 'steady':
-        from fwt_sim.oppoint import operating_point      # here: scipy.optimize takes a second to import
+        from fwt_sim.oppoint import NoEquilibriumError, operating_point  # here: scipy.optimize takes a second
         try:
             op = operating_point(model, controller, wind0)
+        except NoEquilibriumError as exc:  # the platform has none at any wind: name the physical cause
+            raise ConfigError(f'{exc} (no steady initial state for {where}; initial: rest does not help, '
+                              'the platform has no equilibrium to settle to)') from None
         except (ValueError, RuntimeError) as exc:  # out of range, or SteadyStateError
             raise ConfigError(f'{where}: no steady initial state at {wind0:g} m/s ({exc}); give a wind '
                               f"in the turbine's operating range (0.5 to about 30 m/s) for the first sample, "

@@ -39,6 +39,17 @@ def _state_ok(x, idx, lim, i_speed):
     return 0
 
 
+def range_limits(model: Model) -> list[tuple[int, float, str]]:
+    """(state index, limit, label) of the plant's range checks |x_i| <= limit (m or rad) on the model's
+    coordinates: platform tilt, tower top, heave (the steady state of fwt_sim.oppoint is held to the same)."""
+    names = model.dof_names
+    return [(names.index(c), lim, lab) for c, lim, lab in (
+        ('platform_pitch', 1.2, 'platform pitch'), ('platform_roll', 1.2, 'platform roll'),
+        ('tower_top_fore_aft', 0.5 * model.param('L_t'), 'tower top fore-aft'),
+        ('tower_top_side_side', 0.5 * model.param('L_t'), 'tower top side-side'),
+        ('platform_heave', 0.5 * model.platform.draft, 'platform heave')) if c in names]
+
+
 class PlantError(RuntimeError):
     """The simulation left its physical range (NaN, overspeed, capsizing)."""
 
@@ -71,13 +82,7 @@ class Plant:
         self.waves = waves
         n = model.n_dof
         self._i_speed = n + model.dof('rotor_azimuth')
-        names = model.dof_names
-        # (state index, limit, label) of the range checks: platform tilt, tower top, heave
-        self._checks = [(names.index(c), lim, lab) for c, lim, lab in (
-            ('platform_pitch', 1.2, 'platform pitch'), ('platform_roll', 1.2, 'platform roll'),
-            ('tower_top_fore_aft', 0.5 * model.param('L_t'), 'tower top fore-aft'),
-            ('tower_top_side_side', 0.5 * model.param('L_t'), 'tower top side-side'),
-            ('platform_heave', 0.5 * model.platform.draft, 'platform heave')) if c in names]
+        self._checks = range_limits(model)
         self._check_idx = np.array([c[0] for c in self._checks], dtype=np.int64)
         self._check_lim = np.array([c[1] for c in self._checks], dtype=float)
         # the kernels are called directly (fwt_sim.model): one dispatch per call, nothing repacked
