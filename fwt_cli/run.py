@@ -210,12 +210,13 @@ def cmd_analyze(args) -> int:
 
 def cmd_compare(args) -> int:
     import numpy as np
-    from fwt_studies.analysis import compare_table, key_figures, plot_psd, plot_time_series
+    from fwt_studies.analysis import check_same_grid, compare_table, key_figures, plot_psd, plot_time_series
     from fwt_ros.bag import read_bag
     a, b = read_bag(args.bag_a), read_bag(args.bag_b)
     for path, d in ((args.bag_a, a), (args.bag_b, b)):
         if not d.outputs or d.outputs['time'].size == 0:
             raise ConfigError(f'{path}: no /fwt/outputs messages (not an fwt run bag?)')
+    check_same_grid(a.outputs, b.outputs, args.bag_a, args.bag_b)   # else every row would compare apples and pears
     fa, fb = key_figures(a.outputs, args.t_from), key_figures(b.outputs, args.t_from)
     rows = compare_table(fa, fb)
     na = min(a.wind[1].size, b.wind[1].size)
@@ -239,11 +240,16 @@ def cmd_compare(args) -> int:
         return 0
     if same_t and dwind == 0.0:
         print(f'same disturbance: yes ({na} wind samples identical)')
-    else:
+    elif same_t:
         print(f'same disturbance: NO (max |wind A - wind B| = {dwind:.6g} m/s over {na} samples)')
+    else:
+        print(f'same disturbance: NO (the wind samples are at different times: A starts at '
+              f'{a.wind[0][0] if a.wind[0].size else float("nan"):g} s, B at '
+              f'{b.wind[0][0] if b.wind[0].size else float("nan"):g} s)' if na else
+              'same disturbance: unknown (a bag has no /fwt/wind samples)')
     print(f'{"figure (SI units)":28s} {la[:14]:>14} {lb[:14]:>14} {"B/A - 1":>9}')
     for k, va, vb, rel in rows:
-        print(f'{k:28s} {va:14.6g} {vb:14.6g} {rel * 100:8.1f}%')
+        print(f'{k:28s} {va:14.6g} {vb:14.6g} ' + (f'{rel * 100:8.1f}%' if math.isfinite(rel) else f'{"n/a":>9}'))
     for p in pngs:
         print(f'plot: {p}')
     return 0

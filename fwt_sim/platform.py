@@ -20,7 +20,9 @@ Mooring (``mooring``): a vertical pretension F_v and a linear 6 × 6 stiffness K
 the platform axis (``reference_z``: a height in m or ``system_cm``), entries ``K11`` ... ``K66`` by
 name (i ≤ j, symmetric, missing ones zero; order surge, sway, heave, roll, pitch, yaw; N/m, N/rad,
 N m/rad).  Linear hydrodynamic damping (``hydrodynamics.linear_damping``): a 6 × 6 matrix B about
-its own ``reference_z``, in platform axes, entries ``B11`` ... ``B66`` the same way.
+its own ``reference_z``, in platform axes, entries ``B11`` ... ``B66`` the same way.  Both must be positive
+semi-definite (a stiffness that is not pushes the platform away in some motion, a damping that is not feeds
+energy in): see :data:`PSD_TOL`.
 """
 from __future__ import annotations
 
@@ -127,8 +129,41 @@ def _matrix6_spec(letter: str, what: str, force_units: tuple, hi: float, require
             unit = f'{force_units[i]}/{_UNITS6[j]}' if i == j else f'{force_units[i]}/{_UNITS6[j]}'
             lo = 0.0 if i == j else -hi
             out[i, j] = out[j, i] = check_value(source, f'{key}.{name}', v, Field('float', lo, hi, unit))
+        _check_semidefinite(out, letter, what, source, key)
         return out
     return spec
+
+
+#: PSD_TOL: a 6 x 6 matrix scaled to a unit diagonal (D^-1/2 K D^-1/2: unit-free, its eigenvalues' signs are
+#: those of K by Sylvester's law of inertia) may have eigenvalues down to -PSD_TOL * max|lambda|: entries
+#: written to 5 significant digits perturb the scaled entries by <= 5e-6 each, its eigenvalues by
+#: <= 6 * 5e-6 = 3e-5 (Weyl), so a singular matrix (a single line's rank-one stiffness) written to 5 digits
+#: passes, a coupling only a few per mille too large for the diagonal does not.
+PSD_TOL = 1e-4
+
+
+def _check_semidefinite(K, letter, what, source, key):
+    """ConfigError unless the symmetric matrix K is positive semi-definite: a mooring stiffness that is not
+    stores no potential energy for some motion (it pushes the platform away), a damping that is not feeds
+    energy in (docs/model.md §6); the error names the entry or the eigenvalue and its motion."""
+    dg = np.diag(K)
+    for i in range(6):
+        if dg[i] == 0.0 and np.any(K[i] != 0.0):
+            j = int(np.flatnonzero(K[i])[0])
+            a, b = sorted((i, j))
+            raise ConfigError(f"{source}: key '{key}.{letter}{a + 1}{b + 1}': {K[i, j]:g} couples {DOF6[i]} with "
+                              f"{DOF6[j]} while {letter}{i + 1}{i + 1} = 0: the {what} matrix is not positive "
+                              f"semi-definite (expected {letter}{i + 1}{i + 1} > 0 or {letter}{a + 1}{b + 1} = 0)")
+    d = np.where(dg > 0.0, 1.0 / np.sqrt(np.where(dg > 0.0, dg, 1.0)), 0.0)
+    lam, vec = np.linalg.eigh(K * np.outer(d, d))
+    scale = max(float(np.max(np.abs(lam))), 1e-300)
+    if lam[0] < -PSD_TOL * scale:
+        v = np.abs(vec[:, 0])
+        motion = ' and '.join(DOF6[i] for i in sorted(np.argsort(-v)[:2]))
+        raise ConfigError(f"{source}: key '{key}': the {what} matrix is not positive semi-definite: eigenvalue "
+                          f"{lam[0]:.4g} (matrix scaled to a unit diagonal; largest |eigenvalue| {scale:.4g}), "
+                          f"a motion of mostly {motion}; expected every eigenvalue >= -{PSD_TOL:g} x "
+                          f"{scale:.4g} (the off-diagonal couplings too large for the diagonal entries)")
 
 
 def _linear_damping_spec(value, source, key, base_dir):

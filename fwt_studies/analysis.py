@@ -148,13 +148,52 @@ def plot_psd(runs: dict, path: str, units: dict, title: str = '', t_from: float 
     return save_figure(fig, path, 90)
 
 
+#: relative difference of two sample intervals still taken as the same grid: bag stamps are whole
+#: nanoseconds, so for control intervals >= 1 ms the stamps' quantization moves dt by <= 1e-6
+SAME_DT_RTOL = 1e-6
+
+
+def sample_interval(outputs: dict, label: str) -> float:
+    """The control interval of a record, s: the median step of its 'time' channel (ConfigError naming
+    ``label`` if it has fewer than two samples or its time does not increase)."""
+    from fwt_config.schema import ConfigError
+    t = np.asarray(outputs.get('time', ()), dtype=float)
+    if t.size < 2:
+        raise ConfigError(f'{label}: {t.size} output sample(s); expected at least 2 to know its time step')
+    dt = float(np.median(np.diff(t)))
+    if not (math.isfinite(dt) and dt > 0.0):
+        raise ConfigError(f'{label}: its output time does not increase (median step {dt:g} s)')
+    return dt
+
+
+def check_same_grid(outputs_a: dict, outputs_b: dict, label_a: str, label_b: str) -> float:
+    """The common control interval (s) of two records; ConfigError naming both if they differ.
+
+    Two runs are compared sample by sample (the wind check) and by variances and spectra, which depend on
+    the sampling: records on different grids are refused rather than resampled (interpolating one run
+    onto the other's grid would change its variance and spectrum, so the comparison would not be exact)."""
+    from fwt_config.schema import ConfigError
+    da, db = sample_interval(outputs_a, label_a), sample_interval(outputs_b, label_b)
+    if abs(da - db) > SAME_DT_RTOL * max(da, db):
+        raise ConfigError(f'{label_a}: time step {da:.9g} s, {label_b}: time step {db:.9g} s: the two runs '
+                          f'are on different grids; compare needs the same controller dt in both (within a '
+                          f'relative {SAME_DT_RTOL:g}); rerun one with the other\'s dt')
+    return da
+
+
 def compare_table(figs_a: dict, figs_b: dict) -> list[tuple[str, float, float, float]]:
-    """Rows (figure, A, B, B/A - 1) for the numeric key figures."""
+    """Rows (figure, A, B, B/A - 1) for the numeric key figures; B/A - 1 is 0 for equal values (also both
+    zero) and NaN where it is undefined (A = 0 and B != 0, or a value missing or not finite)."""
     rows = []
     for k, a in figs_a.items():
         if k in ('t_from', 't_to', 'samples'):
             continue
         b = figs_b.get(k)
-        rel = (b / a - 1.0) if a not in (0.0, None) and b is not None else float('nan')
+        if b is not None and a == b:
+            rel = 0.0
+        elif a not in (0.0, None) and b is not None:
+            rel = b / a - 1.0
+        else:
+            rel = float('nan')
         rows.append((k, a, b, rel))
     return rows

@@ -165,18 +165,20 @@ class Chain:
         self.hashes[name] = h
         done = os.path.join(d, 'stage.json')
         tag = f'fwt paper [{self.i_stage}/{self.n_stages}] {name}'
-        if not self.force and os.path.exists(done):
-            try:
-                with open(done) as fh:
-                    st = json.load(fh)
-                if st.get('inputs_sha256') == h:
-                    self.say(f'{tag}: reused (inputs unchanged, sha256 {h[:12]}; computed in '
-                             f'{st.get("wall_time", 0):.1f} s)')
-                    self.log.append({'stage': name, 'reused': True, 'sha256': h,
-                                     'wall_time': st.get('wall_time', 0.0), 'this_run': 0.0})
-                    return st['data']
-            except (OSError, ValueError, KeyError):
-                pass
+        if not self.force and os.path.lexists(done):
+            st, why = read_stage(done, name, h)
+            if st is not None:
+                self.say(f'{tag}: reused (inputs unchanged, sha256 {h[:12]}; computed in '
+                         f'{st["wall_time"]:.1f} s)')
+                self.log.append({'stage': name, 'reused': True, 'sha256': h,
+                                 'wall_time': st['wall_time'], 'this_run': 0.0})
+                return st['data']
+            if why and os.path.isdir(done):
+                raise ConfigError(f'{done}: a directory where the result of stage {name} goes; remove it')
+            if why:     # damaged: said even without progress output; replaced only by a complete result
+                self.stream.write(f'{tag}: warning: {done} is not a valid stage result ({why}); '
+                                  'recomputing the stage\n')
+                self.stream.flush()
         marker = os.path.join(d, 'inputs.json')
         if os.path.isdir(d):
             try:
@@ -192,11 +194,51 @@ class Chain:
         t0 = time.perf_counter()
         data = fn(d)
         wall = time.perf_counter() - t0
+        data = json.loads(json.dumps(data))     # the same (JSON) shape as a reused stage
         provenance.write_json_atomic(done, {'stage': name, 'inputs_sha256': h, 'wall_time': wall,
-                                            'written_by': provenance.code_record(), 'data': data})
+                                            'written_by': provenance.code_record(),
+                                            'data_sha256': provenance.sha256_json(data), 'data': data})
         self.say(f'{tag}: done in {wall:.1f} s')
         self.log.append({'stage': name, 'reused': False, 'sha256': h, 'wall_time': wall, 'this_run': wall})
-        return json.loads(json.dumps(data))     # the same (JSON) shape as a reused stage
+        return data
+
+
+#: keys of a stage.json (written by Chain.run) and what each must be
+_STAGE_KEYS = ('stage', 'inputs_sha256', 'wall_time', 'written_by', 'data_sha256', 'data')
+
+
+def read_stage(path: str, name: str, inputs_sha256: str):
+    """(stage document, '') if ``path`` is a complete, undamaged result of stage ``name`` with these inputs;
+    (None, '') if it is one of other inputs (recomputed without a word); (None, why) if it is damaged: not
+    a regular file, unreadable, not JSON, keys missing or of the wrong type, or data that do not match the
+    SHA-256 written beside them (truncated, edited, bit rot)."""
+    if not os.path.isfile(path):
+        return None, 'not a regular file'
+    try:
+        with open(path, 'rb') as fh:
+            st = json.loads(fh.read().decode('utf-8'))
+    except OSError as exc:
+        return None, f'unreadable: {exc.strerror or exc}'
+    except ValueError as exc:   # JSONDecodeError, UnicodeDecodeError
+        return None, f'not JSON: {exc}'
+    if not isinstance(st, dict):
+        return None, f'a JSON {type(st).__name__}, expected an object with {", ".join(_STAGE_KEYS)}'
+    missing = [k for k in _STAGE_KEYS if k not in st]
+    if missing:
+        return None, f'no {", ".join(missing)}' + (' (written by an older fwt without a checksum)'
+                                                   if missing == ['data_sha256'] else '')
+    if st['stage'] != name:
+        return None, f'stage {st["stage"]!r}, expected {name!r}'
+    if not isinstance(st['inputs_sha256'], str):
+        return None, 'inputs_sha256 is not a string'
+    if st['inputs_sha256'] != inputs_sha256:
+        return None, ''
+    w = st['wall_time']
+    if not (isinstance(w, (int, float)) and not isinstance(w, bool) and math.isfinite(w) and w >= 0):
+        return None, f'wall_time {w!r}, expected a number >= 0 s'
+    if st['data_sha256'] != provenance.sha256_json(st['data']):
+        return None, 'its data do not match their SHA-256 (truncated, edited or damaged)'
+    return st, ''
 
 
 def _files(spars, added_mass=None) -> dict:

@@ -112,16 +112,56 @@ def read_baseline(path: str = BASELINE) -> dict:
     doc = load_yaml(path)               # one-line ConfigError for a binary, directory or broken file
     if not isinstance(doc, dict) or 'values' not in doc or 'tolerances' not in doc:
         raise ConfigError(f'{path}: not a paper baseline (needs tolerances and values)')
+    check_baseline(doc, path)
     return doc
+
+
+#: accepted range of a group's relative tolerance: 0 (exact) to 1 (100 %, beyond which a sign flip passes)
+REL_RANGE = (0.0, 1.0)
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def check_baseline(doc: dict, path: str) -> None:
+    """ConfigError naming the file and key unless every group of ``values`` has a tolerance
+    ``tolerances.<group>.rel``, a number in REL_RANGE, and every value is a number (NaN and inf allowed:
+    compare() requires them equal)."""
+    tol, values = doc.get('tolerances'), doc.get('values')
+    for key, v in (('tolerances', tol), ('values', values)):
+        if not isinstance(v, dict):
+            raise ConfigError(f"{path}: key '{key}': expected a mapping of groups, got {type(v).__name__}")
+    lo, hi = REL_RANGE
+    for g in sorted(set(values) | set(tol), key=str):
+        vals = values.get(g, {})
+        if not isinstance(vals, dict):
+            raise ConfigError(f"{path}: key 'values.{g}': expected a mapping of key: number, got "
+                              f'{type(vals).__name__}')
+        for k, v in vals.items():
+            if not _is_number(v):
+                raise ConfigError(f"{path}: key 'values.{g}.{k}': expected a number, got {v!r}")
+        t = tol.get(g)
+        if t is None:
+            raise ConfigError(f"{path}: key 'tolerances.{g}': missing; every group of values needs a relative "
+                              f'tolerance rel in [{lo:g}, {hi:g}] (and why)')
+        if not isinstance(t, dict) or 'rel' not in t:
+            raise ConfigError(f"{path}: key 'tolerances.{g}.rel': missing; expected a relative tolerance in "
+                              f'[{lo:g}, {hi:g}]')
+        r = t['rel']
+        if not _is_number(r) or not (lo <= r <= hi):      # NaN fails the comparison too
+            raise ConfigError(f"{path}: key 'tolerances.{g}.rel': {r!r}; expected a relative tolerance in "
+                              f'[{lo:g}, {hi:g}]')
 
 
 def compare(numbers: dict, baseline: dict) -> list[str]:
     """Every number outside its tolerance, every number missing on either side, as one line each."""
     bad = []
+    check_baseline(baseline, 'the paper baseline')     # a missing tolerance is an error, never 0
     tol = baseline['tolerances']
     for g in sorted(set(numbers) | set(baseline['values'])):
         have, want = numbers.get(g, {}), baseline['values'].get(g, {})
-        rel = float(tol.get(g, {}).get('rel', 0.0))
+        rel = float(tol[g]['rel']) if g in tol else 0.0     # a group only computed: all its keys are reported
         for k in sorted(set(have) | set(want)):
             if k not in have:
                 bad.append(f'{g}: {k}: in the baseline ({want[k]!r}) but not computed')
