@@ -88,10 +88,12 @@ def register(sub) -> None:
     s.set_defaults(func=cmd_recover)
 
 
-def cmd_run(args) -> int:
+def run_options(args):
+    """The RunOptions (fwt_studies.graph_spec) of ``fwt run``'s parsed arguments; ConfigError for options that
+    exclude each other or a command line that does not split."""
     import shlex
 
-    from fwt_studies.launcher import run_graph
+    from fwt_studies.graph_spec import RunOptions
     from fwt_compose.scenario import load_scenario
     if args.no_bag and args.bag:
         raise ConfigError('--bag and --no-bag exclude each other')
@@ -108,7 +110,6 @@ def cmd_run(args) -> int:
         raise ConfigError(f'--controller {args.controller} and --controller-cmd both name the controller; give one')
     if (args.discon_lib or args.discon_in) and args.controller != 'discon':
         raise ConfigError('--discon-lib/--discon-in go with --controller discon')
-    args.controller = args.controller or 'baseline'
     cmd = None
     if args.controller_cmd is not None:
         try:
@@ -118,11 +119,16 @@ def cmd_run(args) -> int:
                               f'shell would split it') from None
         if not cmd:
             raise ConfigError('--controller-cmd: empty command')
-    r = run_graph(args.scenario, bag=bag, controller=args.controller, real_time_factor=args.real_time_factor,
-                  replay_wind=args.replay_wind, storage=args.storage, domain_id=args.domain_id,
-                  duration=args.duration, progress=not args.quiet, command_timeout=args.command_timeout,
-                  startup_timeout=args.startup_timeout, controller_cmd=cmd, discon_lib=args.discon_lib,
-                  discon_in=args.discon_in, keep_logs=args.keep_logs)
+    return RunOptions(scenario=args.scenario, bag=bag, controller=args.controller or 'baseline',
+                      real_time_factor=args.real_time_factor, replay_wind=args.replay_wind, storage=args.storage,
+                      domain_id=args.domain_id, duration=args.duration, command_timeout=args.command_timeout,
+                      startup_timeout=args.startup_timeout, controller_cmd=cmd, discon_lib=args.discon_lib,
+                      discon_in=args.discon_in)
+
+
+def cmd_run(args) -> int:
+    from fwt_studies.launcher import run
+    r = run(run_options(args), progress=not args.quiet, keep_logs=args.keep_logs)
     res = r.result
     print(f'run: {r.state}' + (f': {r.message}' if r.message else ''))
     for w in r.warnings:

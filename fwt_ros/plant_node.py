@@ -247,6 +247,7 @@ def _plant(rt) -> None:
             pub.publish(data)
 
     pub_status.publish(pk.string(status_text('running', 0.0, 0, mode='real_time' if rtf > 0 else 'lockstep')))
+    emit('RUNNING', n=n)      # start-up over (for the launcher): the first measurement comes next
     wall0 = time.monotonic()
     last_progress = wall0
     lateness = []

@@ -10,7 +10,8 @@ discon_lib / discon_in ('' = ROSCO from the rosco wheel). Every node also reads 
 share/fwt/config/ros/<node>.yaml. Set ROS_DOMAIN_ID and ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST yourself
 (fwt run does both, and picks a free domain). The `launch` and `launch_ros` packages are not on PyPI, so
 the test suite only checks that this file compiles and that what it names exists
-(test/test_ros_launch.py).
+(test/test_ros_launch.py), and that its nodes and parameters are those of `fwt run`'s graph spec
+(fwt_studies/graph_spec.py: launch_nodes; test/test_graph_spec.py).
 """
 import os
 
@@ -20,41 +21,27 @@ from launch.actions import DeclareLaunchArgument, OpaqueFunction
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node
 
-#: controller launch argument -> executable (None: none is started)
+from fwt_studies.graph_spec import launch_nodes
+
+#: controller launch argument -> executable (None: none is started); the same mapping as `fwt run`'s
+#: (fwt_studies.graph_spec.CONTROLLERS, checked by test/test_graph_spec.py)
 CONTROLLERS = {'baseline': 'controller', 'nacelle_feedback': 'controller_nacelle_feedback',
                'discon': 'controller_discon', 'external': None}
 
 
 def _graph(context):
+    """The nodes of `fwt run`'s graph spec, in its start order, each with its config/ros/<executable>.yaml
+    and the parameters the spec gives it (fwt_studies.graph_spec.launch_nodes)."""
     share = get_package_share_directory('fwt')
-
-    def params(node):
-        return os.path.join(share, 'config', 'ros', f'{node}.yaml')
     arg = {k: LaunchConfiguration(k).perform(context) for k in
            ('scenario', 'controller', 'bag', 'storage', 'real_time_factor', 'discon_lib', 'discon_in')}
     if arg['controller'] not in CONTROLLERS:
         raise RuntimeError(f"controller: '{arg['controller']}' is not one of {', '.join(CONTROLLERS)}")
-    common = {'scenario': arg['scenario']}
-    recording = bool(arg['bag'])
-    nodes = [Node(package='fwt', executable='environment', name='environment', output='screen',
-                  parameters=[params('environment'), common])]
-    exe = CONTROLLERS[arg['controller']]
-    if exe:
-        extra = {'min_command_subscribers': 2 if recording else 1}
-        if exe == 'controller':
-            extra['kind'] = arg['controller']
-        if exe == 'controller_discon':
-            extra.update(discon_lib=arg['discon_lib'], discon_in=arg['discon_in'])
-        nodes.append(Node(package='fwt', executable=exe, name=exe, output='screen',
-                          parameters=[params(exe) if exe != 'controller_discon' else params('controller_discon'),
-                                      common, extra]))
-    nodes.append(Node(package='fwt', executable='plant', name='plant', output='screen',
-                      parameters=[params('plant'), common, {'wait_for_recorder': recording,
-                                                            'real_time_factor': float(arg['real_time_factor'])}]))
-    if recording:
-        nodes.insert(0, Node(package='fwt', executable='recorder', name='recorder', output='screen',
-                             parameters=[params('recorder'), {'bag': arg['bag'], 'storage': arg['storage']}]))
-    return nodes
+    nodes = launch_nodes(arg['controller'], arg['scenario'], arg['bag'], arg['storage'],
+                         float(arg['real_time_factor']), arg['discon_lib'], arg['discon_in'])
+    return [Node(package='fwt', executable=exe, name=exe, output='screen',
+                 parameters=[os.path.join(share, 'config', 'ros', f'{exe}.yaml'), params])
+            for exe, params in nodes]
 
 
 def generate_launch_description():
