@@ -186,7 +186,7 @@ def watch(g: Graph) -> Failure | None:
     """Wait for the plant to end; stop it at once when another node fails (returns what failed)."""
     plant = g.procs['plant']
     last_sample = 0.0
-    pending: dict = {}           # role -> time its leader was seen gone, for the controller checks
+    pending: dict = {}           # what controller_failure saw so far: when the controller ended, its group's last look
     while plant.poll() is None:
         if time.monotonic() - last_sample > 0.25:
             sample_cpu(g)
