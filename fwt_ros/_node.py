@@ -14,6 +14,10 @@ Design notes (see ../shared/docs/ros2-wheels.md):
 * everything else a ROS 2 node has is served by a SingleThreadedExecutor that the loop spins
   without blocking every ``HOUSEKEEPING_PERIOD`` of wall time (and while it waits): the
   parameter services (``ros2 param get/set``, SetParameters), QoS events, /rosout logging;
+* parameters: only the ones a node declares writable (the controller gains) can be set at run time;
+  every other one (``use_sim_time``, ``scenario``, ...) is read-only, and a SetParameters call or
+  ``ros2 param set`` on it is refused with a reason that names it and the writable ones (a
+  ``use_sim_time`` switched to false mid-run would stamp /parameter_events with the wall clock);
 * sim time: every node has ``use_sim_time:=true`` and its clock follows the simulated time.
   The nodes learn that time from the messages they already take (the plant from its own
   step counter, the others from the stamps of /fwt/measurement or /clock) instead of a
@@ -101,9 +105,16 @@ class Runtime:
         os.environ.setdefault('RMW_FASTRTPS_PUBLICATION_MODE', 'SYNCHRONOUS')
         self.rclpy = rclpy
         rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
-        self.node = Node(name, automatically_declare_parameters_from_overrides=False,
-                         parameter_overrides=[Parameter('use_sim_time', value=True)])
+        #: parameters that may be set at run time (declared with read_only=False)
+        self.writable: list[str] = []
+        self.node = _guarded_node_class(Node)(
+            name, automatically_declare_parameters_from_overrides=False,
+            parameter_overrides=[Parameter('use_sim_time', value=True)])
+        self.node.fwt_writable = self.writable
         self.name = name
+        from rcl_interfaces.msg import ParameterDescriptor, ParameterType
+        self.node.set_descriptor('use_sim_time', ParameterDescriptor(
+            type=ParameterType.PARAMETER_BOOL, read_only=True, description='always true: every fwt node runs on the simulated time'))
         self.logger = self.node.get_logger()
         ts = self.node._time_source                     # rclpy internals (pinned 7.1.6), see above
         if ts._clock_sub is not None:
@@ -141,6 +152,8 @@ class Runtime:
         except InvalidParameterTypeException:
             raise ConfigError(f"parameter '{name}': wrong type; expected "
                               f'{type(default).__name__} {_range_text(lo, hi, unit, choices)}'.rstrip()) from None
+        if not read_only:
+            self.writable.append(name)
         v = p.value
         if isinstance(default, float) and isinstance(v, int):
             v = float(v)
@@ -307,6 +320,49 @@ class Runtime:
             self.node.destroy_node()
         finally:
             self.rclpy.try_shutdown()
+
+
+def refusal(node: str, names, writable) -> str | None:
+    """The reason a run-time set of the parameters ``names`` on ``node`` is refused, or None if every one
+    is writable."""
+    for n in names:
+        if n in writable:
+            continue
+        can = (f'writable at run time: {", ".join(writable)}' if writable
+               else 'this node has no parameter writable at run time')
+        if n == 'use_sim_time':
+            why = 'is read-only (always true: every fwt node runs on the simulated time)'
+        else:
+            why = 'is read-only (given at start-up: --ros-args -p or --params-file)'
+        return f"/{node}: parameter '{n}' {why}; {can} (docs/interfaces.md)"
+    return None
+
+
+def _guarded_node_class(Node):
+    """rclpy's Node whose parameter writes (the SetParameters services and in-process calls) are refused
+    with :func:`refusal`'s reason unless every parameter is writable. rclpy's own reasons for a read-only or
+    undeclared parameter name neither the node nor the parameters that can be set."""
+    from rcl_interfaces.msg import SetParametersResult
+
+    class FwtNode(Node):
+        fwt_writable: list = []
+
+        def _fwt_refusal(self, params):
+            return refusal(self.get_name(), [p.name for p in params], self.fwt_writable)
+
+        def set_parameters_atomically(self, parameter_list):
+            reason = self._fwt_refusal(parameter_list)
+            if reason:
+                self.get_logger().warning(f'refused: {reason}')
+                return SetParametersResult(successful=False, reason=reason)
+            return super().set_parameters_atomically(parameter_list)
+
+        def set_parameters(self, parameter_list):
+            out = []
+            for p in parameter_list:        # one at a time, as rclpy does
+                out.append(self.set_parameters_atomically([p]))
+            return out
+    return FwtNode
 
 
 def _range_text(lo, hi, unit, choices):

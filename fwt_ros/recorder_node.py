@@ -7,7 +7,9 @@
   ``t`` for /fwt/status, the event's stamp for /parameter_events; a message repeating the
   last stamp of its topic (start-up re-sends, heartbeats) is written once;
 * /parameter_events: only the events that change or delete a parameter (for example a gain
-  set during the run), not the declarations of the nodes' start-up;
+  set during the run), not the declarations of the nodes' start-up; an event stamped more than
+  an hour past the simulated time (a node not on sim time, such as a tool's own node, stamps the
+  wall clock) is written at the latest simulated stamp, so the bag's span stays the run's;
 * every topic's ``offered_qos_profiles`` (docs/interfaces.md) is in metadata.yaml, so
   ``ros2 bag play`` re-offers the latched topics as latched;
 * the recorder is off the lockstep's critical path: it drains its subscriptions every
@@ -30,6 +32,10 @@ import time
 
 from . import topics as T
 from ._node import NodeError, PlantWatch, Stop, run_node
+
+#: ns a /parameter_events stamp may lie ahead of the latest simulated stamp seen: a node's clock follows
+#: the plant's stamps and trails them by the queues (seconds at most); a wall-clock stamp (1.7e9 s) is far off
+WALL_CLOCK_MARGIN = 3600 * 1_000_000_000
 
 
 def main(argv=None) -> int:
@@ -132,6 +138,7 @@ def _recorder(rt) -> None:
         ready = False
         last = {tp: -1 for tp in topics}
         latest = [0]
+        wall_warned = [False]
         ending = None
         last_flush = time.monotonic()
         last_msg = time.monotonic()
@@ -195,6 +202,15 @@ def _recorder(rt) -> None:
                         if not (len(ev.changed_parameters) or len(ev.deleted_parameters)):
                             continue           # declarations at start-up
                         t = ev.stamp.sec * T.NS + ev.stamp.nanosec or latest[0]
+                        if t > latest[0] + WALL_CLOCK_MARGIN:
+                            # not the simulated time (a node off sim time, or not ours): written at the
+                            # latest sim stamp, so that the bag's time span stays the run's
+                            if not wall_warned[0]:
+                                wall_warned[0] = True
+                                rt.log(f'{T.PARAMETER_EVENTS}: an event of {ev.node} stamped {t / T.NS:.0f} s, '
+                                       f'not on the simulated time (at {latest[0] / T.NS:.3f} s); written at the '
+                                       f'simulated time (warned once per run)', 'warning')
+                            t = latest[0]
                     else:
                         t = latest[0]
                     storage_write(conn, t, raw)

@@ -11,6 +11,7 @@ import rclpy
 from rcl_interfaces.msg import Log, Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import GetParameters, SetParameters
 from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 
@@ -28,6 +29,16 @@ def dbl(name, v):
     return Parameter(name=name, value=ParameterValue(type=ParameterType.PARAMETER_DOUBLE, double_value=v))
 
 
+def wait_stepping(node, timeout=60.0):
+    """Wait until the plant has stepped (/clock past 0): a gain set before would be stamped t = 0."""
+    seen = []
+    sub = node.create_subscription(Clock, '/clock', lambda m: seen.append(m.clock.sec * 10**9 + m.clock.nanosec), 10)
+    end = time.monotonic() + timeout
+    while not any(t > 0 for t in seen) and time.monotonic() < end:
+        rclpy.spin_once(node, timeout_sec=0.1)
+    node.destroy_subscription(sub)
+
+
 def main():
     target = sys.argv[1]
     rclpy.init()
@@ -36,6 +47,7 @@ def main():
     node.create_subscription(Log, '/rosout', lambda m: logs.append((m.name, m.msg)),
                              QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
                                         durability=DurabilityPolicy.TRANSIENT_LOCAL))
+    wait_stepping(node)
     get = node.create_client(GetParameters, f'/{target}/get_parameters')
     sset = node.create_client(SetParameters, f'/{target}/set_parameters')
     r = call(node, get, GetParameters.Request(names=['kp', 'Ti', 'use_sim_time']))
