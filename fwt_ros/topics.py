@@ -219,6 +219,8 @@ class Packer:
         r = self._cmd.read(raw)
         if r is not None:
             t, v = r
+            if not (math.isfinite(v[1]) and math.isfinite(v[2])):    # the ignored entries
+                return unpack_command(_joint_state(raw, COMMAND))       # names the field
             return check_command(t, v[0], v[3], pitch_range or PITCH_RANGE, torque_range or TORQUE_RANGE)
         return unpack_command(_joint_state(raw, COMMAND), pitch_range or PITCH_RANGE,
                               torque_range or TORQUE_RANGE)
@@ -279,29 +281,29 @@ def unpack_measurement(msg):
 
 
 def unpack_command(msg, pitch_range=PITCH_RANGE, torque_range=TORQUE_RANGE):
-    """(t_ns, pitch rad, gen_torque N m) of a /fwt/command; ContractError naming topic, field and range."""
+    """(t_ns, pitch rad, gen_torque N m) of a /fwt/command; ContractError naming topic, stamp, field and range.
+
+    The rule (docs/interfaces.md): ``name`` lists 'blade_pitch' and 'generator' once each (other joints
+    are ignored); ``position`` and ``effort`` have one entry per name, ``velocity`` one per name or none;
+    every entry is a finite number (the ignored ones too: a NaN anywhere means a broken controller)."""
     names = list(msg.name)
-    if names[:2] == list(CMD_JOINTS):
-        ip, ig = 0, 1
-    else:
-        try:
-            ip = names.index('blade_pitch')
-            ig = names.index('generator')
-        except ValueError:
-            raise ContractError(f"{COMMAND}: field name must contain 'blade_pitch' and 'generator'; "
-                                f'got {names}') from None
     t = _stamp_of(msg)
-    try:
-        pitch = float(msg.position[ip])
-    except IndexError:
-        raise ContractError(f'{COMMAND}: field position[{ip}] (blade_pitch, rad) is missing: position has '
-                            f'{len(msg.position)} entries for {len(names)} names') from None
-    try:
-        torque = float(msg.effort[ig])
-    except IndexError:
-        raise ContractError(f'{COMMAND}: field effort[{ig}] (generator torque, N m) is missing: effort has '
-                            f'{len(msg.effort)} entries for {len(names)} names') from None
-    return check_command(t, pitch, torque, pitch_range, torque_range)
+    where = f'{COMMAND} stamped t = {t / NS:.3f} s'
+    for j in CMD_JOINTS:
+        if names.count(j) != 1:
+            raise ContractError(f"{where}: field name must list 'blade_pitch' and 'generator' once each; "
+                                f'got {names}')
+    n = len(names)
+    for field in ('position', 'velocity', 'effort'):
+        vals = getattr(msg, field)
+        if len(vals) != n and not (field == 'velocity' and len(vals) == 0):
+            raise ContractError(f'{where}: field {field} has {len(vals)} entries for {n} names {names}; '
+                                f'expected one per name' + (' (or none)' if field == 'velocity' else ''))
+        for i, v in enumerate(vals):
+            if not math.isfinite(v):
+                raise ContractError(f'{where}: field {field}[{names[i]}] = {float(v)!r} is not a finite number')
+    return check_command(t, float(msg.position[names.index('blade_pitch')]),
+                         float(msg.effort[names.index('generator')]), pitch_range, torque_range)
 
 
 def check_command(t, pitch, torque, pitch_range=PITCH_RANGE, torque_range=TORQUE_RANGE):

@@ -7,6 +7,12 @@ usage: python ros_rogue_controller.py MODE K [--ros-args ...]
   MODE die     answer steps 0..K-1, then exit (the controller process ends)
   MODE silent  subscribe, never answer
   MODE besteffort  publish /fwt/command best-effort (a QoS the plant's reliable subscription refuses)
+  MODE short     from step K on: position has one entry for the two names
+  MODE noeffort  from step K on: names generator first, effort has one entry (the generator's)
+  MODE dup       from step K on: name lists blade_pitch twice (with different positions)
+  MODE nanother  from step K on: position[generator] (an ignored entry) is NaN
+  MODE velnan    from step K on: velocity has one NaN entry per name
+  MODE vellen    from step K on: velocity has one entry for the two names
   MODE twice   answer every stamp twice: the valid command, then one with pitch + 0.05 rad
   MODE stuck   answer correctly, but ignore the final /fwt/status and leave with code 1 only when stopped
                (a node whose shutdown hangs and ends by its close timeout)
@@ -61,6 +67,20 @@ def main():
             torque = 1e9
         c.position = [pitch, 0.0]
         c.effort = [0.0, torque]
+        if k >= k_bad:
+            if mode == 'short':
+                c.position = [pitch]
+            elif mode == 'noeffort':
+                c.name, c.position, c.effort = ['generator', 'blade_pitch'], [0.0, pitch], [torque]
+            elif mode == 'dup':
+                c.name, c.position, c.effort = ['blade_pitch', 'generator', 'blade_pitch'], [pitch, 0.0, 0.5], \
+                    [0.0, torque, 0.0]
+            elif mode == 'nanother':
+                c.position = [pitch, math.nan]
+            elif mode == 'velnan':
+                c.velocity = [math.nan, math.nan]
+            elif mode == 'vellen':
+                c.velocity = [0.0]
         pub.publish(c)
         last[:] = [t, c]
         if mode == 'twice':
