@@ -6,6 +6,10 @@ The interface (Bladed User Manual, appendix "External controller"; ROSCO's ReadS
 
     void DISCON(float *avrSWAP, int *aviFAIL, const char *accINFILE, const char *avcOUTNAME, char *avcMSG)
 
+``avcOUTNAME`` is ``<work_dir>/<stem of the parameter file>.SrvD`` (OpenFAST's form): ROSCO writes its
+LoggingLevel files as ``<work_dir>/<stem>.RO.dbg`` (1), ``.RO.dbg2`` (2) and ``.RO.dbg3`` (3).
+The parameter file is checked before the library reads it (fwt_controller/discon_infile.py).
+
 ``avrSWAP`` is a float32 array (1-based indices below). What :class:`DisconController` fills in
 before each call, SI units:
 
@@ -85,7 +89,19 @@ def resolve_files(lib: str | None, infile: str | None) -> tuple[str, str]:
     with open(lib, 'rb') as fh:
         if fh.read(4) != b'\x7fELF':
             raise ConfigError(f'--discon-lib: {lib}: not a shared library (no ELF header)')
+    check_infile(lib, infile)
     return lib, infile
+
+
+def check_infile(lib: str, infile: str) -> None:
+    """ConfigError naming the line, entry and problem of a parameter file the library would run on
+    silently or die on (fwt_controller.discon_infile): NaN/inf values; for ROSCO a file cut short and a
+    missing performance or open-loop table."""
+    from . import discon_infile as D
+    D.check_numbers(infile)
+    rosco_lib = rosco_file(ROSCO_LIB)
+    if (rosco_lib is not None and os.path.realpath(lib) == os.path.realpath(rosco_lib)) or D.is_rosco_file(infile):
+        D.check_rosco(infile, rosco_file(ROSCO_DISCON_IN))
 
 
 class DisconController:
@@ -113,7 +129,14 @@ class DisconController:
         self._swap = (ctypes.c_float * SWAP_SIZE)()
         self._fail = ctypes.c_int(0)
         self._in = infile.encode() + b'\x00'
-        self._out = os.path.join(os.path.abspath(work_dir), 'discon').encode() + b'\x00'
+        # avcOUTNAME as OpenFAST passes it, '<root>.SrvD': ROSCO strips the extension to get its RootName
+        # (GetRoot); a name without one kept the C string's NUL inside RootName, so every file ROSCO
+        # opened (<root>.RO.dbg, .dbg2, .dbg3) was the same file '<root>' and LoggingLevel 2-3 failed
+        # with 'File already opened in another unit'
+        stem = os.path.splitext(os.path.basename(infile))[0] or 'discon'
+        #: where the library's own files go: <work_dir>/<parameter file's stem> + ROSCO's '.RO.dbg', ...
+        self.root = os.path.join(os.path.abspath(work_dir), stem)
+        self._out = (self.root + '.SrvD').encode() + b'\x00'
         self._msg = ctypes.create_string_buffer(MSG_SIZE)
         self.dt = float(dt)
         self.N = float(gearbox_ratio)
@@ -153,8 +176,17 @@ class DisconController:
             self.warnings.append(self._message())
         return float(s[44]), float(s[46])
 
+    def output_files(self) -> list[str]:
+        """The files the library has written next to its root name (ROSCO: <root>.RO.dbg, .dbg2, .dbg3)."""
+        d, stem = os.path.split(self.root)
+        try:
+            return sorted(os.path.join(d, f) for f in os.listdir(d) if f.startswith(stem + '.'))
+        except OSError:
+            return []
+
     def _message(self) -> str:
-        return self._msg.value.decode('utf-8', 'replace').strip()
+        # Fortran pads its message parts with blanks (ROSCO's IOMSG is 256 characters): one space each
+        return ' '.join(self._msg.value.decode('utf-8', 'replace').split())
 
     def step(self, t: float, gen_speed: float, pitch: float, gen_torque: float, nacelle_acc: float = 0.0,
              gen_azimuth: float = 0.0, wind: float = 0.0) -> tuple[float, float]:

@@ -7,7 +7,8 @@ ends the node with that message (exit 1), and the plant then stops the run namin
 
 Parameters: discon_lib (default: ROSCO's libdiscon.so of the rosco wheel), discon_in (default:
 ROSCO's NREL-5MW DISCON.IN; config/discon/DISCON_spar*.IN are tuned for the spars), work_dir (where
-the library may write its files), scenario, duration, min_command_subscribers, startup_timeout,
+the library writes its files: ROSCO's LoggingLevel files are <work_dir>/<stem of discon_in>.RO.dbg,
+.RO.dbg2, .RO.dbg3; fwt run gives <run log folder>/discon), scenario, duration, min_command_subscribers, startup_timeout,
 plant_timeout, exit_on_plant_end.
 """
 from __future__ import annotations
@@ -87,6 +88,9 @@ def _discon(rt) -> None:
                             exit_on_end=exit_on_end, before=take_winds)
     finally:
         ctl.finish(max(answered[0], 0) / T.NS)
+        files = ctl.output_files()
+        if files:       # ROSCO's LoggingLevel > 0 files (.RO.dbg, .dbg2, .dbg3)
+            rt.log(f'DISCON library files: {", ".join(files)}')
         rt.flush_publishers(2.0)
 
 

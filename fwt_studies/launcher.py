@@ -502,7 +502,9 @@ def run_graph(scenario: str = 'default', bag: str | None = None, controller: str
     res = RunResult(rc=rc, state=state, message=message, result=result, bag=bag, wall=wall, node_rc=node_rc,
                     log_dir=log_dir, logs=logs, node_cpu=dict(cpu), domain_id=domain_id, domain_how=domain_how,
                     bag_state=bag_state, user_error=user_error, warnings=warnings)
-    if own_logs and rc == 0 and not keep_logs and not warnings:
+    lib_dir = os.path.join(log_dir, 'discon')     # a DISCON library's own files (ROSCO's .RO.dbg*): asked for, kept
+    lib_files = os.path.isdir(lib_dir) and bool(os.listdir(lib_dir))
+    if own_logs and rc == 0 and not keep_logs and not warnings and not lib_files:
         shutil.rmtree(log_dir, ignore_errors=True)
         res.log_dir, res.logs = '', {}
     return res
