@@ -151,7 +151,9 @@ def run(options: RunOptions, progress: bool = True, stream=None, log_dir: str | 
         stream.write('\n')
         stream.flush()
     res = summarize(g, failure, interrupted, late)
-    if own_logs and res.rc == 0 and not keep_logs and not res.warnings:
+    lib_dir = os.path.join(spec.log_dir, 'discon')     # a DISCON library's own files (ROSCO's .RO.dbg*): asked for, kept
+    lib_files = os.path.isdir(lib_dir) and bool(os.listdir(lib_dir))
+    if own_logs and res.rc == 0 and not keep_logs and not res.warnings and not lib_files:
         shutil.rmtree(spec.log_dir, ignore_errors=True)
         res.log_dir, res.logs = '', {}
     return res
