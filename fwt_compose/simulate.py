@@ -17,7 +17,7 @@ import numpy as np
 
 from fwt_config.schema import ConfigError
 from fwt_sim.model import CHANNELS
-from fwt_sim.plant import Plant
+from fwt_sim.plant import Plant, PlantError
 
 from .scenario import Scenario, build_controller, build_model_for, build_waves, build_wind
 from .wave_kinematics import strip_kinematics
@@ -94,6 +94,28 @@ def make_plant(scn: Scenario, model=None, controller=None, wind=None, sea=None, 
     sea = sea if sea is not None else build_waves(scn)
     plant = Plant(model, scn.dt, scn.data['substeps'], x0, p0, t0, waves=strip_kinematics(sea, model, 0.0, scn.dt))
     return model, controller, wind, plant
+
+
+def warm_up(scn: Scenario, model) -> None:
+    """Compile (or load from numba's cache) every kernel one control step of ``scn``'s plant calls: measure with
+    the nacelle acceleration, record, step, and the wave vectors of a sea state.
+
+    The plant node calls it before it publishes anything: a first run after an install or a source change
+    compiles for several seconds, and a node that falls silent that long mid-handshake looks dead to the others
+    (their plant time-out is 3 s). A throw-away plant at rated rotor speed in still water (and one chunk of the
+    scenario's sea, if it has one): nothing of the real run is touched.
+    """
+    x0 = np.zeros(model.n_state)
+    x0[model.n_dof + model.dof('rotor_azimuth')] = 1.0           # rad/s: the aerodynamics need a turning rotor
+    sea = build_waves(scn)
+    plant = Plant(model, scn.dt, scn.data['substeps'], x0, 0.0, 0.0, waves=strip_kinematics(sea, model, 0.0, scn.dt))
+    plant.wind = 11.0
+    try:
+        plant.measure(acceleration=True)
+        plant.record(11.0, 0.0, 0.0)
+        plant.step(11.0, 11.0, 0.0, 0.0)
+    except PlantError:
+        pass                                                      # compiled all the same
 
 
 class Progress:

@@ -55,7 +55,7 @@ def _plant(rt) -> None:
     from fwt_sim.plant import PlantError
     from fwt_compose.scenario import build_controller, build_model_for
     from fwt_config.schema import ConfigError
-    from fwt_compose.simulate import make_plant
+    from fwt_compose.simulate import make_plant, warm_up
 
     duration = rt.param('duration', 0.0, 0.0, 1e6, 's', doc="override of the scenario's duration (0: keep)")
     scn = scenario_param(rt, {'duration': duration} if duration > 0 else None)
@@ -76,6 +76,7 @@ def _plant(rt) -> None:
     dt = scn.dt
     n = int(round(scn.duration / dt))
     model = build_model_for(scn)
+    warm_up(scn, model)    # compile before the handshake: a long silence later looks like a dead plant
     pk = T.Packer(model.dof_names)
     # the measurement publisher first: the controller matches it early
     pub_meas = rt.publisher(T.MEASUREMENT)
