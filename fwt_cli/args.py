@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -92,6 +93,9 @@ def named_arg(subdir: str, kind: str):
             raise argparse.ArgumentTypeError(str(exc)) from None
         if os.path.isdir(path):
             raise argparse.ArgumentTypeError(f'{text}: is a directory; expected a shipped {kind} name or a YAML path')
+        if os.path.exists(path) and not os.path.isfile(path):     # read without end (/dev/zero) or blocking (FIFO)
+            raise argparse.ArgumentTypeError(f'{text}: not a regular file (a device, pipe or socket); expected a '
+                                             f'shipped {kind} name or a YAML path')
         if not os.path.isfile(path):
             raise argparse.ArgumentTypeError(f'{text}: no such file; expected a shipped {kind} name or a YAML path')
         return text
@@ -129,3 +133,25 @@ def output_dir_arg():
             raise argparse.ArgumentTypeError(_strip(exc).replace(os.sep + 'probe.png', '')) from None
         return text
     return parse
+
+
+def require_utf8(args, why: str, positional=()) -> None:
+    """ConfigError unless every string option of ``args`` is valid UTF-8 (a path given as raw bytes that are
+    not arrives with surrogate escapes); why: what needs UTF-8 (the ROS parameters of the nodes, say)."""
+    from fwt_config.schema import ConfigError
+    for dest, value in sorted(vars(args).items()):
+        for v in (value if isinstance(value, list) else [value]):
+            if not isinstance(v, str):
+                continue
+            try:
+                v.encode('utf-8')
+            except UnicodeEncodeError:
+                raw = os.fsencode(v)
+                try:
+                    raw.decode('utf-8')
+                    bad = raw[0]                    # pragma: no cover - a lone surrogate typed as such
+                except UnicodeDecodeError as exc:
+                    bad = raw[exc.start]
+                name = dest if dest in positional else '--' + dest.replace('_', '-')
+                raise ConfigError(f'{name}: {raw.decode("utf-8", "backslashreplace")} is not valid UTF-8 (byte '
+                                  f'0x{bad:02x}); {why}; give a UTF-8 path') from None

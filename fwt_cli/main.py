@@ -271,7 +271,59 @@ class _PipeSafeStdout:
         return getattr(self._s, name)
 
 
+def _option_of(parser, args, path: str) -> str | None:
+    """'--output run.csv' when ``path`` is the file (or lies in the directory) an option of the command named,
+    as the user wrote it; None if no option did."""
+    sub = next((a for a in parser._actions if isinstance(a, argparse._SubParsersAction)), None)
+    actions = sub.choices[args.command]._actions if sub and args.command in sub.choices else []
+    for a in actions:
+        value = getattr(args, a.dest, None)
+        for v in (value if isinstance(value, list) else [value]):
+            if not isinstance(v, str) or not v.strip():
+                continue
+            try:
+                p = os.path.abspath(os.path.expanduser(v))
+            except (OSError, ValueError):
+                continue
+            name = a.option_strings[-1] if a.option_strings else (a.metavar or a.dest).upper()
+            if path == p:
+                return f'{name} {v}'
+            if path.startswith(p.rstrip(os.sep) + os.sep):
+                return f'{name} {v}: {os.path.relpath(path, p)}'
+    return None
+
+
+def _errno_text(exc: OSError) -> str:
+    reason = exc.strerror or str(exc)
+    return f'{reason} (errno {exc.errno})' if exc.errno else reason
+
+
+def _escape_bytes(exc):
+    """Codec error handler: a byte of a non-UTF-8 path (carried as a surrogate escape) prints as \\xff, any other
+    character the stream cannot encode as \\uXXXX."""
+    if not isinstance(exc, UnicodeEncodeError):
+        raise exc
+    out = ''.join(f'\\x{ord(c) - 0xDC00:02x}' if 0xDC80 <= ord(c) <= 0xDCFF else
+                  c.encode('ascii', 'backslashreplace').decode('ascii') for c in exc.object[exc.start:exc.end])
+    return out, exc.end
+
+
 def main(argv=None) -> int:
+    import codecs
+    import signal
+    from fwt_config.files import OutputError
+    # A file over ``ulimit -f`` fails its write with EFBIG (a clean error below) instead of the default
+    # SIGXFSZ killing the process mid-write; child processes get the default back (Popen restore_signals).
+    try:
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)
+    except (AttributeError, ValueError):        # no SIGXFSZ here; not the main thread
+        pass
+    codecs.register_error('fwt-escape-bytes', _escape_bytes)
+    for stream in (sys.stdout, sys.stderr):     # a non-UTF-8 path in a message prints as \xff, not a traceback
+        try:
+            stream.reconfigure(errors='fwt-escape-bytes')
+        except (AttributeError, ValueError, OSError):
+            pass
     if not isinstance(sys.stdout, _PipeSafeStdout):
         sys.stdout = _PipeSafeStdout(sys.stdout)
     parser = build_parser()
@@ -281,6 +333,10 @@ def main(argv=None) -> int:
         return 2
     try:
         return args.func(args)
+    except OutputError as exc:
+        opt = _option_of(parser, args, exc.path)
+        print(f'fwt {args.command}: error: {opt or exc.path}: {exc.detail}', file=sys.stderr)
+        return 2
     except ConfigError as exc:
         print(f'fwt {args.command}: error: {exc}', file=sys.stderr)
         return 2
@@ -289,6 +345,12 @@ def main(argv=None) -> int:
         return 130
     except BrokenPipeError:  # a pipe other than stdout closed early
         return 1
+    except OSError as exc:   # the system refused a file operation no check foresaw (full disk, name too long)
+        name = exc.filename if isinstance(exc.filename, str) else None
+        opt = _option_of(parser, args, os.path.abspath(name)) if name else None
+        where = f'{opt or name}: ' if name else 'a file could not be written or read: '
+        print(f'fwt {args.command}: error: {where}{_errno_text(exc)}', file=sys.stderr)
+        return 2
 
 
 if __name__ == '__main__':

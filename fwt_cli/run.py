@@ -93,6 +93,9 @@ def cmd_run(args) -> int:
 
     from fwt_studies.launcher import run_graph
     from fwt_compose.scenario import load_scenario
+    from .args import require_utf8
+    # The nodes get their paths (bag, scenario, replayed bag, DISCON files) as ROS parameters: UTF-8 strings.
+    require_utf8(args, 'the nodes take it as a ROS parameter, a UTF-8 string', positional=('scenario',))
     if args.no_bag and args.bag:
         raise ConfigError('--bag and --no-bag exclude each other')
     if args.bag == '':

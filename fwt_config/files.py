@@ -13,10 +13,15 @@
    and says so; the complete file, if any, stays untouched.
 4. **Bags are never replaced**: ``fwt run --bag`` and ``fwt recover-bag -o`` need a path that does
    not exist yet (fwt_studies/launcher.py, fwt_ros/bag.py).
+5. **A write the system refuses** (full disk, ``ulimit -f``, a name too long) is an :class:`OutputError`
+   (a ConfigError: one line, exit status 2) naming the path and the reason; the earlier file stays and no
+   temporary file is left.  Name and path lengths are checked in rule 1 already, with room for the names
+   fwt derives (``<stem>.partial<ext>``, the recorder's ``<bag>.does-not-exist``).
 """
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import tempfile
 
@@ -26,19 +31,30 @@ _BAG_MARKERS = ('metadata.yaml',)
 _BAG_SUFFIXES = ('.mcap', '.db3')
 
 
-def _is_bag_dir(path: str) -> bool:
+def is_bag_dir(path: str) -> bool:
+    """A rosbag2 bag directory: it holds metadata.yaml, or (a recording not closed yet, or killed) the storage
+    file a recorder names after the directory: ``<dir>/<dir>.mcap`` (rosbags, fwt's recorder) or
+    ``<dir>/<dir>_<n>.mcap`` (ros2 bag record), .db3 alike.  A folder that merely holds loose .mcap files
+    is not a bag: new bags may go below it."""
     try:
         names = os.listdir(path)
     except OSError:
         return False
-    return any(n in _BAG_MARKERS for n in names) or any(n.endswith(_BAG_SUFFIXES) for n in names)
+    if any(n in _BAG_MARKERS for n in names):
+        return True
+    base = os.path.basename(os.path.normpath(path))
+    for n in names:
+        stem, ext = os.path.splitext(n)
+        if ext in _BAG_SUFFIXES and (stem == base or (stem.startswith(base + '_') and stem[len(base) + 1:].isdigit())):
+            return True
+    return False
 
 
 def enclosing_bag(path: str) -> str | None:
     """The rosbag2 bag directory that ``path`` lies inside (any parent), or None."""
     d = os.path.dirname(os.path.abspath(path))
     while True:
-        if os.path.isdir(d) and _is_bag_dir(d):
+        if os.path.isdir(d) and is_bag_dir(d):
             return d
         up = os.path.dirname(d)
         if up == d:
@@ -99,17 +115,48 @@ def check_output(path, what: str, inputs=(), suffixes: tuple | None = None, othe
     return p
 
 
-def check_names(path: str, what: str, parent: str | None = None) -> None:
+def check_names(path: str, what: str, parent: str | None = None, suffix: str = '.partial',
+                derived: str = 'the partial result <stem>.partial<ext>') -> None:
     """Every component of ``path`` fits the file system's name limit, with room for the longest name fwt
-    derives from it (``<stem>.partial<ext>``)."""
+    derives from it (``suffix``: ``<stem>.partial<ext>`` by default), and the whole path fits the
+    system's path limit (PATH_MAX, 4096 bytes on Linux, with its NUL)."""
     try:
         limit = os.pathconf(parent or os.path.dirname(path) or '.', 'PC_NAME_MAX')
     except (OSError, ValueError):
         limit = 255
-    for part in path.split(os.sep):
-        if len(os.fsencode(part)) + len('.partial') > limit:
+    parts = [x for x in path.split(os.sep) if x]
+    for i, part in enumerate(parts):
+        extra = len(suffix) if i == len(parts) - 1 else 0     # derived names extend the last component only
+        if len(os.fsencode(part)) + extra > limit:
+            tail = f' per path component ({derived} adds {extra})' if extra else ' per path component'
             raise ConfigError(f'{what}: the name {part[:40]}... is {len(os.fsencode(part))} bytes long; expected '
-                              f'at most {limit - len(".partial")} bytes per path component')
+                              f'at most {limit - extra} bytes{tail}')
+    try:
+        path_max = os.pathconf(parent or '/', 'PC_PATH_MAX')
+    except (OSError, ValueError):
+        path_max = 4096
+    n = len(os.fsencode(os.path.abspath(path)))
+    room = max(len(suffix), 24)         # also for the temporary name beside it, .tmp-XXXXXXXX<ext>
+    if n + room >= path_max:
+        raise ConfigError(f'{what}: the path {path[:40]}... is {n} bytes long; expected at most '
+                          f'{path_max - 1 - room} bytes')
+
+
+#: the longest name the recorder derives from a bag directory's: rosbags' probe ``<bag>.does-not-exist``
+#: (fwt_ros/recorder_node.py open_writer); the storage file ``<bag>/<bag>.mcap`` and ``fwt recover-bag``'s
+#: ``<bag>-recovered`` are shorter
+BAG_NAME_SUFFIX = '.does-not-exist'
+
+
+def check_bag_name(path: str, what: str = '--bag') -> None:
+    """A new bag directory's path fits the file system's limits with the names the recorder derives from it
+    (ConfigError naming ``what`` and the limit otherwise): checked before the graph starts, not by the
+    recorder after it."""
+    p = os.path.abspath(path)
+    parent = os.path.dirname(p)
+    while not os.path.isdir(parent) and os.path.dirname(parent) != parent:
+        parent = os.path.dirname(parent)
+    check_names(p, what, parent, suffix=BAG_NAME_SUFFIX, derived="the recorder's probe <bag>.does-not-exist")
 
 
 def probe_directory(directory: str, what: str) -> None:
@@ -137,20 +184,77 @@ def partial_path(path: str) -> str:
     return f'{stem}.partial{ext}'
 
 
+class OutputError(ConfigError):
+    """An output that the system refused to write (a full disk, ``ulimit -f``, a name too long, ...):
+    ``<path>: cannot write: <reason> (errno N); the earlier file is unchanged`` (or: nothing written).
+    ``path`` and ``detail`` (the text after the path) let the command line name the option instead."""
+
+    def __init__(self, path: str, exc: OSError, earlier: bool, what: str = 'file', kept: str | None = None):
+        self.path = os.path.abspath(path)
+        reason = exc.strerror or str(exc)
+        if exc.errno:
+            reason += f' (errno {exc.errno})'
+        if kept is None:
+            kept = f'the earlier {what} is unchanged' if earlier else 'nothing written'
+        self.detail = f'cannot write: {reason}; {kept}'
+        super().__init__(f'{path}: {self.detail}')
+
+
+def os_error_of(exc: BaseException) -> OSError | None:
+    """The OSError that ``exc`` is or was raised from (libraries such as rosbags wrap it), else None."""
+    seen = 0
+    while exc is not None and seen < 20:
+        if isinstance(exc, OSError):
+            return exc
+        exc = exc.__cause__ or exc.__context__
+        seen += 1
+    return None
+
+
+def append_all(fd: int, data: bytes, path: str, kept: str) -> None:
+    """Write all of ``data`` to the append-only file ``fd`` (``path``), retrying a short write; an OSError (full
+    disk, ``ulimit -f``) becomes an :class:`OutputError` that says what is ``kept`` (the lines before)."""
+    view = memoryview(data)
+    try:
+        while view:                     # a short write (the disk or the size limit reached): the rest fails
+            n = os.write(fd, view)
+            if n <= 0:                  # pragma: no cover - the system reports no error and writes nothing
+                raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+            view = view[n:]
+    except OSError as exc:
+        raise OutputError(path, exc, True, kept=kept) from None
+
+
+def _exists(path: str) -> bool:
+    try:
+        return os.path.lexists(path)
+    except (OSError, ValueError):
+        return False
+
+
 @contextlib.contextmanager
 def atomic_output(path: str):
     """Yield a temporary path in ``path``'s directory; rename it onto ``path`` when the block ends
-    without an exception, remove it otherwise (rule 2).  Creates the parent directories."""
+    without an exception, remove it otherwise (rule 2).  Creates the parent directories.  An OSError
+    on the way (full disk, file too large, ...) becomes an :class:`OutputError` naming ``path``; the
+    earlier file, if any, stays as it was and no temporary file is left."""
     d = os.path.dirname(os.path.abspath(path)) or '.'
-    os.makedirs(d, exist_ok=True)
+    earlier = _exists(path)
     ext = os.path.splitext(path)[1]
-    fd, tmp = tempfile.mkstemp(prefix='.tmp-', suffix=ext, dir=d)
-    os.close(fd)
+    try:
+        os.makedirs(d, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix='.tmp-', suffix=ext, dir=d)
+        os.close(fd)
+    except OSError as exc:
+        raise OutputError(path, exc, earlier) from None
     try:
         yield tmp
         os.chmod(tmp, default_mode())     # mkstemp's 0600 would make every result private to its writer
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         with contextlib.suppress(OSError):
             os.unlink(tmp)
+        err = os_error_of(exc) if isinstance(exc, Exception) and not isinstance(exc, ConfigError) else None
+        if err is not None:
+            raise OutputError(path, err, earlier) from None
         raise

@@ -207,8 +207,9 @@ _UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG,
 MAX_DEPTH = 32
 
 
-def _depth(data) -> int:
-    """Nesting depth of mappings and lists, iteratively (a recursive walk would itself overflow)."""
+def _depth(data, limit: int = MAX_DEPTH) -> int:
+    """Nesting depth of mappings and lists (counted until it passes ``limit``), iteratively (a recursive
+    walk would itself overflow)."""
     deepest, stack = 0, [(data, 1)]
     while stack:
         x, d = stack.pop()
@@ -219,7 +220,7 @@ def _depth(data) -> int:
         else:
             continue
         deepest = max(deepest, d)
-        if deepest > MAX_DEPTH:
+        if deepest > limit:
             return deepest
         stack.extend((v, d + 1) for v in items)
     return deepest
@@ -245,14 +246,42 @@ def parse_yaml(text: str, source: str) -> Any:
 
 def read_input(path: str, what: str, max_bytes: int, binary: bool = False):
     """The contents of an input file (str, or bytes if ``binary``), refusing before reading what is not a
-    regular file (a device such as /dev/zero would be read without end) or is larger than ``max_bytes``.
-    what: the kind of file, for the message ('a YAML file', 'a CSV file', ...)."""
+    regular file (a device such as /dev/zero would be read without end, a FIFO would block) or is larger
+    than ``max_bytes``.  what: the kind of file, for the message ('a YAML file', 'a CSV file', ...).
+
+    The file is opened non-blocking (a FIFO swapped in after the check does not hang the open), checked
+    again on the open descriptor, and read at most ``max_bytes`` + 1 bytes (a file that grows meanwhile)."""
     try:
         st = os.stat(path)
     except FileNotFoundError:
         raise ConfigError(f'{path}: file not found') from None
+    except (OSError, ValueError) as exc:        # ValueError: an embedded NUL byte
+        raise ConfigError(f'{path}: cannot read ({getattr(exc, "strerror", None) or exc})') from None
+    _check_regular(path, st, what, max_bytes)
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, 'O_CLOEXEC', 0))
+    except PermissionError:
+        raise ConfigError(f'{path}: permission denied') from None
     except OSError as exc:
         raise ConfigError(f'{path}: cannot read ({exc.strerror or exc})') from None
+    try:
+        with os.fdopen(fd, 'rb') as fh:
+            _check_regular(path, os.fstat(fh.fileno()), what, max_bytes)
+            data = fh.read(max_bytes + 1)
+    except OSError as exc:
+        raise ConfigError(f'{path}: cannot read ({exc.strerror or exc})') from None
+    if len(data) > max_bytes:
+        raise ConfigError(f'{path}: larger than the {max_bytes / 1e6:g} MB accepted for {what}')
+    if binary:
+        return data
+    try:
+        text = data.decode('utf-8')
+    except UnicodeDecodeError:
+        raise ConfigError(f'{path}: not a UTF-8 text file') from None
+    return text.replace('\r\n', '\n').replace('\r', '\n')     # as open()'s universal newlines
+
+
+def _check_regular(path: str, st: os.stat_result, what: str, max_bytes: int) -> None:
     if stat.S_ISDIR(st.st_mode):
         raise ConfigError(f'{path}: is a directory, expected {what}')
     if not stat.S_ISREG(st.st_mode):
@@ -260,22 +289,53 @@ def read_input(path: str, what: str, max_bytes: int, binary: bool = False):
     if st.st_size > max_bytes:
         raise ConfigError(f'{path}: {st.st_size / 1e6:.1f} MB, larger than the {max_bytes / 1e6:g} MB accepted '
                           f'for {what}')
+
+
+def check_regular(path: str, what: str, max_bytes: int | None = None, option: str = '') -> None:
+    """ConfigError unless ``path`` is an existing regular file (not a device, FIFO, socket or directory) of
+    at most ``max_bytes``; for inputs that another library opens (a bag's storage, a DISCON parameter file)."""
+    head = f'{option}: ' if option else ''
     try:
-        if binary:
-            with open(path, 'rb') as fh:
-                return fh.read()
-        with open(path, encoding='utf-8') as fh:
-            return fh.read()
-    except PermissionError:
-        raise ConfigError(f'{path}: permission denied') from None
-    except UnicodeDecodeError:
-        raise ConfigError(f'{path}: not a UTF-8 text file') from None
-    except OSError as exc:
-        raise ConfigError(f'{path}: cannot read ({exc.strerror or exc})') from None
+        st = os.stat(path)
+    except FileNotFoundError:
+        raise ConfigError(f'{head}{path}: file not found') from None
+    except (OSError, ValueError) as exc:
+        raise ConfigError(f'{head}{path}: cannot read ({getattr(exc, "strerror", None) or exc})') from None
+    try:
+        _check_regular(path, st, what, max_bytes if max_bytes is not None else float('inf'))
+    except ConfigError as exc:
+        raise ConfigError(f'{head}{exc}') from None
 
 
-#: largest input files read: YAML configs, wind CSV, TurbSim .bts (a 1-h 31 x 31 full field is 0.4 GB)
-MAX_YAML_BYTES, MAX_CSV_BYTES, MAX_BTS_BYTES = 10_000_000, 500_000_000, 4_000_000_000
+#: deepest nesting of a JSON input (fwt's results and stage files need about 10)
+MAX_JSON_DEPTH = 64
+
+
+def parse_json(text: str, source: str, max_depth: int = MAX_JSON_DEPTH) -> Any:
+    """JSON text to Python; invalid or too deeply nested JSON is a one-line ConfigError naming ``source``
+    (the json module's recursion would otherwise end in a RecursionError)."""
+    import json
+    too_deep = (f'{source}: not a usable JSON file: nested more than {max_depth} levels deep (no fwt file '
+                f'needs more than a few)')
+    try:
+        data = json.loads(text)
+    except RecursionError:
+        raise ConfigError(too_deep) from None
+    except ValueError as exc:
+        raise ConfigError(f'{source}: not valid JSON ({exc})') from None
+    if _depth(data, max_depth) > max_depth:
+        raise ConfigError(too_deep)
+    return data
+
+
+def load_json(path: str, what: str = 'a JSON file', max_bytes: int | None = None) -> Any:
+    """Read a JSON input with the checks of :func:`read_input` and :func:`parse_json`."""
+    return parse_json(read_input(path, what, MAX_JSON_BYTES if max_bytes is None else max_bytes), path)
+
+
+#: largest input files read: YAML configs, wind CSV, TurbSim .bts (a 1-h 31 x 31 full field is 0.4 GB), JSON
+#: results (a full sweep's results file or paper stage is a few MB)
+MAX_YAML_BYTES, MAX_CSV_BYTES, MAX_BTS_BYTES, MAX_JSON_BYTES = 10_000_000, 500_000_000, 4_000_000_000, 200_000_000
 
 
 def load_yaml(path: str) -> Any:

@@ -64,6 +64,10 @@ def rosco_file(rel: str) -> str | None:
     return p if os.path.exists(p) else None
 
 
+#: largest DISCON parameter file accepted (ROSCO's NREL-5MW DISCON.IN is about 9 kB; its tables stay far below)
+MAX_DISCON_IN_BYTES = 10_000_000
+
+
 def resolve_files(lib: str | None, infile: str | None) -> tuple[str, str]:
     """(library, parameter file), absolute; the defaults are ROSCO's libdiscon.so and NREL-5MW DISCON.IN
     from the ``rosco`` wheel. ConfigError naming a missing or unusable file."""
@@ -81,7 +85,11 @@ def resolve_files(lib: str | None, infile: str | None) -> tuple[str, str]:
         if os.path.isdir(f):
             raise ConfigError(f'{opt}: {f}: is a directory; expected {what}')
         if not os.path.isfile(f):
-            raise ConfigError(f'{opt}: {f}: no such file; expected {what}')
+            why = 'not a regular file (a device, pipe or socket)' if os.path.exists(f) else 'no such file'
+            raise ConfigError(f'{opt}: {f}: {why}; expected {what}')
+    if os.path.getsize(infile) > MAX_DISCON_IN_BYTES:     # the library would read it whole (ROSCO's is 9 kB)
+        raise ConfigError(f'--discon-in: {infile}: {os.path.getsize(infile) / 1e6:.1f} MB, larger than the '
+                          f'{MAX_DISCON_IN_BYTES / 1e6:g} MB accepted for a DISCON parameter file')
     with open(lib, 'rb') as fh:
         if fh.read(4) != b'\x7fELF':
             raise ConfigError(f'--discon-lib: {lib}: not a shared library (no ELF header)')

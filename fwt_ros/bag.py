@@ -22,11 +22,14 @@ from pathlib import Path
 
 import numpy as np
 
-from fwt_config.files import check_names, default_mode, enclosing_bag, probe_directory
-from fwt_config.schema import ConfigError
+from fwt_config.files import OutputError, check_names, default_mode, enclosing_bag, is_bag_dir, os_error_of, \
+    probe_directory
+from fwt_config.schema import MAX_BTS_BYTES, MAX_YAML_BYTES, ConfigError, check_regular, parse_yaml, read_input
 
 NS = 1_000_000_000
 MCAP_MAGIC = b'\x89MCAP0\r\n'
+#: largest storage file fwt recover-bag reads into memory (a 1-h fwt run at 20 Hz is some 100 MB)
+MAX_RECOVER_BYTES = MAX_BTS_BYTES
 
 
 class BagError(ConfigError):
@@ -60,11 +63,40 @@ def _storage_files(path: Path):
     return sorted(list(path.glob('*.mcap')) + list(path.glob('*.db3')))
 
 
+def _exists(path) -> bool:
+    """Whether ``path`` exists; a path the system refuses to look up (too long, ...) is a BagError."""
+    try:
+        os.stat(path)
+    except (FileNotFoundError, NotADirectoryError):
+        return False
+    except (OSError, ValueError) as exc:
+        raise BagError(f'{path}: cannot be read ({getattr(exc, "strerror", None) or exc})') from None
+    return True
+
+
+def _check_bag_files(p: Path) -> None:
+    """The files of a bag that rosbags will open are regular files of a sane size (a FIFO would block the
+    reader, a device such as /dev/zero would be read without end): BagError naming the file otherwise."""
+    try:
+        if p.is_dir():
+            meta = p / 'metadata.yaml'
+            if meta.exists() or meta.is_symlink():
+                parse_yaml(read_input(str(meta), 'a bag metadata file (YAML)', MAX_YAML_BYTES), str(meta))
+            for f in _storage_files(p):
+                check_regular(str(f), 'a bag storage file (.mcap or .db3)')
+        else:
+            check_regular(str(p), 'a bag storage file (.mcap or .db3)')
+    except BagError:
+        raise
+    except ConfigError as exc:
+        raise BagError(str(exc)) from None
+
+
 def _open_reader(path):
     """A rosbags Reader for a bag directory or a single .mcap/.db3 file, with clear errors."""
     from rosbags.rosbag2 import Reader
     p = Path(path)
-    if not p.exists():
+    if not _exists(p):
         raise BagError(f'{path}: no such bag (directory or .mcap/.db3 file)')
     if p.is_dir() and not (p / 'metadata.yaml').exists():
         files = _storage_files(p)
@@ -72,6 +104,7 @@ def _open_reader(path):
             raise BagError(f'{path}: not a rosbag2 bag (no metadata.yaml, no .mcap or .db3 file)')
         raise BagError(f'{path}: has no metadata.yaml (the recording did not finish cleanly); '
                        f'rebuild it with: fwt recover-bag {path}')
+    _check_bag_files(p)
     try:
         r = Reader(p)
         r.open()
@@ -289,7 +322,10 @@ def _mcap_messages(path):
     A chunk cut short by a killed writer is read as far as its records are complete (the records of a
     chunk follow its 40-byte header back to back), so a bag cut anywhere keeps every message before
     the cut.  A record that does not parse (damaged bytes) ends the salvage at that point."""
-    buf = Path(path).read_bytes()
+    try:
+        buf = read_input(str(path), 'an mcap file', MAX_RECOVER_BYTES, binary=True)
+    except ConfigError as exc:
+        raise BagError(str(exc)) from None
     if not buf.startswith(MCAP_MAGIC):
         raise BagError(f'{path}: not an mcap file (bad magic)')
     schemas, channels, msgs = {}, {}, []
@@ -366,12 +402,10 @@ def _mcap_messages(path):
 
 def _bag_root(p: Path) -> Path | None:
     """The bag directory that ``p`` (a directory or a storage file) belongs to, if it is inside one."""
-    for d in [p] + list(p.parents):
-        if d.is_dir() and ((d / 'metadata.yaml').exists() or _storage_files(d)):
-            return d
-        if d != p:
-            break
-    return None
+    if p.is_dir():
+        return p if ((p / 'metadata.yaml').exists() or _storage_files(p)) else None
+    # a storage file: its folder only if that is a bag (not a folder of loose .mcap files)
+    return p.parent if is_bag_dir(str(p.parent)) else None
 
 
 def recover_bag(path, out=None) -> tuple[str, int]:
@@ -385,9 +419,9 @@ def recover_bag(path, out=None) -> tuple[str, int]:
     """
     from rosbags.rosbag2 import Reader, StoragePlugin, Writer
     p = Path(path)
-    if not p.exists():
+    if not _exists(p):
         raise BagError(f'{path}: no such bag directory or file')
-    files = [p] if p.is_file() else _storage_files(p)
+    files = [p] if not p.is_dir() else _storage_files(p)
     if not files:
         raise BagError(f'{path}: no .mcap or .db3 file to recover')
     if len(files) > 1:
@@ -397,7 +431,11 @@ def recover_bag(path, out=None) -> tuple[str, int]:
     if out is not None and not str(out).strip():
         raise BagError(f'-o/--output: {out!r} is an empty path; expected a new bag directory')
     dst = Path(out).absolute() if out else root.parent / (root.name + '-recovered')
-    if dst.exists():
+    try:                                # a name too long or a path too deep, before anything is looked up
+        check_names(str(dst), f'-o/--output: {dst}', None, suffix='')
+    except ConfigError as exc:
+        raise BagError(str(exc)) from None
+    if _exists(dst) or dst.is_symlink():
         raise BagError(f'{dst}: exists already; choose another output with -o')
     rr = os.path.realpath(root)
     if os.path.realpath(dst) == rr or os.path.realpath(dst).startswith(rr + os.sep):
@@ -417,8 +455,11 @@ def recover_bag(path, out=None) -> tuple[str, int]:
             except ConfigError as exc:
                 raise BagError(str(exc)) from None
             break
-    dst.parent.mkdir(parents=True, exist_ok=True)
-    tmpdir = Path(tempfile.mkdtemp(prefix='.fwt-recover-', dir=str(dst.parent)))
+    try:
+        dst.parent.mkdir(parents=True, exist_ok=True)
+        tmpdir = Path(tempfile.mkdtemp(prefix='.fwt-recover-', dir=str(dst.parent)))
+    except OSError as exc:
+        raise OutputError(str(dst), exc, False) from None
     ts = typestore()
     try:
         rows = []       # (t, topic, msgtype, raw)
@@ -444,19 +485,25 @@ def recover_bag(path, out=None) -> tuple[str, int]:
                            f'first message); nothing written')
         rows.sort(key=lambda r: r[0])
         staged = tmpdir / dst.name
-        w = Writer(staged, version=9, storage_plugin=plugin)
-        w.open()
-        conns = {}
-        for t, topic, typ, raw in rows:
-            key = (topic, typ)
-            if key not in conns:
-                conns[key] = w.add_connection(topic, typ, typestore=ts)
-            w.write(conns[key], t, raw)
-        w.close()
-        os.chmod(staged, default_mode(directory=True))     # mkdtemp's 0700 would hide the bag from others
-        for f in staged.iterdir():
-            os.chmod(f, default_mode())
-        os.replace(staged, dst)
+        try:
+            w = Writer(staged, version=9, storage_plugin=plugin)
+            w.open()
+            conns = {}
+            for t, topic, typ, raw in rows:
+                key = (topic, typ)
+                if key not in conns:
+                    conns[key] = w.add_connection(topic, typ, typestore=ts)
+                w.write(conns[key], t, raw)
+            w.close()
+            os.chmod(staged, default_mode(directory=True))     # mkdtemp's 0700 would hide the bag from others
+            for f in staged.iterdir():
+                os.chmod(f, default_mode())
+            os.replace(staged, dst)
+        except Exception as exc:        # a full disk, a file over ulimit -f (rosbags may wrap the OSError)
+            err = os_error_of(exc)
+            if err is None or isinstance(exc, ConfigError):
+                raise
+            raise OutputError(str(dst), err, False, 'bag') from None
     finally:
         shutil.rmtree(tmpdir, ignore_errors=True)
     return str(dst), len(rows)

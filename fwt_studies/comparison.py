@@ -274,7 +274,7 @@ class RunLog:
         try:
             head = json.loads(lines[0])
             assert isinstance(head, dict) and _LOG_MAGIC in head
-        except (ValueError, AssertionError):
+        except (ValueError, AssertionError, RecursionError):     # RecursionError: nested thousands deep
             raise ConfigError(f'{self.path}: not an fwt compare-spars run log; give another --out') from None
         have = head.get('settings', {})
         if have != want:
@@ -286,12 +286,14 @@ class RunLog:
             try:
                 rec = json.loads(line)
                 out[_rec_key(rec)] = rec
-            except (ValueError, KeyError):
+            except (ValueError, KeyError, TypeError, RecursionError):
                 continue                # a damaged line: recomputed
         return out
 
     def append(self, rec: dict) -> None:
-        os.write(self.fd, (json.dumps(rec, sort_keys=True) + '\n').encode())
+        from fwt_config.files import append_all     # full disk, ulimit -f: a torn line is cut on resume
+        append_all(self.fd, (json.dumps(rec, sort_keys=True) + '\n').encode(), self.path,
+                   'the runs already in the log are kept; the same command resumes')
         self.records[_rec_key(rec)] = rec
 
     def close(self) -> None:

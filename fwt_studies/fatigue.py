@@ -27,9 +27,15 @@ def check_record(path: str, overrides, transient: float, duration: float) -> Non
     from fwt_config.schema import ConfigError
     over = overrides or {}
     t_src = '--transient' if 'transient' in over else f"{path}: key 'transient'"
-    d_src = ' (--duration)' if 'duration' in over else ''
-    raise ConfigError(f'{t_src}: {transient:g} s leaves less than {MIN_RECORD:g} s of the {duration:g} s run{d_src} '
-                      f'for statistics; expected a number in [0, {max(duration - MIN_RECORD, 0.0):g}] s')
+    d_opt = '--duration' if 'duration' in over else f"{path}: key 'duration'"
+    if duration <= MIN_RECORD:      # no transient at all would do (the range [0, duration - 10 s] is empty or 0)
+        raise ConfigError(f'{d_opt}: the {duration:g} s run is too short for statistics with a {transient:g} s '
+                          f'transient ({t_src}); the duration must exceed the transient by at least '
+                          f'{MIN_RECORD:g} s: expected a duration of at least {transient + MIN_RECORD:g} s')
+    raise ConfigError(f'{t_src}: {transient:g} s leaves less than {MIN_RECORD:g} s of the {duration:g} s run '
+                      f'({d_opt}) for statistics; the transient must end at least {MIN_RECORD:g} s before the end '
+                      f'of the run: expected at most {duration - MIN_RECORD:g} s (the {duration:g} s duration minus '
+                      f'{MIN_RECORD:g} s)')
 
 
 def damage_sum(signal, m: float = 4.0) -> float:

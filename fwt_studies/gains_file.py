@@ -24,7 +24,6 @@ A consumer checks that the file was made with its variant, its platform, turbine
 """
 from __future__ import annotations
 
-import json
 import math
 import os
 
@@ -109,11 +108,11 @@ def read(path: str, consumer: str = 'this command') -> dict:
         raise ConfigError(f'{path}: no optimal-gains results file for {consumer}; run `fwt optimize` to make '
                           f'it (its --results names another path), or give --gains reference to use the '
                           f'controller file\'s gains')
-    try:
-        with open(path, encoding='utf-8') as fh:
-            doc = json.load(fh)
-    except (OSError, json.JSONDecodeError) as exc:
-        raise ConfigError(f'{path}: not a readable optimal-gains results file ({exc}); {MAKE_HINT}') from None
+    from fwt_config.schema import load_json
+    try:        # a device, FIFO, directory, oversized or too deeply nested file: refused before or while reading
+        doc = load_json(path, 'an optimal-gains results file (JSON)')
+    except ConfigError as exc:
+        raise ConfigError(f'{exc}; {MAKE_HINT}') from None
     if not isinstance(doc, dict) or doc.get('format') != FORMAT:
         raise ConfigError(f'{path}: not an fwt optimal-gains results file (no "format": "{FORMAT}"); '
                           f'{MAKE_HINT}')

@@ -185,9 +185,10 @@ def choose_domain(domain_id: int | None, stream=None) -> tuple[int, str]:
 
 def reserve_bag(bag: str) -> str:
     """Create the bag directory now (atomically, mkdir): a second run on the same path fails here."""
-    from fwt_config.files import enclosing_bag
+    from fwt_config.files import check_bag_name, enclosing_bag
     bag = os.path.abspath(bag)
     parent = os.path.dirname(bag)
+    check_bag_name(bag, '--bag')                   # with the recorder's longest derived name, before it starts
     inside = enclosing_bag(bag)
     if inside:
         raise ConfigError(f'--bag: {bag} lies inside the bag directory {inside}; give a path outside it')

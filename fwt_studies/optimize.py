@@ -566,7 +566,7 @@ def _read_file(path: str, repair: bool = False):
                           f'{_MAGIC.strip()!r}); give another --out')
     try:
         settings = json.loads(lines[0][len(_MAGIC):])
-    except json.JSONDecodeError:
+    except (json.JSONDecodeError, RecursionError):        # RecursionError: nested thousands of levels deep
         raise ConfigError(f'{path}: line 1: the settings record is not valid JSON') from None
     rows, seen = [], set()
     for fields in csv.reader(lines[2:]):
@@ -595,6 +595,7 @@ class _Writer:
     def __init__(self, path: str):
         import fcntl
         os.makedirs(os.path.dirname(os.path.abspath(path)) or '.', exist_ok=True)
+        self.path = path
         self.fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
         try:
             fcntl.flock(self.fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
@@ -603,17 +604,19 @@ class _Writer:
             raise ConfigError(f'{path}: another fwt optimize is writing this file; wait for it or '
                               f'give another --out') from None
 
+    def _write(self, data: bytes) -> None:
+        from fwt_config.files import append_all     # a torn last line is cut on resume
+        append_all(self.fd, data, self.path, 'the runs already in the sweep file are kept; the same command '
+                   'resumes the sweep')
+
     def header(self, settings: dict) -> None:
         """Write the settings and column lines if the file is empty."""
         if os.fstat(self.fd).st_size == 0:
             header = _MAGIC + json.dumps(settings, sort_keys=True) + '\n' + ','.join(COLUMNS) + '\n'
-            os.write(self.fd, header.encode())
+            self._write(header.encode())
 
     def append(self, row: dict) -> None:
-        data = _format_row(row).encode()
-        n = os.write(self.fd, data)
-        if n != len(data):              # pragma: no cover - disk full
-            raise OSError(f'short write to the sweep file ({n} of {len(data)} bytes)')
+        self._write(_format_row(row).encode())
 
     def close(self) -> None:
         os.close(self.fd)

@@ -24,7 +24,7 @@ import time
 
 import numpy as np
 
-from fwt_config.schema import ConfigError, Field, load_mapping, resolve_named, validate
+from fwt_config.schema import ConfigError, Field, load_json, load_mapping, resolve_named, validate
 
 from . import provenance
 
@@ -166,23 +166,21 @@ class Chain:
         done = os.path.join(d, 'stage.json')
         tag = f'fwt paper [{self.i_stage}/{self.n_stages}] {name}'
         if not self.force and os.path.exists(done):
-            try:
-                with open(done) as fh:
-                    st = json.load(fh)
+            try:        # read_input's checks: a FIFO, device or deeply nested file is a miss, not a hang
+                st = load_json(done, 'a stage result (JSON)')
                 if st.get('inputs_sha256') == h:
                     self.say(f'{tag}: reused (inputs unchanged, sha256 {h[:12]}; computed in '
                              f'{st.get("wall_time", 0):.1f} s)')
                     self.log.append({'stage': name, 'reused': True, 'sha256': h,
                                      'wall_time': st.get('wall_time', 0.0), 'this_run': 0.0})
                     return st['data']
-            except (OSError, ValueError, KeyError):
+            except (OSError, ValueError, KeyError, AttributeError, TypeError):
                 pass
         marker = os.path.join(d, 'inputs.json')
         if os.path.isdir(d):
             try:
-                with open(marker) as fh:
-                    same = json.load(fh).get('inputs_sha256') == h and not self.force
-            except (OSError, ValueError):
+                same = load_json(marker, 'a stage marker (JSON)').get('inputs_sha256') == h and not self.force
+            except (OSError, ValueError, AttributeError):
                 same = False
             if not same:            # other inputs: nothing of the old stage may be resumed
                 shutil.rmtree(d)

@@ -14,12 +14,30 @@ def _plt():
     return plt
 
 
+def _printable_texts(fig) -> None:
+    """Titles and legends with a name that is not UTF-8 (a bag path given as raw bytes, which Python carries as
+    surrogate escapes) show its bytes as \\xff: the font renderer takes no surrogates."""
+    from matplotlib.text import Text
+    for t in fig.findobj(Text):
+        s = t.get_text()
+        try:
+            s.encode('utf-8')
+        except UnicodeEncodeError:
+            try:
+                t.set_text(s.encode('utf-8', 'surrogateescape').decode('utf-8', 'backslashreplace'))
+            except UnicodeEncodeError:
+                t.set_text(s.encode('utf-8', 'backslashreplace').decode('ascii'))
+        except AttributeError:          # pragma: no cover - not a string
+            pass
+
+
 def save_figure(fig, path: str, dpi: int = 110) -> str:
     """Write ``fig`` as PNG to ``path`` (temp file + rename, fwt_config.files), close it, return the path."""
     import matplotlib.pyplot as plt
     from fwt_config.files import atomic_output
     path = os.path.abspath(path)
     try:
+        _printable_texts(fig)
         fig.tight_layout()
         with atomic_output(path) as tmp:
             fig.savefig(tmp, dpi=dpi, format='png')
