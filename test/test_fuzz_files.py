@@ -432,8 +432,8 @@ except OutputError as exc:
     assert 'cannot write: File too large (errno 27); the earlier file is unchanged' in str(exc), exc
 assert open(p).read() == '{"earlier": 1}'
 # the sweep file of fwt optimize and the run log of fwt compare-spars, appended line by line
-from fwt_studies.optimize import _Writer
-w = _Writer(os.path.join(d, 'sweep.csv'))
+from fwt_studies.sweep_file import SweepWriter
+w = SweepWriter(os.path.join(d, 'sweep.csv'))
 try:
     w.header(big)
     sys.exit('no error')
