@@ -24,7 +24,7 @@ import time
 
 import numpy as np
 
-from fwt_config.schema import ConfigError, Field, load_mapping, resolve_named, validate
+from fwt_config.schema import ConfigError, Field, load_json, load_mapping, resolve_named, validate
 
 from . import provenance
 
@@ -182,9 +182,8 @@ class Chain:
         marker = os.path.join(d, 'inputs.json')
         if os.path.isdir(d):
             try:
-                with open(marker) as fh:
-                    same = json.load(fh).get('inputs_sha256') == h and not self.force
-            except (OSError, ValueError):
+                same = load_json(marker, 'a stage marker (JSON)').get('inputs_sha256') == h and not self.force
+            except (OSError, ValueError, AttributeError):
                 same = False
             if not same:            # other inputs: nothing of the old stage may be resumed
                 shutil.rmtree(d)
@@ -221,6 +220,8 @@ def read_stage(path: str, name: str, inputs_sha256: str):
         return None, f'unreadable: {exc.strerror or exc}'
     except ValueError as exc:   # JSONDecodeError, UnicodeDecodeError
         return None, f'not JSON: {exc}'
+    except RecursionError:      # "[" * 100000: the json module's recursion, not a usable stage
+        return None, 'not JSON: nested thousands of levels deep'
     if not isinstance(st, dict):
         return None, f'a JSON {type(st).__name__}, expected an object with {", ".join(_STAGE_KEYS)}'
     missing = [k for k in _STAGE_KEYS if k not in st]
