@@ -1,6 +1,8 @@
-"""ROS 2 node graph of fwt: thin adapters around fwt_sim.plant.Plant, the fwt_controller
-controllers and the fwt_env inputs (docs/interfaces.md has the topic contract).
+"""fwt_ros: the ROS 2 nodes of fwt (environment, plant, controller, controller_nacelle_feedback,
+controller_discon, recorder, player): thin adapters that receive, call the layers below and publish;
+`topics` holds the contract of docs/interfaces.md, `bag` reads and recovers rosbag2 files without rclpy.
 
-Importing this package does not import rclpy: fwt_ros.topics holds the contract as plain
-constants, the nodes import rclpy when they start.
+The nodes layer: may import fwt_compose, fwt_sim, fwt_env, fwt_controller and fwt_config, never the
+studies or the command line. Importing this package does not import rclpy: the nodes import it when they
+start.
 """
