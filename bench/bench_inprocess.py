@@ -99,16 +99,20 @@ def _kernel_breakdown(scn, n: int = 20000, repeat: int = 5) -> dict:
            'sensors + controller + state check': med(t_sensors_controller_check, x, p, ap, cc, cs, kin0, i_speed,
                                                      cidx, clim)}
     if plant.waves is not None:
-        from fwt_compose.wave_kinematics import StripKinematics
+        from fwt_compose.wave_kinematics import StripKinematics, WaveCache
         sk = StripKinematics(plant.waves.sea, model.strip_z, 0.0, scn.dt, pressure_z=model.pressure_z,
-                             rho_g=model.water_rho_g)
+                             rho_g=model.water_rho_g, cache=WaveCache(0))     # no sharing: the synthesis itself
         ts = []
         for i in range(repeat):
             t0 = time.process_time()
-            for c in range(10):
-                sk.rows((i * 10 + c) * sk.chunk)
+            for c in range(4):
+                sk.rows((i * 4 + c) * sk.chunk)
             ts.append(time.process_time() - t0)
-        out['wave vectors (StripKinematics, per step)'] = statistics.median(ts) / (10 * sk.chunk) * 1e9
+        out['wave vectors (NUFFT synthesis, per step)'] = statistics.median(ts) / (4 * sk.chunk) * 1e9
+        d0 = time.process_time()
+        ref = sk.direct(0, 1200)
+        out['wave vectors (direct sum, numpy, for reference)'] = (time.process_time() - d0) / 1200 * 1e9
+        del ref
     return out
 
 
@@ -160,6 +164,15 @@ def main() -> int:
             walls.append(w)
             cpus.append(c)
         wall, cpu = statistics.median(walls), statistics.median(cpus)
+        from fwt_compose.scenario import build_waves
+        if getattr(build_waves(scn), 'Hs', 0.0) > 0.0:
+            # the repeats share the wave chunks (fwt_compose.wave_kinematics.CACHE, as the runs of a study with
+            # one sea state do); a run with an empty cache pays the synthesis as well
+            from fwt_compose import wave_kinematics
+            wave_kinematics.CACHE.clear()
+            _, w_cold, c_cold = _time_run(run, scn)
+            print(f'    first run with this sea (empty wave cache): {args.duration / w_cold:.0f}x real time (wall), '
+                  f'{c_cold / n * 1e6:.2f} us CPU per control step')
         print(f'{label}: {args.model}, {args.platform}, {args.duration:.0f} s turbulent 16 m/s, 20 Hz, RK4 25 ms, '
               f'compiled loop: '
               f'{args.duration / wall:.0f}x real time (wall, median of {args.repeat}: '

@@ -21,7 +21,8 @@ held and the wind linear from v_k to v_k+1, check the new state.
 
 The compiled loop runs in blocks (4096 steps in still water, one wave chunk with waves): between blocks Python
 gets control back, so Ctrl-C stops a long run and keeps what was computed, a progress line can be printed, and
-the wave kinematics are evaluated one chunk at a time (memory independent of the duration). A step that leaves
+the wave kinematics are evaluated one chunk at a time (memory independent of the duration, beyond the bounded
+cache of fwt_compose.wave_kinematics that shares chunks between runs with the same sea). A step that leaves
 the physical range stops the loop at that step; the message is the one of :class:`fwt_sim.plant.PlantError`,
 obtained by replaying that one step through :meth:`Plant.step` (which must fail the same way: checked).
 

@@ -1,0 +1,304 @@
+"""Many records in one call: the compiled closed loop over a batch of runs, statistics only, on every core.
+
+A study (a gain sweep: designs × seeds × cases) hands :func:`run_batch` its records and gets, per record, the
+statistics of chosen output channels back: one compiled call runs every record of a model (numba
+``prange`` over the records, threads on all cores, no Python between the steps of a run nor between runs),
+each record exactly as :func:`fwt_compose.simulate.run` runs it alone (the same kernels in the same order:
+:func:`fwt_compose.closed_loop.run_steps` over the whole record), and reduces its rows to
+
+    mean, population variance, min, max of  scale · channel  over the rows with time >= transient − 1e-9
+
+(every row when none is), with exactly rounded sums (:func:`_fsum`, CPython's ``math.fsum`` algorithm, whose
+correctly rounded result is unique): the statistics are bit for bit those of :func:`channel_stats` on the rows
+of the run alone (test/test_batch.py). The wave vectors of a record are its StripKinematics' chunks as a
+whole-record table; records with the same sea state, seed and strips share one table (and one synthesis, see
+fwt_compose.wave_kinematics.CACHE).
+
+A record whose run leaves the physical range stops there; it is run again alone (fwt_compose.simulate.run) for
+the PlantError message, and its statistics cover the rows computed, as for a run alone.
+
+Memory: per thread one record's rows (steps × channels × 8 B: 3.8 MB for 600 s at 20 Hz), plus the wind samples
+and the distinct wave tables of the batch.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Sequence
+
+import numba
+import numpy as np
+
+from .closed_loop import OK, model_arrays, plant_checks, run_steps, supports
+from .simulate import make_plant, wind_samples
+
+#: Statistics per requested channel, in this order along the last axis of run_batch's array.
+STATS = ('mean', 'var', 'min', 'max')
+
+
+@numba.njit(cache=True)
+def _fsum(x):
+    """Exactly rounded sum of the finite floats x (CPython's math.fsum: Shewchuk's partials, then the
+    half-even correction across partials), so the same bits as math.fsum(x.tolist()). A non-finite sum gives
+    the plain sum (inf or nan), where math.fsum would raise or return it."""
+    p = np.empty(64)        # non-overlapping partials of doubles: at most about 2098 / 53 + 1 = 41
+    n = 0
+    for t in range(x.shape[0]):
+        v = x[t]
+        if not math.isfinite(v):
+            return np.sum(x)
+        i = 0
+        for j in range(n):
+            y = p[j]
+            if abs(v) < abs(y):
+                v, y = y, v
+            hi = v + y
+            lo = y - (hi - v)
+            if lo != 0.0:
+                p[i] = lo
+                i += 1
+            v = hi
+        n = i
+        if v != 0.0:
+            if not math.isfinite(v):
+                return np.sum(x)            # intermediate overflow
+            p[n] = v
+            n += 1
+    hi = 0.0
+    if n > 0:
+        n -= 1
+        hi = p[n]
+        lo = 0.0
+        while n > 0:
+            v = hi
+            n -= 1
+            y = p[n]
+            hi = v + y
+            lo = y - (hi - v)
+            if lo != 0.0:
+                break
+        if n > 0 and ((lo < 0.0 and p[n - 1] < 0.0) or (lo > 0.0 and p[n - 1] > 0.0)):
+            y = lo * 2.0
+            v = hi + y
+            if y == v - hi:
+                hi = v
+    return hi
+
+
+@numba.njit(cache=True)
+def _stats(data, nrows, i_time, transient, req_ch, req_scale, out):
+    """out[q] = (mean, var, min, max) of req_scale[q] · data[:nrows, req_ch[q]] over the rows with
+    time >= transient − 1e-9 (all rows when none is); two-pass variance with exactly rounded sums."""
+    sel = np.empty(nrows, np.int64)
+    ns = 0
+    for k in range(nrows):
+        if data[k, i_time] >= transient - 1e-9:
+            sel[ns] = k
+            ns += 1
+    if ns == 0:
+        for k in range(nrows):
+            sel[k] = k
+        ns = nrows
+    y = np.empty(ns)
+    for q in range(req_ch.shape[0]):
+        c = req_ch[q]
+        s = req_scale[q]
+        for i in range(ns):
+            y[i] = s * data[sel[i], c]
+        if ns == 0:
+            out[q, 0] = out[q, 1] = out[q, 2] = out[q, 3] = math.nan
+            continue
+        mean = _fsum(y) / ns
+        lo = y[0]
+        hi = y[0]
+        for i in range(ns):
+            v = y[i]
+            if v < lo:
+                lo = v
+            if v > hi:
+                hi = v
+            y[i] = (v - mean) * (v - mean)
+        out[q, 0] = mean
+        out[q, 1] = _fsum(y) / ns
+        out[q, 2] = lo
+        out[q, 3] = hi
+
+
+@numba.njit(parallel=True, cache=True)
+def _run_records(n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap, strips, nkin, nch, i_speed,
+                 check_idx, check_lim, i_time, transient, req_ch, req_scale, stats, status, k_end):
+    """Every record r: run_steps over its whole run (rows 0 .. n) from X[r], ACT[r] with the controller arrays
+    CC[r], CS[r] (CS updated), the wind V[vi[r]] and the wave table W[wi[r]] (wi[r] < 0: still water), then
+    its statistics into stats[r]; status[r], k_end[r]: run_steps' result."""
+    for r in numba.prange(X.shape[0]):
+        x = X[r].copy()
+        act = ACT[r].copy()
+        cs = CS[r]
+        data = np.empty((n + 1, nch))
+        kin = np.empty(nkin)
+        if wi[r] < 0:
+            code, k = run_steps(0, n + 1, n, t0, dt, n_sub, x, act, CC[r], cs, V[vi[r]], still, -1, p, ap,
+                                strips, data, kin, i_speed, check_idx, check_lim)
+        else:
+            code, k = run_steps(0, n + 1, n, t0, dt, n_sub, x, act, CC[r], cs, V[vi[r]], W[wi[r]], 0, p, ap,
+                                strips, data, kin, i_speed, check_idx, check_lim)
+        status[r] = code
+        k_end[r] = k
+        if code == OK:
+            _stats(data, n + 1, i_time, transient, req_ch, req_scale, stats[r])
+
+
+def channel_stats(data, channels, requests, transient: float) -> np.ndarray:
+    """(len(requests), 4) array of STATS of scale · channel over the rows of ``data`` (a run's rows, columns
+    named by ``channels``, Model.channels) with time >= transient − 1e-9, all rows when none is: the reference
+    of the compiled reduction, in Python (math.fsum; the same bits)."""
+    names = [c[0] for c in channels]
+    t = data[:, names.index('time')]
+    sel = t >= transient - 1e-9
+    if not np.any(sel):
+        sel = np.ones_like(t, dtype=bool)
+    out = np.full((len(requests), 4), math.nan)
+    for q, (name, scale) in enumerate(requests):
+        y = float(scale) * data[sel, names.index(name)]
+        if not y.size:
+            continue
+        mean = math.fsum(y.tolist()) / y.size
+        d = y - mean
+        out[q] = (mean, math.fsum((d * d).tolist()) / y.size, float(np.min(y)), float(np.max(y)))
+    return out
+
+
+@dataclass
+class Record:
+    """One run of a batch: a scenario and what make_plant may take ready-made (model, controller object, wind
+    input, sea state, initial state), plus the wind samples v on the control grid if already computed."""
+
+    scenario: object
+    model: object = None
+    controller: object = None
+    wind: object = None
+    sea: object = None
+    initial: tuple | None = None
+    v: np.ndarray | None = None
+
+
+@dataclass
+class BatchResult:
+    """stats: (records, requests, 4) array of STATS; stopped: '' or why a record's run stopped early."""
+
+    stats: np.ndarray
+    stopped: list
+
+
+def _prepare(rec: Record):
+    """The plant, controller and arrays of one record at step 0, as closed_loop.simulate starts them."""
+    from fwt_controller.baseline import Measurement
+    scn = rec.scenario
+    model, controller, wind, plant = make_plant(scn, rec.model, rec.controller, rec.wind, sea=rec.sea,
+                                                initial=rec.initial)
+    if not supports(controller):
+        raise ValueError(f'{scn.source}: the batch runs the baseline controllers only (the compiled loop)')
+    n = int(round(scn.duration / scn.dt))
+    v = rec.v if rec.v is not None else wind_samples(wind, plant.t0, scn.dt, n)
+    v = np.ascontiguousarray(v, dtype=float)
+    if v.shape != (n + 1,):
+        raise ValueError(f'expected {n + 1} wind samples, got {v.shape}')
+    m = plant.measure()
+    controller.start(Measurement(m['time'], m['gen_speed'], m['pitch'], m['nacelle_velocity']))
+    return model, controller, plant, n, v
+
+
+def _wave_table(sk, n: int) -> np.ndarray:
+    """Rows 0 .. n of a StripKinematics (its chunks as at() gives them) and one spare row."""
+    w = np.empty((n + 2, sk.size))
+    k = 0
+    while k <= n:
+        rows = sk.rows(k)
+        m = min(rows.shape[0], n + 1 - k)
+        w[k:k + m] = rows[:m]
+        k += m
+    w[n + 1] = w[n]
+    return w
+
+
+def run_batch(records: Sequence[Record], requests, transient: float = 0.0, threads: int | None = None
+              ) -> BatchResult:
+    """The statistics of every record (see the module docstring).
+
+    requests: [(channel name, scale)]: the statistics of scale · channel (a scale before the variance, as
+    var(k·x) of a cost function, gives the bits of that, not of k²·var(x)); transient: s, rows before it are
+    left out. threads: numba threads (default: every core numba sees). Records are grouped by model, step,
+    duration and controller array sizes; each group is one compiled call.
+    """
+    requests = [(str(c), float(s)) for c, s in requests]
+    out = np.full((len(records), len(requests), 4), math.nan)
+    stopped = [''] * len(records)
+    groups: dict = {}
+    for i, rec in enumerate(records):
+        model, controller, plant, n, v = _prepare(rec)
+        key = (id(model), n, plant.t0, plant.dt, plant.substeps, controller.kernel_constants.shape,
+               controller.kernel_state.shape)
+        groups.setdefault(key, []).append((i, model, controller, plant, v))
+    old = numba.get_num_threads()
+    if threads is not None:
+        numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
+    try:
+        for (_, n, t0, dt, n_sub, _, _), members in groups.items():
+            model = members[0][1]
+            plant0 = members[0][3]
+            p, ap, strips = model_arrays(model)
+            i_speed, check_idx, check_lim = plant_checks(plant0)
+            names = [c[0] for c in model.channels]
+            req_ch = np.array([names.index(c) for c, _ in requests], dtype=np.int64)
+            req_scale = np.array([s for _, s in requests], dtype=float)
+            R = len(members)
+            X = np.array([m[3].x for m in members])
+            ACT = np.array([[m[3].pitch, m[3].gen_torque] for m in members])
+            CC = np.array([m[2].kernel_constants for m in members])
+            CS = np.array([m[2].kernel_state for m in members])
+            winds, vi = {}, np.empty(R, np.int64)
+            for j, m in enumerate(members):
+                vi[j] = winds.setdefault(m[4].tobytes(), (len(winds), m[4]))[0]
+            V = np.array([w for _, w in sorted(winds.values(), key=lambda e: e[0])])
+            seas, wi = {}, np.full(R, -1, np.int64)
+            for j, m in enumerate(members):
+                sk = m[3].waves
+                if sk is None:
+                    continue
+                skey = (sk._key, sk.chunk) if sk._key is not None else ('own', j)
+                if skey not in seas:
+                    seas[skey] = (len(seas), _wave_table(sk, n))
+                wi[j] = seas[skey][0]
+            W = (np.array([t for _, t in sorted(seas.values(), key=lambda e: e[0])]) if seas
+                 else np.zeros((1, 1, model.wave_size)))
+            still = np.ascontiguousarray(model.still_water[None, :])
+            stats = np.full((R, len(requests), 4), math.nan)
+            status = np.empty(R, np.int64)
+            k_end = np.empty(R, np.int64)
+            _run_records(n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap, strips,
+                         plant0._kin.shape[0], len(model.channels), i_speed, check_idx, check_lim,
+                         names.index('time'), float(transient), req_ch, req_scale, stats, status, k_end)
+            for j, m in enumerate(members):
+                i = m[0]
+                if status[j] == OK:
+                    out[i] = stats[j]
+                    m[2].kernel_state[:] = CS[j]      # the controller object ends as after its run alone
+                else:
+                    res = _run_alone(records[i], m[2])
+                    stopped[i] = res.stopped_early
+                    out[i] = channel_stats(res.data, model.channels, requests, transient)
+    finally:
+        numba.set_num_threads(old)
+    return BatchResult(out, stopped)
+
+
+def _run_alone(rec: Record, controller):
+    """A record alone through the compiled loop of fwt_compose.simulate (the controller object is reset)."""
+    from . import closed_loop
+    from .simulate import Result
+    model, controller, wind, plant = make_plant(rec.scenario, rec.model, controller, rec.wind, sea=rec.sea,
+                                                initial=rec.initial)
+    n = int(round(rec.scenario.duration / rec.scenario.dt))
+    v = rec.v if rec.v is not None else wind_samples(wind, plant.t0, rec.scenario.dt, n)
+    data, stopped = closed_loop.simulate(plant, controller, v, n)
+    return Result(data=data, scenario=rec.scenario, wall_time=0.0, stopped_early=stopped, channels=model.channels)
