@@ -473,7 +473,48 @@ def evaluate_batch(tasks: list[dict], wind=None, model=None, initial=None) -> li
             _MODELS.setdefault((s['turbine'], spar, s['added_mass'], s['model']), model)
         if initial is not None:
             _INITIAL.setdefault(_initial_key(s, spar, _wind_block(s, tasks[0]['seed'])['mean']), initial)
-    return [evaluate(t, wind) for t in tasks]
+    return batch_rows(tasks, wind)
+
+
+def batch_rows(tasks: list[dict], wind=None, threads: int = 1) -> list[dict]:
+    """The rows of tasks of one sweep (one settings signature) through ONE compiled call of
+    fwt_compose.batch.run_batch (numba threads over the runs; 1 inside a pool worker, where the pool uses the
+    cores): the same bits as evaluate() per task (test/test_batch.py), without a Python round trip per run."""
+    from fwt_compose.batch import Record, run_batch
+    from fwt_compose.scenario import build_controller
+    from fwt_compose.simulate import initial_wind
+    from fwt_controller.baseline import load_controller_params
+    if not tasks:
+        return []
+    s = tasks[0]['settings']
+    if any(t['settings'] != s for t in tasks):
+        raise ValueError('batch_rows: the tasks of one call share their settings')
+    records = []
+    for t in tasks:
+        wb = _wind_block(s, t['seed'])
+        scn = _scenario(t['spar'], t['kp'], t['Ti'], wb, s, s['duration'])
+        w = wind if wind is not None else _wind(wb)
+        ctl = build_controller(scn)
+        records.append(Record(scn, model=_model(s['turbine'], t['spar'], s['added_mass'], s['model']),
+                              controller=ctl, wind=w, initial=_initial(s, t['spar'], ctl, initial_wind(scn, w))))
+    # J = var(k_phi w) + var(k_xt x_t) as cost() computes it (the scale before the variance), then the extras
+    req = [('rotor_speed', s['k_phi']), ('tower_top', s['k_xt']), ('rotor_speed', 1.0), ('tower_top', 1.0),
+           ('tower_base_moment', 1.0), ('gen_power', 1.0)]
+    res = run_batch(records, req, s['transient'], threads=threads)
+    p = load_controller_params(resolve_named(s['controller'], 'controller', 'controller'))
+    rated = p.rated_gen_speed / p.gearbox_ratio
+    rows = []
+    for t, st, stopped in zip(tasks, res.stats, res.stopped):
+        J, status = st[0, 1] + st[1, 1], 'ok'
+        if stopped:
+            J = math.inf
+            status = 'stopped: ' + ' '.join(str(stopped).replace(',', ';').split())
+        wmax = st[2, 3]
+        rows.append({'spar': t['spar'], 'kp': float(t['kp']), 'Ti': float(t['Ti']), 'seed': int(t['seed']),
+                     'J': float(J), 'sigma_rotor_speed': math.sqrt(st[2, 1]), 'sigma_tower_top': math.sqrt(st[3, 1]),
+                     'sigma_tower_base_moment': math.sqrt(st[4, 1]), 'overshoot': float(wmax / rated - 1.0),
+                     'mean_power': float(st[5, 0]), 'max_rotor_speed': float(wmax), 'status': status})
+    return rows
 
 
 def batch_context(batch: list[dict], wind) -> tuple:

@@ -63,3 +63,17 @@ def test_exactly_rounded_sum_is_math_fsum():
              rng.normal(size=10001) * 10.0 ** rng.integers(-20, 20, 10001), np.array([]), np.array([5e-324, -0.0])]
     for x in cases:
         assert _fsum(x) == math.fsum(x.tolist())
+
+
+def test_the_sweeps_batch_rows_equal_its_runs_one_at_a_time():
+    """fwt_studies.optimize.batch_rows (what a sweep worker runs per batch) gives evaluate()'s rows bit for bit:
+    J (eq. 15, the scale before the variance), the sigmas, the overshoot, the mean power."""
+    from fwt_studies import optimize as opt
+    cfg = opt.load_config('optimize', {'duration': 120.0, 'transient': 30.0, 'seeds': 1})
+    sig = opt.settings_signature(cfg)
+    tasks = [{'spar': 'spar1', 'kp': kp, 'Ti': Ti, 'seed': 1, 'settings': sig}
+             for kp, Ti in ((0.006, 20.0), (0.012, 6.0), (0.02, 60.0))]
+    wind = opt.sweep_winds(tasks)[1]
+    rows = opt.batch_rows(tasks, wind, threads=2)
+    assert rows == [opt.evaluate(t, wind) for t in tasks]
+    assert all(r['status'] == 'ok' and r['J'] > 0 for r in rows)

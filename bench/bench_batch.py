@@ -1,0 +1,80 @@
+#!/usr/bin/env python3
+"""Records per second of fwt_compose.batch.run_batch and its parallel efficiency (issue 18.4: >= 0.9 on 2 cores).
+
+A sweep-like batch: spar 1, the 4-DOF model, IEC A turbulence at 16 m/s (the `turbulent` scenario), --pairs
+(kp, Ti) gain pairs x --seeds seeds, --duration s each, still water unless --waves (the Table 3 sea, one shared
+wave table). The model, the wind records and the steady state are built once, as the sweep does. The batch runs
+with 1 thread and with --threads threads, --repeat times each (median); efficiency = t_1 / (threads · t_threads)
+on wall time, and the CPU time of the process is reported alongside (on a shared machine the wall time of the
+threaded run includes waiting for a core). The statistics of both runs must be identical (checked).
+
+    .venv/bin/python bench/bench_batch.py [--pairs 8] [--seeds 3] [--duration 600] [--threads 2] [--repeat 3]
+                                          [--waves]
+"""
+import argparse
+import os
+import statistics
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, ROOT)
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('--pairs', type=int, default=8)
+    ap.add_argument('--seeds', type=int, default=3)
+    ap.add_argument('--duration', type=float, default=600.0)
+    ap.add_argument('--threads', type=int, default=2)
+    ap.add_argument('--repeat', type=int, default=3)
+    ap.add_argument('--waves', action='store_true', help='with the Table 3 sea (default: still water, as the sweep)')
+    args = ap.parse_args()
+    import numpy as np
+
+    from fwt_compose.batch import Record, run_batch
+    from fwt_compose.scenario import build_controller, build_wind, load_scenario
+    from fwt_compose.simulate import build_model_for, initial_state, initial_wind
+
+    print(f'load average at start: {os.getloadavg()}')
+    over = {'duration': args.duration, **({} if args.waves else {'waves': None})}
+    base = load_scenario('turbulent', over)
+    model = build_model_for(base)
+    winds = {s: build_wind(load_scenario('turbulent', {**over, 'wind': {'seed': s}})) for s in range(1, args.seeds + 1)}
+    initial = initial_state(model, build_controller(base), initial_wind(base, winds[1]), 'steady')
+    kps = np.linspace(0.004, 0.012, args.pairs)
+    records = []
+    for s, wind in winds.items():
+        for i, kp in enumerate(kps):
+            scn = load_scenario('turbulent', {**over, 'wind': {'seed': s},
+                                              'controller': {'gains': {'kp': float(kp), 'Ti': 10.0 + 2.0 * i}}})
+            records.append(Record(scn, model=model, wind=wind, initial=initial))
+    req = [('rotor_speed', 10.0), ('tower_top', 1.0), ('rotor_speed', 1.0), ('tower_base_moment', 1.0),
+           ('gen_power', 1.0)]
+    run_batch(records[:2], req, 60.0, threads=args.threads)          # compile or load the numba cache
+    results = {}
+    for th in (1, args.threads):
+        walls, cpus = [], []
+        for _ in range(args.repeat):
+            c0, w0 = time.process_time(), time.perf_counter()
+            res = run_batch(records, req, 60.0, threads=th)
+            walls.append(time.perf_counter() - w0)
+            cpus.append(time.process_time() - c0)
+        results[th] = (statistics.median(walls), statistics.median(cpus), res)
+    n = len(records)
+    (w1, c1, r1), (wt, ct, rt) = results[1], results[args.threads]
+    same = np.array_equal(r1.stats, rt.stats, equal_nan=True)
+    sim = n * args.duration
+    print(f'{n} records ({args.pairs} gain pairs x {args.seeds} seeds x {args.duration:g} s, spar 1, 4-DOF, '
+          f'{"Table 3 waves" if args.waves else "still water"}):')
+    print(f'  1 thread : {w1:.2f} s wall, {c1:.2f} s CPU, {n / w1:.1f} records/s, {sim / w1:.0f}x real time')
+    print(f'  {args.threads} threads: {wt:.2f} s wall, {ct:.2f} s CPU, {n / wt:.1f} records/s, '
+          f'{sim / wt:.0f}x real time')
+    print(f'  efficiency t_1 / ({args.threads} t_{args.threads}) = {w1 / (args.threads * wt):.2f} (wall); CPU time '
+          f'{args.threads}-thread / 1-thread = {ct / c1:.2f}; statistics identical: {same}')
+    print(f'load average at end: {os.getloadavg()}')
+    return 0 if same else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())
