@@ -164,6 +164,11 @@ def main() -> int:
             walls.append(w)
             cpus.append(c)
         wall, cpu = statistics.median(walls), statistics.median(cpus)
+        print(f'{label}: {args.model}, {args.platform}, {args.duration:.0f} s turbulent 16 m/s, 20 Hz, RK4 25 ms, '
+              f'compiled loop: '
+              f'{args.duration / wall:.0f}x real time (wall, median of {args.repeat}: '
+              f'{", ".join(f"{args.duration / x:.0f}" for x in walls)}), {args.duration / cpu:.0f}x per CPU second; '
+              f'{cpu / n * 1e6:.2f} us CPU per control step')
         from fwt_compose.scenario import build_waves
         if getattr(build_waves(scn), 'Hs', 0.0) > 0.0:
             # the repeats share the wave chunks (fwt_compose.wave_kinematics.CACHE, as the runs of a study with
@@ -173,11 +178,6 @@ def main() -> int:
             _, w_cold, c_cold = _time_run(run, scn)
             print(f'    first run with this sea (empty wave cache): {args.duration / w_cold:.0f}x real time (wall), '
                   f'{c_cold / n * 1e6:.2f} us CPU per control step')
-        print(f'{label}: {args.model}, {args.platform}, {args.duration:.0f} s turbulent 16 m/s, 20 Hz, RK4 25 ms, '
-              f'compiled loop: '
-              f'{args.duration / wall:.0f}x real time (wall, median of {args.repeat}: '
-              f'{", ".join(f"{args.duration / x:.0f}" for x in walls)}), {args.duration / cpu:.0f}x per CPU second; '
-              f'{cpu / n * 1e6:.2f} us CPU per control step')
         if not args.no_stepwise:
             rs, w, c = _time_run(run, scn, engine='stepwise')
             same = np.array_equal(rs.data, r.data)

@@ -124,28 +124,46 @@ def _stats(data, nrows, i_time, transient, req_ch, req_scale, out):
         out[q, 3] = hi
 
 
+@numba.njit(cache=True)
+def _one_record(r, n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap, strips, nkin, nch, i_speed,
+                check_idx, check_lim, i_time, transient, req_ch, req_scale, stats, status, k_end):
+    """Record r: run_steps over its whole run (rows 0 .. n) from X[r], ACT[r] with the controller arrays CC[r],
+    CS[r] (CS updated), the wind V[vi[r]] and the wave table W[wi[r]] (wi[r] < 0: still water), then its
+    statistics into stats[r]; status[r], k_end[r]: run_steps' result."""
+    x = X[r].copy()
+    act = ACT[r].copy()
+    cs = CS[r]
+    data = np.empty((n + 1, nch))
+    kin = np.empty(nkin)
+    if wi[r] < 0:
+        code, k = run_steps(0, n + 1, n, t0, dt, n_sub, x, act, CC[r], cs, V[vi[r]], still, -1, p, ap,
+                            strips, data, kin, i_speed, check_idx, check_lim)
+    else:
+        code, k = run_steps(0, n + 1, n, t0, dt, n_sub, x, act, CC[r], cs, V[vi[r]], W[wi[r]], 0, p, ap,
+                            strips, data, kin, i_speed, check_idx, check_lim)
+    status[r] = code
+    k_end[r] = k
+    if code == OK:
+        _stats(data, n + 1, i_time, transient, req_ch, req_scale, stats[r])
+
+
 @numba.njit(parallel=True, cache=True)
 def _run_records(n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap, strips, nkin, nch, i_speed,
                  check_idx, check_lim, i_time, transient, req_ch, req_scale, stats, status, k_end):
-    """Every record r: run_steps over its whole run (rows 0 .. n) from X[r], ACT[r] with the controller arrays
-    CC[r], CS[r] (CS updated), the wind V[vi[r]] and the wave table W[wi[r]] (wi[r] < 0: still water), then
-    its statistics into stats[r]; status[r], k_end[r]: run_steps' result."""
+    """_one_record for every record, the records spread over numba's threads."""
     for r in numba.prange(X.shape[0]):
-        x = X[r].copy()
-        act = ACT[r].copy()
-        cs = CS[r]
-        data = np.empty((n + 1, nch))
-        kin = np.empty(nkin)
-        if wi[r] < 0:
-            code, k = run_steps(0, n + 1, n, t0, dt, n_sub, x, act, CC[r], cs, V[vi[r]], still, -1, p, ap,
-                                strips, data, kin, i_speed, check_idx, check_lim)
-        else:
-            code, k = run_steps(0, n + 1, n, t0, dt, n_sub, x, act, CC[r], cs, V[vi[r]], W[wi[r]], 0, p, ap,
-                                strips, data, kin, i_speed, check_idx, check_lim)
-        status[r] = code
-        k_end[r] = k
-        if code == OK:
-            _stats(data, n + 1, i_time, transient, req_ch, req_scale, stats[r])
+        _one_record(r, n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap, strips, nkin, nch, i_speed,
+                    check_idx, check_lim, i_time, transient, req_ch, req_scale, stats, status, k_end)
+
+
+@numba.njit(cache=True)
+def _run_records_serial(n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap, strips, nkin, nch, i_speed,
+                        check_idx, check_lim, i_time, transient, req_ch, req_scale, stats, status, k_end):
+    """_one_record for every record in this thread (threads=1: no parallel launch, so any number of threads
+    of a process, e.g. a Dask worker's, may call it at once; the same bits as _run_records)."""
+    for r in range(X.shape[0]):
+        _one_record(r, n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap, strips, nkin, nch, i_speed,
+                    check_idx, check_lim, i_time, transient, req_ch, req_scale, stats, status, k_end)
 
 
 def channel_stats(data, channels, requests, transient: float) -> np.ndarray:
@@ -227,8 +245,10 @@ def run_batch(records: Sequence[Record], requests, transient: float = 0.0, threa
 
     requests: [(channel name, scale)]: the statistics of scale · channel (a scale before the variance, as
     var(k·x) of a cost function, gives the bits of that, not of k²·var(x)); transient: s, rows before it are
-    left out. threads: numba threads (default: every core numba sees). Records are grouped by model, step,
-    duration and controller array sizes; each group is one compiled call.
+    left out. threads: numba threads (default: every core numba sees; 1: in the calling thread, no parallel
+    launch). numba's default threading layer (workqueue) runs one parallel launch per process at a time: call
+    with threads > 1 from one thread only. Records are grouped by model, step, duration and controller array
+    sizes; each group is one compiled call.
     """
     requests = [(str(c), float(s)) for c, s in requests]
     out = np.full((len(records), len(requests), 4), math.nan)
@@ -275,7 +295,8 @@ def run_batch(records: Sequence[Record], requests, transient: float = 0.0, threa
             stats = np.full((R, len(requests), 4), math.nan)
             status = np.empty(R, np.int64)
             k_end = np.empty(R, np.int64)
-            _run_records(n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap, strips,
+            kernel = _run_records_serial if threads == 1 or R == 1 else _run_records
+            kernel(n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap, strips,
                          plant0._kin.shape[0], len(model.channels), i_speed, check_idx, check_lim,
                          names.index('time'), float(transient), req_ch, req_scale, stats, status, k_end)
             for j, m in enumerate(members):
