@@ -63,6 +63,16 @@ def main() -> int:
         results[th] = (statistics.median(walls), statistics.median(cpus), res)
     n = len(records)
     (w1, c1, r1), (wt, ct, rt) = results[1], results[args.threads]
+    # the serial part: the per-record Python preparation (make_plant, the controller's start, the wind samples)
+    from fwt_compose.batch import _prepare
+    p0 = time.process_time()
+    for rec in records:
+        _prepare(rec)
+    prep = time.process_time() - p0
+    # idle cores: t_1 = c_1, t_threads = prep + (c_threads - prep) / threads (the threaded CPU time includes any
+    # overhead of the parallel runs)
+    kern = max(c1 - prep, 1e-9)
+    amdahl = c1 / (args.threads * (prep + max(ct - prep, 0.0) / args.threads))
     same = np.array_equal(r1.stats, rt.stats, equal_nan=True)
     sim = n * args.duration
     print(f'{n} records ({args.pairs} gain pairs x {args.seeds} seeds x {args.duration:g} s, spar 1, 4-DOF, '
@@ -72,6 +82,9 @@ def main() -> int:
           f'{sim / wt:.0f}x real time')
     print(f'  efficiency t_1 / ({args.threads} t_{args.threads}) = {w1 / (args.threads * wt):.2f} (wall); CPU time '
           f'{args.threads}-thread / 1-thread = {ct / c1:.2f}; statistics identical: {same}')
+    print(f'  serial Python preparation {prep:.3f} s CPU ({prep / n * 1e3:.1f} ms per record), compiled runs '
+          f'{kern:.2f} s CPU: on {args.threads} idle cores the efficiency would be {amdahl:.2f} '
+          f'(Amdahl, with the threaded run's CPU time)')
     print(f'load average at end: {os.getloadavg()}')
     return 0 if same else 1
 
