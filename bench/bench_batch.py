@@ -84,7 +84,7 @@ def main() -> int:
           f'{args.threads}-thread / 1-thread = {ct / c1:.2f}; statistics identical: {same}')
     print(f'  serial Python preparation {prep:.3f} s CPU ({prep / n * 1e3:.1f} ms per record), compiled runs '
           f'{kern:.2f} s CPU: on {args.threads} idle cores the efficiency would be {amdahl:.2f} '
-          f'(Amdahl, with the threaded run's CPU time)')
+          f'(Amdahl, with the CPU time of the threaded run)')
     print(f'load average at end: {os.getloadavg()}')
     return 0 if same else 1
 
