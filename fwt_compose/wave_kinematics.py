@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import hashlib
 import math
+import threading
 from collections import OrderedDict
 
 import numba
@@ -113,9 +114,10 @@ def _gauss_params(m_eff: int):
     return mr, 2.0 * math.pi / mr, alpha / m_eff**2
 
 
-#: FFT input and output buffers by shape, with the band the last spreading wrote: (grid, f, lo, nb). Reusing
-#: them spares the page faults of two fresh arrays of several MB per chunk.
-_BUFFERS: dict = {}
+#: FFT input and output buffers by shape, with the band the last spreading wrote: (grid, f, lo, nb), per thread
+#: (a multi-threaded Dask worker may synthesise two seas at once). Reusing them spares the page faults of two
+#: fresh arrays of several MB per chunk.
+_LOCAL = threading.local()
 
 
 def _chunk_nufft(omega, phase, half_p, half_m, t_first, dt, m, out):
@@ -137,9 +139,12 @@ def _chunk_nufft(omega, phase, half_p, half_m, t_first, dt, m, out):
     x = omega * dt
     xi = np.concatenate([x, -x])
     shape = (beta.shape[1], mr)
-    buf = _BUFFERS.get(shape)
+    buffers = getattr(_LOCAL, 'buffers', None)
+    if buffers is None:
+        buffers = _LOCAL.buffers = {}
+    buf = buffers.get(shape)
     if buf is None:
-        buf = _BUFFERS[shape] = [np.zeros(shape, dtype=complex), np.empty(shape, dtype=complex), 0, 0]
+        buf = buffers[shape] = [np.zeros(shape, dtype=complex), np.empty(shape, dtype=complex), 0, 0]
     grid, f, lo0, nb0 = buf
     if nb0:                                  # clear what the last chunk of another band wrote
         grid[:, np.arange(lo0, lo0 + nb0) % mr] = 0.0
@@ -159,30 +164,34 @@ class WaveCache:
     def __init__(self, max_bytes: int = 128 * 2**20):
         self.max_bytes = int(max_bytes)
         self._d: OrderedDict = OrderedDict()
+        self._lock = threading.Lock()
         self.bytes = 0
         self.hits = self.misses = 0
 
     def get(self, key):
-        w = self._d.get(key)
-        if w is None:
-            self.misses += 1
-            return None
-        self._d.move_to_end(key)
-        self.hits += 1
-        return w
+        with self._lock:
+            w = self._d.get(key)
+            if w is None:
+                self.misses += 1
+                return None
+            self._d.move_to_end(key)
+            self.hits += 1
+            return w
 
     def put(self, key, w) -> None:
-        if key in self._d or w.nbytes > self.max_bytes:
-            return
-        self._d[key] = w
-        self.bytes += w.nbytes
-        while self.bytes > self.max_bytes:
-            _, old = self._d.popitem(last=False)
-            self.bytes -= old.nbytes
+        with self._lock:
+            if key in self._d or w.nbytes > self.max_bytes:
+                return
+            self._d[key] = w
+            self.bytes += w.nbytes
+            while self.bytes > self.max_bytes:
+                _, old = self._d.popitem(last=False)
+                self.bytes -= old.nbytes
 
     def clear(self) -> None:
-        self._d.clear()
-        self.bytes = 0
+        with self._lock:
+            self._d.clear()
+            self.bytes = 0
 
 
 #: The process's wave chunks (see WaveCache). ``CACHE.max_bytes = 0`` turns sharing off.

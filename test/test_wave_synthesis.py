@@ -74,3 +74,20 @@ def test_plants_with_the_same_sea_share_the_synthesis():
     s1.rows(0)
     s1.rows(CHUNK)
     assert small.bytes <= small.max_bytes and len(small._d) == 1
+
+
+def test_two_threads_synthesising_two_seas_at_once_get_their_own_rows():
+    """The FFT buffers are per thread and the cache is locked: a multi-threaded worker (Dask) that synthesises two
+    seas at once gets the rows a single thread gets."""
+    from concurrent.futures import ThreadPoolExecutor
+    seas = [IrregularSea(4.3, 13.5, 320.0, seed=s) for s in (5, 6)]
+    ref = [[_kin(sea).rows(k * CHUNK).copy() for k in range(3)] for sea in seas]
+    shared = WaveCache()
+
+    def work(i):
+        sk = StripKinematics(seas[i], Z, 0.0, 0.05, pressure_z=ZP, cache=shared)
+        return [sk.rows(k * CHUNK).copy() for k in range(3)]
+    with ThreadPoolExecutor(2) as ex:
+        got = list(ex.map(work, [0, 1, 0, 1]))
+    for i, rows in enumerate(got):
+        assert all(np.array_equal(a, b) for a, b in zip(rows, ref[i % 2]))
