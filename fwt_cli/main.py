@@ -170,7 +170,13 @@ def cmd_simulate(args) -> int:
     return 1 if stopped else 0
 
 
-def build_parser() -> argparse.ArgumentParser:
+#: The subcommands defined in this module: for these, build_parser need not import the other areas.
+OWN_COMMANDS = ('design-space', 'oppoint', 'simulate')
+
+
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The parser of every subcommand; with ``command`` one of OWN_COMMANDS, of the ones of this module only
+    (the other areas' modules import their layers: a fifth of the start-up of ``fwt simulate``)."""
     p = OneLineParser(
         prog='fwt', description='Floating wind turbine simulator and design toolkit '
         '(Sandner et al., OMAE 2014). SI units; degrees and rpm only in printed tables.')
@@ -223,6 +229,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     # Subcommands of the other areas register themselves here (node graph, bags, linear
     # analysis, optimization); each module owns its parser and handler.
+    if command in OWN_COMMANDS:
+        return p
     import importlib
     for mod in ('fwt_cli.run', 'fwt_cli.linear', 'fwt_cli.optimize',
                 'fwt_cli.compare', 'fwt_cli.paper'):
@@ -274,7 +282,8 @@ class _PipeSafeStdout:
 def main(argv=None) -> int:
     if not isinstance(sys.stdout, _PipeSafeStdout):
         sys.stdout = _PipeSafeStdout(sys.stdout)
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(argv[0] if argv else None)
     args = parser.parse_args(argv)
     if not getattr(args, 'func', None):
         parser.print_help()

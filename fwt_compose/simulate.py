@@ -51,17 +51,33 @@ def initial_state(model, controller, wind0: float, mode: str, where: str = 'init
     where: the file and key that set wind0, for the ConfigError when no steady state exists there.
     """
     if mode == 'steady':
-        from fwt_sim.oppoint import operating_point      # here: scipy.optimize takes a second to import
+        from fwt_config import diskcache
+        name = diskcache.key('steady-state', ('fwt_sim', 'fwt_controller', 'fwt_compose'),
+                             *_model_key(model), type(controller).__qualname__, controller.params,
+                             getattr(controller, '_c', None), float(wind0))
+        hit = diskcache.load(name)
+        if hit is not None:       # the steady state of these numbers, solved before (fwt_config/diskcache.py)
+            return hit['state'], float(hit['pitch_torque'][0]), float(hit['pitch_torque'][1])
+        from fwt_sim.oppoint import operating_point      # here: scipy.optimize takes a quarter second to import
         try:
             op = operating_point(model, controller, wind0)
         except (ValueError, RuntimeError) as exc:  # out of range, or SteadyStateError
             raise ConfigError(f'{where}: no steady initial state at {wind0:g} m/s ({exc}); give a wind '
                               f"in the turbine's operating range (0.5 to about 30 m/s) for the first sample, "
                               f'or initial: rest') from None
+        diskcache.store(name, {'state': np.array(op.state), 'pitch_torque': np.array([op.blade_pitch, op.gen_torque])})
         return np.array(op.state), op.blade_pitch, op.gen_torque
     x0 = np.zeros(model.n_state)
     x0[model.n_dof + model.dof('rotor_azimuth')] = controller.params.rated_gen_speed / model.gearbox_ratio
     return x0, 0.0, 0.0
+
+
+def _model_key(model) -> tuple:
+    """Every number of a built model the steady state depends on (the key of its cached value)."""
+    t = model.turbine.table
+    return (model.model, tuple(model.locked), model.variant, model.p, model.ap, tuple(model.strips), t.tsr, t.pitch,
+            t.cp, t.ct, model.system_mass, model.system_cm_z, model.tower_damping, model.tower_fixed_base_omega,
+            model.tower_damping_ss, model.tower_fixed_base_omega_ss, model.water_rho_g)
 
 
 def initial_wind(scn: Scenario, wind) -> float:

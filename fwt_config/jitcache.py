@@ -25,11 +25,11 @@ KEEP = 4                    # directories of other source versions kept, newest 
 STALE_AFTER = 86400.0       # s: others are removed once unused this long
 
 
-def sources_digest(root: str | None = None) -> str:
-    """sha256 (first 16 hex digits) over the names and contents of the .py files of PACKAGES."""
+def sources_digest(root: str | None = None, packages: tuple = PACKAGES) -> str:
+    """sha256 (first 16 hex digits) over the names and contents of the .py files of ``packages``."""
     root = root or os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     h = hashlib.sha256()
-    for pkg in PACKAGES:
+    for pkg in packages:
         d = os.path.join(root, pkg)
         try:
             names = sorted(n for n in os.listdir(d) if n.endswith('.py'))
@@ -64,6 +64,39 @@ def _prune(base: str, current: str) -> None:
                 shutil.rmtree(p, ignore_errors=True)
         except OSError:
             pass
+
+
+class _LeanNumbaImport:
+    """Import-system finder that keeps two optional imports out of numba's own import, when unused.
+
+    * ``numba.misc.coverage_support`` imports ``coverage`` if it is installed (colcon-core requires it), about
+      80 ms, to report lines of compiled code to a running coverage measurement. When the process is not
+      measuring coverage (``coverage`` not yet imported), numba is told it is absent; a measured process
+      (pytest --cov, COVERAGE_PROCESS_START) imports coverage before numba and is left alone.
+    * ``numba.np.arraymath`` imports ``scipy.linalg`` (about 0.2 s, most of it scipy's array-API layer) at
+      its import only to decide whether np.correlate/np.convolve may call BLAS. fwt's kernels use neither;
+      every other linear-algebra function checks for scipy again when it is compiled, and finds it then.
+    Only imports made while those two numba modules are being initialised are refused.
+    """
+
+    _GUARDS = {'numba.misc.coverage_support': ('coverage',),
+               'numba.np.arraymath': ('scipy.linalg', 'scipy')}
+
+    def find_spec(self, name, path=None, target=None):
+        for mod, refused in self._GUARDS.items():
+            if name in refused:
+                m = sys.modules.get(mod)
+                if m is not None and getattr(getattr(m, '__spec__', None), '_initializing', False):
+                    raise ModuleNotFoundError(f'{name} (not imported by fwt for {mod})', name=name)
+        return None
+
+
+def _install_finder() -> None:
+    if not any(isinstance(f, _LeanNumbaImport) for f in sys.meta_path):
+        sys.meta_path.insert(0, _LeanNumbaImport())
+
+
+_install_finder()
 
 
 def configure() -> str:

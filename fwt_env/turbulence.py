@@ -178,13 +178,21 @@ def _fast_coherence_factor(f: np.ndarray, mean: float, rotor_radius: float,
     if not pos.any():
         return np.full(f.shape, rotor_coherence_factor(0.0, mean, rotor_radius, hub_height))
     lo, hi = f[pos].min(), f.max()
-    from scipy.interpolate import CubicSpline   # here: a sweep worker unpickles records without scipy
-    table, g = _coherence_table(float(lo), float(hi), mean, rotor_radius, hub_height)
-    spline = CubicSpline(np.log(table), np.log(g))
-    out = np.empty_like(f)
-    out[pos] = np.exp(spline(np.log(f[pos])))
-    out[~pos] = rotor_coherence_factor(0.0, mean, rotor_radius, hub_height)
-    return out
+    # Kept on disk (fwt_config/diskcache.py): the table and scipy.interpolate's import cost about 0.3 s of
+    # every `fwt simulate`, and the factor depends only on these numbers and this code.
+    from fwt_config import diskcache
+    f = np.asarray(f, dtype=float)
+
+    def compute():
+        from scipy.interpolate import CubicSpline   # here: a sweep worker unpickles records without scipy
+        table, g = _coherence_table(float(lo), float(hi), mean, rotor_radius, hub_height)
+        spline = CubicSpline(np.log(table), np.log(g))
+        out = np.empty_like(f)
+        out[pos] = np.exp(spline(np.log(f[pos])))
+        out[~pos] = rotor_coherence_factor(0.0, mean, rotor_radius, hub_height)
+        return {'gamma': out}
+    return diskcache.cached(diskcache.key('rotor-coherence', ('fwt_env',), f, float(mean), float(rotor_radius),
+                                          float(hub_height)), compute)['gamma']
 
 
 @functools.lru_cache(maxsize=32)

@@ -60,20 +60,31 @@ class RotorTable:
 
 
 def refined(table: RotorTable, factor: int) -> RotorTable:
-    """The table resampled from its interpolating bicubic spline on a ``factor`` times finer grid."""
-    from scipy.interpolate import RectBivariateSpline
+    """The table resampled from its interpolating bicubic spline on a ``factor`` times finer grid.
+
+    The result is kept in fwt_config.diskcache (keyed by the table's numbers and the sources of fwt_sim):
+    scipy.interpolate, which computes it, costs a quarter of a second to import in every ``fwt simulate``.
+    """
     if factor <= 1:
         return table
+    from fwt_config import diskcache
 
-    def fine(g):
-        return np.concatenate([np.linspace(a, b, factor, endpoint=False)
-                               for a, b in zip(g[:-1], g[1:])] + [g[-1:]])
-    tsr, pitch = fine(table.tsr), fine(table.pitch)
-    out = []
-    for tab in (table.cp, table.ct):
-        spl = RectBivariateSpline(table.tsr, table.pitch, tab, kx=3, ky=3, s=0)
-        out.append(np.ascontiguousarray(spl(tsr, pitch)))
-    return RotorTable(tsr, pitch, out[0], out[1], source=f'{table.source} (bicubic x{factor})')
+    def compute():
+        from scipy.interpolate import RectBivariateSpline
+
+        def fine(g):
+            return np.concatenate([np.linspace(a, b, factor, endpoint=False)
+                                   for a, b in zip(g[:-1], g[1:])] + [g[-1:]])
+        tsr, pitch = fine(table.tsr), fine(table.pitch)
+        out = {'tsr': tsr, 'pitch': pitch}
+        for name, tab in (('cp', table.cp), ('ct', table.ct)):
+            spl = RectBivariateSpline(table.tsr, table.pitch, tab, kx=3, ky=3, s=0)
+            out[name] = np.ascontiguousarray(spl(tsr, pitch))
+        return out
+    r = diskcache.cached(diskcache.key('rotor-table', ('fwt_sim',), np.asarray(table.tsr, dtype=float),
+                                       np.asarray(table.pitch, dtype=float), np.asarray(table.cp, dtype=float),
+                                       np.asarray(table.ct, dtype=float), int(factor)), compute)
+    return RotorTable(r['tsr'], r['pitch'], r['cp'], r['ct'], source=f'{table.source} (bicubic x{factor})')
 
 
 #: accepted ranges of rotor-table entries (plausibility, see read_rotor_table)

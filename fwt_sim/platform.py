@@ -229,7 +229,7 @@ def submerged_geometry(sections, n: int = 4000):
     z = np.linspace(zb, 0.0, n + 1)
     d = np.array([_diameter_at(sections, zz) for zz in z])
     a = math.pi * d**2 / 4
-    from scipy.integrate import simpson
+    from .quadrature import simpson   # numpy only: scipy.integrate takes 0.3-0.5 s to import
     vol = simpson(a, x=z)
     cb = simpson(a * z, x=z) / vol
     d0 = _diameter_at(sections, 0.0)

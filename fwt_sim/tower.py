@@ -62,7 +62,7 @@ class TowerProperties:
 
 def tower_properties(cfg: dict, n: int = 2001) -> TowerProperties:
     """Integrate the section properties of a validated ``tower`` block (Simpson's rule)."""
-    from scipy.integrate import simpson
+    from .quadrature import simpson   # numpy only: scipy.integrate takes 0.3-0.5 s to import
     L = cfg['top_z'] - cfg['base_z']
     s = np.linspace(0.0, L, n)
     f = s / L

@@ -1,0 +1,101 @@
+"""Start-up of ``fwt simulate`` (issue 18): what it imports, and the caches that spare it the rest.
+
+A ``fwt simulate --no-plot`` process needs numpy and numba, not scipy's modules (its section integrals use a numpy
+Simpson rule, its steady state, turbulence coherence and rotor table come from fwt_config/diskcache.py
+once computed), nor matplotlib (no plot), nor rclpy (no node), nor coverage (numba imports it only to
+report to a running measurement). The caches must give the floats a recomputation gives, bit for bit.
+"""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from fwt_config import diskcache
+from fwt_sim.quadrature import simpson
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+_PROBE = '''
+import sys
+from fwt_cli.main import main
+rc = main(sys.argv[1:])
+print('MODULES', ' '.join(sorted(m for m in sys.modules)))
+sys.exit(rc)
+'''
+
+
+def _simulate(tmp_path, cache, *extra):
+    env = dict(os.environ, FWT_CACHE_DIR=str(cache), PYTHONPATH=ROOT)
+    env.pop('COVERAGE_PROCESS_START', None)
+    out = tmp_path / 'run.csv'
+    r = subprocess.run([sys.executable, '-c', _PROBE, 'simulate', 'turbulent', '--duration', '20', '--no-plot',
+                        '--quiet', '--output', str(out), *extra], env=env, capture_output=True, text=True,
+                       timeout=900)
+    assert r.returncode == 0, r.stderr
+    mods = set(r.stdout.split('MODULES', 1)[1].split())
+    return mods, out.read_bytes()
+
+
+def test_simulate_imports_no_scipy_matplotlib_rclpy(tmp_path):
+    """The second run (caches filled by the first) imports none of them, and writes the same file bit for
+    bit as the first, which computed everything (scipy.optimize for the steady state, scipy.interpolate
+    for the coherence spline)."""
+    cache = tmp_path / 'cache'
+    first_mods, first = _simulate(tmp_path, cache)
+    assert 'scipy.integrate' not in first_mods           # the numpy Simpson rule, even on a cold cache
+    mods, second = _simulate(tmp_path, cache)
+    # numba's own version check imports the bare scipy package (scipy/__init__.py, a few ms): allowed
+    heavy = sorted(m for m in mods if m.split('.')[0] in ('matplotlib', 'rclpy', 'coverage')
+                   or m.split('.')[:2] in (['scipy', s] for s in ('integrate', 'optimize', 'interpolate', 'linalg',
+                                                                    'special', 'sparse')))
+    assert heavy == [], heavy
+    assert second == first
+    # with the cache disabled the same numbers again (the cache holds exactly what is computed)
+    _, off = _simulate(tmp_path, 'off')
+    assert off == first
+
+
+def test_simpson_is_scipys_arithmetic():
+    """Same floats as scipy.integrate.simpson (odd sample counts: the only ones fwt uses), uniform or not."""
+    from scipy.integrate import simpson as scipy_simpson
+    rng = np.random.default_rng(7)
+    for n in (3, 5, 2001, 4001):
+        x = np.linspace(-30.0, 87.6, n)
+        y = rng.standard_normal(n) * np.exp(x / 40.0)
+        assert simpson(y, x) == scipy_simpson(y, x=x)
+    x = np.sort(rng.uniform(0.0, 3.0, 101))
+    assert simpson(np.sin(x), x) == scipy_simpson(np.sin(x), x=x)
+    assert simpson(x**2, x) == pytest.approx((x[-1]**3 - x[0]**3) / 3, rel=1e-6)  # exact for a parabola but for rounding on a non-uniform grid
+    with pytest.raises(ValueError, match='odd number'):
+        simpson(np.ones(4), np.arange(4.0))
+
+
+def test_diskcache_key_hit_and_damage(tmp_path, monkeypatch):
+    monkeypatch.setenv('FWT_CACHE_DIR', str(tmp_path))
+    a = np.linspace(0.0, 1.0, 2000)          # longer than numpy's repr shows: the key must see every entry
+    b = a.copy()
+    b[1000] = np.nextafter(a[1000], 2.0)
+    k = diskcache.key('t', ('fwt_sim',), a, 1.0)
+    assert k != diskcache.key('t', ('fwt_sim',), b, 1.0)
+    assert k != diskcache.key('t', ('fwt_sim',), a, 1.0 + 2**-52)
+    assert k != diskcache.key('u', ('fwt_sim',), a, 1.0)
+    assert k == diskcache.key('t', ('fwt_sim',), a.copy(), 1.0)
+    calls = []
+
+    def compute():
+        calls.append(1)
+        return {'v': a * np.pi}
+    first = diskcache.cached(k, compute)
+    second = diskcache.cached(k, compute)
+    assert len(calls) == 1 and np.array_equal(first['v'], second['v']) and second['v'].dtype == np.float64
+    assert [n for n in os.listdir(tmp_path) if n.startswith('.tmp')] == []
+    (tmp_path / f'{k}.npz').write_bytes(b'not a zip')          # damaged: a miss, recomputed and rewritten
+    third = diskcache.cached(k, compute)
+    assert len(calls) == 2 and np.array_equal(third['v'], first['v'])
+    monkeypatch.setenv('FWT_CACHE_DIR', 'off')
+    diskcache.cached(k, compute)
+    assert len(calls) == 3
