@@ -250,6 +250,34 @@ def evaluate(q, u, p, M, f, k):
 
 
 @numba.njit(cache=True, fastmath=False)
+def solve(M, b, out):
+    """out = M⁻¹ b for the symmetric positive-definite M (LDLᵀ, unrolled; structural zeros of M: [(3, 0), (3, 1), (3, 2)])."""
+    d0 = M[0, 0]
+    r0 = 1.0 / d0
+    l1_0 = (M[1, 0]) * r0
+    l2_0 = (M[2, 0]) * r0
+    t1_0 = l1_0 * d0
+    d1 = M[1, 1] - l1_0 * t1_0
+    r1 = 1.0 / d1
+    l2_1 = (M[2, 1] - l2_0 * t1_0) * r1
+    t2_0 = l2_0 * d0
+    t2_1 = l2_1 * d1
+    d2 = M[2, 2] - l2_0 * t2_0 - l2_1 * t2_1
+    r2 = 1.0 / d2
+    d3 = M[3, 3]
+    r3 = 1.0 / d3
+    y0 = b[0]
+    y1 = b[1] - l1_0 * y0
+    y2 = b[2] - l2_0 * y0 - l2_1 * y1
+    y3 = b[3]
+    out[3] = x3 = y3 / d3
+    out[2] = x2 = y2 / d2
+    out[1] = x1 = y1 / d1 - l2_1 * x2
+    out[0] = x0 = y0 / d0 - l1_0 * x1 - l2_0 * x2
+
+
+
+@numba.njit(cache=True, fastmath=False)
 def kinematics(q, u, p, k):
     """Kinematics k at (q, u) (no M, f)."""
     q0, q1, q2, q3 = q[0], q[1], q[2], q[3]

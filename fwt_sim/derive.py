@@ -318,6 +318,38 @@ def _emit(name, args, unpack, outputs, targets, doc, tc_line=''):
     return '\n'.join(lines) + '\n'
 
 
+def _solve_source(n: int, zeros) -> str:
+    """Python source of an njit ``solve(M, b, out)``: M out = b by LDLᵀ, straight-line code.
+
+    The operations are those of the loop in fwt_sim/model.py (_solve), in the same order, so the result is
+    the same floats; the entries of L that are zero because M has structural zeros (``zeros``: pairs (i, j)
+    with M[i, j] ≡ 0, from the derivation) and no fill-in are left out, which changes no value (their terms
+    are exact zeros). Reads the lower triangle of M only; M and b are left unchanged.
+    """
+    z = {(max(i, j), min(i, j)) for i, j in zeros}
+    lnz = {}                                # (i, j), i > j: L[i, j] not identically zero
+    lines = ['', '', '@numba.njit(cache=True, fastmath=False)', 'def solve(M, b, out):',
+             f'    """out = M⁻¹ b for the symmetric positive-definite M (LDLᵀ, unrolled; structural zeros of M: '
+             f'{sorted(z) or "none"})."""']
+    for j in range(n):
+        ks = [k for k in range(j) if lnz[(j, k)]]
+        lines += [f'    t{j}_{k} = l{j}_{k} * d{k}' for k in ks]
+        lines.append(f'    d{j} = M[{j}, {j}]' + ''.join(f' - l{j}_{k} * t{j}_{k}' for k in ks))
+        lines.append(f'    r{j} = 1.0 / d{j}')
+        for i in range(j + 1, n):
+            ts = [k for k in ks if lnz[(i, k)]]
+            lnz[(i, j)] = (i, j) not in z or bool(ts)
+            if lnz[(i, j)]:
+                base = '0.0' if (i, j) in z else f'M[{i}, {j}]'
+                lines.append(f'    l{i}_{j} = ({base}' + ''.join(f' - l{i}_{k} * t{j}_{k}' for k in ts) + f') * r{j}')
+    for i in range(n):
+        lines.append(f'    y{i} = b[{i}]' + ''.join(f' - l{i}_{k} * y{k}' for k in range(i) if lnz[(i, k)]))
+    for i in range(n - 1, -1, -1):
+        lines.append(f'    out[{i}] = x{i} = y{i} / d{i}'
+                     + ''.join(f' - l{k}_{i} * x{k}' for k in range(i + 1, n) if lnz[(k, i)]))
+    return '\n'.join(lines) + '\n'
+
+
 def generate(model: str = '4dof') -> str:
     """Source text of the generated module of one model."""
     d = derive(model)
@@ -340,6 +372,7 @@ def generate(model: str = '4dof') -> str:
     src = src.rstrip('\n') + '\n' + ''.join(
         f'    M[{j}, {i}] = M[{i}, {j}]\n' for i in range(n) for j in range(i + 1, n))
     parts.append(src)
+    parts.append(_solve_source(n, [(i, j) for i in range(n) for j in range(i + 1, n) if M[i, j] == 0]))
     parts.append(_emit('kinematics', ['q', 'u', 'p', 'k'], unpack_q + unpack_u + unpack_p, kin,
                        [f'k[{i}]' for i in range(len(kin))], 'Kinematics k at (q, u) (no M, f).', tc_line))
     parts.append(_emit('potential', ['q', 'p'], unpack_q + unpack_p, [V], None,

@@ -168,8 +168,18 @@ def _solve(M, b, hy, ofree, locked, out):
 
     Locked coordinates (hy[ofree + i] == 0, when ``locked``) get zero acceleration: their rows and
     columns are replaced by the identity, which leaves the principal sub-block of the free ones.
+    Without locked coordinates the generated straight-line solve of the model (_eom4/_eom9.solve, fwt_sim/derive.py)
+    does the same operations in the same order, without the loops and the structural zeros of M: the same
+    floats in about half the time (bench/profile_step.py).
     """
     n = b.shape[0]
+    if not locked:
+        if n == 9:
+            _eom9.solve(M, b, out)
+            return
+        if n == 4:
+            _eom4.solve(M, b, out)
+            return
     if locked:
         for i in range(n):
             if hy[ofree + i] == 0.0:
