@@ -88,10 +88,12 @@ def register(sub) -> None:
     s.set_defaults(func=cmd_recover)
 
 
-def cmd_run(args) -> int:
+def run_options(args):
+    """The RunOptions (fwt_studies.graph_spec) of ``fwt run``'s parsed arguments; ConfigError for options that
+    exclude each other or a command line that does not split."""
     import shlex
 
-    from fwt_studies.launcher import run_graph
+    from fwt_studies.graph_spec import RunOptions
     from fwt_compose.scenario import load_scenario
     if args.no_bag and args.bag:
         raise ConfigError('--bag and --no-bag exclude each other')
@@ -108,7 +110,6 @@ def cmd_run(args) -> int:
         raise ConfigError(f'--controller {args.controller} and --controller-cmd both name the controller; give one')
     if (args.discon_lib or args.discon_in) and args.controller != 'discon':
         raise ConfigError('--discon-lib/--discon-in go with --controller discon')
-    args.controller = args.controller or 'baseline'
     cmd = None
     if args.controller_cmd is not None:
         try:
@@ -118,11 +119,16 @@ def cmd_run(args) -> int:
                               f'shell would split it') from None
         if not cmd:
             raise ConfigError('--controller-cmd: empty command')
-    r = run_graph(args.scenario, bag=bag, controller=args.controller, real_time_factor=args.real_time_factor,
-                  replay_wind=args.replay_wind, storage=args.storage, domain_id=args.domain_id,
-                  duration=args.duration, progress=not args.quiet, command_timeout=args.command_timeout,
-                  startup_timeout=args.startup_timeout, controller_cmd=cmd, discon_lib=args.discon_lib,
-                  discon_in=args.discon_in, keep_logs=args.keep_logs)
+    return RunOptions(scenario=args.scenario, bag=bag, controller=args.controller or 'baseline',
+                      real_time_factor=args.real_time_factor, replay_wind=args.replay_wind, storage=args.storage,
+                      domain_id=args.domain_id, duration=args.duration, command_timeout=args.command_timeout,
+                      startup_timeout=args.startup_timeout, controller_cmd=cmd, discon_lib=args.discon_lib,
+                      discon_in=args.discon_in)
+
+
+def cmd_run(args) -> int:
+    from fwt_studies.launcher import run
+    r = run(run_options(args), progress=not args.quiet, keep_logs=args.keep_logs)
     res = r.result
     print(f'run: {r.state}' + (f': {r.message}' if r.message else ''))
     for w in r.warnings:
@@ -210,12 +216,13 @@ def cmd_analyze(args) -> int:
 
 def cmd_compare(args) -> int:
     import numpy as np
-    from fwt_studies.analysis import compare_table, key_figures, plot_psd, plot_time_series
+    from fwt_studies.analysis import check_same_grid, compare_table, key_figures, plot_psd, plot_time_series
     from fwt_ros.bag import read_bag
     a, b = read_bag(args.bag_a), read_bag(args.bag_b)
     for path, d in ((args.bag_a, a), (args.bag_b, b)):
         if not d.outputs or d.outputs['time'].size == 0:
             raise ConfigError(f'{path}: no /fwt/outputs messages (not an fwt run bag?)')
+    check_same_grid(a.outputs, b.outputs, args.bag_a, args.bag_b)   # else every row would compare apples and pears
     fa, fb = key_figures(a.outputs, args.t_from), key_figures(b.outputs, args.t_from)
     rows = compare_table(fa, fb)
     na = min(a.wind[1].size, b.wind[1].size)
@@ -239,11 +246,16 @@ def cmd_compare(args) -> int:
         return 0
     if same_t and dwind == 0.0:
         print(f'same disturbance: yes ({na} wind samples identical)')
-    else:
+    elif same_t:
         print(f'same disturbance: NO (max |wind A - wind B| = {dwind:.6g} m/s over {na} samples)')
+    else:
+        print(f'same disturbance: NO (the wind samples are at different times: A starts at '
+              f'{a.wind[0][0] if a.wind[0].size else float("nan"):g} s, B at '
+              f'{b.wind[0][0] if b.wind[0].size else float("nan"):g} s)' if na else
+              'same disturbance: unknown (a bag has no /fwt/wind samples)')
     print(f'{"figure (SI units)":28s} {la[:14]:>14} {lb[:14]:>14} {"B/A - 1":>9}')
     for k, va, vb, rel in rows:
-        print(f'{k:28s} {va:14.6g} {vb:14.6g} {rel * 100:8.1f}%')
+        print(f'{k:28s} {va:14.6g} {vb:14.6g} ' + (f'{rel * 100:8.1f}%' if math.isfinite(rel) else f'{"n/a":>9}'))
     for p in pngs:
         print(f'plot: {p}')
     return 0
