@@ -49,7 +49,12 @@ def importtime(cmd, env, top: int) -> str:
     out = [f'top-level imports by cumulative time ({len(rows)} modules in all):']
     out += [f'  {c / 1e3:8.1f} ms  {n.strip()}' for _, c, n in tops]
     out += ['modules by own time:'] + [f'  {o / 1e3:8.1f} ms  {n.strip()}' for o, _, n in owns]
-    heavy = sorted({n.strip().split('.')[0] for _, _, n in rows} & {'scipy', 'matplotlib', 'rclpy', 'coverage', 'sympy'})
+    # a refused import (fwt_config/jitcache.py) is listed too, in microseconds: count what took over 1 ms; the bare
+    # scipy package (its __init__ and private helpers) is numba's version check
+    heavy = sorted({'.'.join(n.strip().split('.')[:2]) if n.strip().startswith('scipy.') else n.strip().split('.')[0]
+                    for _, c, n in rows if c > 1000
+                    and n.strip().split('.')[0] in ('scipy', 'matplotlib', 'rclpy', 'coverage', 'sympy')
+                    and not (n.strip().startswith(('scipy._', 'scipy.version', 'scipy.__')) or n.strip() == 'scipy')})
     out.append(f'heavy packages imported: {", ".join(heavy) or "none"}')
     return '\n'.join(out)
 
