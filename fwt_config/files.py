@@ -211,6 +211,21 @@ def os_error_of(exc: BaseException) -> OSError | None:
     return None
 
 
+def open_locked_append(path: str, flags: int, busy: str) -> int:
+    """File descriptor of ``path`` opened for appending (``flags`` | O_APPEND | O_CREAT, mode 0644, the folder
+    made) under an exclusive lock, for a results file that one process at a time extends; a ConfigError
+    ``'<path>: <busy>'`` when another process holds it."""
+    import fcntl
+    os.makedirs(os.path.dirname(os.path.abspath(path)) or '.', exist_ok=True)
+    fd = os.open(path, flags | os.O_APPEND | os.O_CREAT, 0o644)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        os.close(fd)
+        raise ConfigError(f'{path}: {busy}') from None
+    return fd
+
+
 def append_all(fd: int, data: bytes, path: str, kept: str) -> None:
     """Write all of ``data`` to the append-only file ``fd`` (``path``), retrying a short write; an OSError (full
     disk, ``ulimit -f``) becomes an :class:`OutputError` that says what is ``kept`` (the lines before)."""

@@ -244,16 +244,10 @@ class RunLog:
     line is cut on resume)."""
 
     def __init__(self, path: str, settings: dict):
-        import fcntl
+        from fwt_config.files import open_locked_append
         self.path = os.path.abspath(path)
-        os.makedirs(os.path.dirname(self.path), exist_ok=True)
-        self.fd = os.open(self.path, os.O_RDWR | os.O_APPEND | os.O_CREAT, 0o644)
-        try:
-            fcntl.flock(self.fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            os.close(self.fd)
-            raise ConfigError(f'{path}: another fwt compare-spars is writing this file; wait for it or '
-                              f'give another --out') from None
+        self.fd = open_locked_append(path, os.O_RDWR, 'another fwt compare-spars is writing this file; wait for '
+                                     'it or give another --out')
         try:
             self.records = self._load(settings)
         except BaseException:

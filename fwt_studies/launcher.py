@@ -24,8 +24,7 @@ from dataclasses import dataclass, field
 from fwt_config.schema import ConfigError
 
 from . import graph_process as gp
-from .graph_spec import (CONSOLE_FORMAT, CONTROLLERS, FAST_DISCOVERY_XML, NODES, GraphSpec,  # noqa: F401
-                         RunOptions, build_spec, node_command, resolve_inputs, ros_env, write_params)
+from .graph_spec import GraphSpec, RunOptions, build_spec, resolve_inputs
 from .node_logs import ended, error_line, log_warnings
 
 #: nodes whose presence on a domain means another fwt graph uses it

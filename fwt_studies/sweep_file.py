@@ -102,16 +102,10 @@ class SweepWriter:
     """Appends whole lines to the sweep file under an exclusive lock."""
 
     def __init__(self, path: str):
-        import fcntl
-        os.makedirs(os.path.dirname(os.path.abspath(path)) or '.', exist_ok=True)
+        from fwt_config.files import open_locked_append
         self.path = path
-        self.fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT, 0o644)
-        try:
-            fcntl.flock(self.fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except BlockingIOError:
-            os.close(self.fd)
-            raise ConfigError(f'{path}: another fwt optimize is writing this file; wait for it or '
-                              f'give another --out') from None
+        self.fd = open_locked_append(path, os.O_WRONLY, 'another fwt optimize is writing this file; wait for it '
+                                     'or give another --out')
 
     def _write(self, data: bytes) -> None:
         from fwt_config.files import append_all     # full disk, ulimit -f: a torn last line is cut on resume

@@ -94,7 +94,7 @@ def shm_existing(files) -> set:
 
 def start_node(exe, env, params: dict | None = None, tmp=None, log_name=None, extra=(), params_file=None):
     """Start one fwt node (the code behind lib/fwt/<exe>) with a params file; returns (Popen, log path)."""
-    from fwt_studies.launcher import node_command, write_params
+    from fwt_studies.graph_spec import node_command, write_params
     pf = params_file
     if params:
         names = {'controller': 'controller', 'controller_nacelle_feedback': 'controller_nacelle_feedback'}

@@ -15,7 +15,7 @@ from rosgraph_msgs.msg import Clock
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 
-def call(node, cli, req, timeout=10.0):
+def call(node, cli, req, timeout=20.0):
     if not cli.wait_for_service(timeout_sec=timeout):
         raise SystemExit(f'no service {cli.srv_name}')
     fut = cli.call_async(req)

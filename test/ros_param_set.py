@@ -15,18 +15,9 @@ import rclpy
 from rcl_interfaces.msg import Parameter, ParameterType, ParameterValue
 from rcl_interfaces.srv import GetParameters, SetParameters
 from rclpy.node import Node
-from rosgraph_msgs.msg import Clock
 from rclpy.parameter import Parameter as RclpyParameter
 
-
-def call(node, cli, req, timeout=20.0):
-    if not cli.wait_for_service(timeout_sec=timeout):
-        raise SystemExit(f'no service {cli.srv_name}')
-    fut = cli.call_async(req)
-    rclpy.spin_until_future_complete(node, fut, timeout_sec=timeout)
-    if fut.result() is None:
-        raise SystemExit(f'no answer from {cli.srv_name}')
-    return fut.result()
+from ros_param_client import call, wait_stepping     # the same service call and start wait (this folder)
 
 
 def value_msg(v):
@@ -43,16 +34,6 @@ def plain(v):
     return {ParameterType.PARAMETER_BOOL: v.bool_value, ParameterType.PARAMETER_INTEGER: v.integer_value,
             ParameterType.PARAMETER_DOUBLE: v.double_value, ParameterType.PARAMETER_STRING: v.string_value
             }.get(v.type)
-
-
-def wait_stepping(node, timeout=60.0):
-    """Wait until the plant has stepped (/clock past 0): a gain set before would be stamped t = 0."""
-    seen = []
-    sub = node.create_subscription(Clock, '/clock', lambda m: seen.append(m.clock.sec * 10**9 + m.clock.nanosec), 10)
-    end = time.monotonic() + timeout
-    while not any(t > 0 for t in seen) and time.monotonic() < end:
-        rclpy.spin_once(node, timeout_sec=0.1)
-    node.destroy_subscription(sub)
 
 
 def main():

@@ -86,7 +86,7 @@ def test_parameter_file_checked_before_the_run(tmp_path, case):
 def test_node_checks_the_file_too(tmp_path):
     """The controller_discon node started by hand (no fwt run in front) refuses the NaN and the missing-table
     files the same way: exit code 2, the line in its log, ROSCO never called (no Fortran runtime error)."""
-    from fwt_studies.launcher import ros_env
+    from fwt_studies.graph_spec import ros_env
     env = ros_env(domain_id(), str(tmp_path / 'log'))
     scn = write_scenario(tmp_path, duration=2.0)
     for i in (0, 6):

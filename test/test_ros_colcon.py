@@ -63,7 +63,7 @@ def test_ros2_run_resolution_and_graph(install, tmp_path):
     graph 1's wind, controller_nacelle_feedback, plant, recorder) run to the end: 41 steps each,
     the replayed wind bit-identical, the two controllers' pitch different, and graph 1's wave
     elevation (the scenario has JONSWAP waves) recorded bit-identical to fwt_env.waves."""
-    from fwt_studies.launcher import ros_env, write_params
+    from fwt_studies.graph_spec import ros_env, write_params
     ws, prefix, run_env = install
     exes = _resolve(run_env)
     for exe, path in exes.items():

@@ -68,7 +68,7 @@ def test_bad_command_stops_the_run(tmp_path, mode, field, rng):
 
 def test_bad_parameters(tmp_path):
     """Bad parameters: exit code 2, one line naming the parameter and the accepted range, no traceback."""
-    from fwt_studies.launcher import ros_env
+    from fwt_studies.graph_spec import ros_env
     env = ros_env(domain_id(), str(tmp_path / 'log'))
     cases = [
         ('plant', {'real_time_factor': -1.0}, "parameter 'real_time_factor': -1.0 is out of range; expected [0, 1000]"),
@@ -113,7 +113,7 @@ def test_signals_clean_exit(tmp_path):
     """Every node exits 0 on SIGINT or SIGTERM, mid-run or while waiting, with no traceback and no
     leftover Fast DDS shared-memory segment (the segments each node had mapped while running are all
     gone after the exits); the recorder closes a readable bag of what it got."""
-    from fwt_studies.launcher import ros_env
+    from fwt_studies.graph_spec import ros_env
     scn = write_scenario(tmp_path, name='long', duration=600.0)
     dom = domain_id()
     env = ros_env(dom, str(tmp_path / 'log'))
@@ -179,7 +179,7 @@ def test_sigkilled_recorder_recover(tmp_path, storage):
     """SIGKILL the recorder mid-run: the bag has no metadata and is refused with a hint; recover-bag
     rebuilds it; it holds every step up to the last flush/commit (0.2 s period) and they equal the
     in-process run to 1e-9."""
-    from fwt_studies.launcher import ros_env
+    from fwt_studies.graph_spec import ros_env
     from fwt_compose.simulate import run
     scn = write_scenario(tmp_path, name='long', duration=600.0)
     dom = domain_id()
