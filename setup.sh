@@ -27,8 +27,13 @@ if [ ! -f "$stamp" ] || [ requirements.txt -nt "$stamp" ] || [ setup.py -nt "$st
   # dependencies (openfast_io, ...) out of the venv. Pinned; cp311 manylinux_2_28 x86_64 wheel.
   .venv/bin/python -m pip install --disable-pip-version-check -q --no-deps rosco==2.10.6 2>&1 \
     | { grep -v '^WARNING: Location' || true; }
+  # weio (writes .outb) and openfast-io (reads it back in the tests): only their OpenFAST output modules are
+  # used, which need numpy and pandas; --no-deps keeps their other formats' dependencies (pyarrow, xarray, nptdms,
+  # openpyxl, deepdiff) out of the venv. Pinned, pure-Python wheels (requirements.txt says why).
+  .venv/bin/python -m pip install --disable-pip-version-check -q --no-deps weio==2.0.0 openfast-io==5.0.0 2>&1 \
+    | { grep -v '^WARNING: Location' || true; }
   .venv/bin/python -m pip install --disable-pip-version-check -q --no-deps -e . 2>&1 \
     | { grep -v '^WARNING: Location' || true; }
-  .venv/bin/python -c 'import fwt_sim, rclpy, rosbags, numba' # fails loudly if an install failed
+  .venv/bin/python -c 'import fwt_sim, rclpy, rosbags, numba, weio.fast_output_file, openfast_io.FAST_output_reader, pCrunch' # fails loudly if an install failed
   touch "$stamp"
 fi

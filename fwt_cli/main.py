@@ -141,12 +141,12 @@ def _scenario_overrides(args) -> dict:
 def cmd_simulate(args) -> int:
     from fwt_config.files import check_output, partial_path
     from fwt_compose.scenario import load_scenario
-    from fwt_compose.simulate import read_result, run, summary, write_result
+    from fwt_compose.simulate import run, summary, write_result
     from fwt_studies.plots import plot_time_series
     scn = load_scenario(args.scenario, _scenario_overrides(args), SCENARIO_OPTION_LABELS)
     where = '--output' if args.output is not None else f"{scn.source}: key 'output'"
     inputs = scn.input_files()
-    path = check_output(scn.output, where, inputs, suffixes=('.csv', '.npz'))
+    path = check_output(scn.output, where, inputs, suffixes=RESULT_SUFFIXES)
     png = None
     if not args.no_plot:
         png = check_output(os.path.splitext(path)[0] + '.png', f'the plot beside {where}', inputs, others=[path])
@@ -157,7 +157,11 @@ def cmd_simulate(args) -> int:
         png = partial_path(png) if png else None
     reached = float(result.data[-1, 0] - result.data[0, 0]) if len(result.data) else 0.0
     if len(result.data):
-        write_result(result, path)
+        if path.lower().endswith(OPENFAST_SUFFIXES):
+            from fwt_compose.openfast_output import write_result_openfast
+            write_result_openfast(result, path)
+        else:
+            write_result(result, path)
     print(f'{scn.name}: {reached:.10g} of {scn.duration:g} s simulated in {result.wall_time:.2f} s '
           f'({reached / max(result.wall_time, 1e-9):.0f}x real time), platform {scn.data["platform"]}')
     if stopped:
@@ -170,10 +174,18 @@ def cmd_simulate(args) -> int:
         print(f'{label:24s} {unit:>6} {mean:11.4f} {std:10.4f} {lo:11.4f} {hi:11.4f}')
     print(f'{"partial result" if stopped else "output"}: {path}')
     if png:
-        plot_time_series(read_result(path), png, f'{scn.name} ({scn.data["platform"]})'
+        plot_time_series({name: result.data[:, i] for i, name in enumerate(result.names)}, png,
+                         f'{scn.name} ({scn.data["platform"]})'
                          + (' - stopped early' if stopped else ''))
         print(f'plot: {png}')
     return 1 if stopped else 0
+
+
+#: the OpenFAST output formats (fwt_compose/openfast_output.py SUFFIXES; repeated here: that module's import
+#: is put off until a run writes one)
+OPENFAST_SUFFIXES = ('.outb', '.out')
+#: what ``fwt simulate --output`` writes: fwt's CSV or .npz, or an OpenFAST output file
+RESULT_SUFFIXES = ('.csv', '.npz') + OPENFAST_SUFFIXES
 
 
 #: The subcommands defined in this module: for these, build_parser need not import the other areas.
@@ -219,13 +231,15 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
 
     s = sub.add_parser('simulate', help='in-process time simulation of a scenario',
                        description='Run a scenario in one process (fixed-step RK4, controller at its '
-                       'sample time). Writes every channel to CSV (or .npz) and a PNG plot.')
+                       'sample time). Writes every channel to CSV (or .npz, or an OpenFAST .outb/.out file) and a PNG plot.')
     s.add_argument('scenario', nargs='?', default='default', type=named_arg('scenarios', 'scenario'),
                    help='scenario YAML or shipped name (default %(default)s)')
     s.add_argument('--platform', type=named_arg('platforms', 'platform'), help='override the platform')
     s.add_argument('--wind', type=_positive_float(0.5, 70, 'm/s'), help='override: constant wind, m/s')
     s.add_argument('--duration', type=_positive_float(0.05, 1e6, 's'), help='override the duration, s')
-    s.add_argument('--output', type=output_arg('.csv', '.npz'), help='override the output path (.csv or .npz; the PNG goes beside it). A complete '
+    s.add_argument('--output', type=output_arg(*RESULT_SUFFIXES), help='override the output path (.csv or .npz; '
+                   '.outb or .out: OpenFAST binary or text output, OpenFAST channel names and units, docs/openfast.md; '
+                   'the PNG goes beside it). A complete '
                    'result replaces an earlier file there; a run that stops early writes <stem>.partial.csv '
                    'instead and exits 1 (README, "Output files")')
     s.add_argument('--no-plot', action='store_true', help='do not write the PNG plot')
@@ -238,7 +252,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     if command in OWN_COMMANDS:
         return p
     import importlib
-    for mod in ('fwt_cli.run', 'fwt_cli.linear', 'fwt_cli.optimize',
+    for mod in ('fwt_cli.run', 'fwt_cli.export', 'fwt_cli.linear', 'fwt_cli.optimize',
                 'fwt_cli.compare', 'fwt_cli.paper'):
         try:
             m = importlib.import_module(mod)

@@ -192,6 +192,12 @@ def run_case(spar: str, sea: dict, seed: int, cfg: dict, model: str = '4dof',
     r = run(_scenario(spar, sea, seed, cfg, model, gains))
     if r.stopped_early:
         raise RuntimeError(f'{spar} ({model}) at {sea["wind"]:g} m/s, seed {seed}: {r.stopped_early}')
+    return case_record(r, spar, sea, seed, cfg, model, gains)
+
+
+def case_record(r, spar: str, sea: dict, seed: int, cfg: dict, model: str, gains: tuple) -> dict:
+    """The record of :func:`run_case` from its simulation result ``r`` (fwt_compose.simulate.Result): the
+    statistics of the channels after the study's transient."""
     keep = r['time'] >= cfg['transient']
     span = float(r['time'][keep][-1] - r['time'][keep][0])
     rec = {'model': model, 'spar': spar, 'wind': sea['wind'], 'Hs': sea['Hs'], 'Tp': sea['Tp'],
