@@ -15,6 +15,17 @@ if ROOT not in sys.path:
     sys.path.insert(0, ROOT)
 
 os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+# pytest-xdist (the README's test command runs the suite on every core): each worker process takes a
+# disjoint slice of the test domain range, so two workers' graphs never share a ROS domain.
+_worker = os.environ.get('PYTEST_XDIST_WORKER', '')
+if _worker.startswith('gw') and _worker[2:].isdigit():
+    _n = max(1, int(os.environ.get('PYTEST_XDIST_WORKER_COUNT', '1')))
+    _base = int(os.environ.get('FWT_TEST_DOMAIN_BASE', '50'))
+    _span = int(os.environ.get('FWT_TEST_DOMAIN_SPAN', '50'))
+    _slice = max(1, _span // _n)
+    os.environ['FWT_TEST_DOMAIN_BASE'] = str(_base + int(_worker[2:]) % _n * _slice)
+    os.environ['FWT_TEST_DOMAIN_SPAN'] = str(_slice)
+    os.environ.pop('ROS_DOMAIN_ID', None)
 os.environ.setdefault('ROS_DOMAIN_ID', str(int(os.environ.get('FWT_TEST_DOMAIN_BASE', '50'))
                                             + os.getpid() % int(os.environ.get('FWT_TEST_DOMAIN_SPAN', '40'))))
 os.environ.setdefault('ROS_LOG_DIR', tempfile.mkdtemp(prefix='fwt-roslog-'))
@@ -27,6 +38,31 @@ os.environ.setdefault('MPLBACKEND', 'Agg')
 import signal  # noqa: E402
 
 signal.signal(signal.SIGINT, signal.default_int_handler)
+
+
+def _starts_ros_graphs(path: str) -> bool:
+    """Whether a test file starts ROS 2 node processes (the graph, single nodes, `fwt run`)."""
+    name = os.path.basename(path)
+    if name.startswith('test_ros_') or name in ('test_discon_faults.py', 'test_fuzz_files.py', 'test_bad_cli.py',
+                                                'test_graph_spec.py'):
+        return True
+    with open(path, encoding='utf-8') as fh:
+        src = fh.read()
+    return any(k in src for k in ('run_graph(', 'start_node(', 'launch_nodes('))
+
+
+def pytest_collection_modifyitems(config, items):
+    # With pytest-xdist's --dist loadgroup (the README's test command) every test that starts ROS 2 nodes
+    # runs on one worker, one graph at a time, as in a serial run: the graphs' start-up and
+    # vanished-node time-outs (3 s) are product figures, and two graphs starting at once on two cores
+    # would test the machine's load instead. The other tests (numerics, CLI, studies) share the cores.
+    cache = {}
+    for item in items:
+        path = str(item.fspath)
+        if path not in cache:
+            cache[path] = _starts_ros_graphs(path)
+        if cache[path]:
+            item.add_marker(pytest.mark.xdist_group('ros'))
 
 
 @pytest.fixture(scope='session')

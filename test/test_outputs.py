@@ -77,11 +77,17 @@ def test_stopped_run_keeps_the_complete_result(tmp_path):
     r = _fwt('simulate', str(scn), '--duration', '2', '--quiet', '--no-plot', cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     complete = _sha(tmp_path / 'res.csv')
-    p = subprocess.Popen([*FWT, 'simulate', str(scn), '--quiet', '--no-plot'], cwd=tmp_path,
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(6.0)                        # start-up (imports, steady state) then some stepping
+    p = subprocess.Popen([*FWT, 'simulate', str(scn), '--no-plot'], cwd=tmp_path,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    # Wait for the first progress line (printed once a second of stepping has passed), not for a fixed
+    # time: on a loaded machine the start-up alone can take longer than any fixed sleep.
+    seen, deadline = b'', time.monotonic() + 120.0
+    while b' s (' not in seen and time.monotonic() < deadline and p.poll() is None:
+        seen += os.read(p.stderr.fileno(), 4096)
+    assert b' s (' in seen, seen
     p.send_signal(signal.SIGINT)
     out, err = p.communicate(timeout=60)
+    out, err = out.decode(), (seen + err).decode()
     assert p.returncode == 1, (out, err)
     assert _sha(tmp_path / 'res.csv') == complete
     part = tmp_path / 'res.partial.csv'
