@@ -140,6 +140,13 @@ CHANNEL_INDEX = {name: i for i, (name, _, _) in enumerate(CHANNELS)}
 CHANNELS_9DOF = CHANNELS + CHANNELS_9DOF_EXTRA
 MODEL_CHANNELS = {'4dof': CHANNELS, '9dof': CHANNELS_9DOF}
 
+
+def line_channels(n_lines: int) -> tuple:
+    """The channels a model with catenary mooring lines has after its model's (MODEL_CHANNELS): the fairlead
+    tension of each line (fwt_sim.mooring), in the order of the platform file's ``mooring.lines``."""
+    return tuple(_ch(f'fairlead_tension_{i + 1}', 'N', f'fairlead tension of mooring line {i + 1} (catenary)')
+                 for i in range(n_lines))
+
 #: Output channel of each coordinate (position, velocity), by coordinate name.
 _STATE_CHANNELS = {
     'platform_surge': ('surge', 'surge_velocity'), 'platform_sway': ('sway', 'sway_velocity'),
@@ -150,6 +157,7 @@ _STATE_CHANNELS = {
     'rotor_azimuth': ('azimuth', 'rotor_speed'),
 }
 _N_AUX = 8   # thrust, torque, power, v_rel, tsr, cp, ct, Froude-Krylov force
+_MAX_LINES = 12   # fwt_sim.mooring.MAX_LINES: aux[_N_AUX + 6 + l] holds line l's fairlead tension
 
 
 @numba.njit(cache=True)
@@ -218,6 +226,49 @@ def _solve(M, b, hy, ofree, locked, out):
         for k in range(i + 1, n):
             s -= M[k, i] * out[k]
         out[i] = s
+
+
+@numba.njit(cache=True, inline='always')
+def _hermite(hy, o, nx, nz, x0, hx, z0, hz, X, Z):
+    """(H, V) of a mooring-line table at hy[o:] (fwt_sim.mooring: 8 arrays nx × nz, H, H_X, H_Z, H_XZ, V, ...)
+    at span X, height Z: bicubic Hermite interpolation; X, Z clamped to the grid."""
+    u = (X - x0) / hx
+    v = (Z - z0) / hz
+    u = min(max(u, 0.0), nx - 1.0)
+    v = min(max(v, 0.0), nz - 1.0)
+    i = min(int(u), nx - 2)
+    j = min(int(v), nz - 2)
+    s = u - i
+    t = v - j
+    s2 = s * s
+    t2 = t * t
+    h0s = (2.0 * s - 3.0) * s2 + 1.0
+    h1s = 1.0 - h0s
+    d1s = (s2 * s - s2) * hx
+    d0s = (s * s2 - 2.0 * s2 + s) * hx
+    h0t = (2.0 * t - 3.0) * t2 + 1.0
+    h1t = 1.0 - h0t
+    d0t = (t * t2 - 2.0 * t2 + t) * hz
+    d1t = (t * t2 - t2) * hz
+    m = nx * nz
+    r0 = i * nz + j
+    r1 = r0 + nz
+    out0 = 0.0
+    out1 = 0.0
+    for q in range(2):
+        b = o + 4 * q * m
+        val = (h0s * (h0t * hy[b + r0] + h1t * hy[b + r0 + 1]) + h1s * (h0t * hy[b + r1] + h1t * hy[b + r1 + 1])
+               + d0s * (h0t * hy[b + m + r0] + h1t * hy[b + m + r0 + 1])
+               + d1s * (h0t * hy[b + m + r1] + h1t * hy[b + m + r1 + 1])
+               + h0s * (d0t * hy[b + 2 * m + r0] + d1t * hy[b + 2 * m + r0 + 1])
+               + h1s * (d0t * hy[b + 2 * m + r1] + d1t * hy[b + 2 * m + r1 + 1])
+               + d0s * (d0t * hy[b + 3 * m + r0] + d1t * hy[b + 3 * m + r0 + 1])
+               + d1s * (d0t * hy[b + 3 * m + r1] + d1t * hy[b + 3 * m + r1 + 1]))
+        if q == 0:
+            out0 = val
+        else:
+            out1 = val
+    return out0, out1
 
 
 @numba.njit(cache=True)
@@ -353,6 +404,38 @@ def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w0, w1, alpha, M, f, k, 
         Mx += a1x * b3 + a2x * b4 + a3x * b5 + zb * (a3y * gz - a3z * gy)
         My += a1y * b3 + a2y * b4 + a3y * b5 + zb * (a3z * gx - a3x * gz)
         Mz += a1z * b3 + a2z * b4 + a3z * b5 + zb * (a3x * gy - a3y * gx)
+    if hy.shape[0] > ob + 36 + n:
+        # catenary mooring lines (fwt_sim.mooring): tabulated fairlead tension at the exact fairlead position
+        om = ob + 36 + n
+        nl = int(hy[om])
+        nx = int(hy[om + 1])
+        nz = int(hy[om + 2])
+        x0, hx, z0, hz = hy[om + 3], hy[om + 4], hy[om + 5], hy[om + 6]
+        i0, i1, i2 = int(hy[om + 7]), int(hy[om + 8]), int(hy[om + 9])
+        ox = q[i0] if i0 >= 0 else 0.0
+        oy = q[i1] if i1 >= 0 else 0.0
+        oz = q[i2] if i2 >= 0 else 0.0
+        for ln in range(nl):
+            b = om + 10 + 7 * ln
+            rbx, rby, rbz = hy[b + 3], hy[b + 4], hy[b + 5]
+            dx = rbx * a1x + rby * a2x + rbz * a3x          # fairlead from O, world axes
+            dy = rbx * a1y + rby * a2y + rbz * a3y
+            dz = rbx * a1z + rby * a2z + rbz * a3z
+            ex = ox + dx - hy[b]
+            ey = oy + dy - hy[b + 1]
+            X = math.sqrt(ex * ex + ey * ey)
+            Z = oz + dz - hy[b + 2]
+            H, V = _hermite(hy, om + int(hy[b + 6]), nx, nz, x0, hx, z0, hz, X, Z)
+            fx = -H * ex / X
+            fy = -H * ey / X
+            fz = -V
+            Fx += fx
+            Fy += fy
+            Fz += fz
+            Mx += dy * fz - dz * fy
+            My += dz * fx - dx * fz
+            Mz += dx * fy - dy * fx
+            aux[_N_AUX + 6 + ln] = math.sqrt(H * H + V * V)
     jo = _NK + 2 * n
     jw = _NK + 5 * n
     for i in range(n):
@@ -371,7 +454,7 @@ def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w0, w1, alpha, M, f, k, 
 @numba.njit(cache=True)
 def _scratch(n, ns):
     """The scratch arrays of a right-hand side: M, f, k, Q, aux, fs (3 n_strips), acc."""
-    return (np.empty((n, n)), np.empty(n), np.empty(_NK + 8 * n), np.empty(n), np.empty(_N_AUX + 6),
+    return (np.empty((n, n)), np.empty(n), np.empty(_NK + 8 * n), np.empty(n), np.empty(_N_AUX + 6 + _MAX_LINES),
             np.empty(3 * ns), np.empty(n))
 
 
@@ -477,11 +560,23 @@ def outputs(t, x, p, ap, strips, v_wind, pitch, gen_torque, w, out):
     out[21] = aux[6]
     out[22] = k[_K_XTOP]
     out[23] = k[_K_XDTOP]
-    if lay[4] > 24:
+    nb = 24
+    if i_ss >= 0:
+        nb = 38
         out[34] = L * cos_a * (p[_P_KTS] * x[i_ss] + ap[5] * x[n + i_ss])
         out[35] = aux[7]
         out[36] = k[_K_YTOP]
         out[37] = k[_K_YDTOP]
+    for ln in range(lay[4] - nb):                # catenary lines: fairlead tensions (line_channels)
+        out[nb + ln] = aux[_N_AUX + 6 + ln]
+
+
+@numba.njit(cache=True)
+def _line_tensions(x, p, ap, strips, v_wind, pitch, gen_torque, w):
+    lay = strips[5]
+    M, f, k, Q, aux, fs, acc = _scratch(lay[0], lay[5])
+    _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w, w, 0.0, M, f, k, Q, aux, fs)
+    return Q, aux[_N_AUX + 6:]
 
 
 @numba.njit(cache=True)
@@ -530,8 +625,13 @@ class Model:
 
     @property
     def variant(self) -> dict:
-        """The model variant really used (fwt_sim.variant): degrees of freedom and added-mass model."""
-        return {'model': self.model, 'added_mass': self.platform.added_mass_model}
+        """The model variant really used (fwt_sim.variant): degrees of freedom, added-mass model and, for catenary
+        lines, ``mooring: catenary``."""
+        v = {'model': self.model, 'added_mass': self.platform.added_mass_model}
+        moor = getattr(self.platform, 'mooring_model', 'linear')
+        if moor != 'linear':       # absent = linear: the files written before catenary lines existed stay valid
+            v['mooring'] = moor
+        return v
 
     @property
     def dof_names(self) -> tuple:
@@ -552,8 +652,9 @@ class Model:
 
     @property
     def channels(self) -> tuple:
-        """Output channels (name, unit, description) of this model, in order."""
-        return MODEL_CHANNELS[self.model]
+        """Output channels (name, unit, description) of this model, in order (with catenary lines, their
+        fairlead tensions last: line_channels)."""
+        return self._channels
 
     @property
     def channel_index(self) -> dict:
@@ -612,6 +713,7 @@ class Model:
         self._still = np.zeros(2 + 2 * self.n_strips + self.n_pressure)
         self._still[0] = 1.0
         self._kin = np.empty(_eom_module(self.model).N_KIN)
+        self._channels = MODEL_CHANNELS[self.model] + line_channels(self.n_lines)
         self._channel_index = {name: i for i, (name, _, _) in enumerate(self.channels)}
 
     def wave_vector(self, uw=None, aw=None, pk=None, heading: float = 0.0) -> np.ndarray:
@@ -701,9 +803,39 @@ class Model:
         mod.evaluate(np.asarray(q, dtype=float), np.zeros(n), self.p, M, np.empty(n), np.empty(mod.N_KIN))
         return M
 
+    @property
+    def n_lines(self) -> int:
+        """Number of catenary mooring lines (0 for a linear mooring)."""
+        o = 3 * self.n_strips + 2 * self.n_pressure + 36 + self.n_dof
+        return int(self.strips[4][o]) if self.strips[4].shape[0] > o else 0
+
+    def fairlead_tensions(self, x, wind: float = 0.0, pitch: float = 0.0, gen_torque: float = 0.0,
+                          w=None) -> np.ndarray:
+        """Fairlead tension of each catenary line at state x, N (empty for a linear mooring)."""
+        nl = self.n_lines
+        if nl == 0:
+            return np.zeros(0)
+        x = np.asarray(x, dtype=float)
+        return _line_tensions(x, self.p, self.ap, self.strips, float(wind), float(pitch), float(gen_torque),
+                              self._still if w is None else w)[1][:nl].copy()
+
+    def generalized_forces(self, x, wind: float = 0.0, pitch: float = 0.0, gen_torque: float = 0.0,
+                           w=None) -> np.ndarray:
+        """Q = f(q, q̇) + applied loads at state x (the right-hand side of M q̈ = Q), N or N m."""
+        x = np.asarray(x, dtype=float)
+        return _line_tensions(x, self.p, self.ap, self.strips, float(wind), float(pitch), float(gen_torque),
+                              self._still if w is None else w)[0].copy()
+
     def static_forces(self, q) -> np.ndarray:
-        """f(q, 0): the conservative generalized forces (gravity, hydrostatics, mooring, springs) at rest."""
+        """f(q, 0): the conservative generalized forces (gravity, hydrostatics, mooring, springs) at rest.
+
+        With catenary mooring lines (applied in the loads kernel, not in the generated f) their forces are
+        included: the loads at zero velocity, still water and no wind are exactly these."""
         n = self.n_dof
+        if self.n_lines:
+            x = np.zeros(2 * n)
+            x[:n] = q
+            return self.generalized_forces(x)
         mod = _eom_module(self.model)
         f = np.empty(n)
         mod.evaluate(np.asarray(q, dtype=float), np.zeros(n), self.p, np.empty((n, n)), f, np.empty(mod.N_KIN))
@@ -814,13 +946,18 @@ def build_model(turbine, platform, overrides: dict | None = None, model: str = '
     kd = 0.5 * rho * cd * platform.strip_d * platform.strip_dz
     ki = mi_on * rho * (1.0 + platform.added_mass_coefficient) * math.pi / 4 * platform.strip_d**2 * \
         platform.strip_dz
-    chans = MODEL_CHANNELS[model]
+    chans = MODEL_CHANNELS[model] + line_channels(len(platform.mooring_lines)
+                                                  if getattr(platform, 'mooring_model', 'linear') == 'catenary' else 0)
     cidx = {c[0]: i for i, c in enumerate(chans)}
     state_ch = [cidx[_STATE_CHANNELS[c][0]] for c in names] + [cidx[_STATE_CHANNELS[c][1]] for c in names]
     pz = np.asarray(platform.pressure_z, dtype=float)
     lay = np.array([n, i_fa, i_ss, i_az, len(chans), len(platform.strip_z), len(pz), *state_ch], dtype=np.int64)
+    moor = np.zeros(0)
+    if getattr(platform, 'mooring_model', 'linear') == 'catenary':
+        from .mooring import pack
+        moor = pack(platform.mooring_lines, rho, g, names, platform.source)
     hydro = np.concatenate([platform.strip_z.astype(float), kd.astype(float), ki.astype(float), pz,
-                            fk_on * np.asarray(platform.pressure_area, dtype=float), B.ravel(), free])
+                            fk_on * np.asarray(platform.pressure_area, dtype=float), B.ravel(), free, moor])
     tab = turbine.table
     strips = (tab.tsr.copy(), tab.pitch.copy(), np.ascontiguousarray(tab.cp),
               np.ascontiguousarray(tab.ct), hydro, lay)

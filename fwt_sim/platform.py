@@ -202,12 +202,40 @@ PLATFORM_SPEC = {
         'strips': Field('int', 2, 2000),
         'linear_damping': _linear_damping_spec,
     },
-    'mooring': {
-        'reference_z': _attach_spec,
-        'stiffness': _matrix6_spec('K', 'stiffness', ('N', 'N', 'N', 'N m', 'N m', 'N m'), 1e13),
-        'vertical_pretension': Field('float', 0.0, 1e9, 'N'),
-    },
+    'mooring': lambda value, source, key, base_dir: _mooring_spec(value, source, key, base_dir),
 }
+
+_LINEAR_MOORING_SPEC = {
+    'model': Field('choice', choices=('linear', 'catenary'), default='linear'),
+    'reference_z': _attach_spec,
+    'stiffness': _matrix6_spec('K', 'stiffness', ('N', 'N', 'N', 'N m', 'N m', 'N m'), 1e13),
+    'vertical_pretension': Field('float', 0.0, 1e9, 'N'),
+}
+
+
+def _mooring_spec(value, source, key, base_dir):
+    """``mooring``: model linear (reference_z, stiffness, vertical_pretension) or catenary (lines;
+    fwt_sim/mooring.py)."""
+    from fwt_config.schema import validate
+    from .mooring import check_lines
+    if not isinstance(value, dict):
+        raise ConfigError(f"{source}: key '{key}': expected a mapping (model: linear|catenary, ...)")
+    model = check_value(source, key + '.model', value.get('model', 'linear'),
+                        Field('choice', choices=('linear', 'catenary')))
+    if model == 'catenary':
+        extra = sorted(set(value) - {'model', 'lines', 'reference_z', 'stiffness'})
+        if extra:
+            raise ConfigError(f"{source}: key '{key}.{extra[0]}': not used by mooring.model catenary (accepted: "
+                              "model, lines, and an additional linear reference_z, stiffness such as HydroDyn's "
+                              "AddCLin); the lines' weight replaces the vertical pretension")
+        lin = validate({'vertical_pretension': 0.0, **{k: v for k, v in value.items() if k in ('reference_z', 'stiffness')}},
+                       _LINEAR_MOORING_SPEC, source, key + '.', base_dir) if 'stiffness' in value else \
+            {'reference_z': 0.0, 'stiffness': np.zeros((6, 6))}
+        return {'model': model, 'lines': check_lines(value.get('lines'), source, key + '.lines'),
+                'reference_z': lin['reference_z'], 'stiffness': lin['stiffness'], 'vertical_pretension': 0.0}
+    out = validate(value, _LINEAR_MOORING_SPEC, source, key + '.', base_dir)
+    out['lines'] = ()
+    return out
 
 
 @dataclass(frozen=True)
@@ -240,6 +268,8 @@ class Platform:
     mooring_reference: object = 'system_cm'   # P: a height on the axis (m) or 'system_cm'
     mooring_matrix: np.ndarray = field(default_factory=lambda: np.zeros((6, 6)), repr=False)
     mooring_pretension: float = 0.0           # N, downward at P
+    mooring_model: str = 'linear'             # 'linear' (K, F_v) or 'catenary' (mooring_lines; fwt_sim.mooring)
+    mooring_lines: tuple = ()                 # validated catenary lines (fwt_sim.mooring.check_lines)
     linear_damping: np.ndarray = field(default_factory=lambda: np.zeros((6, 6)), repr=False)
     linear_damping_z: float = 0.0             # m, reference point of linear_damping
     pressure_z: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False)     # m
@@ -472,6 +502,7 @@ def load_platform(name_or_path: str, turbine, added_mass: str | None = None) -> 
                     heave_added_mass_origin=a33_origin,
                     mooring_reference=moor['reference_z'], mooring_matrix=moor['stiffness'],
                     mooring_pretension=moor['vertical_pretension'],
+                    mooring_model=moor['model'], mooring_lines=moor['lines'],
                     linear_damping=lin['matrix'], linear_damping_z=lin['reference_z'],
                     pressure_z=pzs, pressure_area=pas,
                     end_drag_coefficient=hyd['end_drag_coefficient'],

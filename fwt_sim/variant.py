@@ -10,6 +10,10 @@ A scenario or study file selects them in one block, applied to every platform of
                              # the platform's C_M for every platform; or the name of a published set in
                              # config/added_mass/ (e.g. 'table1', the paper's Table 1), for every platform
 
+A platform's mooring model (``mooring.model`` of its file: linear or catenary, fwt_sim/mooring.py) is part of
+the resolved variant as ``mooring: catenary`` (absent: linear), so that a study never compares a catenary
+platform with a linear one.
+
 The resolved variant of a model (:attr:`fwt_sim.model.Model.variant`) names what was really used, e.g.
 ``{'model': '4dof', 'added_mass': 'strip_theory'}``; results record it and their consumers compare it
 (:func:`require_one_variant`), so that a comparison never mixes, say, Table 1 added mass on one spar

@@ -51,8 +51,10 @@ def resolved_variant(turbine: str, spars, added_mass: str | None, model: str = '
     from fwt_sim.turbine import load_turbine
     from fwt_sim.variant import require_one_variant
     t = load_turbine(turbine)
-    return require_one_variant({s: {'model': model, 'added_mass': load_platform(s, t, added_mass).added_mass_model}
-                                for s in spars}, what)   # the same keys as fwt_sim.model.Model.variant
+    plats = {s: load_platform(s, t, added_mass) for s in spars}
+    return require_one_variant({s: {'model': model, 'added_mass': pl.added_mass_model,
+                                    **({'mooring': pl.mooring_model} if pl.mooring_model != 'linear' else {})}
+                                for s, pl in plats.items()}, what)   # the same keys as fwt_sim.model.Model.variant
 
 
 def _clean(p: dict) -> dict:

@@ -77,7 +77,7 @@ def test_yaml_syntax_error_names_line(tmp_path, turbine):
 
 
 def test_unknown_shipped_name_lists_alternatives(turbine):
-    with pytest.raises(ConfigError, match='shipped platforms: oc3_hywind, spar1, spar2, spar3'):
+    with pytest.raises(ConfigError, match='shipped platforms: oc3_hywind, oc3_hywind_catenary, spar1, spar2, spar3'):
         load_platform('spar9', turbine)
 
 
