@@ -16,6 +16,10 @@ from .args import float_arg as _float_range, int_arg as _int_range, output_dir_a
 
 
 
+#: the Foxglove WebSocket port of `fwt run --foxglove` without a number (Foxglove's own default)
+FOXGLOVE_PORT = 8765
+
+
 def register(sub) -> None:
     s = sub.add_parser('run', help='run the ROS 2 node graph (plant, controller, inputs, recorder)',
                        description='Start the environment (or player), controller, plant and recorder nodes as '
@@ -55,6 +59,11 @@ def register(sub) -> None:
     s.add_argument('--keep-logs', action='store_true', help='keep the node logs (each node\'s stdout and stderr, '
                    'a --controller-cmd controller\'s too) after a successful run; they are always kept when a '
                    'run fails or warns, and the summary prints where')
+    s.add_argument('--foxglove', nargs='?', const=FOXGLOVE_PORT, type=_int_range(0, 65535), metavar='PORT',
+                   help=f'live view: a Foxglove WebSocket server on ws://127.0.0.1:PORT (default {FOXGLOVE_PORT}; '
+                   '0: any free port) streams the 3-D scene and every recorded topic while the graph runs '
+                   '(served by the recorder: needs a bag); open it in Foxglove with "Open connection", and '
+                   'config/foxglove/fwt_layout.json as the layout')
     s.add_argument('--quiet', action='store_true', help='no progress line')
     s.set_defaults(func=cmd_run)
 
@@ -126,12 +135,17 @@ def run_options(args):
                       real_time_factor=args.real_time_factor, replay_wind=args.replay_wind, storage=args.storage,
                       domain_id=args.domain_id, duration=args.duration, command_timeout=args.command_timeout,
                       startup_timeout=args.startup_timeout, controller_cmd=cmd, discon_lib=args.discon_lib,
-                      discon_in=args.discon_in)
+                      discon_in=args.discon_in, foxglove=args.foxglove)
 
 
 def cmd_run(args) -> int:
     from fwt_studies.launcher import run
-    r = run(run_options(args), progress=not args.quiet, keep_logs=args.keep_logs)
+    opts = run_options(args)
+    if opts.foxglove is not None:
+        where = f'ws://127.0.0.1:{opts.foxglove}' if opts.foxglove else 'ws://127.0.0.1 (a free port: see the recorder log)'
+        print(f'live view: {where} (Foxglove: Open connection, Foxglove WebSocket; layout '
+              f'config/foxglove/fwt_layout.json)', file=sys.stderr, flush=True)
+    r = run(opts, progress=not args.quiet, keep_logs=args.keep_logs)
     res = r.result
     print(f'run: {r.state}' + (f': {r.message}' if r.message else ''))
     for w in r.warnings:

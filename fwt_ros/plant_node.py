@@ -92,7 +92,11 @@ def _plant(rt) -> None:
     sub_cmd = rt.subscription(T.COMMAND, raw=True)
     sub_ready = rt.subscription(T.RECORDER_READY) if wait_rec else None
     pub_names.publish(pk.string(','.join(f'{c}[{u}]' for c, u, _ in model.channels)))
-    pub_scn.publish(pk.string(json.dumps(scenario_record(scn), default=str)))
+    # 'scene': the drawing of the 3-D view (fwt_compose/scene.py), so that the recorder needs no turbine files
+    from fwt_compose.scene import as_dict, geometry
+    pub_scn.publish(pk.string(json.dumps({**scenario_record(scn), 'scene': as_dict(geometry(model.turbine,
+                                                                                          model.platform))},
+                                         default=str)))
     pub_status.publish(pk.string(status_text('starting', 0.0, 0)))
 
     controller = build_controller(scn)

@@ -21,7 +21,15 @@
 * SIGINT/SIGTERM, the plant's final /fwt/status, or a vanished plant (nothing from it for
   ``plant_timeout`` s): drain what has arrived, close the bag (metadata.yaml written);
 * once every required topic has a publisher it publishes /fwt/recorder/ready (latched);
-  the plant (wait_for_recorder:=true) starts only after that.
+  the plant (wait_for_recorder:=true) starts only after that;
+* the 3-D view (parameter ``scene``, default true): from every /fwt/state it makes /tf, /fwt/platform_pose
+  and /fwt/markers with the state's stamp (fwt_compose/scene.py, the geometry the plant sends in
+  /fwt/scenario), and /tf_static once at time 0; it writes them into the bag and publishes
+  /fwt/platform_pose and /fwt/markers (tf2_msgs has no typesupport in the Jazzy wheels, so /tf and
+  /tf_static are in the bag and the live view only). The scene is made in batches every
+  ``scene_period`` s of wall time, off the lockstep's path like the rest of the recorder;
+* ``foxglove_port`` >= 0 (``fwt run --foxglove``): a Foxglove WebSocket server on loopback streams
+  everything written to the bag while the run goes on (fwt_ros/live_view.py).
 """
 from __future__ import annotations
 
@@ -98,6 +106,10 @@ def _recorder(rt) -> None:
     poll_period = rt.param('poll_period', 0.02, 0.0, 1.0, 's')
     exit_on_end = rt.param('exit_on_plant_end', True)
     watch = PlantWatch(rt.param('plant_timeout', 3.0, 0.0, 3600.0, 's', doc='0: never give up on the plant'))
+    with_scene = rt.param('scene', True, doc='write /tf, /tf_static, /fwt/platform_pose and /fwt/markers')
+    scene_period = rt.param('scene_period', 0.1, 0.0, 10.0, 's', doc='wall time between scene batches')
+    fox_port = rt.param('foxglove_port', -1, -1, 65535, doc='Foxglove WebSocket server port (-1: none, 0: any free)')
+    fox_host = rt.param('foxglove_host', '127.0.0.1', doc='address the Foxglove server listens on')
     unknown = [t for t in topics + require if t not in T.TYPES]
     if unknown:
         raise ConfigError(f"parameter 'topics'/'require': unknown topic {unknown[0]}; accepted: "
@@ -123,6 +135,7 @@ def _recorder(rt) -> None:
     except Exception as exc:  # rosbags raises WriterError, OSError, ...
         raise ConfigError(f"parameter 'bag': cannot create the bag {path}: {exc}") from None
     counts = {}
+    live = None
     tmm = [2**63 - 1, 0]          # first and last bag time written (Writer.write would track them)
     plant_topics = {T.CLOCK, T.MEASUREMENT, T.STATE, T.OUTPUTS, T.STATUS, T.ROTOR_LOADS, T.TOWER_BASE_LOADS}
     try:
@@ -134,6 +147,80 @@ def _recorder(rt) -> None:
             subs.append((topic, typ, conn, sub, topic in plant_topics))
             counts[topic] = 0
         pub_ready = rt.publisher(T.RECORDER_READY)
+        scene_conns, scene_pubs = {}, {}
+        if with_scene:
+            for topic in T.SCENE:
+                scene_conns[topic] = w.add_connection(topic, T.TYPES[topic], typestore=ts,
+                                                      offered_qos_profiles=[_qos(topic)])
+                counts[topic] = 0
+            scene_pubs = {tp: rt.publisher(tp) for tp in (T.PLATFORM_POSE, T.MARKERS)}
+        if fox_port >= 0:
+            from .live_view import LiveView
+            live = LiveView(fox_host, fox_port, topics + list(scene_conns))
+            rt.log(f'live view (Foxglove WebSocket): {live.url}')
+        scene = {'cdr': None, 'states': [], 'names': None, 'tmpl': None, 'next': 0.0}
+
+        def put(topic, conn, t, raw):
+            storage_write(conn, t, raw)
+            wcounts[conn.id] += 1
+            if t < tmm[0]:
+                tmm[0] = t
+            if t > tmm[1]:
+                tmm[1] = t
+            counts[topic] += 1
+
+        def scene_geometry(raw):
+            """The scene of the plant's /fwt/scenario (its 'scene' key); /tf_static written at time 0."""
+            if not with_scene or scene['cdr'] is not None:
+                return
+            from fwt_compose.scene import from_dict
+            from .scene_msgs import SceneCdr
+            try:
+                g = from_dict(json.loads(cdr.read_string(raw))['scene'])
+            except (ValueError, KeyError, TypeError, cdr.CdrError) as exc:
+                rt.log(f'{T.SCENARIO}: no scene geometry ({exc}); the bag gets no 3-D view', 'warning')
+                scene['cdr'] = False
+                return
+            scene['cdr'] = SceneCdr(g)
+            raw_static = scene['cdr'].tf_static()
+            put(T.TF_STATIC, scene_conns[T.TF_STATIC], 0, raw_static)
+            if live:
+                live.log(T.TF_STATIC, raw_static, 0)
+
+        def make_scene():
+            """/tf, /fwt/platform_pose and /fwt/markers of the states taken since the last call."""
+            sc, states = scene['cdr'], scene['states']
+            if not sc or not states:
+                return
+            import numpy as np
+            if scene['names'] is None:
+                _t, _f, names, _p, _v, _e = cdr.read_joint_state(states[0][1])
+                scene['names'] = tuple(names)
+                scene['tmpl'] = cdr.joint_state_template(scene['names'], effort=False)
+            n = len(scene['names'])
+            ts_ns, q = [], []
+            for t, raw in states:
+                r = scene['tmpl'].read(raw)
+                if r is None:       # another layout than the plant's: decode in full
+                    _t, _f, names, pos, _v, _e = cdr.read_joint_state(raw)
+                    if tuple(names) != scene['names']:
+                        continue
+                    r = (t, list(pos))
+                ts_ns.append(t)
+                q.append(r[1][:n])
+            states.clear()
+            if not q:
+                return
+            out = sc.messages(scene['names'], ts_ns, np.array(q))
+            for topic, raws in out.items():
+                conn = scene_conns[topic]
+                pub = scene_pubs.get(topic)
+                for t, raw in zip(ts_ns, raws):
+                    put(topic, conn, t, raw)
+                    if pub is not None:
+                        pub.publish(raw)
+                if live:
+                    live.log(topic, raws[-1], ts_ns[-1])    # the live view draws the latest scene
         need = [s for (tp, _, _, s, _) in subs if tp in require]
         ready = False
         last = {tp: -1 for tp in topics}
@@ -213,14 +300,20 @@ def _recorder(rt) -> None:
                             t = latest[0]
                     else:
                         t = latest[0]
-                    storage_write(conn, t, raw)
-                    wcounts[conn.id] += 1
-                    if t < tmm[0]:
-                        tmm[0] = t
-                    if t > tmm[1]:
-                        tmm[1] = t
-                    counts[topic] += 1
+                    put(topic, conn, t, raw)
+                    if live:
+                        live.log(topic, raw, t)
+                    if topic == T.STATE and with_scene:
+                        scene['states'].append((t, raw))
+                    elif topic == T.SCENARIO:
+                        scene_geometry(raw)
             rt.set_sim_time(latest[0])
+            if live:
+                live.tick()
+            now = time.monotonic()
+            if scene['states'] and now >= scene['next']:
+                scene['next'] = now + scene_period
+                make_scene()
             return got
 
         try:
@@ -250,8 +343,12 @@ def _recorder(rt) -> None:
         except NodeError:
             drain()
             raise
+        finally:
+            make_scene()
     finally:
         try:
+            if live:
+                live.close()
             w.min_timestamp = min(w.min_timestamp, tmm[0])
             w.max_timestamp = max(w.max_timestamp, tmm[1])
             w.close()

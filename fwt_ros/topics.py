@@ -30,6 +30,11 @@ STATUS = '/fwt/status'                # plant, latched: JSON {"state": ..., "t":
 RECORDER_READY = '/fwt/recorder/ready'  # recorder, latched: published once all recorded topics have publishers
 SCENARIO = '/fwt/scenario'            # plant, latched: JSON of the plant's effective scenario (provenance, checks)
 PARAMETER_EVENTS = '/parameter_events'  # ROS 2 standard: parameter changes (the recorder keeps the changes)
+# the 3-D view (fwt_compose/scene.py), made by the recorder from /fwt/state: in the bag, on DDS, in the live view
+PLATFORM_POSE = '/fwt/platform_pose'  # pose of the platform frame in world (PoseStamped), one per step
+MARKERS = '/fwt/markers'              # hull, tower, nacelle, hub and blades in world (MarkerArray), one per step
+TF = '/tf'                            # bag and live view only (the Jazzy wheels have no tf2_msgs typesupport)
+TF_STATIC = '/tf_static'              # bag and live view only, once
 
 TYPES = {
     CLOCK: 'rosgraph_msgs/msg/Clock',
@@ -47,6 +52,10 @@ TYPES = {
     RECORDER_READY: 'std_msgs/msg/String',
     SCENARIO: 'std_msgs/msg/String',
     PARAMETER_EVENTS: 'rcl_interfaces/msg/ParameterEvent',
+    PLATFORM_POSE: 'geometry_msgs/msg/PoseStamped',
+    MARKERS: 'visualization_msgs/msg/MarkerArray',
+    TF: 'tf2_msgs/msg/TFMessage',
+    TF_STATIC: 'tf2_msgs/msg/TFMessage',
 }
 
 #: topics the recorder writes by default (everything of the run except its own ready flag)
@@ -54,8 +63,10 @@ RECORDED = (CLOCK, WIND, MEASUREMENT, COMMAND, STATE, OUTPUTS, OUTPUT_NAMES, ROT
             TOWER_BASE_LOADS, STATUS, SCENARIO)
 #: recorded topics that are optional (no publisher in every run)
 OPTIONAL = (WAVE_ELEVATION, SEA_STATE, PARAMETER_EVENTS)
+#: the 3-D view: written (and the first two published) by the recorder itself, not subscribed
+SCENE = (PLATFORM_POSE, MARKERS, TF, TF_STATIC)
 #: latched topics (TRANSIENT_LOCAL): late joiners get the history
-LATCHED = (OUTPUT_NAMES, STATUS, RECORDER_READY, SEA_STATE, SCENARIO)
+LATCHED = (OUTPUT_NAMES, STATUS, RECORDER_READY, SEA_STATE, SCENARIO, TF_STATIC)
 #: latched topics published once at start-up: their bag time is 0 (deterministic)
 STARTUP_LATCHED = (OUTPUT_NAMES, SEA_STATE, SCENARIO)
 #: input topics: RELIABLE, KEEP_ALL, TRANSIENT_LOCAL (published ahead of the clock, late joiners get all)
@@ -65,6 +76,7 @@ INPUTS = (WIND, WAVE_ELEVATION)
 FRAME_WORLD = 'world'          # x downwind, z up, origin at the mean sea level (REP-103)
 FRAME_HUB = 'hub'
 FRAME_TOWER_BASE = 'tower_base'
+FRAME_PLATFORM = 'platform'    # all frames: fwt_compose/scene.py (world, platform, tower_base, tower_top, nacelle, hub)
 
 #: /fwt/measurement joints. position: [generator azimuth rad, applied blade pitch rad,
 #: nacelle fore-aft displacement m, nacelle fore-aft acceleration m/s^2]; velocity: [generator speed rad/s, 0,

@@ -69,6 +69,7 @@ class RunOptions:
     controller_params: dict | None = None
     discon_lib: str | None = None
     discon_in: str | None = None
+    foxglove: int | None = None             # live view: Foxglove WebSocket port on loopback (0: any free), None: off
 
 
 @dataclass
@@ -184,6 +185,12 @@ def check_options(o: RunOptions) -> None:
         raise ConfigError('--discon-lib/--discon-in need --controller discon')
     if o.storage not in STORAGES:
         raise ConfigError(f"--storage: '{o.storage}' is not accepted; expected mcap or sqlite3")
+    if o.foxglove is not None:
+        if o.bag is None:
+            raise ConfigError('--foxglove: the live view is served by the recorder; it needs a bag '
+                              '(drop --no-bag)')
+        if not (isinstance(o.foxglove, int) and 0 <= o.foxglove <= 65535):
+            raise ConfigError(f'--foxglove: port {o.foxglove!r} is out of range; expected [0, 65535] (0: any free)')
     if not (0.0 <= o.real_time_factor <= 1000.0):
         raise ConfigError(f'--real-time-factor: {o.real_time_factor:g} is out of range; expected [0, 1000] '
                           f'(0 = lockstep, as fast as possible)')
@@ -254,6 +261,8 @@ def node_parameters(o: RunOptions, inp: Inputs, bag: str | None, log_dir: str) -
     if bag:
         per_node['recorder'] = {'bag': bag, 'bag_reserved': True, 'storage': o.storage,
                                 'plant_timeout': 3.0, **(o.recorder_params or {})}
+        if o.foxglove is not None:
+            per_node['recorder']['foxglove_port'] = int(o.foxglove)
     return per_node
 
 
