@@ -95,7 +95,14 @@ def main() -> int:
     ap.add_argument('--domain-id', type=int, default=None)
     ap.add_argument('--rt-factor', type=float, default=10.0,
                     help='real-time mode check: factor for a 60 s run (0 = skip; default %(default)s)')
+    ap.add_argument('--view', action='store_true',
+                    help='only the cost of the 3-D view and the live view: the graph with the recorder without '
+                    'the scene (scene:=false), with it (the default), and with --foxglove and a WebSocket client '
+                    'subscribed to every channel, --repeat times each, interleaved; medians')
+    ap.add_argument('--repeat', type=int, default=3)
     args = ap.parse_args()
+    if args.view:
+        return bench_view(args)
 
     from fwt_studies.launcher import run_graph
     from fwt_compose.scenario import load_scenario
@@ -169,6 +176,101 @@ def main() -> int:
     if args.json:
         with open(args.json, 'w', encoding='utf-8') as fh:
             json.dump(out, fh, indent=2)
+    return 0
+
+
+class LiveClient:
+    """A Foxglove WebSocket client (websockets, foxglove.sdk.v1) in a thread: subscribes to every channel and
+    counts the messages it receives (what a Foxglove app connected to `fwt run --foxglove` costs the run)."""
+
+    def __init__(self, port: int):
+        import threading
+        self.port, self.n, self.stop = port, 0, threading.Event()
+        self.thread = threading.Thread(target=self._run, daemon=True)
+        self.thread.start()
+
+    def _run(self):
+        from websockets.sync.client import connect
+        while not self.stop.is_set():
+            try:
+                ws = connect(f'ws://127.0.0.1:{self.port}', subprotocols=['foxglove.sdk.v1'], open_timeout=2)
+            except OSError:
+                self.stop.wait(0.05)
+                continue
+            with ws:
+                while not self.stop.is_set():
+                    try:
+                        m = ws.recv(timeout=0.2)
+                    except TimeoutError:
+                        continue
+                    except Exception:  # noqa: BLE001 - the server closed at the end of the run
+                        return
+                    if isinstance(m, str):
+                        j = json.loads(m)
+                        if j.get('op') == 'advertise':
+                            ws.send(json.dumps({'op': 'subscribe', 'subscriptions': [
+                                {'id': c['id'], 'channelId': c['id']} for c in j['channels']]}))
+                    else:
+                        self.n += 1
+            return
+
+    def close(self):
+        self.stop.set()
+        self.thread.join(5)
+
+
+def bench_view(args) -> int:
+    """Steps/s of the graph with the recorder: no scene, scene (default), scene + live view with a client."""
+    import socket
+    import statistics
+    from fwt_studies.launcher import run_graph
+    from fwt_compose.scenario import load_scenario
+    scn = load_scenario(args.scenario, {'duration': args.duration})
+    n = int(round(scn.duration / scn.dt))
+    cases = ('no scene', 'scene', 'scene + foxglove client')
+    res = {c: [] for c in cases}
+    cpu = {c: [] for c in cases}
+    received = []
+    tmp = tempfile.mkdtemp(prefix='fwt-bench-view-')
+    print(f'{scn.name}, {scn.duration:g} s = {n} steps, load average {os.getloadavg()}', flush=True)
+    try:
+        for rep in range(args.repeat):
+            for case in cases:
+                kw = {}
+                client = None
+                if case == 'no scene':
+                    kw['recorder_params'] = {'scene': False}
+                if 'foxglove' in case:
+                    with socket.socket() as so:
+                        so.bind(('127.0.0.1', 0))
+                        port = so.getsockname()[1]
+                    kw['foxglove'] = port
+                    client = LiveClient(port)
+                cpu0 = children_cpu()
+                try:
+                    g = run_graph(args.scenario, bag=os.path.join(tmp, f'{rep}-{len(res[case])}-{cases.index(case)}'),
+                                  duration=args.duration, progress=False, domain_id=args.domain_id, **kw)
+                finally:
+                    if client:
+                        client.close()
+                        received.append(client.n)
+                if g.rc != 0:
+                    print(f'{case}: FAILED: {g.message}')
+                    return 1
+                sps = n / g.result['wall']
+                res[case].append(sps)
+                cpu[case].append(g.node_cpu.get('recorder', 0.0) * 1e3 / n)
+                print(f'  run {rep + 1} {case:24s}: {sps:7.0f} steps/s, recorder CPU {cpu[case][-1]:.3f} ms/step'
+                      + (f', client received {client.n} messages' if client else ''), flush=True)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    base = statistics.median(res['no scene'])
+    for case in cases:
+        m = statistics.median(res[case])
+        print(f'{case:24s}: median {m:7.0f} steps/s ({m / base - 1:+.1%} against no scene), recorder CPU '
+              f'{statistics.median(cpu[case]):.3f} ms/step')
+    m_s, m_f = statistics.median(res['scene']), statistics.median(res['scene + foxglove client'])
+    print(f'live view against the scene alone: {m_f / m_s - 1:+.1%}; load average {os.getloadavg()}')
     return 0
 
 

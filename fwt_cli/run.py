@@ -109,6 +109,8 @@ def run_options(args):
     require_utf8(args, 'the nodes take it as a ROS parameter, a UTF-8 string', positional=('scenario',))
     if args.no_bag and args.bag:
         raise ConfigError('--bag and --no-bag exclude each other')
+    if args.no_bag and args.foxglove is not None:
+        raise ConfigError('--foxglove: the live view is served by the recorder; it needs a bag (drop --no-bag)')
     if args.bag == '':
         raise ConfigError('--bag: empty path')
     bag = None
@@ -140,12 +142,7 @@ def run_options(args):
 
 def cmd_run(args) -> int:
     from fwt_studies.launcher import run
-    opts = run_options(args)
-    if opts.foxglove is not None:
-        where = f'ws://127.0.0.1:{opts.foxglove}' if opts.foxglove else 'ws://127.0.0.1 (a free port: see the recorder log)'
-        print(f'live view: {where} (Foxglove: Open connection, Foxglove WebSocket; layout '
-              f'config/foxglove/fwt_layout.json)', file=sys.stderr, flush=True)
-    r = run(opts, progress=not args.quiet, keep_logs=args.keep_logs)
+    r = run(run_options(args), progress=not args.quiet, keep_logs=args.keep_logs)
     res = r.result
     print(f'run: {r.state}' + (f': {r.message}' if r.message else ''))
     for w in r.warnings:

@@ -190,7 +190,7 @@ def read_bag(path) -> BagData:
     """Read every fwt topic of a bag into arrays (see :class:`BagData`)."""
     from . import topics as T
     from fwt_sim.model import CHANNELS
-    msgs = read_raw(path)
+    msgs = read_raw(path, set(T.TYPES) - set(T.SCENE))     # the 3-D view is most of a bag's bytes, and unused here
     bd = BagData(path=str(path))
     by_topic: dict[str, list] = {}
     for topic, typ, t, raw in msgs:

@@ -141,6 +141,11 @@ def run(options: RunOptions, progress: bool = True, stream=None, log_dir: str | 
     spec, own_logs = prepare(options, log_dir)
     if spec.external:
         tell_external(spec, stream)
+    if options.foxglove is not None:
+        where = f'ws://127.0.0.1:{options.foxglove}' if options.foxglove else 'ws://127.0.0.1 (any free port: the recorder log names it)'
+        stream.write(f'{spec.scenario_name}: live view on {where}: in Foxglove, Open connection, Foxglove WebSocket '
+                     f'(layout config/foxglove/fwt_layout.json)\n')
+        stream.flush()
     g = gp.Graph(spec)
     try:
         failure, interrupted, late = execute(g, progress_printer(spec, stream) if progress else (lambda d: None))

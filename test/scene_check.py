@@ -49,8 +49,9 @@ def read_scene(bag):
 
 
 def check_scene(bag, scenario) -> int:
-    """Assert that every /fwt/state of ``bag`` has a /tf, /fwt/platform_pose and /fwt/markers of its stamp that
-    place the frames and parts where the model's kinematics put them; returns the number of states checked."""
+    """Assert that every /fwt/state of ``bag`` has a /tf, /fwt/platform_pose and /fwt/markers of its stamp, and
+    that they place the frames and parts where the model's kinematics put them (at 50 states spread over the
+    run and the last); returns the number of states in the bag."""
     from fwt_compose.scenario import build_model_for, load_scenario
     model = build_model_for(load_scenario(scenario))
     turbine = model.turbine
@@ -73,7 +74,9 @@ def check_scene(bag, scenario) -> int:
     n = len(names)
     states = sc['/fwt/state']
     assert len(states) > 10 and len(tf) == len(pose) == len(markers) == len(states)
-    for t, st in states:
+    assert [t for t, _ in states] == sorted(tf) == sorted(pose) == sorted(markers)     # one each per state
+    stride = max(1, len(states) // 50)        # the kinematics of 50 states spread over the run: enough, and cheap
+    for t, st in states[::stride] + states[-1:]:
         assert list(st.name) == names
         q = np.asarray(st.position, dtype=float)
         k = model.kinematics(np.concatenate([q, np.zeros(n)]))

@@ -117,6 +117,8 @@ PATH_CASES = [
     # conflicting or degenerate options, also from the fuzzer (each was accepted silently)
     (['run', '--controller', 'discon', '--controller-cmd', 'true'], '--controller-cmd'),
     (['run', '--discon-in', 'x.IN'], '--discon-in'),
+    (['run', '--foxglove', '--no-bag'], '--foxglove'),
+    (['run', '--foxglove', '70000', '--no-bag'], '--foxglove'),
     (['stability', '--platforms', 'spar1', '--kp', '0.01', '--gains', 'reference'], '--gains'),
     (['compare-spars', '--models', '4dof', '--model', '9dof'], '--model'),
     (['compare-spars', '--duration', '60.01'], '--duration'),

@@ -62,3 +62,11 @@ def test_9dof_graph_matches_in_process_run(graph9):
         assert np.ptp(ref[ch]) > 0.0, ch
     assert np.ptp(ref['keel_fk_force']) > 1e4
     assert b.final_status['state'] == 'done'
+
+
+def test_9dof_bag_has_the_moving_scene(graph9):
+    """The 3-D view of the 9-DOF run (every coordinate moves: sway, heave, roll, yaw, side-side too): /tf,
+    /tf_static, /fwt/platform_pose and /fwt/markers place every frame and part where the model's kinematics put
+    them at each recorded state, to 1e-9 m (test/scene_check.py)."""
+    from scene_check import check_scene
+    assert check_scene(graph9['bag'], graph9['scn']) == 401

@@ -295,10 +295,11 @@ def test_bag_metadata_for_ros_tools(tmp_path):
             q = t['topic_metadata']['offered_qos_profiles']
             assert q, t['topic_metadata']['name']
             latched = t['topic_metadata']['name'] in ('/fwt/sea_state', '/fwt/outputs/names', '/fwt/status',
-                                                      '/fwt/scenario')
+                                                      '/fwt/scenario', '/tf_static')
             assert (q[0]['durability'] == 'transient_local') == (
                 latched or t['topic_metadata']['name'] in ('/fwt/wind', '/fwt/wave_elevation'))
         times.append(sorted((tp, t) for tp, _typ, t, _raw in read_raw(bag, {'/fwt/sea_state', '/fwt/outputs/names',
-                                                                            '/fwt/scenario', '/fwt/status'})))
+                                                                            '/fwt/scenario', '/fwt/status',
+                                                                            '/tf_static'})))
     assert times[0] == times[1]
     assert all(t == 0 for tp, t in times[0] if tp != '/fwt/status')
