@@ -60,6 +60,37 @@ def _flush(w) -> None:
         st.conn.commit()
 
 
+def mcap_write(st):
+    """``st.write`` of rosbags' McapWriter (pinned 0.11.9) in a few Python calls instead of some twenty: the
+    same record bytes, chunk index and statistics (test/test_ros_view.py compares the files). About half the
+    recorder's time per message went into the generic write."""
+    import struct
+    pack = struct.Struct('<BQHIQQ').pack          # Message record: opcode, length, channel, sequence, times
+    stats = st.channel_stats
+    close = st.close_chunk
+
+    def write(conn, t: int, data) -> None:
+        if t < st.message_start_time:
+            st.message_start_time = t
+        if t > st.message_end_time:
+            st.message_end_time = t
+        cid = conn.id
+        stats[cid] += 1
+        ch = st.chunk
+        if t < ch.message_start_time:
+            ch.message_start_time = t
+        if t > ch.message_end_time:
+            ch.message_end_time = t
+        bio = ch.bio
+        pos = bio.tell()
+        ch.msgs[cid].append((t, pos))
+        bio.write(pack(5, 22 + len(data), cid, 0, t, t))
+        bio.write(data)
+        if pos + 31 + len(data) > 2**20:
+            close()
+    return write
+
+
 def _qos(topic):
     """rosbags Qos of a topic's offered profile (docs/interfaces.md)."""
     from rosbags.interfaces import Qos, QosDurability, QosHistory, QosLiveliness, QosReliability, QosTime
@@ -229,7 +260,8 @@ def _recorder(rt) -> None:
         ending = None
         last_flush = time.monotonic()
         last_msg = time.monotonic()
-        storage_write = w.storage.write           # rosbags' Writer.write adds only checks per message
+        # rosbags' Writer.write adds only checks per message; the mcap storage's own write, a faster copy
+        storage_write = mcap_write(w.storage) if storage == 'mcap' else w.storage.write
         wcounts = w.counts
         end_state = [None]
         end_t = [0]

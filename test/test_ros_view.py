@@ -186,3 +186,27 @@ def test_layout_names_what_the_bag_has(live_run):
     titles = ' '.join(v['title'] for k, v in cfg.items() if k.startswith('Plot!'))
     for word in ('rotor speed', 'pitch', 'platform', 'tower-base'):
         assert word in titles
+
+
+def test_recorder_mcap_write_gives_rosbags_bytes(tmp_path):
+    """The recorder's own mcap message write (fwt_ros.recorder_node.mcap_write) gives the same file as rosbags'
+    McapWriter.write, byte for byte, chunk boundaries (1 MiB) and index included: 3000 messages of 50 B to 2 KB
+    on three channels."""
+    import numpy as np
+    from fwt_ros.bag import typestore
+    from fwt_ros.recorder_node import mcap_write, open_writer
+    rng = np.random.default_rng(1)
+    msgs = [(i % 3, 1000 * i, rng.integers(0, 255, 50 + (37 * i) % 2000, dtype=np.uint8).tobytes())
+            for i in range(3000)]
+    files = []
+    for fast in (False, True):
+        (tmp_path / str(fast)).mkdir()
+        w = open_writer(str(tmp_path / str(fast) / 'b'), 'mcap', False)
+        conns = [w.add_connection(f'/t{i}', 'std_msgs/msg/String', typestore=typestore()) for i in range(3)]
+        write = mcap_write(w.storage) if fast else w.storage.write
+        for c, t, data in msgs:
+            write(conns[c], t, data)
+            w.counts[conns[c].id] += 1
+        w.close()
+        files.append((tmp_path / str(fast) / 'b' / 'b.mcap').read_bytes())
+    assert len(files[0]) > 3 * 2**20 and files[0] == files[1]
