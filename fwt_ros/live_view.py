@@ -1,9 +1,14 @@
 """The live view of ``fwt run --foxglove``: a Foxglove WebSocket server (foxglove-sdk) inside the recorder.
 
-Every message the recorder writes into the bag is also logged on a channel of the same topic, with its ROS 2
-type as a ``ros2msg`` schema (from rosbags' type store) and the CDR bytes as they are (``cdr`` encoding): the
-live view carries exactly what the bag holds, so one Foxglove layout (config/foxglove/fwt_layout.json) serves
-both. Log times are simulation time (ns), like the bag's.
+Every topic the recorder writes into the bag has a channel of the same name, with its ROS 2 type as a
+``ros2msg`` schema (from rosbags' type store) and the CDR bytes as they are (``cdr`` encoding), so one Foxglove
+layout (config/foxglove/fwt_layout.json) serves the bag and the live view. Log times are simulation time (ns),
+like the bag's.
+
+The rate is bounded: each topic's latest message is sent at most ``rate`` times a second of wall time (50 Hz by
+default, about what a screen shows), whatever the lockstep's speed. In lockstep at 2000 steps/s the live view
+shows every 40th step, in real time every step (20 Hz); the bag has them all. So the cost stays a few hundred
+messages a second, not ten per control step (measured: bench/bench_graph.py --view).
 
 Why in the recorder (and not a node of its own): the recorder already receives every topic's bytes and makes
 the 3-D scene; a separate node would add one more DDS reader to every plant topic (each publish of the plant
@@ -26,7 +31,7 @@ RELATCH_PERIOD = 1.0      # s of wall time
 class LiveView:
     """A Foxglove WebSocket server on ``host:port`` (port 0: any free port; ``.port`` is the one taken)."""
 
-    def __init__(self, host: str, port: int, topics):
+    def __init__(self, host: str, port: int, topics, rate: float = 50.0):
         import foxglove
         from foxglove import Channel, Schema
 
@@ -46,6 +51,9 @@ class LiveView:
             self.channels[topic] = Channel(topic, message_encoding='cdr',
                                            schema=Schema(name=typ, encoding='ros2msg', data=text.encode()))
         self.latched = {}
+        self.pending = {}                  # topic -> (bytes, t_ns) of the latest message not sent yet
+        self.period = 1.0 / rate
+        self.due = {}                      # topic -> wall time its next message may go
         self.next_relatch = time.monotonic() + RELATCH_PERIOD
 
     @property
@@ -53,23 +61,33 @@ class LiveView:
         return f'ws://{self.host}:{self.port}'
 
     def log(self, topic: str, raw, t_ns: int) -> None:
-        ch = self.channels.get(topic)
-        if ch is None:
-            return
-        raw = bytes(raw)
+        """Queue a message; a latched topic's goes at once (and is kept for late clients)."""
         if topic in T.LATCHED:
-            self.latched[topic] = (raw, t_ns)
-        ch.base.log(raw, t_ns, None)       # Channel.log without its per-call type checks
+            ch = self.channels.get(topic)
+            if ch is not None:
+                self.latched[topic] = (bytes(raw), t_ns)
+                ch.base.log(bytes(raw), t_ns, None)       # Channel.log without its per-call type checks
+            return
+        self.pending[topic] = (raw, t_ns)
 
     def tick(self) -> None:
-        """Re-log the latched topics every RELATCH_PERIOD s (late clients)."""
+        """Send each topic's latest message if its period has passed; re-log the latched topics every
+        RELATCH_PERIOD s (late clients)."""
         now = time.monotonic()
+        for topic in [tp for tp in self.pending if now >= self.due.get(tp, 0.0)]:
+            raw, t = self.pending.pop(topic)
+            ch = self.channels.get(topic)
+            if ch is not None:
+                ch.base.log(bytes(raw), t, None)
+            self.due[topic] = now + self.period
         if now >= self.next_relatch:
             self.next_relatch = now + RELATCH_PERIOD
             for topic, (raw, t) in self.latched.items():
                 self.channels[topic].base.log(raw, t, None)
 
     def close(self) -> None:
+        self.due.clear()
+        self.tick()                        # the last message of each topic
         for ch in self.channels.values():
             ch.close()
         self.server.stop()

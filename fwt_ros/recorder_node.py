@@ -29,7 +29,8 @@
   /tf_static are in the bag and the live view only). The scene is made in batches every
   ``scene_period`` s of wall time, off the lockstep's path like the rest of the recorder;
 * ``foxglove_port`` >= 0 (``fwt run --foxglove``): a Foxglove WebSocket server on loopback streams
-  everything written to the bag while the run goes on (fwt_ros/live_view.py).
+  what is written to the bag while the run goes on, each topic's latest message at most
+  ``foxglove_rate`` times a second (fwt_ros/live_view.py).
 """
 from __future__ import annotations
 
@@ -141,6 +142,7 @@ def _recorder(rt) -> None:
     scene_period = rt.param('scene_period', 0.1, 0.0, 10.0, 's', doc='wall time between scene batches')
     fox_port = rt.param('foxglove_port', -1, -1, 65535, doc='Foxglove WebSocket server port (-1: none, 0: any free)')
     fox_host = rt.param('foxglove_host', '127.0.0.1', doc='address the Foxglove server listens on')
+    fox_rate = rt.param('foxglove_rate', 50.0, 0.1, 1000.0, 'Hz', doc='most messages per topic and second sent live')
     unknown = [t for t in topics + require if t not in T.TYPES]
     if unknown:
         raise ConfigError(f"parameter 'topics'/'require': unknown topic {unknown[0]}; accepted: "
@@ -187,7 +189,7 @@ def _recorder(rt) -> None:
             scene_pubs = {tp: rt.publisher(tp) for tp in (T.PLATFORM_POSE, T.MARKERS)}
         if fox_port >= 0:
             from .live_view import LiveView
-            live = LiveView(fox_host, fox_port, topics + list(scene_conns))
+            live = LiveView(fox_host, fox_port, topics + list(scene_conns), fox_rate)
             rt.log(f'live view (Foxglove WebSocket): {live.url}')
         scene = {'cdr': None, 'states': [], 'names': None, 'tmpl': None, 'next': 0.0}
 
@@ -251,7 +253,7 @@ def _recorder(rt) -> None:
                     if pub is not None:
                         pub.publish(raw)
                 if live:
-                    live.log(topic, raws[-1], ts_ns[-1])    # the live view draws the latest scene
+                    live.log(topic, raws[-1], ts_ns[-1])    # the live view sends the latest anyway
         need = [s for (tp, _, _, s, _) in subs if tp in require]
         ready = False
         last = {tp: -1 for tp in topics}

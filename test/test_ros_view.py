@@ -8,8 +8,8 @@ collects what arrives while the graph runs. Then:
 * the bag: /tf, /tf_static, /fwt/platform_pose and /fwt/markers, read back with rosbags, place every frame
   and part where the model's kinematics put them at each recorded /fwt/state (test/scene_check.py,
   tolerance 1e-9 m: float rounding);
-* the live view: messages of the scene and of the main signals arrived, during the run (their log times
-  lie inside the run), and each is byte for byte the bag's message of the same topic and stamp;
+* the live view: messages of the scene and of the main signals arrived during the run, each byte for byte
+  the bag's message of the same topic and stamp, at most 50 a second per topic;
 * the layout config/foxglove/fwt_layout.json names only topics and fields that the bag has.
 The 9-DOF bag of test/test_ros_9dof.py gets the same scene check (every coordinate moves there).
 """
@@ -116,7 +116,8 @@ def test_bag_has_the_moving_scene(live_run):
 def test_live_view_streams_the_run(live_run):
     """A WebSocket client subscribed to the recorder's Foxglove server receives the scene and the main
     signals while the graph runs; every message is byte for byte the bag's message of that topic and stamp
-    (log time = simulation time), and the channels carry the ROS 2 types as ros2msg schemas."""
+    (log time = simulation time), at most 50 a second per topic, and the channels carry the ROS 2 types as
+    ros2msg schemas."""
     from fwt_ros.bag import read_raw
     c = live_run['client']
     assert c.error is None and c.connected.is_set()
@@ -140,8 +141,12 @@ def test_live_view_streams_the_run(live_run):
         assert got.get(topic), f'nothing received on {topic}: {sorted(got)}'
         for t, payload in got[topic].items():
             assert bag[topic][t] == payload, (topic, t)
-    # the signals stream at every step (the scene at the latest state of each batch)
-    assert len(got['/fwt/measurement']) >= 0.5 * len(bag['/fwt/measurement'])
+    # each topic's latest message at most 50 times a second of wall time (the recorder's foxglove_rate): the
+    # run took t1 - t0 s in all, start-up included; + 2 for the first and the last message
+    t0, t1 = live_run['wall']
+    for topic, msgs in got.items():
+        if topic not in ('/tf_static', '/fwt/scenario', '/fwt/outputs/names', '/fwt/status'):   # latched: re-sent
+            assert len(msgs) <= 50 * (t1 - t0) + 2, (topic, len(msgs), t1 - t0)
 
 
 def _fields(typ: str) -> dict:
