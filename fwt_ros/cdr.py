@@ -102,6 +102,16 @@ class Template:
     def size(self) -> int:
         return self._n
 
+    @property
+    def length(self) -> int:
+        """Bytes of a message of this shape."""
+        return self._len
+
+    @property
+    def slot_offsets(self) -> list:
+        """Byte offset of each slot's first float64 (for reading a batch of such messages with numpy)."""
+        return [off for off, _ in self._packs]
+
     def fill(self, t_ns: int | None, values) -> bytes:
         b = self._buf
         if self._stamp is not None:

@@ -27,7 +27,8 @@
   /fwt/scenario), and /tf_static once at time 0; it writes them into the bag and publishes
   /fwt/platform_pose and /fwt/markers (tf2_msgs has no typesupport in the Jazzy wheels, so /tf and
   /tf_static are in the bag and the live view only). The scene is made in batches every
-  ``scene_period`` s of wall time, off the lockstep's path like the rest of the recorder;
+  ``scene_period`` s of wall time, off the lockstep's path like the rest of the recorder; the bag gets
+  every state's, DDS the latest of each batch;
 * ``foxglove_port`` >= 0 (``fwt run --foxglove``): a Foxglove WebSocket server on loopback streams
   what is written to the bag while the run goes on, each topic's latest message at most
   ``foxglove_rate`` times a second (fwt_ros/live_view.py).
@@ -231,29 +232,43 @@ def _recorder(rt) -> None:
                 scene['names'] = tuple(names)
                 scene['tmpl'] = cdr.joint_state_template(scene['names'], effort=False)
             n = len(scene['names'])
-            ts_ns, q = [], []
-            for t, raw in states:
-                r = scene['tmpl'].read(raw)
-                if r is None:       # another layout than the plant's: decode in full
-                    _t, _f, names, pos, _v, _e = cdr.read_joint_state(raw)
-                    if tuple(names) != scene['names']:
+            tmpl = scene['tmpl']
+            # the plant's states all have the template's shape: one numpy read of the batch (the first message
+            # checked in full); any other layout is decoded one by one
+            same = [(t, raw) for t, raw in states if len(raw) == tmpl.length]
+            if same and tmpl.read(same[0][1]) is not None:
+                buf = np.frombuffer(b''.join(raw for _, raw in same), dtype=np.uint8).reshape(len(same), -1)
+                off = tmpl.slot_offsets[0]
+                q = buf[:, off:off + 8 * n].copy().view('<f8')
+                ts_ns = [t for t, _ in same]
+            else:
+                same, q, ts_ns = [], np.empty((0, n)), []
+            if len(same) < len(states):
+                rows = [q]
+                for t, raw in states:
+                    if len(raw) == tmpl.length and same:
                         continue
-                    r = (t, list(pos))
-                ts_ns.append(t)
-                q.append(r[1][:n])
+                    _t, _f, names, pos, _v, _e = cdr.read_joint_state(raw)
+                    if tuple(names) == scene['names']:
+                        ts_ns.append(t)
+                        rows.append(np.asarray(pos, dtype=float)[None, :n])
+                q = np.concatenate(rows)
             states.clear()
-            if not q:
+            if not ts_ns:
                 return
-            out = sc.messages(scene['names'], ts_ns, np.array(q))
+            order = np.argsort(ts_ns, kind='stable')
+            ts_ns, q = [ts_ns[i] for i in order], q[order]
+            out = sc.messages(scene['names'], ts_ns, q)
             for topic, raws in out.items():
                 conn = scene_conns[topic]
-                pub = scene_pubs.get(topic)
                 for t, raw in zip(ts_ns, raws):
                     put(topic, conn, t, raw)
-                    if pub is not None:
-                        pub.publish(raw)
+                # DDS and the live view get the latest state of each batch (scene_period): a view, not a record
+                pub = scene_pubs.get(topic)
+                if pub is not None:
+                    pub.publish(raws[-1])
                 if live:
-                    live.log(topic, raws[-1], ts_ns[-1])    # the live view sends the latest anyway
+                    live.log(topic, raws[-1], ts_ns[-1])
         need = [s for (tp, _, _, s, _) in subs if tp in require]
         ready = False
         last = {tp: -1 for tp in topics}
