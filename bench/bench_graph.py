@@ -2,6 +2,7 @@
 
     .venv/bin/python bench/bench_graph.py [--duration 3600] [--scenario turbulent] [--skip-no-bag]
                                           [--controller baseline|discon|example] [--domain-id D]
+    .venv/bin/python bench/bench_graph.py --view [--duration 600] [--repeat 3]   # the 3-D and live view's cost
 
 Runs the scenario (default: the built-in default scenario, spar 1 at 16 m/s, 20 Hz control,
 stretched to --duration seconds) three ways:
@@ -62,6 +63,21 @@ measurement published first and the other five step messages sent while the plan
 command, no per-node /clock subscription for sim time, and RMW_FASTRTPS_PUBLICATION_MODE=SYNCHRONOUS
 (1.4-1.6x by itself: rmw_fastrtps's asynchronous mode hands every sample to another thread). The bag
 content is unchanged (same topics, one message per step each, bit-identical values).
+The 3-D view and the live view (issue 20 items 7, 8), `--view --duration 600 --repeat 4`, 2026-12-18
+07:55-08:00 UTC, with other helpers' jobs on the 2 cores (load average 14-20, i.e. 7-10x oversubscribed, so
+steps/s moved by +-30 % between runs of the same case; the CPU per step is the steadier figure), medians of 4
+interleaved runs of 600 s (12 000 steps), recorder CPU per step including its start-up:
+
+    recorder without the scene (scene:=false):  441 steps/s, recorder 0.265 ms/step, all nodes 1.457 ms/step
+    with the scene (the default):               398 steps/s, recorder 0.315 ms/step, all nodes 1.445 ms/step
+    scene + --foxglove, a client subscribed:    329 steps/s, recorder 0.388 ms/step, all nodes 1.658 ms/step
+                                                (the client received 9 900-14 900 messages per run)
+
+Earlier in the same session, with the scene made per batch but published and decoded per message, the
+recorder took 0.42 ms/step; and with the live view sending every message (97 000 per run) 0.45-0.53 ms/step.
+On an idle machine the graph's CPU is 0.70-0.75 ms/step (above): the scene adds about 0.05 ms/step of
+recorder CPU under this load (less idle), the live view about 0.07 ms/step more, part of it the import of
+foxglove-sdk at start-up (counted in these per-step figures). Rerun on an idle machine for steps/s figures.
 """
 from __future__ import annotations
 
@@ -230,6 +246,7 @@ def bench_view(args) -> int:
     cases = ('no scene', 'scene', 'scene + foxglove client')
     res = {c: [] for c in cases}
     cpu = {c: [] for c in cases}
+    tot = {c: [] for c in cases}
     received = []
     tmp = tempfile.mkdtemp(prefix='fwt-bench-view-')
     print(f'{scn.name}, {scn.duration:g} s = {n} steps, load average {os.getloadavg()}', flush=True)
@@ -260,7 +277,9 @@ def bench_view(args) -> int:
                 sps = n / g.result['wall']
                 res[case].append(sps)
                 cpu[case].append(g.node_cpu.get('recorder', 0.0) * 1e3 / n)
-                print(f'  run {rep + 1} {case:24s}: {sps:7.0f} steps/s, recorder CPU {cpu[case][-1]:.3f} ms/step'
+                tot[case].append(sum(g.node_cpu.values()) * 1e3 / n)
+                print(f'  run {rep + 1} {case:24s}: {sps:7.0f} steps/s, recorder CPU {cpu[case][-1]:.3f} ms/step, '
+                      f'all nodes {tot[case][-1]:.3f} ms/step (start-up included)'
                       + (f', client received {client.n} messages' if client else ''), flush=True)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
@@ -268,7 +287,7 @@ def bench_view(args) -> int:
     for case in cases:
         m = statistics.median(res[case])
         print(f'{case:24s}: median {m:7.0f} steps/s ({m / base - 1:+.1%} against no scene), recorder CPU '
-              f'{statistics.median(cpu[case]):.3f} ms/step')
+              f'{statistics.median(cpu[case]):.3f} ms/step, all nodes {statistics.median(tot[case]):.3f} ms/step')
     m_s, m_f = statistics.median(res['scene']), statistics.median(res['scene + foxglove client'])
     print(f'live view against the scene alone: {m_f / m_s - 1:+.1%}; load average {os.getloadavg()}')
     return 0
