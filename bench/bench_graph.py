@@ -63,6 +63,7 @@ measurement published first and the other five step messages sent while the plan
 command, no per-node /clock subscription for sim time, and RMW_FASTRTPS_PUBLICATION_MODE=SYNCHRONOUS
 (1.4-1.6x by itself: rmw_fastrtps's asynchronous mode hands every sample to another thread). The bag
 content is unchanged (same topics, one message per step each, bit-identical values).
+
 The 3-D view and the live view (issue 20 items 7, 8), `--view --duration 600 --repeat 4`, 2026-12-18
 07:55-08:00 UTC, with other helpers' jobs on the 2 cores (load average 14-20, i.e. 7-10x oversubscribed, so
 steps/s moved by +-30 % between runs of the same case; the CPU per step is the steadier figure), medians of 4
