@@ -5,7 +5,8 @@ Python controller object one control interval at a time. Both paths call the SAM
 order, so they give the same numbers bit for bit, for the 4-DOF and the 9-DOF model (test/test_closed_loop.py):
 
 * the model: :func:`fwt_sim.model.advance` (RK4 over one control interval), :func:`fwt_sim.model.outputs`
-  (the model's channel vector), :func:`fwt_sim.model.nacelle_motion` (the nacelle velocity the controller
+  (the model's channel vector; the loop calls their bodies advance_in and outputs_in on work arrays it
+  allocates once per block), :func:`fwt_sim.model.nacelle_motion` (the nacelle velocity the controller
   sees) and the state check of :meth:`Plant.step` (``fwt_sim.plant._state_ok`` with the plant's own limits);
 * the controller: :func:`fwt_controller.baseline.controller_step` over the controller object's own constants
   and state arrays (both controller kinds, both region-3 laws, both pitch-rate references);
@@ -37,8 +38,8 @@ import numpy as np
 
 from fwt_controller.baseline import controller_step
 
-from fwt_sim.borrowed import borrow
-from fwt_sim.model import advance, nacelle_motion, outputs
+from fwt_sim.borrowed import borrow, hold
+from fwt_sim.model import advance_in, nacelle_motion, outputs_in, work_size
 from fwt_sim.plant import Plant, PlantError, _state_ok
 
 #: Steps per compiled block in still water (about 15 ms of work: Ctrl-C and progress stay responsive).
@@ -71,15 +72,16 @@ def _borrow_strips(strips):
 
 
 @numba.njit
-def _advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, torque, w0, w1):
-    """The state one control interval later (Plant.step)."""
-    return advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, torque, w0, w1)
+def _advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, torque, w0, w1, M, work, xn):
+    """The state one control interval later into xn (Plant.step; model.advance's arithmetic on the loop's work
+    arrays)."""
+    advance_in(x, p, ap, strips, dt, n_sub, v0, v1, pitch, torque, w0, w1, M, work, xn)
 
 
 @numba.njit
-def _record(t, x, p, ap, strips, v, pitch, torque, w, out):
-    """Every output channel into ``out`` (Plant.record)."""
-    outputs(t, x, p, ap, strips, v, pitch, torque, w, out)
+def _record(t, x, p, ap, strips, v, pitch, torque, w, out, M, work):
+    """Every output channel into ``out`` (Plant.record; model.outputs' arithmetic on the loop's work arrays)."""
+    outputs_in(t, x, p, ap, strips, v, pitch, torque, w, out, M, work)
 
 
 @numba.njit
@@ -115,30 +117,40 @@ def _compile_run_steps():
         Returns (status, k): (OK, k_stop) when every step ran; otherwise the step k whose integration failed
         (row k is recorded, x is still the state at t_k) and the reason (BAD_COMMAND, NON_FINITE, OUT_OF_RANGE).
         """
+        nx = x.shape[0]
+        M_ = np.empty((nx // 2, nx // 2))        # the kernels' work arrays: once per block, not per step
+        work_ = np.empty(work_size(nx, strips[5][5]))
+        xn_ = np.empty(nx)
+        M, work, xn = borrow(M_), borrow(work_), borrow(xn_)
         x, act, cc, cs, v, w, p, ap, data, kin, check_idx, check_lim = (
             borrow(x), borrow(act), borrow(cc), borrow(cs), borrow(v), borrow(w), borrow(p), borrow(ap),
             borrow(data), borrow(kin), borrow(check_idx), borrow(check_lim))
         strips = _borrow_strips(strips)
         still = wave_k0 < 0
+        status, k_end = OK, k_stop
         for k in range(k_start, k_stop):
             gen_speed, nacelle_velocity = _sensors(x, p, ap, kin, i_speed)
             pitch, torque = controller_step(cc, cs, gen_speed, act[0], nacelle_velocity)
             i0 = 0 if still else k - wave_k0
-            _record(t0 + k * dt, x, p, ap, strips, v[k], pitch, torque, w[i0], data[k])
+            _record(t0 + k * dt, x, p, ap, strips, v[k], pitch, torque, w[i0], data[k], M, work)
             if k == n:
-                return OK, k + 1
+                k_end = k + 1
+                break
             if not (math.isfinite(pitch) and math.isfinite(torque)):
-                return BAD_COMMAND, k
+                status, k_end = BAD_COMMAND, k
+                break
             i1 = 0 if still else i0 + 1
-            xn = _advance(x, p, ap, strips, dt, n_sub, v[k], v[k + 1], pitch, torque, w[i0], w[i1])
+            _advance(x, p, ap, strips, dt, n_sub, v[k], v[k + 1], pitch, torque, w[i0], w[i1], M, work, xn)
             code = _check(xn, check_idx, check_lim, i_speed)
             if code != OK:
-                return code, k
-            for i in range(x.shape[0]):
+                status, k_end = code, k
+                break
+            for i in range(nx):
                 x[i] = xn[i]
             act[0] = pitch
             act[1] = torque
-        return OK, k_stop
+        hold(M_, work_, xn_)                      # their views were borrowed: they live until here
+        return status, k_end
 
     return run_steps
 

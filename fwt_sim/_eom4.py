@@ -15,86 +15,128 @@ PARAM_NAMES = ('g', 'm_p', 'zc_p', 'I_p', 'I_pz', 'A11', 'A15', 'A55', 'A33', 'A
 KIN_SCALARS = ('a1x', 'a1y', 'a1z', 'a2x', 'a2y', 'a2z', 'a3x', 'a3y', 'a3z', 'vOx', 'vOy', 'vOz', 'wx', 'wy', 'wz', 'enx', 'eny', 'enz', 'v_ax', 'x_top', 'y_top', 'z_top', 'xd_top', 'yd_top', 'zd_top', 'x_hub', 'y_hub', 'z_hub', 'xd_hub', 'yd_hub', 'zd_hub')
 KIN_BLOCKS = ('G', 'H', 'JOx', 'JOy', 'JOz', 'JWx', 'JWy', 'JWz')
 N_KIN = 63
+#: Parameter-only constants appended to the parameter vector (derived_parameters).
+DERIVED_NAMES = ('pc0', 'pc1', 'pc2', 'pc3', 'pc4', 'pc5', 'pc6', 'pc7', 'pc8', 'pc9', 'pc10', 'pc11', 'pc12', 'pc13', 'pc14', 'pc15', 'pc16', 'pc17', 'pc18', 'pc19', 'pc20', 'pc21', 'pc22', 'pc23')
+N_PARAMS = len(PARAM_NAMES) + len(DERIVED_NAMES)
 
 
 
-@numba.njit(cache=True, fastmath=False)
-def evaluate(q, u, p, M, f, k):
-    """Mass matrix M, forcing f (M q̈ = f + Q) and kinematics k at (q, u); one pass, shared subexpressions."""
-    q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
-    u0, u1, u2, u3 = u[0], u[1], u[2], u[3]
-    g = p[0]
+def derived_parameters(p):
+    """The parameter-only constants DERIVED_NAMES of the kernels from p = PARAM_NAMES values; the kernels read them
+    at p[len(PARAM_NAMES) + i] (fwt_sim.model.build_model appends them)."""
     m_p = p[1]
     zc_p = p[2]
     I_p = p[3]
-    I_pz = p[4]
     A11 = p[5]
-    A15 = p[6]
     A55 = p[7]
     A33 = p[8]
-    A66 = p[9]
     F_b = p[10]
     z_b = p[11]
-    C33 = p[12]
     C_wp = p[13]
     z_P = p[14]
     F_v = p[15]
+    L_t = p[38]
+    d_t = p[39]
+    m_t = p[40]
+    I_t = p[41]
+    k_t = p[43]
+    m_n = p[45]
+    x_n = p[46]
+    z_n = p[47]
+    I_n = p[48]
+    z_h = p[53]
+    pc0 = 1/(L_t**2)
+    pc1 = m_p*zc_p
+    pc2 = 1/L_t
+    pc3 = d_t*m_t
+    pc4 = pc2*x_n
+    pc5 = pc2*z_n
+    pc6 = pc2*pc3
+    pc7 = 1/(L_t**4)
+    pc8 = d_t*pc2
+    pc9 = 1/(L_t**3)
+    pc10 = m_n + m_p + m_t
+    pc11 = zc_p**2
+    pc12 = m_p*pc11
+    pc13 = A55 + I_n + I_p + I_t
+    pc14 = d_t**2
+    pc15 = m_t*pc0*pc14
+    pc16 = A11 - A33
+    pc17 = F_v*z_P
+    pc18 = (1/2)*z_P
+    pc19 = -F_b*z_b
+    pc20 = (1/2)*C_wp
+    pc21 = -pc2*z_h
+    pc22 = (1/2)*k_t
+    pc23 = -1/2*C_wp
+    return (pc0, pc1, pc2, pc3, pc4, pc5, pc6, pc7, pc8, pc9, pc10, pc11, pc12, pc13, pc14, pc15, pc16, pc17, pc18, pc19, pc20, pc21, pc22, pc23,)
+
+
+
+@numba.njit(cache=True, fastmath=False, error_model='numpy')
+def evaluate(q, u, p, M, f, k):
+    """Mass matrix M, forcing f (M q̈ = f + Q) and kinematics k at (q, u); one pass, shared subexpressions."""
+    q0 = q[0]
+    q1 = q[1]
+    q2 = q[2]
+    u0 = u[0]
+    u1 = u[1]
+    u2 = u[2]
+    g = p[0]
+    A11 = p[5]
+    A15 = p[6]
+    A33 = p[8]
+    C_wp = p[13]
+    z_P = p[14]
     K11 = p[16]
-    K12 = p[17]
     K13 = p[18]
-    K14 = p[19]
     K15 = p[20]
-    K16 = p[21]
-    K22 = p[22]
-    K23 = p[23]
-    K24 = p[24]
-    K25 = p[25]
-    K26 = p[26]
     K33 = p[27]
-    K34 = p[28]
     K35 = p[29]
-    K36 = p[30]
-    K44 = p[31]
-    K45 = p[32]
-    K46 = p[33]
     K55 = p[34]
-    K56 = p[35]
-    K66 = p[36]
     z_tb = p[37]
     L_t = p[38]
     d_t = p[39]
     m_t = p[40]
     I_t = p[41]
-    I_tz = p[42]
     k_t = p[43]
-    k_ts = p[44]
     m_n = p[45]
     x_n = p[46]
     z_n = p[47]
     I_n = p[48]
-    I_nx = p[49]
-    I_nz = p[50]
-    I_nxz = p[51]
     x_h = p[52]
     z_h = p[53]
     J_r = p[54]
-    J_x = p[55]
-    cos_tilt = p[56]
-    sin_tilt = p[57]
-    tc = math.sqrt(1 - (q2/L_t)**2)
+    pc0 = p[58]
+    pc1 = p[59]
+    pc2 = p[60]
+    pc3 = p[61]
+    pc4 = p[62]
+    pc5 = p[63]
+    pc6 = p[64]
+    pc7 = p[65]
+    pc8 = p[66]
+    pc9 = p[67]
+    pc10 = p[68]
+    pc12 = p[70]
+    pc13 = p[71]
+    pc15 = p[73]
+    pc16 = p[74]
+    pc17 = p[75]
+    pc18 = p[76]
+    pc19 = p[77]
+    pc20 = p[78]
+    tc = math.sqrt(1 - (q2*q2)*pc0)
     c0 = math.cos(q1)
     c1 = c0**2
     c2 = math.sin(q1)
     c3 = c2**2
-    c4 = m_p*zc_p
     c5 = c0*z_tb
-    c6 = 1/L_t
-    c7 = c6*q2
+    c7 = pc2*q2
     c8 = c2*c7
-    c9 = L_t**(-2)
     c10 = tc + 1
     c11 = 1/c10
-    c12 = c11*c9*q2**2
+    c12 = c11*pc0*q2**2
     c13 = 1 - c12
     c14 = c0*c13 - c8
     c15 = c14*d_t + c5
@@ -108,32 +150,26 @@ def evaluate(q, u, p, M, f, k):
     c23 = c22*c8
     c24 = c0 - c23
     c25 = -c24
-    c26 = c25*c6
-    c27 = d_t*m_t
+    c26 = c25*pc2
     c28 = c16*c22 + c2
-    c29 = c6*x_n
-    c30 = c28*c29
-    c31 = c6*z_n
+    c30 = c28*pc4
     c32 = -c0 + c23
-    c33 = -c25*c31 - c30 - c32
+    c33 = -c25*pc5 - c30 - c32
     c34 = c2*z_tb
     c35 = c17*d_t + c34
     c36 = L_t*c17 + c34
     c37 = c14*x_n + c17*z_n + c36
-    c38 = c20*c6
-    c39 = c27*c6
-    c40 = -c24*c29 - c28*c31 - c28
-    c41 = tc**(-2)
-    c42 = c41*c9
-    c43 = tc**(-3)
-    c44 = L_t**(-4)
-    c45 = c44*q2**4
-    c46 = c11*c6*u2*(c11*c43*c45 + 5*c21 + 2 + 2*c41*c45/c10**2)
-    c47 = u1*(-c37*u1 + c40*u2) + u2*(c40*u1 - c46*(c0*c29 + c2*c31 + c2))
+    c38 = c20*pc2
+    c40 = -c24*pc4 - c28*pc5 - c28
+    c41 = 1/(tc**2)
+    c42 = c41*pc0
+    c43 = 1/(tc**3)
+    c45 = pc7*q2**4
+    c46 = c11*pc2*u2*(c11*c43*c45 + 5*c21 + 2 + 2*c41*c45/c10**2)
+    c47 = u1*(-c37*u1 + c40*u2) + u2*(c40*u1 - c46*(c0*pc4 + c2*pc5 + c2))
     c48 = c28*u2
-    c49 = c6*d_t
-    c50 = c49*u2
-    c51 = c50*(c2*c46 + c28*u1) + u1*(c35*u1 + c48*c49)
+    c50 = pc8*u2
+    c51 = c50*(c2*c46 + c28*u1) + u1*(c35*u1 + c48*pc8)
     c52 = A11*c0*u0 + A15*u1
     c53 = z_P*(c0 - 1)
     c54 = c2*z_P
@@ -144,16 +180,16 @@ def evaluate(q, u, p, M, f, k):
     c59 = (1/2)*c55
     c60 = q2*u2**2
     c61 = I_n*c60
-    c62 = c43/L_t**3
+    c62 = c43*pc9
     c63 = I_t*c60
     c64 = c0*z_P
-    c65 = c24*c6
+    c65 = c24*pc2
     c66 = c50*(c0*c46 + c24*u1) + u1*(c15*u1 + c65*d_t*u2)
-    c67 = c24*c31 + c24 - c30
+    c67 = c24*pc5 + c24 - c30
     c68 = -c67
-    c69 = u1*(-c19*u1 + c68*u2) + u2*(c46*(-c0*c31 - c0 + c2*c6*x_n) + c68*u1)
-    c70 = c44/tc**4
-    c71 = c28*c6
+    c69 = u1*(-c19*u1 + c68*u2) + u2*(c46*(-c0*pc5 - c0 + c2*pc4) + c68*u1)
+    c70 = pc7/tc**4
+    c71 = c28*pc2
     c72 = c14*x_h + c17*z_h
     c73 = c36 + c72
     c74 = -c28 - c65*x_h - c71*z_h
@@ -163,19 +199,19 @@ def evaluate(q, u, p, M, f, k):
     c78 = c14*z_h - c17*x_h + c18
     c79 = c78*u1 + u0
     c80 = c36 + q0
-    M[0, 0] = A11*c1 + A33*c3 + m_n + m_p + m_t
-    M[0, 1] = A15*c0 + c0*c4 + c15*m_t + c19*m_n
-    M[0, 2] = -c26*c27 + c33*m_n
+    M[0, 0] = A11*c1 + A33*c3 + pc10
+    M[0, 1] = A15*c0 + c0*pc1 + c15*m_t + c19*m_n
+    M[0, 2] = -c26*pc3 + c33*m_n
     M[0, 3] = 0
-    M[1, 1] = A55 + I_n + I_p + I_t + m_n*(c19**2 + c37**2) + m_p*zc_p**2*(c1 + c3) + m_t*(c15**2 + c35**2)
-    M[1, 2] = I_n*c38 + I_t*c38 + c39*(-c15*c25 + c28*c35) + m_n*(c19*c33 - c37*c40)
+    M[1, 1] = m_n*(c19**2 + c37**2) + m_t*(c15**2 + c35**2) + pc12*(c1 + c3) + pc13
+    M[1, 2] = I_n*c38 + I_t*c38 + m_n*(c19*c33 - c37*c40) + pc6*(-c15*c25 + c28*c35)
     M[1, 3] = 0
-    M[2, 2] = I_n*c42 + I_t*c42 + c9*d_t**2*m_t*(c25**2 + c28**2) + m_n*(c33**2 + c40**2)
+    M[2, 2] = I_n*c42 + I_t*c42 + m_n*(c33**2 + c40**2) + pc15*(c25**2 + c28**2)
     M[2, 3] = 0
     M[3, 3] = J_r
-    f[0] = c0*c2*u0*u1*(A11 - A33) + c2*m_p*u1**2*zc_p - c2*u1*(A33*c0*u0 - c52) - c47*m_n + c51*m_t - c56
-    f[1] = A15*c2*u0*u1 + A33*c0*c2*u0**2 - C_wp*c2 + (1/2)*C_wp*c2*(c1 - 1)/c1 - F_b*c2*z_b + F_v*c2*z_P - K15*c59 - K35*c58 - K55*c57 - c2*c52*u0 + (1/2)*c2*z_P*(K13*c55 + K33*c53 + K35*q1) - 1/2*c56*c64 - c57*(K15*c64 - K35*c54 + K55) - c58*(K13*c64 - K33*c54 + K35) - c59*(K11*c64 - K13*c54 + K15) - c61*c62 - c62*c63 + g*(c2*c4 + c35*m_t + c37*m_n) - m_n*(c19*c47 - c37*c69) - m_t*(-c15*c51 + c35*c66)
-    f[2] = -c39*(-c24*c51 + c28*c66) - c61*c70 - c63*c70 - g*(-c27*c71 + c40*m_n) - k_t*q2 - m_n*(c40*c69 + c47*c67)
+    f[0] = c0*c2*pc16*u0*u1 + c2*pc1*u1**2 - c2*u1*(A33*c0*u0 - c52) - c47*m_n + c51*m_t - c56
+    f[1] = A15*c2*u0*u1 + A33*c0*c2*u0**2 - C_wp*c2 - K15*c59 - K35*c58 - K55*c57 - c2*c52*u0 + c2*pc17 + c2*pc18*(K13*c55 + K33*c53 + K35*q1) + c2*pc19 - 1/2*c56*c64 - c57*(K15*c64 - K35*c54 + K55) - c58*(K13*c64 - K33*c54 + K35) - c59*(K11*c64 - K13*c54 + K15) - c61*c62 - c62*c63 + g*(c2*pc1 + c35*m_t + c37*m_n) - m_n*(c19*c47 - c37*c69) - m_t*(-c15*c51 + c35*c66) + c2*pc20*(c1 - 1)/c1
+    f[2] = -c61*c70 - c63*c70 - g*(c40*m_n - c71*pc3) - k_t*q2 - m_n*(c40*c69 + c47*c67) - pc6*(-c24*c51 + c28*c66)
     f[3] = 0
     k[0] = c0
     k[1] = 0
@@ -249,7 +285,7 @@ def evaluate(q, u, p, M, f, k):
 
 
 
-@numba.njit(cache=True, fastmath=False)
+@numba.njit(cache=True, fastmath=False, error_model='numpy')
 def solve(M, b, out):
     """out = M⁻¹ b for the symmetric positive-definite M (LDLᵀ, unrolled; structural zeros of M: [(3, 0), (3, 1), (3, 2)])."""
     d0 = M[0, 0]
@@ -270,84 +306,36 @@ def solve(M, b, out):
     y1 = b[1] - l1_0 * y0
     y2 = b[2] - l2_0 * y0 - l2_1 * y1
     y3 = b[3]
-    out[3] = x3 = y3 / d3
-    out[2] = x2 = y2 / d2
-    out[1] = x1 = y1 / d1 - l2_1 * x2
-    out[0] = x0 = y0 / d0 - l1_0 * x1 - l2_0 * x2
+    out[3] = x3 = y3 * r3
+    out[2] = x2 = y2 * r2
+    out[1] = x1 = y1 * r1 - l2_1 * x2
+    out[0] = x0 = y0 * r0 - l1_0 * x1 - l2_0 * x2
 
 
 
-@numba.njit(cache=True, fastmath=False)
+@numba.njit(cache=True, fastmath=False, error_model='numpy')
 def kinematics(q, u, p, k):
     """Kinematics k at (q, u) (no M, f)."""
-    q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
-    u0, u1, u2, u3 = u[0], u[1], u[2], u[3]
-    g = p[0]
-    m_p = p[1]
-    zc_p = p[2]
-    I_p = p[3]
-    I_pz = p[4]
-    A11 = p[5]
-    A15 = p[6]
-    A55 = p[7]
-    A33 = p[8]
-    A66 = p[9]
-    F_b = p[10]
-    z_b = p[11]
-    C33 = p[12]
-    C_wp = p[13]
-    z_P = p[14]
-    F_v = p[15]
-    K11 = p[16]
-    K12 = p[17]
-    K13 = p[18]
-    K14 = p[19]
-    K15 = p[20]
-    K16 = p[21]
-    K22 = p[22]
-    K23 = p[23]
-    K24 = p[24]
-    K25 = p[25]
-    K26 = p[26]
-    K33 = p[27]
-    K34 = p[28]
-    K35 = p[29]
-    K36 = p[30]
-    K44 = p[31]
-    K45 = p[32]
-    K46 = p[33]
-    K55 = p[34]
-    K56 = p[35]
-    K66 = p[36]
+    q0 = q[0]
+    q1 = q[1]
+    q2 = q[2]
+    u0 = u[0]
+    u1 = u[1]
+    u2 = u[2]
     z_tb = p[37]
     L_t = p[38]
-    d_t = p[39]
-    m_t = p[40]
-    I_t = p[41]
-    I_tz = p[42]
-    k_t = p[43]
-    k_ts = p[44]
-    m_n = p[45]
-    x_n = p[46]
-    z_n = p[47]
-    I_n = p[48]
-    I_nx = p[49]
-    I_nz = p[50]
-    I_nxz = p[51]
     x_h = p[52]
     z_h = p[53]
-    J_r = p[54]
-    J_x = p[55]
-    cos_tilt = p[56]
-    sin_tilt = p[57]
-    tc = math.sqrt(1 - (q2/L_t)**2)
+    pc0 = p[58]
+    pc2 = p[60]
+    pc21 = p[79]
+    tc = math.sqrt(1 - (q2*q2)*pc0)
     c0 = math.cos(q1)
     c1 = math.sin(q1)
-    c2 = 1/L_t
-    c3 = c2*q2
+    c3 = pc2*q2
     c4 = c1*c3
     c5 = 1/(tc + 1)
-    c6 = c5*q2**2/L_t**2
+    c6 = c5*pc0*q2**2
     c7 = 1 - c6
     c8 = c0*c7 - c4
     c9 = c0*c3
@@ -358,9 +346,9 @@ def kinematics(q, u, p, k):
     c14 = c5*(c6/tc + 2)
     c15 = c14*c4
     c16 = c0 - c15
-    c17 = c16*c2
+    c17 = c16*pc2
     c18 = c1 + c14*c9
-    c19 = c18*c2
+    c19 = c18*pc2
     c20 = -c17*x_h - c18 - c19*z_h
     c21 = -c13*u1 + c20*u2
     c22 = c19*x_h
@@ -398,7 +386,7 @@ def kinematics(q, u, p, k):
     k[25] = c12 + c27
     k[26] = 0
     k[27] = c25
-    k[28] = c26 + u2*(c0 - c15 - c2*c28*z_h - c22)
+    k[28] = c26 + u2*(c0 - c15 - c22 + c28*pc21)
     k[29] = 0
     k[30] = c21
     k[31] = c8
@@ -436,76 +424,42 @@ def kinematics(q, u, p, k):
 
 
 
-@numba.njit(cache=True, fastmath=False)
+@numba.njit(cache=True, fastmath=False, error_model='numpy')
 def potential(q, p):
     """Potential energy V (J) of gravity, springs, hydrostatics and mooring."""
-    q0, q1, q2, q3 = q[0], q[1], q[2], q[3]
+    q0 = q[0]
+    q1 = q[1]
+    q2 = q[2]
     g = p[0]
-    m_p = p[1]
-    zc_p = p[2]
-    I_p = p[3]
-    I_pz = p[4]
-    A11 = p[5]
-    A15 = p[6]
-    A55 = p[7]
-    A33 = p[8]
-    A66 = p[9]
-    F_b = p[10]
-    z_b = p[11]
-    C33 = p[12]
-    C_wp = p[13]
     z_P = p[14]
-    F_v = p[15]
     K11 = p[16]
-    K12 = p[17]
     K13 = p[18]
-    K14 = p[19]
     K15 = p[20]
-    K16 = p[21]
-    K22 = p[22]
-    K23 = p[23]
-    K24 = p[24]
-    K25 = p[25]
-    K26 = p[26]
     K33 = p[27]
-    K34 = p[28]
     K35 = p[29]
-    K36 = p[30]
-    K44 = p[31]
-    K45 = p[32]
-    K46 = p[33]
     K55 = p[34]
-    K56 = p[35]
-    K66 = p[36]
     z_tb = p[37]
     L_t = p[38]
     d_t = p[39]
     m_t = p[40]
-    I_t = p[41]
-    I_tz = p[42]
-    k_t = p[43]
-    k_ts = p[44]
     m_n = p[45]
     x_n = p[46]
     z_n = p[47]
-    I_n = p[48]
-    I_nx = p[49]
-    I_nz = p[50]
-    I_nxz = p[51]
-    x_h = p[52]
-    z_h = p[53]
-    J_r = p[54]
-    J_x = p[55]
-    cos_tilt = p[56]
-    sin_tilt = p[57]
-    tc = math.sqrt(1 - (q2/L_t)**2)
+    pc0 = p[58]
+    pc1 = p[59]
+    pc2 = p[60]
+    pc17 = p[75]
+    pc19 = p[77]
+    pc22 = p[80]
+    pc23 = p[81]
+    tc = math.sqrt(1 - (q2*q2)*pc0)
     c0 = math.cos(q1)
     c1 = q2**2
     c2 = z_P*(c0 - 1)
     c3 = math.sin(q1)
     c4 = c3*z_P + q0
     c5 = c0*z_tb
-    c6 = q2/L_t
-    c7 = 1 - c1/(L_t**2*(tc + 1))
+    c6 = pc2*q2
+    c7 = -c1*pc0/(tc + 1) + 1
     c8 = c0*c7 - c3*c6
-    return -1/2*C_wp*(c0**2 - 1)/c0 - F_b*c0*z_b + F_v*c0*z_P + (1/2)*c1*k_t + (1/2)*c2*(K13*c4 + K33*c2 + K35*q1) + (1/2)*c4*(K11*c4 + K13*c2 + K15*q1) + g*(c0*m_p*zc_p + m_n*(L_t*c8 + c5 + c8*z_n - x_n*(c0*c6 + c3*c7)) + m_t*(c5 + c8*d_t)) + (1/2)*q1*(K15*c4 + K35*c2 + K55*q1)
+    return c0*pc17 + c0*pc19 + c1*pc22 + (1/2)*c2*(K13*c4 + K33*c2 + K35*q1) + (1/2)*c4*(K11*c4 + K13*c2 + K15*q1) + g*(c0*pc1 + m_n*(L_t*c8 + c5 + c8*z_n - x_n*(c0*c6 + c3*c7)) + m_t*(c5 + c8*d_t)) + (1/2)*q1*(K15*c4 + K35*c2 + K55*q1) + pc23*(c0**2 - 1)/c0

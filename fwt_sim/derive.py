@@ -294,27 +294,110 @@ PARAM_NAMES = {params!r}
 KIN_SCALARS = {kin_scalars!r}
 KIN_BLOCKS = {kin_blocks!r}
 N_KIN = {nkin}
+#: Parameter-only constants appended to the parameter vector (derived_parameters).
+DERIVED_NAMES = {derived!r}
+N_PARAMS = len(PARAM_NAMES) + len(DERIVED_NAMES)
 '''
 
 
-def _emit(name, args, unpack, outputs, targets, doc, tc_line=''):
-    """Python source of an njit function computing ``outputs`` into ``targets`` with common subexpressions."""
+class _Printer(PythonCodePrinter):
+    """Python code of the generated kernels: an integer power with a negative exponent as ``1/x**n``.
+
+    numba compiles ``x**(-n)`` (n a literal int) with a ZeroDivisionError branch whatever the error model;
+    ``1/x**n`` is the same arithmetic (x**n by multiplications, then one division) without it.
+    """
+
+    def _print_Pow(self, expr, rational=False):
+        b, e = expr.as_base_exp()
+        if e == -1:
+            return '1/' + self.parenthesize(b, 60)
+        if e.is_Integer and e < 0:
+            return '1/' + self.parenthesize(sp.Pow(b, -e, evaluate=False), 60)
+        return super()._print_Pow(expr, rational=rational)
+
+
+_PRINTER = _Printer({'fully_qualified_modules': True, 'standard': 'python3'})
+
+
+class _Hoisted:
+    """Parameter-only subexpressions of the generated code, computed once per model at build time.
+
+    Each gets a symbol ``pc<i>``; the model's parameter vector is PARAM_NAMES followed by these
+    (``derived_parameters`` of the generated module), so a kernel reads ``L_t**(-2)`` or ``m_n + m_p + m_t``
+    from p instead of computing it in every right-hand side.
+    """
+
+    def __init__(self, params):
+        self.params = set(params)
+        self.known = set(params)            # parameters and hoisted symbols
+        self.index = {}                      # expression -> symbol
+        self.items = []                      # (symbol, expression), in dependency order
+
+    def _is_par(self, e):
+        return not e.is_Number and e.free_symbols <= self.known
+
+    def symbol(self, e):
+        if e in self.known:
+            return e
+        if e not in self.index:
+            s = sp.Symbol(f'pc{len(self.items)}', real=True)
+            self.index[e] = s
+            self.items.append((s, e))
+            self.known.add(s)
+        return self.index[e]
+
+    def __call__(self, e):
+        """e with its parameter-only parts replaced: whole subexpressions, and the parameter-only
+        factors of a product and terms of a sum grouped into one (a reassociation: rounding only)."""
+        if e.is_Atom:
+            return e
+        if self._is_par(e):
+            return self.symbol(e)
+        args = [self(a) for a in e.args]
+        if isinstance(e, (sp.Mul, sp.Add)):
+            par = [a for a in args if a.is_Number or a in self.known]
+            if len(par) >= 2 and any(not a.is_Number for a in par) and not (
+                    isinstance(e, sp.Mul) and len(par) == 2 and sp.S.NegativeOne in par):   # a negation: free
+                rest = [a for a in args if not (a.is_Number or a in self.known)]
+                return e.func(self.symbol(e.func(*par)), *rest)
+        return e.func(*args)
+
+
+def _emit(name, args, unpack, outputs, targets, doc, hoist, tc_line=('', ())):
+    """Python source of an njit function computing ``outputs`` into ``targets`` with common subexpressions.
+
+    ``unpack``: {symbol name: source line} of the inputs the code may read (only the used ones are emitted);
+    ``hoist``: the model's _Hoisted, which takes the parameter-only subexpressions; ``tc_line``: (source line
+    of the tower cosine tc, the symbols it reads).
+    """
     tc = sp.Symbol('tc', real=True)
     outputs = [sp.sympify(e).replace(lambda x: isinstance(x, TowerCos), lambda x: tc) for e in outputs]
     repl, reduced = sp.cse(outputs, symbols=sp.numbered_symbols('c'), optimizations='basic')
-    printer = PythonCodePrinter({'fully_qualified_modules': True, 'standard': 'python3'})
-    lines = ['', '', '@numba.njit(cache=True, fastmath=False)', f'def {name}({", ".join(args)}):',
-             f'    """{doc}"""']
-    lines += unpack
-    if any(tc in e.free_symbols for e in [*(x for _, x in repl), *reduced]):
-        lines.append(tc_line)
+    body = []
+    sub = {}
     for sym, expr in repl:
-        lines.append(f'    {sym} = {printer.doprint(expr)}')
+        e = hoist(expr.xreplace(sub))
+        if e in hoist.known:                # parameter-only: read from p
+            sub[sym] = e
+        else:
+            body.append((sym, e))
+    reduced = [hoist(e.xreplace(sub)) for e in reduced]
+    used = set().union(*(e.free_symbols for _, e in body), *(e.free_symbols for e in reduced))
+    if tc in used:
+        used |= set(tc_line[1])
+    lines = ['', '', '@numba.njit(cache=True, fastmath=False, error_model=\'numpy\')',
+             f'def {name}({", ".join(args)}):', f'    """{doc}"""']
+    lines += [line for nm, line in unpack if nm is None or sp.Symbol(nm, real=True) in used]
+    lines += [f'    {s} = p[{len(PARAM_NAMES) + i}]' for i, (s, _) in enumerate(hoist.items) if s in used]
+    if tc in used:
+        lines.append(tc_line[0])
+    for sym, expr in body:
+        lines.append(f'    {sym} = {_PRINTER.doprint(expr)}')
     if targets is None:
-        lines.append('    return ' + ', '.join(printer.doprint(e) for e in reduced))
+        lines.append('    return ' + ', '.join(_PRINTER.doprint(e) for e in reduced))
     else:
         for tgt, e in zip(targets, reduced):
-            lines.append(f'    {tgt} = {printer.doprint(e)}')
+            lines.append(f'    {tgt} = {_PRINTER.doprint(e)}')
     return '\n'.join(lines) + '\n'
 
 
@@ -328,7 +411,7 @@ def _solve_source(n: int, zeros) -> str:
     """
     z = {(max(i, j), min(i, j)) for i, j in zeros}
     lnz = {}                                # (i, j), i > j: L[i, j] not identically zero
-    lines = ['', '', '@numba.njit(cache=True, fastmath=False)', 'def solve(M, b, out):',
+    lines = ['', '', "@numba.njit(cache=True, fastmath=False, error_model='numpy')", 'def solve(M, b, out):',
              f'    """out = M⁻¹ b for the symmetric positive-definite M (LDLᵀ, unrolled; structural zeros of M: '
              f'{sorted(z) or "none"})."""']
     for j in range(n):
@@ -345,7 +428,7 @@ def _solve_source(n: int, zeros) -> str:
     for i in range(n):
         lines.append(f'    y{i} = b[{i}]' + ''.join(f' - l{i}_{k} * y{k}' for k in range(i) if lnz[(i, k)]))
     for i in range(n - 1, -1, -1):
-        lines.append(f'    out[{i}] = x{i} = y{i} / d{i}'
+        lines.append(f'    out[{i}] = x{i} = y{i} * r{i}'
                      + ''.join(f' - l{k}_{i} * x{k}' for k in range(i + 1, n) if lnz[(k, i)]))
     return '\n'.join(lines) + '\n'
 
@@ -354,30 +437,48 @@ def generate(model: str = '4dof') -> str:
     """Source text of the generated module of one model."""
     d = derive(model)
     n, M, f, kin, V = d['n'], d['M'], d['f'], d['kin'], d['V']
-    unpack_q = [f'    {", ".join(f"q{i}" for i in range(n))} = {", ".join(f"q[{i}]" for i in range(n))}']
-    unpack_u = [f'    {", ".join(f"u{i}" for i in range(n))} = {", ".join(f"u[{i}]" for i in range(n))}']
-    unpack_p = [f'    {nm} = p[{k}]' for k, nm in enumerate(PARAM_NAMES)]
-    lat = [f'(q{d["active"].index(c)}/L_t)**2' for c in ('tower_top_fore_aft', 'tower_top_side_side')
-           if c in d['active']]
-    tc_line = f'    tc = math.sqrt(1 - {" - ".join(lat)})' if lat else '    tc = 1.0'
-    parts = [HEADER.format(model=model, coords=d['active'], n=n, params=PARAM_NAMES, nkin=len(kin),
-                           kin_scalars=KIN_SCALARS, kin_blocks=KIN_BLOCKS)]
+    hoist = _Hoisted(d['P'].values())
+    unpack_q = [(f'q{i}', f'    q{i} = q[{i}]') for i in range(n)]
+    unpack_u = [(f'u{i}', f'    u{i} = u[{i}]') for i in range(n)]
+    unpack_p = [(nm, f'    {nm} = p[{k}]') for k, nm in enumerate(PARAM_NAMES)]
+    lat = [f'q{d["active"].index(c)}' for c in ('tower_top_fore_aft', 'tower_top_side_side') if c in d['active']]
+    if lat:
+        inv_l2 = hoist.symbol(1 / d['P']['L_t']**2)
+        tc_line = (f'    tc = math.sqrt(1 - ({" + ".join(f"{x}*{x}" for x in lat)})*{inv_l2})',
+                   (inv_l2, *(sp.Symbol(x, real=True) for x in lat)))
+    else:
+        tc_line = ('    tc = 1.0', ())
     m_entries = [M[i, j] for i in range(n) for j in range(i, n)]
     m_idx = [f'M[{i}, {j}]' for i in range(n) for j in range(i, n)]
     src = _emit('evaluate', ['q', 'u', 'p', 'M', 'f', 'k'], unpack_q + unpack_u + unpack_p,
                 m_entries + list(f) + kin, m_idx + [f'f[{i}]' for i in range(n)]
                 + [f'k[{i}]' for i in range(len(kin))],
                 'Mass matrix M, forcing f (M q̈ = f + Q) and kinematics k at (q, u); one pass, shared '
-                'subexpressions.', tc_line)
+                'subexpressions.', hoist, tc_line)
     src = src.rstrip('\n') + '\n' + ''.join(
         f'    M[{j}, {i}] = M[{i}, {j}]\n' for i in range(n) for j in range(i + 1, n))
-    parts.append(src)
-    parts.append(_solve_source(n, [(i, j) for i in range(n) for j in range(i + 1, n) if M[i, j] == 0]))
-    parts.append(_emit('kinematics', ['q', 'u', 'p', 'k'], unpack_q + unpack_u + unpack_p, kin,
-                       [f'k[{i}]' for i in range(len(kin))], 'Kinematics k at (q, u) (no M, f).', tc_line))
-    parts.append(_emit('potential', ['q', 'p'], unpack_q + unpack_p, [V], None,
-                       'Potential energy V (J) of gravity, springs, hydrostatics and mooring.', tc_line))
-    return '\n'.join(parts)
+    funcs = [src, _solve_source(n, [(i, j) for i in range(n) for j in range(i + 1, n) if M[i, j] == 0])]
+    funcs.append(_emit('kinematics', ['q', 'u', 'p', 'k'], unpack_q + unpack_u + unpack_p, kin,
+                       [f'k[{i}]' for i in range(len(kin))], 'Kinematics k at (q, u) (no M, f).', hoist, tc_line))
+    funcs.append(_emit('potential', ['q', 'p'], unpack_q + unpack_p, [V], None,
+                       'Potential energy V (J) of gravity, springs, hydrostatics and mooring.', hoist, tc_line))
+    parts = [HEADER.format(model=model, coords=d['active'], n=n, params=PARAM_NAMES, nkin=len(kin),
+                           kin_scalars=KIN_SCALARS, kin_blocks=KIN_BLOCKS,
+                           derived=tuple(str(s) for s, _ in hoist.items))]
+    parts.append(_derived_source(hoist))
+    return '\n'.join(parts + funcs)
+
+
+def _derived_source(hoist) -> str:
+    """Python source of ``derived_parameters(p)``: the hoisted constants (plain Python, run once per model)."""
+    used = set().union(*(e.free_symbols for _, e in hoist.items))
+    lines = ['', '', 'def derived_parameters(p):',
+             '    """The parameter-only constants DERIVED_NAMES of the kernels from p = PARAM_NAMES values; the '
+             'kernels read them\n    at p[len(PARAM_NAMES) + i] (fwt_sim.model.build_model appends them)."""']
+    lines += [f'    {nm} = p[{k}]' for k, nm in enumerate(PARAM_NAMES) if sp.Symbol(nm, real=True) in used]
+    lines += [f'    {s} = {_PRINTER.doprint(e)}' for s, e in hoist.items]
+    lines.append(f'    return ({", ".join(str(s) for s, _ in hoist.items)},)')
+    return '\n'.join(lines) + '\n'
 
 
 def generated_path(model: str) -> str:

@@ -40,14 +40,16 @@ Kernel entry points (numba; all arrays float64; the compiled closed loop points 
 ``nacelle_motion(x, p, k) -> (x_top, xd_top)``
     absolute fore-aft tower-top position and velocity, kinematics only (k: work, N_KIN floats).
 
-``p`` is the EOM parameter vector (derive.PARAM_NAMES), ``ap`` = AP_NAMES, ``strips`` the tuple
+``p`` is the EOM parameter vector (derive.PARAM_NAMES, then the model's parameter-only constants DERIVED_NAMES of
+the generated module, build_model appends them), ``ap`` = AP_NAMES, ``strips`` the tuple
 STRIPS_FIELDS (its ``hydro`` array laid out as HYDRO_FIELDS), ``w`` the wave vector
 [cos χ, sin χ, u (n_strips), u̇ (n_strips), p_dyn (n_pressure)] (χ: wave heading from +x; u, u̇:
 horizontal water velocity and acceleration along the heading at the strips; p_dyn: dynamic
 pressure at the pressure points, Pa; still water: Model.still_water; waves:
 fwt_compose.wave_kinematics.StripKinematics.at).  Model.p, Model.ap, Model.strips hold the packed arguments;
 the model is chosen by the length of x (8: 4-DOF, 18: 9-DOF).  No allocation happens inside the
-right-hand side: advance allocates its scratch once per call.
+right-hand side: advance and outputs allocate their work arrays once per call, and their bodies advance_in
+and outputs_in take them from the caller (the compiled closed loop: once per block of steps).
 """
 from __future__ import annotations
 
@@ -214,7 +216,7 @@ def _solve(M, b, hy, ofree, locked, out):
             s -= M[i, k] * b[k]
         b[i] = s
     for i in range(n - 1, -1, -1):               # D Lᵀ x = y
-        s = b[i] / M[i, i]
+        s = b[i] * (1.0 / M[i, i])             # y_i r_i, as the generated solve
         for k in range(i + 1, n):
             s -= M[k, i] * out[k]
         out[i] = s
@@ -376,6 +378,33 @@ def _scratch(n, ns):
 
 
 @numba.njit(cache=True)
+def work_size(n_state, n_strips):
+    """Floats of the work array of advance_in and outputs_in (state of n_state floats, n_strips strips)."""
+    n = n_state // 2
+    return 3 * n + (_NK + 8 * n) + (_N_AUX + 6) + 3 * n_strips + 5 * n_state
+
+
+@numba.njit(cache=True)
+def _carve(work, n, ns):
+    """(f, k, Q, aux, fs, acc, buf): consecutive pieces of the work array (views: borrowed if work is)."""
+    o = 0
+    f = work[o:o + n]
+    o += n
+    k = work[o:o + _NK + 8 * n]
+    o += _NK + 8 * n
+    Q = work[o:o + n]
+    o += n
+    aux = work[o:o + _N_AUX + 6]
+    o += _N_AUX + 6
+    fs = work[o:o + 3 * ns]
+    o += 3 * ns
+    acc = work[o:o + n]
+    o += n
+    buf = work[o:o + 10 * n]
+    return f, k, Q, aux, fs, acc, buf
+
+
+@numba.njit(cache=True)
 def _rhs(x, p, ap, strips, v_wind, pitch, gen_torque, w0, w1, alpha, M, f, k, Q, aux, fs, acc, dx):
     """State derivative dx = [q̇, q̈] (eq. 7) into dx; M ... acc: scratch from _scratch (no allocation here)."""
     lay = strips[5]
@@ -401,23 +430,31 @@ def advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, gen_torque, w0, w1):
 
     The wind and the wave vector vary linearly from their values at the start (v0, w0) to those
     at the end (v1, w1) of the interval; pitch and generator torque are held (zero-order hold of
-    the controller output).  Returns the new state.
+    the controller output).  Returns the new state.  (advance_in with its work arrays allocated here.)
     """
     ns = x.shape[0]
-    M_, f_, k_, Q_, aux_, fs_, acc_ = _scratch(ns // 2, strips[5][5])
-    buf_ = np.empty(5 * ns)
+    M_ = np.empty((ns // 2, ns // 2))
+    work_ = np.empty(work_size(ns, strips[5][5]))
     xs = np.empty(ns)
+    # borrowed views (fwt_sim.borrowed): the arrays live until the hold below
+    advance_in(borrow(x), borrow(p), borrow(ap), (borrow(strips[0]), borrow(strips[1]), borrow(strips[2]),
+                                                  borrow(strips[3]), borrow(strips[4]), borrow(strips[5])),
+               dt, n_sub, v0, v1, pitch, gen_torque, borrow(w0), borrow(w1), borrow(M_), borrow(work_), borrow(xs))
+    hold(M_, work_)
+    return xs
+
+
+@numba.njit(cache=True)
+def advance_in(x, p, ap, strips, dt, n_sub, v0, v1, pitch, gen_torque, w0, w1, M, work, xs):
+    """advance() into xs (the new state; must not be x), with the caller's work arrays: M (n × n) and work
+    (work_size floats).  Called with borrowed views of every array (fwt_sim.borrowed): numba then counts no
+    references in the 4 n_sub right-hand sides (two atomic instructions per array and call otherwise, a third
+    of the time of a 4-DOF step), and the closed loop allocates the work arrays once per block, not per step.
+    """
+    ns = x.shape[0]
+    f, k, Q, aux, fs, acc, buf = _carve(work, ns // 2, strips[5][5])
     for i in range(ns):
         xs[i] = x[i]
-    # The right-hand side runs on borrowed views (fwt_sim.borrowed) of the scratch, the state and the
-    # arguments: they all live until the return, and numba then counts no references in the 4 n_sub calls
-    # (two atomic instructions per array and call otherwise, a third of the time of a 4-DOF step).
-    M, f, k, Q, aux, fs, acc, buf = (borrow(M_), borrow(f_), borrow(k_), borrow(Q_), borrow(aux_), borrow(fs_),
-                                     borrow(acc_), borrow(buf_))
-    xs_ = borrow(xs)
-    p, ap, w0, w1 = borrow(p), borrow(ap), borrow(w0), borrow(w1)
-    strips = (borrow(strips[0]), borrow(strips[1]), borrow(strips[2]), borrow(strips[3]), borrow(strips[4]),
-              borrow(strips[5]))
     h = dt / n_sub
     for s in range(n_sub):
         a0 = s / n_sub
@@ -426,7 +463,7 @@ def advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, gen_torque, w0, w1):
         va = v0 + (v1 - v0) * a0
         vm = v0 + (v1 - v0) * am
         vb = v0 + (v1 - v0) * a1
-        _rhs(xs_, p, ap, strips, va, pitch, gen_torque, w0, w1, a0, M, f, k, Q, aux, fs, acc, buf[:ns])
+        _rhs(xs, p, ap, strips, va, pitch, gen_torque, w0, w1, a0, M, f, k, Q, aux, fs, acc, buf[:ns])
         for i in range(ns):
             buf[4 * ns + i] = xs[i] + 0.5 * h * buf[i]
         _rhs(buf[4 * ns:], p, ap, strips, vm, pitch, gen_torque, w0, w1, am, M, f, k, Q, aux, fs, acc, buf[ns:2 * ns])
@@ -438,21 +475,28 @@ def advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, gen_torque, w0, w1):
         _rhs(buf[4 * ns:], p, ap, strips, vb, pitch, gen_torque, w0, w1, a1, M, f, k, Q, aux, fs, acc, buf[3 * ns:4 * ns])
         for i in range(ns):
             xs[i] += h / 6.0 * (buf[i] + 2.0 * buf[ns + i] + 2.0 * buf[2 * ns + i] + buf[3 * ns + i])
-    hold(M_, f_, k_, Q_, aux_, fs_, acc_, buf_)   # the scratch lives until here: its views were borrowed
-    return xs
 
 
 @numba.njit(cache=True)
 def outputs(t, x, p, ap, strips, v_wind, pitch, gen_torque, w, out):
-    """Fill the channel vector ``out`` (Model.channels) at state x."""
+    """Fill the channel vector ``out`` (Model.channels) at state x (outputs_in with its work arrays allocated
+    here)."""
+    n = strips[5][0]
+    M_ = np.empty((n, n))
+    work_ = np.empty(work_size(2 * n, strips[5][5]))
+    outputs_in(t, borrow(x), borrow(p), borrow(ap), (borrow(strips[0]), borrow(strips[1]), borrow(strips[2]),
+                                                     borrow(strips[3]), borrow(strips[4]), borrow(strips[5])),
+               v_wind, pitch, gen_torque, borrow(w), borrow(out), borrow(M_), borrow(work_))
+    hold(M_, work_)      # borrowed views: see advance
+
+
+@numba.njit(cache=True)
+def outputs_in(t, x, p, ap, strips, v_wind, pitch, gen_torque, w, out, M, work):
+    """outputs() with the caller's work arrays (see advance_in), all arguments borrowed views."""
     lay = strips[5]
     n = lay[0]
-    M, f, k, Q, aux, fs, acc = _scratch(n, lay[5])
-    _loads(borrow(x), borrow(p), borrow(ap), (borrow(strips[0]), borrow(strips[1]), borrow(strips[2]),
-                                              borrow(strips[3]), borrow(strips[4]), borrow(lay)),
-           v_wind, pitch, gen_torque, borrow(w), borrow(w), 0.0, borrow(M), borrow(f), borrow(k), borrow(Q),
-           borrow(aux), borrow(fs))       # borrowed views: see advance
-    hold(M, f, Q, fs)
+    f, k, Q, aux, fs, acc, buf = _carve(work, n, lay[5])
+    _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w, w, 0.0, M, f, k, Q, aux, fs)
     i_fa, i_ss, i_az = lay[1], lay[2], lay[3]
     L = p[_P_L]
     s = x[i_fa] / L
@@ -514,7 +558,7 @@ class Model:
 
     turbine: object
     platform: object
-    p: np.ndarray            # EOM parameter vector, order derive.PARAM_NAMES
+    p: np.ndarray            # EOM parameter vector: derive.PARAM_NAMES, then the generated DERIVED_NAMES
     ap: np.ndarray           # AP_NAMES
     strips: tuple            # STRIPS_FIELDS
     system_mass: float
@@ -777,7 +821,9 @@ def build_model(turbine, platform, overrides: dict | None = None, model: str = '
     for key in list(overrides):
         if key in vals:
             vals[key] = float(overrides.pop(key))
-    p = np.array([vals[nm] for nm in mod.PARAM_NAMES], dtype=float)
+    base = [float(vals[nm]) for nm in mod.PARAM_NAMES]
+    # followed by the generated code's parameter-only constants (L_t**-2, m_n + m_p + m_t, ...), computed once here
+    p = np.array(base + list(mod.derived_parameters(base)), dtype=float)
     names = mod.DOF_NAMES
     n = len(names)
     i_fa = names.index('tower_top_fore_aft')
