@@ -87,6 +87,35 @@ def main() -> int:
         return s
 
     @numba.njit
+    def t_advance_in(m, x, p, ap_, strips, w0, w1, pitch, trq):
+        # as the compiled closed loop calls it: borrowed views, work arrays allocated once
+        s = 0.0
+        ns_ = x.shape[0]
+        M_, work_, xs_ = np.empty((ns_ // 2, ns_ // 2)), np.empty(mdl.work_size(ns_, strips[5][5])), np.empty(ns_)
+        xb, pb, ab, w0b, w1b, Mb, wb, xsb = B(x), B(p), B(ap_), B(w0), B(w1), B(M_), B(work_), B(xs_)
+        sb = _borrow_strips(strips)
+        for i in range(m):
+            mdl.advance_in(xb, pb, ab, sb, 0.05, 2, 16.0 + 1e-6 * (i % 7), 16.1, pitch, trq, w0b, w1b, Mb, wb, xsb)
+            s += xsb[1]
+        hold(M_, work_, xs_)
+        return s
+
+    @numba.njit
+    def t_sensors_outputs(m, x, p, ap_, strips, w0, w1, pitch, trq):
+        # the compiled loop's sensors (nacelle_motion) and outputs_k on the kinematics they computed
+        out = np.empty(strips[5][4])
+        k = np.empty(mdl._NK + 8 * (x.shape[0] // 2))
+        xb, pb, ab, w0b, ob, kb = B(x), B(p), B(ap_), B(w0), B(out), B(k)
+        sb = _borrow_strips(strips)
+        s = 0.0
+        for i in range(m):
+            pos, vel = mdl.nacelle_motion(xb, pb, kb)
+            mdl.outputs_k(i * 0.05, xb, pb, ab, sb, 16.0, pitch, trq, w0b, ob, kb)
+            s += ob[13] + vel
+        hold(out, k)
+        return s
+
+    @numba.njit
     def t_outputs(m, x, p, ap_, strips, w0, w1, pitch, trq):
         out = np.empty(strips[5][4])
         xb, pb, ab, w0b, ob = B(x), B(p), B(ap_), B(w0), B(out)
@@ -232,7 +261,9 @@ def main() -> int:
     rows = [
         ('advance: 1 control interval, 2 RK4 steps = 8 RHS (ordinary arrays)', t_advance, 8),
         ('  the same on borrowed views (as the compiled loop calls it)', t_advance_borrowed, 8),
-        ('outputs: 1 load evaluation + the channels (borrowed)', t_outputs, 1),
+        ('  advance_in on borrowed views and work arrays allocated once (the loop)', t_advance_in, 8),
+        ('outputs: output kinematics, rotor, Froude-Krylov, the channels (borrowed)', t_outputs, 1),
+        ('  nacelle_motion + outputs_k on its kinematics (the loop: sensors, record)', t_sensors_outputs, 1),
         ('one RHS, _rhs (ordinary arrays)', make_rhs(False), 1),
         ('  the same on borrowed views', make_rhs(True), 1),
         ('    _eval: generated M, f and kinematics', t_eval, 1),

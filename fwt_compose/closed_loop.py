@@ -5,8 +5,8 @@ Python controller object one control interval at a time. Both paths call the SAM
 order, so they give the same numbers bit for bit, for the 4-DOF and the 9-DOF model (test/test_closed_loop.py):
 
 * the model: :func:`fwt_sim.model.advance` (RK4 over one control interval), :func:`fwt_sim.model.outputs`
-  (the model's channel vector; the loop calls their bodies advance_in and outputs_in on work arrays it
-  allocates once per block), :func:`fwt_sim.model.nacelle_motion` (the nacelle velocity the controller
+  (the model's channel vector; the loop calls their bodies: advance_in on work arrays it allocates once per
+  block, outputs_k on the kinematics its sensors computed at the same state), :func:`fwt_sim.model.nacelle_motion` (the nacelle velocity the controller
   sees) and the state check of :meth:`Plant.step` (``fwt_sim.plant._state_ok`` with the plant's own limits);
 * the controller: :func:`fwt_controller.baseline.controller_step` over the controller object's own constants
   and state arrays (both controller kinds, both region-3 laws, both pitch-rate references);
@@ -39,7 +39,7 @@ import numpy as np
 from fwt_controller.baseline import controller_step
 
 from fwt_sim.borrowed import borrow, hold
-from fwt_sim.model import advance_in, nacelle_motion, outputs_in, work_size
+from fwt_sim.model import advance_in, nacelle_motion, outputs_k, work_size
 from fwt_sim.plant import Plant, PlantError, _state_ok
 
 #: Steps per compiled block in still water (about 15 ms of work: Ctrl-C and progress stay responsive).
@@ -79,9 +79,10 @@ def _advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, torque, w0, w1, M, work
 
 
 @numba.njit
-def _record(t, x, p, ap, strips, v, pitch, torque, w, out, M, work):
-    """Every output channel into ``out`` (Plant.record; model.outputs' arithmetic on the loop's work arrays)."""
-    outputs_in(t, x, p, ap, strips, v, pitch, torque, w, out, M, work)
+def _record(t, x, p, ap, strips, v, pitch, torque, w, out, kin):
+    """Every output channel into ``out`` (Plant.record); kin: the output kinematics at x, from _sensors at the same
+    state (model.outputs computes them with the same kernel, nacelle_motion)."""
+    outputs_k(t, x, p, ap, strips, v, pitch, torque, w, out, kin)
 
 
 @numba.njit
@@ -132,7 +133,7 @@ def _compile_run_steps():
             gen_speed, nacelle_velocity = _sensors(x, p, ap, kin, i_speed)
             pitch, torque = controller_step(cc, cs, gen_speed, act[0], nacelle_velocity)
             i0 = 0 if still else k - wave_k0
-            _record(t0 + k * dt, x, p, ap, strips, v[k], pitch, torque, w[i0], data[k], M, work)
+            _record(t0 + k * dt, x, p, ap, strips, v[k], pitch, torque, w[i0], data[k], kin)
             if k == n:
                 k_end = k + 1
                 break

@@ -75,7 +75,7 @@ def derived_parameters(p):
 
 @numba.njit(cache=True, fastmath=False, error_model='numpy')
 def evaluate(q, u, p, M, f, k):
-    """Mass matrix M, forcing f (M q̈ = f + Q) and kinematics k at (q, u); one pass, shared subexpressions."""
+    """Mass matrix M (its lower triangle; the strict upper one is left as it is), forcing f (M q̈ = f + Q) and kinematics k at (q, u); one pass, shared subexpressions."""
     q0 = q[0]
     q1 = q[1]
     q2 = q[2]
@@ -200,14 +200,14 @@ def evaluate(q, u, p, M, f, k):
     c79 = c78*u1 + u0
     c80 = c36 + q0
     M[0, 0] = A11*c1 + A33*c3 + pc10
-    M[0, 1] = A15*c0 + c0*pc1 + c15*m_t + c19*m_n
-    M[0, 2] = -c26*pc3 + c33*m_n
-    M[0, 3] = 0
+    M[1, 0] = A15*c0 + c0*pc1 + c15*m_t + c19*m_n
+    M[2, 0] = -c26*pc3 + c33*m_n
+    M[3, 0] = 0
     M[1, 1] = m_n*(c19**2 + c37**2) + m_t*(c15**2 + c35**2) + pc12*(c1 + c3) + pc13
-    M[1, 2] = I_n*c38 + I_t*c38 + m_n*(c19*c33 - c37*c40) + pc6*(-c15*c25 + c28*c35)
-    M[1, 3] = 0
+    M[2, 1] = I_n*c38 + I_t*c38 + m_n*(c19*c33 - c37*c40) + pc6*(-c15*c25 + c28*c35)
+    M[3, 1] = 0
     M[2, 2] = I_n*c42 + I_t*c42 + m_n*(c33**2 + c40**2) + pc15*(c25**2 + c28**2)
-    M[2, 3] = 0
+    M[3, 2] = 0
     M[3, 3] = J_r
     f[0] = c0*c2*pc16*u0*u1 + c2*pc1*u1**2 - c2*u1*(A33*c0*u0 - c52) - c47*m_n + c51*m_t - c56
     f[1] = A15*c2*u0*u1 + A33*c0*c2*u0**2 - C_wp*c2 - K15*c59 - K35*c58 - K55*c57 - c2*c52*u0 + c2*pc17 + c2*pc18*(K13*c55 + K33*c53 + K35*q1) + c2*pc19 - 1/2*c56*c64 - c57*(K15*c64 - K35*c54 + K55) - c58*(K13*c64 - K33*c54 + K35) - c59*(K11*c64 - K13*c54 + K15) - c61*c62 - c62*c63 + g*(c2*pc1 + c35*m_t + c37*m_n) - m_n*(c19*c47 - c37*c69) - m_t*(-c15*c51 + c35*c66) + c2*pc20*(c1 - 1)/c1
@@ -276,12 +276,6 @@ def evaluate(q, u, p, M, f, k):
     k[60] = 0
     k[61] = 0
     k[62] = 0
-    M[1, 0] = M[0, 1]
-    M[2, 0] = M[0, 2]
-    M[3, 0] = M[0, 3]
-    M[2, 1] = M[1, 2]
-    M[3, 1] = M[1, 3]
-    M[3, 2] = M[2, 3]
 
 
 
@@ -421,6 +415,48 @@ def kinematics(q, u, p, k):
     k[60] = 0
     k[61] = 0
     k[62] = 0
+
+
+
+@numba.njit(cache=True, fastmath=False, error_model='numpy')
+def output_kinematics(q, u, p, k):
+    """The entries enx, v_ax, x_top, y_top, xd_top, yd_top of the kinematics k at (q, u) (the others are left as they are): what the sensors and the output channels read."""
+    q0 = q[0]
+    q1 = q[1]
+    q2 = q[2]
+    u0 = u[0]
+    u1 = u[1]
+    u2 = u[2]
+    z_tb = p[37]
+    L_t = p[38]
+    x_h = p[52]
+    z_h = p[53]
+    pc0 = p[58]
+    pc2 = p[60]
+    tc = math.sqrt(1 - (q2*q2)*pc0)
+    c0 = math.sin(q1)
+    c2 = pc2*q2
+    c3 = c0*c2
+    c4 = math.cos(q1)
+    c5 = 1/(tc + 1)
+    c6 = c5*pc0*q2**2
+    c7 = 1 - c6
+    c8 = -c3 + c4*c7
+    c9 = c2*c4
+    c10 = c0*c7 + c9
+    c11 = L_t*c10 + c0*z_tb
+    c12 = c5*(c6/tc + 2)
+    c13 = -c12*c3 + c4
+    c14 = c13*pc2
+    c15 = c0 + c12*c9
+    c16 = c15*pc2
+    c17 = L_t*c8 + c4*z_tb
+    k[15] = c8
+    k[18] = -c10*(-u1*(c10*z_h + c11 + c8*x_h) + u2*(-c14*x_h - c15 - c16*z_h)) + c8*(u0 + u1*(-c10*x_h + c17 + c8*z_h) + u2*(c13 + c14*z_h - c16*x_h))
+    k[19] = c11 + q0
+    k[20] = 0
+    k[22] = c13*u2 + c17*u1 + u0
+    k[23] = 0
 
 
 

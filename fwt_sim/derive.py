@@ -112,6 +112,11 @@ KIN_SCALARS = (
 KIN_BLOCKS = ('G', 'H', 'JOx', 'JOy', 'JOz', 'JWx', 'JWy', 'JWz')
 
 
+#: The kinematics the sensors (nacelle velocity) and the output channels read (rotor axis, hub velocity along it,
+#: tower-top position and velocity): output_kinematics computes only these.
+OUTPUT_KIN = ('enx', 'v_ax', 'x_top', 'y_top', 'xd_top', 'yd_top')
+
+
 def kin_index(name: str, n: int, i: int = 0) -> int:
     """Index in k of a scalar (``name``) or of entry i of a per-DOF block."""
     if name in KIN_SCALARS:
@@ -449,17 +454,20 @@ def generate(model: str = '4dof') -> str:
     else:
         tc_line = ('    tc = 1.0', ())
     m_entries = [M[i, j] for i in range(n) for j in range(i, n)]
-    m_idx = [f'M[{i}, {j}]' for i in range(n) for j in range(i, n)]
+    m_idx = [f'M[{j}, {i}]' for i in range(n) for j in range(i, n)]      # the lower triangle: what solve reads
     src = _emit('evaluate', ['q', 'u', 'p', 'M', 'f', 'k'], unpack_q + unpack_u + unpack_p,
                 m_entries + list(f) + kin, m_idx + [f'f[{i}]' for i in range(n)]
                 + [f'k[{i}]' for i in range(len(kin))],
-                'Mass matrix M, forcing f (M q̈ = f + Q) and kinematics k at (q, u); one pass, shared '
-                'subexpressions.', hoist, tc_line)
-    src = src.rstrip('\n') + '\n' + ''.join(
-        f'    M[{j}, {i}] = M[{i}, {j}]\n' for i in range(n) for j in range(i + 1, n))
+                'Mass matrix M (its lower triangle; the strict upper one is left as it is), forcing f '
+                '(M q̈ = f + Q) and kinematics k at (q, u); one pass, shared subexpressions.', hoist, tc_line)
     funcs = [src, _solve_source(n, [(i, j) for i in range(n) for j in range(i + 1, n) if M[i, j] == 0])]
     funcs.append(_emit('kinematics', ['q', 'u', 'p', 'k'], unpack_q + unpack_u + unpack_p, kin,
                        [f'k[{i}]' for i in range(len(kin))], 'Kinematics k at (q, u) (no M, f).', hoist, tc_line))
+    okin = [kin_index(nm, n) for nm in OUTPUT_KIN]
+    funcs.append(_emit('output_kinematics', ['q', 'u', 'p', 'k'], unpack_q + unpack_u + unpack_p,
+                       [kin[i] for i in okin], [f'k[{i}]' for i in okin],
+                       f'The entries {", ".join(OUTPUT_KIN)} of the kinematics k at (q, u) (the others are left as they '
+                       'are): what the sensors and the output channels read.', hoist, tc_line))
     funcs.append(_emit('potential', ['q', 'p'], unpack_q + unpack_p, [V], None,
                        'Potential energy V (J) of gravity, springs, hydrostatics and mooring.', hoist, tc_line))
     parts = [HEADER.format(model=model, coords=d['active'], n=n, params=PARAM_NAMES, nkin=len(kin),

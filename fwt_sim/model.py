@@ -48,8 +48,8 @@ horizontal water velocity and acceleration along the heading at the strips; p_dy
 pressure at the pressure points, Pa; still water: Model.still_water; waves:
 fwt_compose.wave_kinematics.StripKinematics.at).  Model.p, Model.ap, Model.strips hold the packed arguments;
 the model is chosen by the length of x (8: 4-DOF, 18: 9-DOF).  No allocation happens inside the
-right-hand side: advance and outputs allocate their work arrays once per call, and their bodies advance_in
-and outputs_in take them from the caller (the compiled closed loop: once per block of steps).
+right-hand side: advance allocates its work arrays once per call, and its body advance_in takes them from the
+caller (the compiled closed loop: once per block of steps).
 """
 from __future__ import annotations
 
@@ -163,11 +163,11 @@ def _eval(q, u, p, M, f, k):
 
 
 @numba.njit(cache=True)
-def _kin(q, u, p, k):
+def _okin(q, u, p, k):
     if q.shape[0] == 4:
-        _eom4.kinematics(q, u, p, k)
+        _eom4.output_kinematics(q, u, p, k)
     else:
-        _eom9.kinematics(q, u, p, k)
+        _eom9.output_kinematics(q, u, p, k)
 
 
 @numba.njit(cache=True)
@@ -379,7 +379,7 @@ def _scratch(n, ns):
 
 @numba.njit(cache=True)
 def work_size(n_state, n_strips):
-    """Floats of the work array of advance_in and outputs_in (state of n_state floats, n_strips strips)."""
+    """Floats of the work array of advance_in (state of n_state floats, n_strips strips)."""
     n = n_state // 2
     return 3 * n + (_NK + 8 * n) + (_N_AUX + 6) + 3 * n_strips + 5 * n_state
 
@@ -479,24 +479,39 @@ def advance_in(x, p, ap, strips, dt, n_sub, v0, v1, pitch, gen_torque, w0, w1, M
 
 @numba.njit(cache=True)
 def outputs(t, x, p, ap, strips, v_wind, pitch, gen_torque, w, out):
-    """Fill the channel vector ``out`` (Model.channels) at state x (outputs_in with its work arrays allocated
-    here)."""
+    """Fill the channel vector ``out`` (Model.channels) at state x (outputs_k after nacelle_motion)."""
     n = strips[5][0]
-    M_ = np.empty((n, n))
-    work_ = np.empty(work_size(2 * n, strips[5][5]))
-    outputs_in(t, borrow(x), borrow(p), borrow(ap), (borrow(strips[0]), borrow(strips[1]), borrow(strips[2]),
-                                                     borrow(strips[3]), borrow(strips[4]), borrow(strips[5])),
-               v_wind, pitch, gen_torque, borrow(w), borrow(out), borrow(M_), borrow(work_))
-    hold(M_, work_)      # borrowed views: see advance
+    k_ = np.empty(_NK + 8 * n)
+    k, x, p = borrow(k_), borrow(x), borrow(p)      # borrowed views: see advance
+    nacelle_motion(x, p, k)
+    outputs_k(t, x, p, borrow(ap), (borrow(strips[0]), borrow(strips[1]), borrow(strips[2]), borrow(strips[3]),
+                                    borrow(strips[4]), borrow(strips[5])),
+              v_wind, pitch, gen_torque, borrow(w), borrow(out), k)
+    hold(k_)
 
 
 @numba.njit(cache=True)
-def outputs_in(t, x, p, ap, strips, v_wind, pitch, gen_torque, w, out, M, work):
-    """outputs() with the caller's work arrays (see advance_in), all arguments borrowed views."""
-    lay = strips[5]
+def outputs_k(t, x, p, ap, strips, v_wind, pitch, gen_torque, w, out, k):
+    """outputs() with k holding the output kinematics at x (``nacelle_motion(x, p, k)`` computes them: the
+    compiled loop's sensors have done so at the same state).
+
+    The channels need the rotor loads, the Froude-Krylov force and the tower-top motion, not M, f or the Morison
+    strips: the loads are those of _loads at the same state and inputs (the same formulas; the kinematics of
+    derive.OUTPUT_KIN come from their own generated function, equal up to rounding).
+    """
+    tsr_grid, pitch_grid, cp_tab, ct_tab, hy, lay = strips
     n = lay[0]
-    f, k, Q, aux, fs, acc, buf = _carve(work, n, lay[5])
-    _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w, w, 0.0, M, f, k, Q, aux, fs)
+    ns = lay[5]
+    npk = lay[6]
+    v_rel = v_wind * k[15] - k[18]
+    thrust, torque, power, tsr, cp, ct = rotor_loads(v_rel, x[n + lay[3]], pitch, ap[0], ap[1],
+                                                     tsr_grid, pitch_grid, cp_tab, ct_tab)
+    opa = 3 * ns + npk
+    o = 2 + 2 * ns
+    fk = 0.0
+    for j in range(npk):
+        fk += hy[opa + j] * w[o + j]
+    aux = (thrust, torque, power, v_rel, tsr, cp, ct, fk)
     i_fa, i_ss, i_az = lay[1], lay[2], lay[3]
     L = p[_P_L]
     s = x[i_fa] / L
@@ -530,9 +545,10 @@ def outputs_in(t, x, p, ap, strips, v_wind, pitch, gen_torque, w, out, M, work):
 
 @numba.njit(cache=True)
 def nacelle_motion(x, p, k):
-    """(absolute fore-aft tower-top position m, velocity m/s), kinematics only; k: N_KIN work floats."""
+    """(absolute fore-aft tower-top position m, velocity m/s), kinematics only; k: N_KIN work floats, of which
+    the entries derive.OUTPUT_KIN are set (the output kinematics)."""
     n = x.shape[0] // 2
-    _kin(x[:n], x[n:], p, k)
+    _okin(x[:n], x[n:], p, k)
     return k[_K_XTOP], k[_K_XDTOP]
 
 
@@ -735,6 +751,7 @@ class Model:
         f = np.empty(n)
         k = np.empty(mod.N_KIN)
         mod.evaluate(x[:n], x[n:], self.p, M, f, k)
+        M = _symmetric(M)
         u = x[n:]
         return 0.5 * float(u @ M @ u), float(mod.potential(x[:n], self.p))
 
@@ -743,7 +760,7 @@ class Model:
         mod = _eom_module(self.model)
         M = np.empty((n, n))
         mod.evaluate(np.asarray(q, dtype=float), np.zeros(n), self.p, M, np.empty(n), np.empty(mod.N_KIN))
-        return M
+        return _symmetric(M)
 
     def static_forces(self, q) -> np.ndarray:
         """f(q, 0): the conservative generalized forces (gravity, hydrostatics, mooring, springs) at rest."""
@@ -752,6 +769,11 @@ class Model:
         f = np.empty(n)
         mod.evaluate(np.asarray(q, dtype=float), np.zeros(n), self.p, np.empty((n, n)), f, np.empty(mod.N_KIN))
         return f
+
+
+def _symmetric(M):
+    """The whole symmetric matrix from the lower triangle the generated evaluate writes."""
+    return np.tril(M) + np.tril(M, -1).T
 
 
 def _fixed_base_tower(mod, p, i_t, n):

@@ -227,3 +227,30 @@ def test_strip_kinematics_equal_the_airy_sea():
         assert np.max(np.abs(uu - u[i])) < 1e-10 * np.max(np.abs(u))
         assert np.max(np.abs(aa - a[i])) < 1e-10 * np.max(np.abs(a))
         assert abs(pp[1] - rho_g * eta[i]) < 1e-10 * rho_g * np.max(np.abs(eta))
+
+
+@pytest.mark.parametrize('model', ['4dof', '9dof'])
+def test_output_kinematics_equal_the_full_kinematics(turbine, model):
+    """output_kinematics (what the sensors and the output channels read, derive.OUTPUT_KIN) gives the entries of
+    the full kinematics and leaves every other entry of k alone, at rest and at large displacements and
+    velocities. The two generated functions evaluate the same expressions with different common subexpressions
+    and association: round-off of a few ulp of the largest term (the hub height, ~100 m, and velocities of
+    ~10 m/s), hence 1e-12 of (1 + |value|)."""
+    from fwt_sim import derive
+    from fwt_sim.model import _eom_module
+    m = build_model(turbine, load_platform('spar1', turbine), model=model)
+    mod = _eom_module(model)
+    n = m.n_dof
+    idx = [derive.kin_index(name, n) for name in derive.OUTPUT_KIN]
+    rng = np.random.default_rng(18)
+    scale = np.array([{'platform_surge': 5.0, 'platform_sway': 5.0, 'platform_heave': 2.0, 'rotor_azimuth': 3.0,
+                       'tower_top_fore_aft': 0.8, 'tower_top_side_side': 0.8}.get(c, 0.1) for c in m.dof_names])
+    for trial in range(6):
+        q = np.zeros(n) if trial == 0 else rng.normal(size=n) * scale
+        u = rng.normal(size=n) * scale * 0.3
+        full = np.empty(mod.N_KIN)
+        mod.kinematics(q, u, m.p, full)
+        k = np.full(mod.N_KIN, np.nan)
+        mod.output_kinematics(q, u, m.p, k)
+        assert np.all(np.abs(k[idx] - full[idx]) <= 1e-12 * (1.0 + np.abs(full[idx]))), (k[idx], full[idx])
+        assert np.isnan(np.delete(k, idx)).all()
