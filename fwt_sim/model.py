@@ -159,6 +159,7 @@ _STATE_CHANNELS = {
     'rotor_azimuth': ('azimuth', 'rotor_speed'),
 }
 _N_AUX = 8   # thrust, torque, power, v_rel, tsr, cp, ct, Froude-Krylov force
+_MOOR_HEAD = 13   # fwt_sim.mooring.N_HEAD
 _MAX_LINES = 12   # fwt_sim.mooring.MAX_LINES: aux[_N_AUX + 6 + l] holds line l's fairlead tension
 
 
@@ -271,6 +272,41 @@ def _hermite(hy, o, nx, nz, x0, hx, z0, hz, X, Z):
         else:
             out1 = val
     return out0, out1
+
+
+@numba.njit(cache=True, inline='always')
+def _line_force(hy, om, ln, ox, oy, oz, a1x, a1y, a1z, a2x, a2y, a2z, a3x, a3y, a3z):
+    """Force (world axes, N) of catenary line ln (the mooring block at hy[om:], fwt_sim.mooring.pack) on its
+    fairlead, the fairlead's lever from O (m) and its tension (N), for the platform at O = (ox, oy, oz) with
+    body axes a1, a2, a3: the line's table at the fairlead's exact span and height."""
+    b = om + _MOOR_HEAD + 7 * ln
+    rbx, rby, rbz = hy[b + 3], hy[b + 4], hy[b + 5]
+    dx = rbx * a1x + rby * a2x + rbz * a3x          # fairlead from O, world axes
+    dy = rbx * a1y + rby * a2y + rbz * a3y
+    dz = rbx * a1z + rby * a2z + rbz * a3z
+    ex = ox + dx - hy[b]
+    ey = oy + dy - hy[b + 1]
+    X = math.sqrt(ex * ex + ey * ey)
+    Z = oz + dz - hy[b + 2]
+    H, V = _hermite(hy, om + int(hy[b + 6]), int(hy[om + 1]), int(hy[om + 2]), hy[om + 3], hy[om + 4],
+                    hy[om + 5], hy[om + 6], X, Z)
+    return -H * ex / X, -H * ey / X, -V, dx, dy, dz, math.sqrt(H * H + V * V)
+
+
+@numba.njit(cache=True)
+def _tensions_at(x, hy, om, out, nb):
+    """Fairlead tensions into out[nb:] at state x from the pose alone (z-y-x Tait-Bryan angles, as derive.py:
+    R = R_z(yaw) R_y(pitch) R_x(roll); test_mooring checks them against the loads' own kinematics)."""
+    i = [int(hy[om + 7 + j]) for j in range(6)]
+    c = [x[i[j]] if i[j] >= 0 else 0.0 for j in range(6)]
+    cf, sf = math.cos(c[3]), math.sin(c[3])
+    ct, st = math.cos(c[4]), math.sin(c[4])
+    cp, sp = math.cos(c[5]), math.sin(c[5])
+    a1x, a1y, a1z = cp * ct, sp * ct, -st
+    a2x, a2y, a2z = cp * st * sf - sp * cf, sp * st * sf + cp * cf, ct * sf
+    a3x, a3y, a3z = cp * st * cf + sp * sf, sp * st * cf - cp * sf, ct * cf
+    for ln in range(int(hy[om])):
+        out[nb + ln] = _line_force(hy, om, ln, c[0], c[1], c[2], a1x, a1y, a1z, a2x, a2y, a2z, a3x, a3y, a3z)[6]
 
 
 @numba.njit(cache=True)
@@ -409,35 +445,20 @@ def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w0, w1, alpha, M, f, k, 
     if hy.shape[0] > ob + 36 + n:
         # catenary mooring lines (fwt_sim.mooring): tabulated fairlead tension at the exact fairlead position
         om = ob + 36 + n
-        nl = int(hy[om])
-        nx = int(hy[om + 1])
-        nz = int(hy[om + 2])
-        x0, hx, z0, hz = hy[om + 3], hy[om + 4], hy[om + 5], hy[om + 6]
         i0, i1, i2 = int(hy[om + 7]), int(hy[om + 8]), int(hy[om + 9])
         ox = q[i0] if i0 >= 0 else 0.0
         oy = q[i1] if i1 >= 0 else 0.0
         oz = q[i2] if i2 >= 0 else 0.0
-        for ln in range(nl):
-            b = om + 10 + 7 * ln
-            rbx, rby, rbz = hy[b + 3], hy[b + 4], hy[b + 5]
-            dx = rbx * a1x + rby * a2x + rbz * a3x          # fairlead from O, world axes
-            dy = rbx * a1y + rby * a2y + rbz * a3y
-            dz = rbx * a1z + rby * a2z + rbz * a3z
-            ex = ox + dx - hy[b]
-            ey = oy + dy - hy[b + 1]
-            X = math.sqrt(ex * ex + ey * ey)
-            Z = oz + dz - hy[b + 2]
-            H, V = _hermite(hy, om + int(hy[b + 6]), nx, nz, x0, hx, z0, hz, X, Z)
-            fx = -H * ex / X
-            fy = -H * ey / X
-            fz = -V
+        for ln in range(int(hy[om])):
+            fx, fy, fz, dx, dy, dz, T = _line_force(hy, om, ln, ox, oy, oz, a1x, a1y, a1z, a2x, a2y, a2z,
+                                                    a3x, a3y, a3z)
             Fx += fx
             Fy += fy
             Fz += fz
             Mx += dy * fz - dz * fy
             My += dz * fx - dx * fz
             Mz += dx * fy - dy * fx
-            aux[_N_AUX + 6 + ln] = math.sqrt(H * H + V * V)
+            aux[_N_AUX + 6 + ln] = T
     jo = _NK + 2 * n
     jw = _NK + 5 * n
     for i in range(n):
@@ -626,8 +647,8 @@ def outputs_k(t, x, p, ap, strips, v_wind, pitch, gen_torque, w, out, k):
         out[35] = aux[7]
         out[36] = k[_K_YTOP]
         out[37] = k[_K_YDTOP]
-    for ln in range(lay[4] - nb):                # catenary lines: fairlead tensions (line_channels)
-        out[nb + ln] = aux[_N_AUX + 6 + ln]
+    if lay[4] > nb:                              # catenary lines: fairlead tensions (line_channels)
+        _tensions_at(x, hy, 3 * ns + 2 * npk + 36 + n, out, nb)
 
 
 @numba.njit(cache=True)

@@ -35,8 +35,9 @@ X_LO, X_HI, H_X = -60.0, 40.0, 2.5
 Z_HALF, H_Z = 20.0, 4.0
 #: at most this many lines (the kernels' scratch holds one tension per line)
 MAX_LINES = 12
-#: header floats of the packed block: n_lines, nx, nz, x0, hx, z0, hz, i_surge, i_sway, i_heave
-N_HEAD = 10
+#: header floats of the packed block: n_lines, nx, nz, x0, hx, z0, hz, the state indices of surge, sway, heave,
+#: roll, pitch, yaw (-1: not a coordinate of the model); fwt_sim.model._MOOR_HEAD
+N_HEAD = 13
 N_PER_LINE = 7   # anchor xyz, fairlead xyz (platform axes), table offset
 
 _LINE_FIELDS = {
@@ -196,12 +197,12 @@ def pack(lines, rho: float, g: float, dof_names, source: str = '<mooring>') -> n
         raise ConfigError(f"{source}: key 'mooring.lines': the lines have different undisplaced spans; fwt's "
                           'catenary tables need the same anchor radius and fairlead depth for every line')
     nx, nz = len(xs_all[0]), len(zs_all[0])
-    idx = {'platform_surge': -1, 'platform_sway': -1, 'platform_heave': -1}
+    idx = {c: -1 for c in ('platform_surge', 'platform_sway', 'platform_heave', 'platform_roll', 'platform_pitch',
+                           'platform_yaw')}
     for c in idx:
         if c in dof_names:
             idx[c] = dof_names.index(c)
-    head = [len(lines), nx, nz, x_lo, H_X, z_lo, H_Z, idx['platform_surge'], idx['platform_sway'],
-            idx['platform_heave']]
+    head = [len(lines), nx, nz, x_lo, H_X, z_lo, H_Z, *idx.values()]
     per, blobs, offsets = [], [], {}
     off = N_HEAD + N_PER_LINE * len(lines)   # relative to the block start
     for ln, t in zip(lines, tabs):

@@ -26,7 +26,8 @@ keel; tapers and steps), w_r the axial relative velocity (fwt_sim/model.py; docs
 Mooring (``mooring``): a vertical pretension F_v and a linear 6 × 6 stiffness K about a point P on
 the platform axis (``reference_z``: a height in m or ``system_cm``), entries ``K11`` ... ``K66`` by
 name (i ≤ j, symmetric, missing ones zero; order surge, sway, heave, roll, pitch, yaw; N/m, N/rad,
-N m/rad).  Linear hydrodynamic damping (``hydrodynamics.linear_damping``): a 6 × 6 matrix B about
+N m/rad).  Or ``mooring: {model: catenary, lines: [...]}``: quasi-static catenary lines (fwt_sim/mooring.py;
+an additional linear ``stiffness`` about ``reference_z`` may stay beside them, no pretension).  Linear hydrodynamic damping (``hydrodynamics.linear_damping``): a 6 × 6 matrix B about
 its own ``reference_z``, in platform axes, entries ``B11`` ... ``B66`` the same way.  Both must be positive
 semi-definite (a stiffness that is not pushes the platform away in some motion, a damping that is not feeds
 energy in): see :data:`PSD_TOL`.
