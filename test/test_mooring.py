@@ -191,3 +191,20 @@ def _bad(tmp_path, turbine, edit):
 def test_bad_catenary_input_names_file_and_key(tmp_path, turbine, edit, key):
     with pytest.raises(ConfigError, match=r'bad\.yaml: key \'' + key):
         _bad(tmp_path, turbine, edit)
+
+
+def test_closed_loop_and_stepwise_plant_agree_with_tension_channels(tmp_path):
+    """10 s of turbulence and waves with the baseline controller on the catenary platform: the compiled loop
+    (fwt simulate) and the step-at-a-time plant (the node graph's path) give the same floats, tension channels
+    included."""
+    from fwt_compose.scenario import load_scenario
+    from fwt_compose.simulate import run
+    p = tmp_path / 'cat.yaml'
+    p.write_text('name: cat\nplatform: oc3_hywind_catenary\ncontroller: {file: nrel5mw_oc3, kind: baseline, dt: 0.05}\n'
+                 'wind: {type: turbulent, mean: 16.0, class: A, seed: 1, duration: 40.0, dt: 0.05}\n'
+                 'waves: {type: jonswap, Hs: 4.3, Tp: 13.5, seed: 1}\nduration: 10.0\nvariant: {model: 9dof}\n')
+    scn = load_scenario(str(p))
+    a, b = run(scn), run(scn, engine='stepwise')
+    assert a.names[-3:] == ['fairlead_tension_1', 'fairlead_tension_2', 'fairlead_tension_3']
+    assert np.array_equal(a.data, b.data)
+    assert np.all(a.data[:, -3:] > 3e5)
