@@ -233,45 +233,26 @@ def _solve(M, b, hy, ofree, locked, out):
 
 @numba.njit(cache=True, inline='always')
 def _hermite(hy, o, nx, nz, x0, hx, z0, hz, X, Z):
-    """(H, V) of a mooring-line table at hy[o:] (fwt_sim.mooring: 8 arrays nx × nz, H, H_X, H_Z, H_XZ, V, ...)
-    at span X, height Z: bicubic Hermite interpolation; X, Z clamped to the grid."""
-    u = (X - x0) / hx
-    v = (Z - z0) / hz
-    u = min(max(u, 0.0), nx - 1.0)
-    v = min(max(v, 0.0), nz - 1.0)
+    """(H, V) of a mooring-line table at hy[o:] (fwt_sim.mooring.cell_coefficients: per cell the power-basis
+    coefficients of the bicubic Hermite interpolant, 16 for H then 16 for V) at span X, height Z; X, Z clamped
+    to the grid."""
+    u = min(max((X - x0) / hx, 0.0), nx - 1.0)
+    v = min(max((Z - z0) / hz, 0.0), nz - 1.0)
     i = min(int(u), nx - 2)
     j = min(int(v), nz - 2)
     s = u - i
     t = v - j
-    s2 = s * s
-    t2 = t * t
-    h0s = (2.0 * s - 3.0) * s2 + 1.0
-    h1s = 1.0 - h0s
-    d1s = (s2 * s - s2) * hx
-    d0s = (s * s2 - 2.0 * s2 + s) * hx
-    h0t = (2.0 * t - 3.0) * t2 + 1.0
-    h1t = 1.0 - h0t
-    d0t = (t * t2 - 2.0 * t2 + t) * hz
-    d1t = (t * t2 - t2) * hz
-    m = nx * nz
-    r0 = i * nz + j
-    r1 = r0 + nz
-    out0 = 0.0
-    out1 = 0.0
-    for q in range(2):
-        b = o + 4 * q * m
-        val = (h0s * (h0t * hy[b + r0] + h1t * hy[b + r0 + 1]) + h1s * (h0t * hy[b + r1] + h1t * hy[b + r1 + 1])
-               + d0s * (h0t * hy[b + m + r0] + h1t * hy[b + m + r0 + 1])
-               + d1s * (h0t * hy[b + m + r1] + h1t * hy[b + m + r1 + 1])
-               + h0s * (d0t * hy[b + 2 * m + r0] + d1t * hy[b + 2 * m + r0 + 1])
-               + h1s * (d0t * hy[b + 2 * m + r1] + d1t * hy[b + 2 * m + r1 + 1])
-               + d0s * (d0t * hy[b + 3 * m + r0] + d1t * hy[b + 3 * m + r0 + 1])
-               + d1s * (d0t * hy[b + 3 * m + r1] + d1t * hy[b + 3 * m + r1 + 1]))
-        if q == 0:
-            out0 = val
-        else:
-            out1 = val
-    return out0, out1
+    c = o + 32 * (i * (nz - 1) + j)
+    r0 = ((hy[c + 15] * t + hy[c + 14]) * t + hy[c + 13]) * t + hy[c + 12]
+    r0 = r0 * s + (((hy[c + 11] * t + hy[c + 10]) * t + hy[c + 9]) * t + hy[c + 8])
+    r0 = r0 * s + (((hy[c + 7] * t + hy[c + 6]) * t + hy[c + 5]) * t + hy[c + 4])
+    r0 = r0 * s + (((hy[c + 3] * t + hy[c + 2]) * t + hy[c + 1]) * t + hy[c])
+    c += 16
+    r1 = ((hy[c + 15] * t + hy[c + 14]) * t + hy[c + 13]) * t + hy[c + 12]
+    r1 = r1 * s + (((hy[c + 11] * t + hy[c + 10]) * t + hy[c + 9]) * t + hy[c + 8])
+    r1 = r1 * s + (((hy[c + 7] * t + hy[c + 6]) * t + hy[c + 5]) * t + hy[c + 4])
+    r1 = r1 * s + (((hy[c + 3] * t + hy[c + 2]) * t + hy[c + 1]) * t + hy[c])
+    return r0, r1
 
 
 @numba.njit(cache=True, inline='always')

@@ -183,6 +183,27 @@ def tension(line: dict, rho: float, g: float, X: float, Z: float) -> tuple[float
     return float(H), float(V)
 
 
+#: Hermite-to-power-basis matrix of one cubic: p(s) = Σ_i (A @ [f0, f1, h f'0, h f'1])_i s^i
+_A = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [-3.0, 3.0, -2.0, -1.0], [2.0, -2.0, 1.0, 1.0]])
+
+
+def cell_coefficients(tab, hx=H_X, hz=H_Z) -> np.ndarray:
+    """The bicubic Hermite interpolant of a line table (8, nx, nz) as power-basis coefficients per cell:
+    (nx − 1, nz − 1, 2, 4, 4), c[i, j, q, a, b] the coefficient of s^a t^b of H (q = 0) or V (q = 1) in cell
+    (i, j), s, t ∈ [0, 1] the cell's local coordinates.  The kernel evaluates 2 × 16 contiguous numbers per line."""
+    nx, nz = tab.shape[1:]
+    out = np.empty((nx - 1, nz - 1, 2, 4, 4))
+    for q in range(2):
+        f, fx, fz, fxz = tab[4 * q], tab[4 * q + 1] * hx, tab[4 * q + 2] * hz, tab[4 * q + 3] * hx * hz
+        G = np.empty((nx - 1, nz - 1, 4, 4))
+        for a, (di, dfun) in enumerate(((0, f), (1, f), (0, fx), (1, fx))):
+            for b, (dj, gfun) in enumerate(((0, None), (1, None), (0, 'z'), (1, 'z'))):
+                src = dfun if gfun is None else {id(f): fz, id(fx): fxz}[id(dfun)]
+                G[:, :, a, b] = src[di:di + nx - 1, dj:dj + nz - 1]
+        out[:, :, q] = np.einsum('ia,xyab,jb->xyij', _A, G, _A)
+    return out
+
+
 def pack(lines, rho: float, g: float, dof_names, source: str = '<mooring>') -> np.ndarray:
     """The mooring block of the kernels' hydro array (fwt_sim/model.py): header, lines, tables."""
     tabs = [line_table(ln, rho, g, source, f'mooring.lines[{i}]') for i, ln in enumerate(lines)]
@@ -209,7 +230,8 @@ def pack(lines, rho: float, g: float, dof_names, source: str = '<mooring>') -> n
         kind = _line_type(ln)
         if kind not in offsets:               # lines of one type and span share a table
             offsets[kind] = off
-            blobs.append(t[2].ravel())
-            off += t[2].size
+            c = cell_coefficients(t[2])
+            blobs.append(c.ravel())
+            off += c.size
         per += [*ln['anchor'], *ln['fairlead'], offsets[kind]]
     return np.concatenate([np.array(head + per, dtype=float), *blobs])
