@@ -24,7 +24,8 @@ setup(
     packages=find_packages(include=['fwt_config', 'fwt_config.*', 'fwt_sim', 'fwt_sim.*',
                                     'fwt_controller', 'fwt_controller.*', 'fwt_env', 'fwt_env.*',
                                     'fwt_compose', 'fwt_compose.*', 'fwt_ros', 'fwt_ros.*',
-                                    'fwt_studies', 'fwt_studies.*', 'fwt_cli', 'fwt_cli.*']),
+                                    'fwt_learn', 'fwt_learn.*', 'fwt_studies', 'fwt_studies.*', 'fwt_cli',
+                                    'fwt_cli.*']),
     # the templates of the paper report (fwt_studies/paper_report.py), installed beside the module
     package_data={'fwt_studies': ['templates/*.j2']},
     data_files=[
@@ -52,5 +53,8 @@ setup(
             'recorder = fwt_ros.recorder_node:main',
             'player = fwt_ros.player_node:main',
         ],
+        # fwt/FloatingTurbine-v0 (fwt_learn): the group Gymnasium's plugin loader read before 1.0 (the entry
+        # point's name is the namespace); Gymnasium 1.x registers it on `import fwt_learn` (docs/learning.md)
+        'gymnasium.envs': ['fwt = fwt_learn:register_envs'],
     },
 )

@@ -96,6 +96,36 @@ def _check(x, idx, lim, i_speed):
     return OK if r == 0 else (NON_FINITE if r == 1 else OUT_OF_RANGE)
 
 
+# ------------------------------------------------------------------------------------------ one command
+
+@numba.njit
+def command_step(k, n, t0, dt, n_sub, x, act, pitch, torque, v, w, i0, i1, p, ap, strips, row, i_speed,
+                 check_idx, check_lim):
+    """Steps 3 and 4 of control step k, once the command (pitch rad, torque N·m) is known: every output channel
+    of t_k into ``row`` (Plant.record), then, unless k == n, the integration to t_k+1 with the command held and
+    the wind linear from v[k] to v[k+1], waves w[i0] .. w[i1] (Plant.step), and the state check.
+
+    On OK (k < n) x and act become the state and the applied [pitch, torque] of t_k+1; otherwise they are left
+    at t_k. Returns OK, BAD_COMMAND, NON_FINITE or OUT_OF_RANGE. :func:`run_steps` calls it with the baseline's
+    command, fwt_compose.stepping with a command from outside (a learning environment's action): the same
+    kernels in the same order, so a command equal to the baseline's gives the same bits.
+    """
+    _record(t0 + k * dt, x, p, ap, strips, v[k], pitch, torque, w[i0], row)
+    if k == n:
+        return OK
+    if not (math.isfinite(pitch) and math.isfinite(torque)):
+        return BAD_COMMAND
+    xn = _advance(x, p, ap, strips, dt, n_sub, v[k], v[k + 1], pitch, torque, w[i0], w[i1])
+    code = _check(xn, check_idx, check_lim, i_speed)
+    if code != OK:
+        return code
+    for i in range(x.shape[0]):
+        x[i] = xn[i]
+    act[0] = pitch
+    act[1] = torque
+    return OK
+
+
 # ------------------------------------------------------------------------------------------ the loop
 
 def _compile_run_steps():
@@ -124,20 +154,13 @@ def _compile_run_steps():
             gen_speed, nacelle_velocity = _sensors(x, p, ap, kin, i_speed)
             pitch, torque = controller_step(cc, cs, gen_speed, act[0], nacelle_velocity)
             i0 = 0 if still else k - wave_k0
-            _record(t0 + k * dt, x, p, ap, strips, v[k], pitch, torque, w[i0], data[k])
-            if k == n:
-                return OK, k + 1
-            if not (math.isfinite(pitch) and math.isfinite(torque)):
-                return BAD_COMMAND, k
             i1 = 0 if still else i0 + 1
-            xn = _advance(x, p, ap, strips, dt, n_sub, v[k], v[k + 1], pitch, torque, w[i0], w[i1])
-            code = _check(xn, check_idx, check_lim, i_speed)
+            code = command_step(k, n, t0, dt, n_sub, x, act, pitch, torque, v, w, i0, i1, p, ap, strips, data[k],
+                                i_speed, check_idx, check_lim)
             if code != OK:
                 return code, k
-            for i in range(x.shape[0]):
-                x[i] = xn[i]
-            act[0] = pitch
-            act[1] = torque
+            if k == n:
+                return OK, k + 1
         return OK, k_stop
 
     return run_steps
