@@ -18,6 +18,7 @@ best candidate's, and a candidate must beat it on the training episodes to be wr
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import os
 import sys
@@ -61,11 +62,14 @@ def main(argv=None) -> int:
     ap.add_argument('--generations', type=int, default=15)
     ap.add_argument('--residual-limit', type=float, default=math.radians(2.0), help='rad (default 2 deg)')
     ap.add_argument('--seed', type=int, default=7, help='seed of the training episodes and of CEM')
-    ap.add_argument('--threads', type=int, default=1, help='numba threads (default 1: one core)')
+    ap.add_argument('--threads', type=int, default=1, help='threads stepping the batch (default 1: one core)')
+    ap.add_argument('--reward', default=None, help="the environment's reward: 'paper_J' or a JSON mapping "
+                    '{term: weight} (default: its defaults, docs/learning.md)')
     a = ap.parse_args(argv)
     P, E = a.population, a.episodes
+    reward = a.reward if a.reward in (None, 'paper_J') else json.loads(a.reward)
     env = FloatingTurbineVectorEnv(P * E, scenario=a.scenario, mode='residual', residual_limit=a.residual_limit,
-                                   overrides={'duration': a.duration}, threads=a.threads)
+                                   overrides={'duration': a.duration}, threads=a.threads, reward=reward)
     env._train_seed = a.seed
     n_obs = env.single_observation_space.shape[0]
     rng = np.random.default_rng(a.seed)
@@ -99,7 +103,7 @@ def main(argv=None) -> int:
         return 1
     pol = LinearPolicy(best[:n_obs][None, :], best[n_obs:], np.tile(MU, n_obs // 5), np.tile(SIGMA, n_obs // 5),
                        mode='residual', history=0, residual_limit=a.residual_limit, controller='nrel5mw_oc3',
-                       note=f'CEM, {a.generations} generations x {P} candidates x {E} episodes of '
+                       note=f'CEM, reward {a.reward or "default"}, {a.generations} generations x {P} candidates x {E} episodes of '
                             f'{a.duration:g} s of {a.scenario}, seed {a.seed}; training return {best_ret:.3f} '
                             f'vs baseline {base:.3f}')
     print(f'best: return {best_ret:.2f} vs baseline {base:.2f}; W = {np.array2string(best[:n_obs], precision=3)}, '

@@ -1,7 +1,8 @@
 """An episode stepped one command at a time from outside: the compiled step of a learning environment.
 
 ``fwt_learn`` (a Gymnasium environment) hands its action to :func:`episode_step` once per control interval;
-:func:`batch_step` steps many episodes of one model in one compiled call (numba ``prange``). Both run the
+:func:`batch_step` steps many episodes of one model in one compiled call (without the GIL: EpisodeBatch
+runs slices of a batch in several threads). Both run the
 sequence of :func:`fwt_compose.closed_loop.run_steps` through the same :func:`~fwt_compose.closed_loop.command_step`
 (record row k with the command, RK4 over the interval, the plant's range check), with the command from the
 action instead of from the baseline controller, so a policy that returns the baseline's command gives the bits
@@ -216,24 +217,12 @@ def _batch_one(i, A, IST, FST, X, ACT, CC, CS, V, W, p, ap, strips, DATA, KIN, c
               KIN[i], check_idx, check_lim, RW, OBS[i])
 
 
-@numba.njit(parallel=True, cache=True)
+@numba.njit(cache=True, nogil=True)
 def batch_step(A, IST, FST, X, ACT, CC, CS, V, W, p, ap, strips, DATA, KIN, check_idx, check_lim, RW, OBS):
-    """episode_step for every episode i of a batch of one model (row i of each array), spread over numba's
-    threads; an episode that is over (its last row reached, or stopped) is left as it is."""
-    # borrowed views (fwt_sim.borrowed): the rows of one array share its reference count, which the threads
-    # would otherwise change atomically on one cache line at every call (measured: 20x slower on 2 threads)
-    A, IST, FST, X, ACT, CC, CS, V, W, p, ap, DATA, KIN, check_idx, check_lim, RW, OBS = (
-        borrow(A), borrow(IST), borrow(FST), borrow(X), borrow(ACT), borrow(CC), borrow(CS), borrow(V), borrow(W),
-        borrow(p), borrow(ap), borrow(DATA), borrow(KIN), borrow(check_idx), borrow(check_lim), borrow(RW),
-        borrow(OBS))
-    strips = _borrow_strips(strips)
-    for i in numba.prange(A.shape[0]):
-        _batch_one(i, A, IST, FST, X, ACT, CC, CS, V, W, p, ap, strips, DATA, KIN, check_idx, check_lim, RW, OBS)
-
-
-@numba.njit(cache=True)
-def batch_step_serial(A, IST, FST, X, ACT, CC, CS, V, W, p, ap, strips, DATA, KIN, check_idx, check_lim, RW, OBS):
-    """batch_step in the calling thread (the same bits)."""
+    """episode_step for every episode i of a batch of one model (row i of each array); an episode that is over
+    (its last row reached, or stopped) is left as it is. Without the GIL: EpisodeBatch runs slices of a batch in
+    several threads at once (each row is touched by one call only)."""
+    # borrowed views (fwt_sim.borrowed): no reference counting of the rows in the loop
     A, IST, FST, X, ACT, CC, CS, V, W, p, ap, DATA, KIN, check_idx, check_lim, RW, OBS = (
         borrow(A), borrow(IST), borrow(FST), borrow(X), borrow(ACT), borrow(CC), borrow(CS), borrow(V), borrow(W),
         borrow(p), borrow(ap), borrow(DATA), borrow(KIN), borrow(check_idx), borrow(check_lim), borrow(RW),
@@ -354,8 +343,8 @@ class EpisodeBatch:
     """Many episodes of one model and one length stepped by one compiled call (:func:`batch_step`).
 
     The episodes' arrays become rows of the batch's arrays (each Episode then works on views of its row), so
-    :meth:`load` puts a new episode into a slot without touching the others. threads: numba threads of a step
-    (None: numba's count; 1: the calling thread, no parallel launch).
+    :meth:`load` puts a new episode into a slot without touching the others. threads: the batch is cut into this
+    many slices, stepped at once in as many threads (None or 1: one call in the calling thread).
     """
 
     def __init__(self, episodes, threads: int | None = None):
@@ -382,6 +371,14 @@ class EpisodeBatch:
         self.OBS = np.zeros((N, e0.obs.shape[0]))
         self.A = np.zeros((N, 2))
         self.episodes = [None] * N
+        # threads > 1: that many slices of the batch, each stepped by the compiled kernel (without the GIL) in a
+        # thread of a pool; a thread that waits sleeps (numba's parallel launch spins, which on a shared machine
+        # cost 5x the CPU time of the work)
+        t = 1 if threads is None else max(1, min(int(threads), N))
+        self._slices = None if t == 1 else [slice(j * N // t, (j + 1) * N // t) for j in range(t)]
+        if self._slices is not None:
+            from concurrent.futures import ThreadPoolExecutor
+            self._pool = ThreadPoolExecutor(t, thread_name_prefix='fwt-batch')
         for i, ep in enumerate(episodes):
             self.load(i, ep)
 
@@ -411,13 +408,13 @@ class EpisodeBatch:
                 self._put_waves(i, ep.refill_waves())
                 ep.w = self.W[i]
         self.A[:] = A
-        kernel = batch_step_serial if self.threads == 1 else batch_step
-        old = numba.get_num_threads()
-        if self.threads is not None and self.threads > 1:
-            numba.set_num_threads(min(int(self.threads), numba.config.NUMBA_NUM_THREADS))
-        try:
-            kernel(self.A, self.IST, self.FST, self.X, self.ACT, self.CC, self.CS, self.V, self.W, self.p, self.ap,
-                   self.strips, self.DATA, self.KIN, self.check_idx, self.check_lim, self.weights, self.OBS)
-        finally:
-            if self.threads is not None and self.threads > 1:
-                numba.set_num_threads(old)
+        if self._slices is None:
+            self._kernel(slice(0, self.A.shape[0]))
+        else:
+            for f in [self._pool.submit(self._kernel, sl) for sl in self._slices]:
+                f.result()
+
+    def _kernel(self, sl) -> None:
+        batch_step(self.A[sl], self.IST[sl], self.FST[sl], self.X[sl], self.ACT[sl], self.CC[sl], self.CS[sl],
+                   self.V[sl], self.W[sl], self.p, self.ap, self.strips, self.DATA[sl], self.KIN[sl],
+                   self.check_idx, self.check_lim, self.weights, self.OBS[sl])

@@ -1,8 +1,9 @@
-"""The vectorized form of fwt/FloatingTurbine-v0: N episodes of one scenario stepped by one compiled call.
+"""The vectorized form of fwt/FloatingTurbine-v0: N episodes of one scenario stepped by one compiled call per step.
 
 ``gymnasium.make_vec('fwt/FloatingTurbine-v0', num_envs=N, vectorization_mode='vector_entry_point', ...)`` or
 :class:`FloatingTurbineVectorEnv` directly. Every step is :func:`fwt_compose.stepping.batch_step` over the N
-episodes (numba threads, ``threads``); each episode is the single environment's episode with the same options
+episodes (compiled, without the GIL; ``threads`` > 1 cuts the batch into that many slices stepped at once in as
+many threads); each episode is the single environment's episode with the same options
 (so the same bits, test/test_learn_env.py). Episodes that end are reset on the next step (Gymnasium's
 NEXT_STEP autoreset: that step's action is ignored for them, their reward is 0). Each episode's wind and wave
 seeds are drawn from the vector environment's generator, seeded by reset(seed=...).
@@ -24,8 +25,9 @@ from .episodes import ENV_ID, DEFAULT_RESIDUAL_LIMIT, LearnConfigError, Scenario
 
 
 class FloatingTurbineVectorEnv(gym.vector.VectorEnv):
-    """num_envs episodes of one scenario; threads: numba threads per step (None: all numba sees; 1: serial).
-    The other options are those of fwt_learn.env.FloatingTurbineEnv (one scenario only; rows are not kept)."""
+    """num_envs episodes of one scenario; threads: slices of the batch stepped at once (None or 1: the calling
+    thread only). The other options are those of fwt_learn.env.FloatingTurbineEnv (one scenario only; rows are
+    not kept)."""
 
     metadata = {'render_modes': [], 'autoreset_mode': AutoresetMode.NEXT_STEP}
 
@@ -75,6 +77,8 @@ class FloatingTurbineVectorEnv(gym.vector.VectorEnv):
         if options:
             raise LearnConfigError(f'{ENV_ID}: the vectorized form takes no reset options, got {sorted(options)}')
         eps = [self._episode(i) for i in range(self.num_envs)]
+        if self._batch is not None:
+            self.close_extras()
         self._batch = EpisodeBatch(eps, self.threads)
         self._autoreset[:] = False
         return self._batch.OBS.copy(), {}
@@ -122,3 +126,8 @@ class FloatingTurbineVectorEnv(gym.vector.VectorEnv):
             truncated[self._autoreset] = False
         self._autoreset = terminated | truncated
         return obs.copy(), rewards, terminated, truncated, {}
+
+    def close_extras(self, **kwargs):
+        pool = getattr(self._batch, '_pool', None)
+        if pool is not None:
+            pool.shutdown()

@@ -139,7 +139,8 @@ def test_terminated_when_the_plant_leaves_its_range():
 def test_vector_env_is_the_single_env():
     """The vectorized form (one compiled call per step for all episodes) gives each episode the single
     environment's observations and rewards bit for bit (its seeds in env.seeds); an episode that ends is reset
-    on the next step (NEXT_STEP: reward 0, the new episode's first observation)."""
+    on the next step (NEXT_STEP: reward 0, the new episode's first observation). Stepped in two threads (two
+    slices of the batch at once) it gives the same bits."""
     venv = gym.make_vec(ID, num_envs=2, vectorization_mode='vector_entry_point', mode='residual',
                         overrides={'duration': 1.0}, threads=1)
     obs, _ = venv.reset(seed=9)
@@ -161,6 +162,13 @@ def test_vector_env_is_the_single_env():
             o, rr, *_ = env.step(acts[i])
             assert np.array_equal(o, vobs[k + 1][i]) and rr == vrew[k][i]
     assert venv.unwrapped.seeds != seeds                          # the reset episodes drew new seeds
+    venv2 = FloatingTurbineVectorEnv(3, mode='residual', overrides={'duration': 1.0}, threads=2)
+    obs2, _ = venv2.reset(seed=9)                                 # two slices, stepped in two threads at once
+    assert np.array_equal(obs2[:2], vobs[0])
+    for k in range(20):
+        obs2, r2, *_ = venv2.step(np.array([[0.3], [-0.2], [0.0]]))
+        assert np.array_equal(obs2[:2], vobs[k + 1]) and np.array_equal(r2[:2], vrew[k])
+    venv2.close()
 
 
 def test_policy_controller_runs_the_env_step(tmp_path):
