@@ -63,9 +63,16 @@ class LinearPolicy:
     def load(cls, path: str) -> 'LinearPolicy':
         """Read and check a policy file; PolicyError naming the file and the entry otherwise."""
         try:
-            z = np.load(path, allow_pickle=False)
+            with open(path, 'rb') as fh:
+                magic = fh.read(4)
         except FileNotFoundError:
             raise PolicyError(f'{path}: no such policy file') from None
+        except OSError as exc:
+            raise PolicyError(f'{path}: cannot read the policy file: {exc.strerror}') from None
+        if magic != b'PK\x03\x04':
+            raise PolicyError(f'{path}: not a policy file (a .npz written by LinearPolicy.save is a zip archive)')
+        try:
+            z = np.load(path, allow_pickle=False)
         except (OSError, ValueError, zipfile.BadZipFile, EOFError) as exc:
             raise PolicyError(f'{path}: not a policy file (.npz written by LinearPolicy.save): {exc}') from None
         with z:
