@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Train a linear residual pitch policy on fwt/FloatingTurbine-v0 with the cross-entropy method (numpy only).
 
-    .venv/bin/python examples/train_residual_cem.py --out out/policy.npz      # about 2-5 min on one core
+    .venv/bin/python examples/train_residual_cem.py --out out/policy.npz      # ~30 s of CPU, one core
 
 The policy adds tanh(W (obs - mu)/sigma + b) x residual_limit (rad) to the baseline PI's pitch command
 (mode 'residual'); obs is the measurement of the contract (generator speed, applied pitch and torque, nacelle
