@@ -37,8 +37,8 @@ import numpy as np
 
 from fwt_controller.baseline import (C_DPITCH_MAX, C_DTRQ_MAX, C_MAXTQ, C_PMAX, C_PMIN, S_PITCH,
                                      controller_step)
-from fwt_sim.borrowed import borrow
-from fwt_sim.model import derivatives, nacelle_motion
+from fwt_sim.borrowed import borrow, hold
+from fwt_sim.model import derivatives, nacelle_motion, work_size
 
 from .closed_loop import OK, _borrow_strips, _record, _sensors, command_step
 
@@ -143,9 +143,12 @@ def observe_start(ist, x, act, v, w, p, ap, strips, kin, obs):
 
 
 @numba.njit
-def _step_one(a0, a1, ist, fst, x, act, cc, cs, v, w, p, ap, strips, data, kin, check_idx, check_lim, rw, obs):
-    """One control step of one episode (the module docstring): ist, fst, x, act, cs, data, obs updated.
-    Returns the status of command_step (OK: the episode goes on, or has reached its last row)."""
+def _step_one(a0, a1, ist, fst, x, act, cc, cs, v, w, p, ap, strips, data, kin, check_idx, check_lim, rw, obs,
+              M, work, xn):
+    """One control step of one episode (the module docstring): ist, fst, x, act, cs, data, obs updated; M, work,
+    xn: command_step's work arrays. Returns the status of command_step (OK: the episode goes on, or has reached
+    its last row)."""
+    _sensors(x, p, ap, kin, ist[I_ISPEED])          # kin: the kinematics at x_k, for row k (as in run_steps)
     k = ist[I_K]
     n = ist[I_N]
     mode = ist[I_MODE]
@@ -173,7 +176,7 @@ def _step_one(a0, a1, ist, fst, x, act, cc, cs, v, w, p, ap, strips, data, kin, 
     t0 = fst[F_T0]
     p_before = act[0]
     code = command_step(k, n, t0, dt, ist[I_NSUB], x, act, pitch, torque, v, w, i0, i1, p, ap, strips,
-                        data[k % nrow], ist[I_ISPEED], check_idx, check_lim)
+                        data[k % nrow], kin, M, work, xn, ist[I_ISPEED], check_idx, check_lim)
     ist[I_STATUS] = code
     if code != OK:
         fst[F_REWARD] = -rw[5] * (n - k)
@@ -182,7 +185,8 @@ def _step_one(a0, a1, ist, fst, x, act, cc, cs, v, w, p, ap, strips, data, kin, 
     ist[I_K] = k
     # 4. row k+1 with the command held, the new measurement
     row = data[k % nrow]
-    _record(t0 + k * dt, x, p, ap, strips, v[k], act[0], act[1], w[i1], row)
+    _sensors(x, p, ap, kin, ist[I_ISPEED])
+    _record(t0 + k * dt, x, p, ap, strips, v[k], act[0], act[1], w[i1], row, kin)
     _measure(ist, x, act, v, w, i1, p, ap, strips, kin, obs, True)
     # 5. the reward
     om_ref = fst[F_OMEGA_REF]
@@ -204,17 +208,24 @@ def _step_one(a0, a1, ist, fst, x, act, cc, cs, v, w, p, ap, strips, data, kin, 
 def episode_step(a0, a1, ist, fst, x, act, cc, cs, v, w, p, ap, strips, data, kin, check_idx, check_lim, rw, obs):
     """One control step of one episode with the action (a0, a1): see the module docstring. Returns the status
     (closed_loop.OK, BAD_COMMAND, NON_FINITE, OUT_OF_RANGE); the reward is fst[F_REWARD]."""
-    return _step_one(a0, a1, ist, fst, borrow(x), borrow(act), borrow(cc), borrow(cs), borrow(v), borrow(w),
+    nx = x.shape[0]
+    M_ = np.empty((nx // 2, nx // 2))
+    work_ = np.empty(work_size(nx, strips[5][5]))
+    xn_ = np.empty(nx)
+    code = _step_one(a0, a1, ist, fst, borrow(x), borrow(act), borrow(cc), borrow(cs), borrow(v), borrow(w),
                      borrow(p), borrow(ap), _borrow_strips(strips), borrow(data), borrow(kin), borrow(check_idx),
-                     borrow(check_lim), borrow(rw), borrow(obs))
+                     borrow(check_lim), borrow(rw), borrow(obs), borrow(M_), borrow(work_), borrow(xn_))
+    hold(M_, work_, xn_)                      # their views were borrowed: they live until here
+    return code
 
 
 @numba.njit
-def _batch_one(i, A, IST, FST, X, ACT, CC, CS, V, W, p, ap, strips, DATA, KIN, check_idx, check_lim, RW, OBS):
+def _batch_one(i, A, IST, FST, X, ACT, CC, CS, V, W, p, ap, strips, DATA, KIN, check_idx, check_lim, RW, OBS,
+               M, work, xn):
     if IST[i, I_K] >= IST[i, I_N] or IST[i, I_STATUS] != OK:
         return                                              # over: the caller resets it
     _step_one(A[i, 0], A[i, 1], IST[i], FST[i], X[i], ACT[i], CC[i], CS[i], V[i], W[i], p, ap, strips, DATA[i],
-              KIN[i], check_idx, check_lim, RW, OBS[i])
+              KIN[i], check_idx, check_lim, RW, OBS[i], M, work, xn)
 
 
 @numba.njit(cache=True, nogil=True)
@@ -228,8 +239,15 @@ def batch_step(A, IST, FST, X, ACT, CC, CS, V, W, p, ap, strips, DATA, KIN, chec
         borrow(p), borrow(ap), borrow(DATA), borrow(KIN), borrow(check_idx), borrow(check_lim), borrow(RW),
         borrow(OBS))
     strips = _borrow_strips(strips)
+    nx = X.shape[1]
+    M_ = np.empty((nx // 2, nx // 2))
+    work_ = np.empty(work_size(nx, strips[5][5]))
+    xn_ = np.empty(nx)
+    M, work, xn = borrow(M_), borrow(work_), borrow(xn_)
     for i in range(A.shape[0]):
-        _batch_one(i, A, IST, FST, X, ACT, CC, CS, V, W, p, ap, strips, DATA, KIN, check_idx, check_lim, RW, OBS)
+        _batch_one(i, A, IST, FST, X, ACT, CC, CS, V, W, p, ap, strips, DATA, KIN, check_idx, check_lim, RW, OBS,
+                   M, work, xn)
+    hold(M_, work_, xn_)
 
 
 def reward_weights(terms: dict | None, source: str = 'reward') -> np.ndarray:
