@@ -32,3 +32,8 @@ if [ ! -f "$stamp" ] || [ requirements.txt -nt "$stamp" ] || [ setup.py -nt "$st
   .venv/bin/python -c 'import fwt_sim, rclpy, rosbags, numba' # fails loudly if an install failed
   touch "$stamp"
 fi
+# Byte code of fwt's own modules (an editable install has none, and with PYTHONDONTWRITEBYTECODE=1 every process
+# would compile them again: about 0.1 s of the start-up of `fwt simulate`, bench/README.md). Up-to-date files
+# are skipped; a source edited later is compiled in memory until the next run of this script.
+.venv/bin/python -m compileall -q -j 0 fwt_cli fwt_compose fwt_config fwt_controller fwt_env fwt_ros fwt_sim \
+  fwt_studies >/dev/null

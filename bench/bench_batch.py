@@ -63,11 +63,13 @@ def main() -> int:
         results[th] = (statistics.median(walls), statistics.median(cpus), res)
     n = len(records)
     (w1, c1, r1), (wt, ct, rt) = results[1], results[args.threads]
-    # the serial part: the per-record Python preparation (make_plant, the controller's start, the wind samples)
-    from fwt_compose.batch import _prepare
+    # the serial part: the per-record Python preparation (make_plant, the controller's start; the sea state, wave
+    # vectors and wind samples once per batch), as run_batch does it
+    from fwt_compose.batch import _prepare, _Shared
     p0 = time.process_time()
+    shared = _Shared()
     for rec in records:
-        _prepare(rec)
+        _prepare(rec, shared)
     prep = time.process_time() - p0
     # idle cores: t_1 = c_1, t_threads = prep + (c_threads - prep) / threads (the threaded CPU time includes any
     # overhead of the parallel runs)

@@ -142,7 +142,6 @@ def cmd_simulate(args) -> int:
     from fwt_config.files import check_output, partial_path
     from fwt_compose.scenario import load_scenario
     from fwt_compose.simulate import read_result, run, summary, write_result
-    from fwt_studies.plots import plot_time_series
     scn = load_scenario(args.scenario, _scenario_overrides(args), SCENARIO_OPTION_LABELS)
     where = '--output' if args.output is not None else f"{scn.source}: key 'output'"
     inputs = scn.input_files()
@@ -170,6 +169,7 @@ def cmd_simulate(args) -> int:
         print(f'{label:24s} {unit:>6} {mean:11.4f} {std:10.4f} {lo:11.4f} {hi:11.4f}')
     print(f'{"partial result" if stopped else "output"}: {path}')
     if png:
+        from fwt_studies.plots import plot_time_series      # here: --no-plot needs none of it
         plot_time_series(read_result(path), png, f'{scn.name} ({scn.data["platform"]})'
                          + (' - stopped early' if stopped else ''))
         print(f'plot: {png}')

@@ -208,16 +208,57 @@ class BatchResult:
     stopped: list
 
 
-def _prepare(rec: Record):
+class _Shared:
+    """What the records of one batch share, built once per batch instead of once per record (the serial part
+    of run_batch, bench/bench_batch.py): the sea state of a ``waves:`` block, the wave vectors of a sea on a
+    model's strips, the wind samples of a wind input. Each is what the record would build alone (the same
+    deterministic functions of the same inputs); entries hold their inputs, so the ids in the keys stay theirs."""
+
+    def __init__(self):
+        self._seas, self._waves, self._v = {}, {}, {}
+
+    def sea(self, rec: Record):
+        if rec.sea is not None:
+            return rec.sea
+        from .scenario import build_waves
+        scn = rec.scenario
+        w = scn.data['waves']
+        if w is None:
+            return None
+        key = (scn.data['turbine'], repr(w['_raw']), w['_source'], w['_key'], w['_base_dir'])
+        if key not in self._seas:
+            self._seas[key] = build_waves(scn)
+        return self._seas[key]
+
+    def waves(self, sea, model, dt: float):
+        from .wave_kinematics import strip_kinematics
+        key = (id(sea), id(model), dt)
+        if key not in self._waves:
+            self._waves[key] = (sea, model, strip_kinematics(sea, model, 0.0, dt))
+        return self._waves[key][2]
+
+    def samples(self, wind, t0: float, dt: float, n: int) -> np.ndarray:
+        key = (id(wind), t0, dt, n)
+        if key not in self._v:
+            self._v[key] = (wind, np.ascontiguousarray(wind_samples(wind, t0, dt, n), dtype=float))
+        return self._v[key][1]
+
+
+def _prepare(rec: Record, shared: _Shared | None = None):
     """The plant, controller and arrays of one record at step 0, as closed_loop.simulate starts them."""
     from fwt_controller.baseline import Measurement
+    from .scenario import build_model_for, build_wind
+    shared = shared or _Shared()
     scn = rec.scenario
-    model, controller, wind, plant = make_plant(scn, rec.model, rec.controller, rec.wind, sea=rec.sea,
-                                                initial=rec.initial)
+    model = rec.model or build_model_for(scn)
+    wind = rec.wind or build_wind(scn)
+    sea = shared.sea(rec)
+    model, controller, wind, plant = make_plant(scn, model, rec.controller, wind, sea=sea, initial=rec.initial,
+                                                waves=shared.waves(sea, model, scn.dt))
     if not supports(controller):
         raise ValueError(f'{scn.source}: the batch runs the baseline controllers only (the compiled loop)')
     n = int(round(scn.duration / scn.dt))
-    v = rec.v if rec.v is not None else wind_samples(wind, plant.t0, scn.dt, n)
+    v = rec.v if rec.v is not None else shared.samples(wind, plant.t0, scn.dt, n)
     v = np.ascontiguousarray(v, dtype=float)
     if v.shape != (n + 1,):
         raise ValueError(f'expected {n + 1} wind samples, got {v.shape}')
@@ -254,8 +295,9 @@ def run_batch(records: Sequence[Record], requests, transient: float = 0.0, threa
     out = np.full((len(records), len(requests), 4), math.nan)
     stopped = [''] * len(records)
     groups: dict = {}
+    shared = _Shared()
     for i, rec in enumerate(records):
-        model, controller, plant, n, v = _prepare(rec)
+        model, controller, plant, n, v = _prepare(rec, shared)
         key = (id(model), n, plant.t0, plant.dt, plant.substeps, controller.kernel_constants.shape,
                controller.kernel_state.shape)
         groups.setdefault(key, []).append((i, model, controller, plant, v))
@@ -277,8 +319,9 @@ def run_batch(records: Sequence[Record], requests, transient: float = 0.0, threa
             CC = np.array([m[2].kernel_constants for m in members])
             CS = np.array([m[2].kernel_state for m in members])
             winds, vi = {}, np.empty(R, np.int64)
-            for j, m in enumerate(members):
-                vi[j] = winds.setdefault(m[4].tobytes(), (len(winds), m[4]))[0]
+            for j, m in enumerate(members):       # shared samples are one array: its id, else its bytes
+                vkey = ('id', id(m[4])) if any(m[4] is e[1] for e in shared._v.values()) else m[4].tobytes()
+                vi[j] = winds.setdefault(vkey, (len(winds), m[4]))[0]
             V = np.array([w for _, w in sorted(winds.values(), key=lambda e: e[0])])
             seas, wi = {}, np.full(R, -1, np.int64)
             for j, m in enumerate(members):

@@ -66,8 +66,16 @@ def _prune(base: str, current: str) -> None:
             pass
 
 
+#: The numba release the loading shortcuts below were written for (requirements.txt pins it): with any other,
+#: numba is left as it is (only the two refused imports remain).
+NUMBA_VERSION = '0.68.1'
+
+
 class _LeanNumbaImport:
-    """Import-system finder that keeps two optional imports out of numba's own import, when unused.
+    """Import-system finder that keeps what fwt does not use out of numba's import, and loads cached kernels
+    without numba's compiler set-up.
+
+    Refused imports (only those made while the named numba module is being initialised):
 
     * ``numba.misc.coverage_support`` imports ``coverage`` if it is installed (colcon-core requires it), about
       80 ms, to report lines of compiled code to a running coverage measurement. When the process is not
@@ -76,19 +84,176 @@ class _LeanNumbaImport:
     * ``numba.np.arraymath`` imports ``scipy.linalg`` (about 0.2 s, most of it scipy's array-API layer) at
       its import only to decide whether np.correlate/np.convolve may call BLAS. fwt's kernels use neither;
       every other linear-algebra function checks for scipy again when it is compiled, and finds it then.
-    Only imports made while those two numba modules are being initialised are refused.
+    * ``numba`` itself imports the bare ``scipy`` package (about 30 ms) only to check that it is not older
+      than 1.0 (requirements.txt pins 1.17).
+
+    Deferred (numba NUMBA_VERSION only; :func:`_lean_cache_loading`, :func:`_lean_typeof`):
+
+    * loading a kernel from the cache refreshed numba's whole target first: it imports and registers every
+      typing and lowering implementation numba has (about 0.2 s), which only a compilation uses. A cache hit
+      now initialises just the NRT (the memory-management functions loaded code links against); a miss
+      (a compilation follows) does the full refresh, as before.
+    * the search of every installed distribution for numba extension entry points (``importlib.metadata``,
+      imported lazily) runs before the first compilation instead of before the first call.
+    * typing an array argument imported ``numpy.ma`` (10 ms) to rule out a masked array: while numpy.ma is not
+      imported, no masked array exists.
     """
 
     _GUARDS = {'numba.misc.coverage_support': ('coverage',),
-               'numba.np.arraymath': ('scipy.linalg', 'scipy')}
+               'numba.np.arraymath': ('scipy.linalg', 'scipy'),
+               'numba': ('scipy',)}
 
     def find_spec(self, name, path=None, target=None):
         for mod, refused in self._GUARDS.items():
-            if name in refused:
-                m = sys.modules.get(mod)
-                if m is not None and getattr(getattr(m, '__spec__', None), '_initializing', False):
-                    raise ModuleNotFoundError(f'{name} (not imported by fwt for {mod})', name=name)
+            if name in refused and _initializing(mod):
+                raise ModuleNotFoundError(f'{name} (not imported by fwt for {mod})', name=name)
+        patch = _PATCHES.get(name)
+        lazy = (name == 'importlib.metadata' and _initializing('numba.core.entrypoints')) or name in _DEFERRED
+        if patch is not None or lazy:
+            numba = sys.modules.get('numba')
+            if getattr(numba, '__version__', None) != NUMBA_VERSION:
+                return None
+            import importlib.machinery
+            spec = importlib.machinery.PathFinder.find_spec(name, path, target)
+            if spec is None or not hasattr(spec.loader, 'exec_module'):
+                return spec
+            if patch is None:                 # executed at its first use (or before numba's next refresh)
+                import importlib.util
+                spec.loader = importlib.util.LazyLoader(spec.loader)
+            else:
+                exec_module = spec.loader.exec_module
+
+                def exec_and_patch(module):
+                    exec_module(module)
+                    patch(module)
+                spec.loader.exec_module = exec_and_patch
+            return spec
         return None
+
+
+def _initializing(mod: str) -> bool:
+    m = sys.modules.get(mod)
+    return m is not None and getattr(getattr(m, '__spec__', None), '_initializing', False)
+
+
+def _lean_cache_loading(caching) -> None:
+    """numba.core.caching: a cache hit initialises the NRT only; a miss (or a function without a cache) runs
+    the extension entry points and the full refresh before it compiles (numba's compiler refreshes too)."""
+    def load_overload(self, sig, target_context):
+        from numba.core import entrypoints
+        from numba.core.runtime import rtsys
+        rtsys.initialize(target_context)
+        data = None
+        with self._guard_against_spurious_io_errors():
+            data = self._load_overload(sig, target_context)
+        if data is None:
+            entrypoints.init_all()
+            target_context.refresh()
+        return data
+
+    def no_cache(self, sig, target_context):
+        from numba.core import entrypoints
+        entrypoints.init_all()
+
+    caching.Cache.load_overload = load_overload
+    caching.NullCache.load_overload = no_cache
+
+
+def _lean_dispatcher(dispatcher) -> None:
+    """numba.core.dispatcher: the extension entry points ran before every first call, hit or miss; now in
+    load_overload (above), before a compilation."""
+    dispatcher._DispatcherBase._compilation_chain_init_hook = lambda self: None
+
+
+def _lean_typeof(typeof) -> None:
+    """numba.core.typing.typeof: an ndarray argument is typed without importing numpy.ma."""
+    import numpy as np
+    from numba.core import types
+    from numba.np import numpy_support
+    numba_typeof = typeof.typeof_impl.dispatch(np.ndarray)
+
+    @typeof.typeof_impl.register(np.ndarray)
+    def _typeof_ndarray(val, c):
+        if type(val) is not np.ndarray or 'numpy.ma' in sys.modules:
+            return numba_typeof(val, c)
+        try:      # numba's own function from here, without the masked-array check
+            dtype = numpy_support.from_dtype(val.dtype)
+        except Exception:
+            return numba_typeof(val, c)       # numba's error message
+        return types.Array(dtype, val.ndim, numpy_support.map_layout(val), readonly=not val.flags.writeable)
+
+
+def _lean_environment(environment) -> None:
+    """numba.core.environment: a loaded kernel brings the environment (the module namespace) of every compiled
+    function it contains, and numba imported each such module. A module of fwt's that is not imported yet is now
+    imported lazily (importlib.util.LazyLoader): the environment holds its namespace, which its first use
+    fills. The 4-DOF kernels contain the 9-DOF code (a branch on the state size that a 4-DOF run never takes):
+    loading them no longer executes fwt_sim/_eom9.py."""
+    import importlib.util
+    rebuild = environment._rebuild_env
+
+    def _rebuild_env(modname, consts, env_name):
+        if environment.lookup_environment(env_name) is None and str(modname).startswith(_LAZY_ENV_PREFIXES):
+            module = sys.modules.get(modname) or _lazy_module(modname)
+            if isinstance(module, importlib.util._LazyModule):
+                env = environment.Environment(object.__getattribute__(module, '__dict__'))   # not loading it
+                env.consts[:] = consts
+                env.env_name = env_name
+                environment.Environment._memo[env_name] = env
+                return env
+        return rebuild(modname, consts, env_name)
+
+    environment._rebuild_env = _rebuild_env
+
+
+def _lazy_module(modname: str):
+    """The module ``modname``, registered but not executed (executed at its first use), or None."""
+    import importlib
+    import importlib.util
+    parent, _, child = modname.rpartition('.')
+    try:
+        if parent:
+            importlib.import_module(parent)
+        spec = importlib.util.find_spec(modname)
+    except (ImportError, ValueError):
+        return None
+    if spec is None or not hasattr(spec.loader, 'exec_module'):
+        return None
+    spec.loader = importlib.util.LazyLoader(spec.loader)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[modname] = module
+    spec.loader.exec_module(module)
+    if parent:
+        setattr(sys.modules[parent], child, module)
+    return module
+
+
+def _lean_refresh(base) -> None:
+    """numba.core.base and numba.core.typing.context: the deferred modules (_DEFERRED, registering typing and
+    lowering implementations when executed) are executed before numba reads its registries."""
+    refresh = base.BaseContext.refresh
+
+    def refresh_after_deferred(self):
+        for name in _DEFERRED:
+            m = sys.modules.get(name)
+            if m is not None and type(m).__name__ == '_LazyModule':
+                getattr(m, '__name__')          # any attribute: executes the module
+        return refresh(self)
+
+    base.BaseContext.refresh = refresh_after_deferred
+
+
+#: numba modules imported with numba but only executed before a compilation (_lean_refresh):
+#: the jitclass overloads (22 ms of own import time; fwt has no jitclass)
+_DEFERRED = ('numba.experimental.jitclass.overloads',)
+
+#: modules whose import the loading of a kernel defers (_lean_environment)
+_LAZY_ENV_PREFIXES = ('fwt_',)
+
+#: numba modules patched right after their import (numba NUMBA_VERSION only)
+_PATCHES = {'numba.core.caching': _lean_cache_loading, 'numba.core.dispatcher': _lean_dispatcher,
+            'numba.core.typing.typeof': _lean_typeof, 'numba.core.environment': _lean_environment,
+            'numba.core.base': _lean_refresh, 'numba.core.typing.context': _lean_refresh}
 
 
 def _install_finder() -> None:

@@ -56,8 +56,9 @@ from dataclasses import dataclass, field
 
 import numba
 import numpy as np
+from numba.core import event as _numba_event
 
-from . import _eom4, _eom9
+from . import _eom4
 from .aero import rotor_loads
 from .borrowed import borrow, hold
 from .hydrostatics import combine, turbine_parts
@@ -502,7 +503,27 @@ _K_YDTOP = _K['yd_top']
 
 
 def _eom_module(model: str):
-    return {'4dof': _eom4, '9dof': _eom9}[model]
+    return _eom4 if model == '4dof' else _eom9_module() if model == '9dof' else {}[model]
+
+
+def _eom9_module():
+    """fwt_sim._eom9, imported on first use (a 4-DOF run that loads its kernels from numba's cache needs none of
+    its 1400 lines), or before numba compiles anything: the kernels above name it."""
+    global _eom9
+    from . import _eom9
+    return _eom9
+
+
+class _Eom9BeforeCompile(_numba_event.Listener):
+    def on_start(self, event):
+        if '_eom9' not in globals():
+            _eom9_module()
+
+    def on_end(self, event):
+        pass
+
+
+_numba_event.register('numba:compile', _Eom9BeforeCompile())
 
 
 @dataclass

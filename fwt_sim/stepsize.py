@@ -63,8 +63,18 @@ def max_stable_step(eigenvalues) -> tuple[float, complex | None]:
 def check_step(model, x0, wind: float, pitch: float, gen_torque: float, h: float, where: str) -> None:
     """ConfigError (naming ``where``) if the RK4 step h is not stable for the model at x0."""
     from fwt_config.schema import ConfigError
-    lam = np.linalg.eigvals(jacobian(model, x0, wind, pitch, gen_torque))
-    h_max, worst = max_stable_step(lam)
+    # the limit depends on the model and the state only: kept on the model, the runs of a study from one
+    # initial state (a batch, a sweep's gain grid) solve it once
+    key = ('max_stable_step', np.asarray(x0, dtype=float).tobytes(), float(wind), float(pitch), float(gen_torque))
+    cache = getattr(model, '_cache', None)
+    hit = cache.get(key) if cache is not None else None
+    if hit is None:
+        hit = max_stable_step(np.linalg.eigvals(jacobian(model, x0, wind, pitch, gen_torque)))
+        if cache is not None:
+            if len(cache) > 64:           # a long study of many initial states: keep the memory bounded
+                cache.clear()
+            cache[key] = hit
+    h_max, worst = hit
     if h > h_max:
         raise ConfigError(f'{where}: the RK4 step controller.dt / substeps = {h:g} s is unstable for the '
                           f"model's fastest mode (|lambda| = {abs(worst):.3g} rad/s, period "

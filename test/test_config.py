@@ -300,3 +300,21 @@ def test_input_files_must_be_regular_and_bounded(tmp_path):
         f.write_text(f"platform: spar1\nwind: {{type: csv, file: '{path}'}}\nduration: 60\n")
         with pytest.raises(ConfigError, match=needle):
             build_wind(load_scenario(str(f)))
+
+
+def test_libyaml_parses_as_pyyaml():
+    """parse_yaml reads with libyaml's parser when PyYAML has it (fwt_config.schema._FastUniqueKeyLoader, ten
+    times faster) and reports errors with PyYAML's own parser: every shipped YAML file gives the same data
+    through both, and the errors are PyYAML's (the duplicate-key and syntax tests above check their text)."""
+    import glob
+
+    import yaml
+
+    from fwt_config import schema
+    assert schema._FastUniqueKeyLoader.__mro__[1] is getattr(yaml, 'CSafeLoader', yaml.SafeLoader)
+    files = glob.glob(os.path.join(ROOT, 'config', '**', '*.yaml'), recursive=True)
+    files += glob.glob(os.path.join(ROOT, 'examples', '**', '*.yaml'), recursive=True)
+    assert len(files) > 15
+    for f in files:
+        text = open(f, encoding='utf-8').read()
+        assert schema.parse_yaml(text, f) == yaml.load(text, Loader=schema._UniqueKeyLoader), f  # noqa: S506

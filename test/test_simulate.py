@@ -71,6 +71,37 @@ def test_runs_repeat_bit_for_bit_and_files_round_trip(tmp_path):
     assert np.array_equal(arr['thrustN'], a['thrust'])
 
 
+def test_csv_is_exact_for_every_float(tmp_path):
+    """The CSV holds the shortest decimal of every float64 (fwt_compose.simulate.csv_rows): reading it back gives
+    the same bits, for random bit patterns of every magnitude, subnormals, signed zeros and non-finite values
+    (those rows are spelled by repr: nan, inf), and each value is Python's repr digits."""
+    from fwt_compose.simulate import Result, csv_rows
+    rng = np.random.default_rng(18)
+    bits = rng.integers(0, 2**63, size=6000, dtype=np.int64) * rng.choice([1, -1], size=6000)
+    x = bits.view(np.float64)
+    x = x[np.isfinite(x)]
+    special = [0.0, -0.0, 5e-324, -2.2250738585072014e-308, 1.7976931348623157e308, 0.1, 1e16, 1e-5, 123.0,
+               1e22, 2.0**-1074 * 3, np.pi]
+    data = np.concatenate([x[:3000 // 3 * 3], special]).reshape(-1, 3)
+    data = np.vstack([data, [np.nan, 1.5, -np.inf], [np.inf, -0.0, 2.5]])
+    channels = (('a', '-', ''), ('b', 'm', ''), ('c', 's', ''))
+    path = write_result(Result(data=data, channels=channels), str(tmp_path / 'x.csv'))
+    back = np.column_stack(list(read_result(path).values()))
+    assert back.shape == data.shape
+    assert np.array_equal(back.view(np.int64)[np.isfinite(data)], data.view(np.int64)[np.isfinite(data)])
+    assert np.array_equal(np.isnan(back), np.isnan(data)) and np.array_equal(back[np.isinf(data)],
+                                                                          data[np.isinf(data)])
+    lines = open(path, encoding='utf-8').read().split('\n')
+    assert lines[0] == 'a[-],b[m],c[s]' and lines[-1] == '' and len(lines) == data.shape[0] + 2
+    assert [float(v) for v in lines[1].split(',')] == data[0].tolist()
+    assert lines[-3] == 'nan,1.5,-inf'
+    def digits(text):          # the significant digits: no sign, point, exponent or leading/trailing zeros
+        return text.split('e')[0].lstrip('-').replace('.', '').strip('0')
+    assert [digits(v) for line in lines[1:-3] for v in line.split(',')] == \
+        [digits(repr(v)) for v in data[:-2].ravel().tolist()]
+    assert csv_rows(np.empty((0, 3))) == b''
+
+
 def test_integration_step_is_converged(tmp_path):
     """RK4 at 25 ms (2 substeps) against 6.25 ms (8 substeps): the 4th-order error is
     (1/4)^4 smaller in the fine run, so their difference is the coarse run's error;

@@ -23,7 +23,9 @@ _PROBE = '''
 import sys
 from fwt_cli.main import main
 rc = main(sys.argv[1:])
-print('MODULES', ' '.join(sorted(m for m in sys.modules)))
+# a module registered for a lazy import (fwt_config/jitcache.py) but never used was not executed
+lazy = sorted(m for m, v in list(sys.modules.items()) if type(v).__name__ == '_LazyModule')
+print('MODULES', ' '.join(sorted(m for m in sys.modules if m not in lazy)))
 sys.exit(rc)
 '''
 
@@ -53,6 +55,12 @@ def test_simulate_imports_no_scipy_matplotlib_rclpy(tmp_path):
                    or m.split('.')[:2] in (['scipy', s] for s in ('integrate', 'optimize', 'interpolate', 'linalg',
                                                                     'special', 'sparse')))
     assert heavy == [], heavy
+    # kernels loaded from numba's cache without numba's compiler set-up (its lowering and typing registries:
+    # numba.np.linalg, the random-number implementations) or the entry-point search, no numpy.ma, and a
+    # 4-DOF run does not execute the 9-DOF equations (fwt_config/jitcache.py)
+    assert {'numba.np.linalg', 'numba.np.random.legacy', 'importlib.metadata', 'numpy.ma',
+            'fwt_sim._eom9'} & mods == set()
+    assert {'fwt_compose.closed_loop', 'fwt_sim._eom4', 'orjson'} <= mods      # the probe sees what ran
     assert second == first
     # with the cache disabled the same numbers again (the cache holds exactly what is computed)
     _, off = _simulate(tmp_path, 'off')
