@@ -203,6 +203,9 @@ def _lean_environment(environment) -> None:
                 return env
         return rebuild(modname, consts, env_name)
 
+    # pickled (numba's cache files: an Environment reduces to this function) by reference as numba's own, never by
+    # value: the files stay those of numba
+    _rebuild_env.__module__, _rebuild_env.__qualname__ = environment.__name__, '_rebuild_env'
     environment._rebuild_env = _rebuild_env
 
 
@@ -234,9 +237,8 @@ def _lean_refresh(base) -> None:
     refresh = base.BaseContext.refresh
 
     def refresh_after_deferred(self):
-        for name in _DEFERRED:
-            m = sys.modules.get(name)
-            if m is not None and type(m).__name__ == '_LazyModule':
+        for name, m in list(sys.modules.items()):
+            if name.startswith('numba.') and type(m).__name__ == '_LazyModule':
                 getattr(m, '__name__')          # any attribute: executes the module
         return refresh(self)
 
@@ -247,8 +249,10 @@ def _lean_refresh(base) -> None:
 #: the jitclass overloads (22 ms of own import time; fwt has no jitclass)
 _DEFERRED = ('numba.experimental.jitclass.overloads',)
 
-#: modules whose import the loading of a kernel defers (_lean_environment)
-_LAZY_ENV_PREFIXES = ('fwt_',)
+#: modules whose import the loading of a kernel defers (_lean_environment): fwt's, and numba's own (the
+#: implementations of numpy functions a kernel calls, e.g. numba.np.arrayobj, and what they import: 20-50 ms),
+#: whose registrations a compilation needs: _lean_refresh executes them before numba reads its registries
+_LAZY_ENV_PREFIXES = ('fwt_', 'numba.')
 
 #: numba modules patched right after their import (numba NUMBA_VERSION only)
 _PATCHES = {'numba.core.caching': _lean_cache_loading, 'numba.core.dispatcher': _lean_dispatcher,
