@@ -2,7 +2,7 @@
 """Start-up of a whole ``fwt`` process: wall and CPU time, and where the imports go.
 
     .venv/bin/python bench/bench_startup.py [--repeat 5] [--top 15] [--importtime-runs 3] [--root DIR]
-                                            [--floor] [-- fwt arguments]
+                                            [--compare DIR] [--floor] [-- fwt arguments]
 
 Runs ``fwt simulate turbulent --duration 600 --no-plot --quiet`` (or the given arguments) ``repeat`` times as
 separate processes after one warm-up run (which fills numba's and fwt's caches), and prints the median and the
@@ -19,7 +19,8 @@ Two byte-code settings, measured in turns (same minute, same load):
 
 ``--floor``: the CPU and wall time of ``python -c pass``, ``import numpy`` and ``import numba`` (with fwt's
 lean numba import, fwt_config/jitcache.py) in the same settings: what no change to fwt can remove.
-``--root``: the fwt checkout to measure (default: this one), e.g. an export of main for a before/after.
+``--root``: the fwt checkout to measure (default: this one); ``--compare DIR``: a second one measured in turns
+with it (a before/after in the same minutes), e.g. ``git archive main | tar -x -C /tmp/main``.
 Findings: bench/README.md.
 """
 from __future__ import annotations
@@ -40,10 +41,11 @@ FLOOR = {'python -c pass': 'pass', 'import numpy': 'import numpy',
 
 
 def _run(cmd, env) -> tuple[float, float]:
-    """(wall s, CPU s) of one child process."""
+    """(wall s, CPU s) of one child process (in the measured checkout: ``-m`` puts the working directory first)."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
-    subprocess.run(cmd, env=env, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    subprocess.run(cmd, env=env, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                   cwd=env['FWT_BENCH_ROOT'])
     wall = time.perf_counter() - t0
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
@@ -51,7 +53,7 @@ def _run(cmd, env) -> tuple[float, float]:
 
 def _importtime_rows(cmd, env) -> list[tuple[int, int, str]]:
     r = subprocess.run([cmd[0], '-X', 'importtime', *cmd[1:]], env=env, stdout=subprocess.DEVNULL,
-                       stderr=subprocess.PIPE, text=True, check=True)
+                       stderr=subprocess.PIPE, text=True, check=True, cwd=env['FWT_BENCH_ROOT'])
     rows = []
     for line in r.stderr.splitlines():
         if not line.startswith('import time:') or 'cumulative' in line:
@@ -89,7 +91,7 @@ def importtime(cmd, env, top: int, runs: int = 1) -> str:
 def _summary(label: str, runs) -> str:
     wall = [r[0] for r in runs]
     cpu = [r[1] for r in runs]
-    return (f'  {label:18s} wall median {statistics.median(wall):.3f} s ({min(wall):.3f}-{max(wall):.3f}), '
+    return (f'  {label:18s}\n      wall median {statistics.median(wall):.3f} s ({min(wall):.3f}-{max(wall):.3f}), '
             f'CPU median {statistics.median(cpu):.3f} s ({min(cpu):.3f}-{max(cpu):.3f}) of {len(runs)}')
 
 
@@ -99,19 +101,26 @@ def main() -> int:
     ap.add_argument('--top', type=int, default=15)
     ap.add_argument('--importtime-runs', type=int, default=3)
     ap.add_argument('--root', default=ROOT, help='fwt checkout to run (default: %(default)s)')
+    ap.add_argument('--compare', metavar='DIR', help='a second checkout (e.g. an export of main), measured in turns '
+                    'with --root: the same minutes, the same load')
     ap.add_argument('--floor', action='store_true', help='also time python, numpy and numba alone')
     ap.add_argument('args', nargs='*', help='fwt arguments (default: %s)' % ' '.join(DEFAULT))
     a = ap.parse_args()
     fwt_args = a.args or DEFAULT
-    root = os.path.abspath(a.root)
+    roots = [os.path.abspath(a.root)] + ([os.path.abspath(a.compare)] if a.compare else [])
     with tempfile.TemporaryDirectory() as tmp:
         if '--output' not in fwt_args and fwt_args[0] == 'simulate':
             fwt_args = [*fwt_args, '--output', os.path.join(tmp, 'run.csv')]
         cmd = [sys.executable, '-m', 'fwt_cli.main', *fwt_args]
-        base = dict(os.environ, PYTHONPATH=root + os.pathsep + os.environ.get('PYTHONPATH', ''))
-        cached = {k: v for k, v in base.items() if k != 'PYTHONDONTWRITEBYTECODE'}
-        cached['PYTHONPYCACHEPREFIX'] = os.path.join(tmp, 'pycache')
-        settings = {'environment': base, 'bytecode cached': cached}
+        settings = {}
+        for i, root in enumerate(roots):
+            base = dict(os.environ, PYTHONPATH=root + os.pathsep + os.environ.get('PYTHONPATH', ''),
+                        FWT_BENCH_ROOT=root)
+            cached = {k: v for k, v in base.items() if k != 'PYTHONDONTWRITEBYTECODE'}
+            cached['PYTHONPYCACHEPREFIX'] = os.path.join(tmp, f'pycache{i}')
+            tag = f'{root}: ' if len(roots) > 1 else ''
+            settings[f'{tag}environment'] = base
+            settings[f'{tag}bytecode cached'] = cached
         jobs = {'fwt': cmd}
         if a.floor:
             jobs.update({k: [sys.executable, '-c', c] for k, c in FLOOR.items()})
@@ -126,8 +135,7 @@ def main() -> int:
                     times[s, j].append(_run(c, env))
             loads.append(os.getloadavg()[0])
         load = os.getloadavg()
-        print(f'fwt {" ".join(fwt_args)}  (checkout {root}, '
-              f'PYTHONDONTWRITEBYTECODE={os.environ.get("PYTHONDONTWRITEBYTECODE", "unset")})')
+        print(f'fwt {" ".join(fwt_args)}  (PYTHONDONTWRITEBYTECODE={os.environ.get("PYTHONDONTWRITEBYTECODE", "unset")})')
         for (s, j), runs in times.items():
             print(_summary(f'{s}: {j}' if a.floor else s, runs))
         print(f'  load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} on {os.cpu_count()} CPUs '
