@@ -104,7 +104,7 @@ def register(sub) -> None:
     s.add_argument('--gains', metavar='FILE|reference', type=text_arg('a results file or reference'), help='the gains: a results file of fwt optimize '
                    '(default: the study\'s gains block, out/optimal_gains.json), or "reference" for the '
                    'controller file\'s gains on every spar')
-    s.add_argument('--optimum', choices=('grid', 'boundary-paper', 'boundary-discon', 'all'),
+    s.add_argument('--optimum', choices=('grid', 'boundary-paper', 'boundary-discon', 'all', 'motion-limit'),
                    help='candidate set of the results file (default: the one the file names)')
     s.add_argument('--out', metavar='FILE', type=output_arg('.jsonl'), help='run log (JSON lines), appended and resumed '
                    '(default: the study output)')

@@ -69,28 +69,50 @@ def _overrides(args) -> dict:
         o['results'] = args.results
     if getattr(args, 'optimum', None) and args.command == 'optimize':
         o['optimum'] = args.optimum
+    if getattr(args, 'max_pitch_std', None) is not None:
+        o.setdefault('motion_limit', {})['platform_pitch_std'] = math.radians(args.max_pitch_std)
+    if getattr(args, 'allow_limit_cycle', False):
+        o.setdefault('motion_limit', {})['no_limit_cycle'] = False
     return o
 
 
 def _table(cfg, optima: dict, ref_pts: dict) -> list[str]:
     lines = [f'{"spar":8s} {"gains":17s} {"kp [s]":>10} {"Ti [s]":>8} {"J":>8} {"±seeds":>7} '
              f'{"σφ̇ [rpm]":>9} {"σx_t [m]":>9} {"σM_yT [MNm]":>11} {"overshoot":>9} '
-             f'{"P [MW]":>7} {"seeds":>5}']
+             f'{"P [MW]":>7} {"σβp [°]":>8} {"max|βp| [°]":>11} {"LC":>5} {"β travel [rad/h]":>16} '
+             f'{"rate-lim":>8} {"fine":>6} {"seeds":>5}']
     for spar in cfg['spars']:
         entries = [(_LABELS.get(k, k), v.get(spar)) for k, v in optima.items()]
         for label, p in entries + [('OC3 (file) gains', ref_pts.get(spar))]:
             if p is None:
+                if label == _LABELS['motion-limit']:
+                    lines.append(f'{spar:8s} {label:17s} no point of the sweep meets the platform-motion limit')
                 continue
             lines.append(f'{spar:8s} {label:17s} {p["kp"]:10.5g} {p["Ti"]:8.4g} {p["J"]:8.4f} '
                          f'{p["J_std"]:7.4f} {p["sigma_rotor_speed"] * RPM:9.4f} '
                          f'{p["sigma_tower_top"]:9.4f} {p["sigma_tower_base_moment"] / 1e6:11.3f} '
                          f'{100 * p["overshoot"]:8.2f}% {p["mean_power"] / 1e6:7.3f} '
+                         f'{math.degrees(p["platform_pitch_std"]):8.3f} '
+                         f'{math.degrees(p["platform_pitch_max_seeds"]):11.2f} '
+                         f'{p["limit_cycles"]:>2d}/{p["n_seeds"]:<2d} {p["pitch_travel_per_hour"]:16.2f} '
+                         f'{100 * p["pitch_rate_limit_fraction"]:7.2f}% {100 * p["fine_pitch_fraction"]:5.1f}% '
                          f'{p["n_seeds"]:5d}')
     return lines
 
 
 _LABELS = {'all': 'optimal (all)', 'grid': 'optimal (grid)', 'boundary-paper': 'on paper boundary',
-           'boundary-discon': 'on discon bound.'}
+           'boundary-discon': 'on discon bound.', 'motion-limit': 'motion-limited'}
+#: the three optima of issue 19, in the order printed: unconstrained, on the stability boundary (the paper's
+#: candidates; the sweep's own schedule), under the platform-motion limit
+THREE = ('all', 'boundary', 'motion-limit')
+
+
+def three_optima(cfg, optima: dict) -> dict:
+    """{spar: {'unconstrained', 'boundary', 'motion_limited': point or None}}: the three optima of issue 19 (the
+    boundary one on the linear boundary of the sweep's own schedule, grid.schedule)."""
+    b = f'boundary-{cfg["grid"]["schedule"]}'
+    return {s: {'unconstrained': optima['all'].get(s), 'boundary': optima.get(b, {}).get(s),
+                'motion_limited': optima['motion-limit'].get(s)} for s in cfg['spars']}
 
 
 def _trend(cfg, opt: dict) -> str:
@@ -131,10 +153,9 @@ def cmd_optimize(args) -> int:
         raise
     rows = [r for r in res.rows if r['spar'] in cfg['spars']]
     missing = res.total - len({sweep_file.task_key(r) for r in rows})
-    sets = optimum.candidate_sets(res.grids, cfg)
-    optima = {name: optimum.optimal_gains(rows, cfg['spars'], among=among)
-              for name, among in sets.items()}
+    optima = optimum.three_optima(rows, res.grids, cfg)
     opt = optima['all']
+    three = three_optima(cfg, optima)
     ref = sweep_config.reference_gains(cfg)
     summ = optimum.summarize(rows)
     ref_pts = {s: p for s in summ for p in summ[s] if (p['kp'], p['Ti']) == ref}
@@ -148,7 +169,8 @@ def cmd_optimize(args) -> int:
             'runs_computed': res.computed, 'wall_time': res.wall_time, 'plot': png,
             'grid': {s: {'kp': g.kp, 'Ti': g.Ti, 'boundary': g.boundary,
                          'kp_boundary_max': g.kp_boundary_max} for s, g in res.grids.items()},
-            'optimal': opt, 'optima': optima, 'use': cfg['optimum'], 'reference': ref_pts}, indent=2))
+            'optimal': opt, 'optima': optima, 'three_optima': three, 'motion_limit': cfg['motion_limit'],
+            'use': cfg['optimum'], 'reference': ref_pts}, indent=2))
         return 0 if missing <= 0 else 1
     print(f'fwt optimize: {res.computed} runs computed, {res.skipped} already in {res.path}, '
           f'{res.total} in the sweep; {res.wall_time:.1f} s wall')
@@ -159,6 +181,11 @@ def cmd_optimize(args) -> int:
         print(f'  grid {s}: kp {g.kp[0]:.4g} .. {g.kp[-1]:.4g} s ({len(g.kp)}), Ti {g.Ti[0]:.3g} .. '
               f'{g.Ti[-1]:.3g} s ({len(g.Ti)}); largest linear boundary kp '
               f'{g.kp_boundary_max:.4g} s ({cfg["grid"]["schedule"]} schedule)')
+    lim = cfg['motion_limit']
+    print(f'three optima: unconstrained (all points), on the linear stability boundary ({cfg["grid"]["schedule"]} '
+          f'schedule, the paper\'s candidates), under the platform-motion limit (seed-mean σβp <= '
+          f'{math.degrees(lim["platform_pitch_std"]):.3g}°' + (', no seed in a limit cycle)' if lim['no_limit_cycle']
+                                                              else ')') + '; LC: seeds in a platform-pitch limit cycle')
     for line in _table(cfg, {k: v for k, v in optima.items() if k != 'grid'}, ref_pts):
         print(line)
     edge = [s for s, p in opt.items() if s in res.grids and (
@@ -311,11 +338,16 @@ def register(sub) -> None:
         '(kp, Ti) grid that covers the linear stability region plus a margin beyond it, plus the\n'
         'gains on the linear boundary and the OC3 gains, for several seeds.\n\n'
         'Runs on all local cores, or on a Dask cluster with --scheduler. Every finished run is\n'
-        'appended as one CSV row (spar, kp, Ti, seed, J, sigmas, overshoot, power); rerunning the\n'
-        'same command after an interrupt computes only the missing runs. Prints the optimal gains\n'
+        'appended as one CSV row (spar, kp, Ti, seed, J, sigmas, overshoot, power, platform\n'
+        'motion, pitch duty); rerunning the same command after an interrupt computes only the\n'
+        'missing runs. Prints the optimal gains\n'
         '(minimum of the seed-mean J) per candidate set (the grid, on the eq. 14 boundary, on the\n'
-        'DISCON-schedule boundary, overall), writes the cost-surface PNG beside the CSV and, once\n'
-        'the sweep is complete, the results file (--results) that fwt gust, fwt compare-spars,\n'
+        'DISCON-schedule boundary, overall) and the three optima of issue 19: unconstrained, on\n'
+        'the stability boundary (the paper\'s), and under a platform-motion limit (seed-mean\n'
+        'platform-pitch std <= 2 deg and no limit cycle by default; --max-pitch-std,\n'
+        '--allow-limit-cycle), each with its platform motion and blade-pitch duty (docs/results.md\n'
+        '§5). It writes the cost-surface PNG beside the CSV and, once the sweep is complete,\n'
+        'the results file (--results) that fwt gust, fwt compare-spars,\n'
         'fwt stability and fwt paper read: gains per spar and set, settings, variant, the input\n'
         'files with their SHA-256, seeds, grid and fwt version (docs/results.md).',
         epilog='examples:\n  fwt optimize                                # shipped sweep, 3 spars\n'
@@ -336,9 +368,15 @@ def register(sub) -> None:
                    help='result CSV, appended and resumed (default: config output)')
     s.add_argument('--results', metavar='FILE', type=output_arg('.json'), help='optimal-gains results file written when the sweep is '
                    'complete (default: config results, out/optimal_gains.json; format: docs/results.md)')
-    s.add_argument('--optimum', choices=('grid', 'boundary-paper', 'boundary-discon', 'all'),
+    s.add_argument('--optimum', choices=('grid', 'boundary-paper', 'boundary-discon', 'all', 'motion-limit'),
                    help='candidate set whose optima the next studies use (default: config optimum, '
                    'boundary-discon: on the linear boundary of the simulated DISCON schedule)')
+    s.add_argument('--max-pitch-std', metavar='DEG', type=_pos_float(0.001, 28.0, 'deg'),
+                   help='platform-motion limit of the third optimum: the seed-mean platform-pitch standard '
+                   'deviation at most DEG degrees (default: config motion_limit.platform_pitch_std, 2 deg)')
+    s.add_argument('--allow-limit-cycle', action='store_true',
+                   help='the platform-motion limit admits gains whose platform pitch is in a limit cycle '
+                   '(default: config motion_limit.no_limit_cycle, true: it does not)')
     s.add_argument('--quiet', action='store_true', help='no progress line on stderr')
     add_variant_args(s)
     s.set_defaults(func=cmd_optimize)
@@ -364,7 +402,7 @@ def register(sub) -> None:
                    help='where the optimal gains come from: a results file of fwt optimize (default: the '
                    'config results), "reference" (the controller file\'s gains only), or SPAR=KP,TI (s, s) '
                    'for one spar (repeat for several; overrides the file for that spar)')
-    s.add_argument('--optimum', choices=('grid', 'boundary-paper', 'boundary-discon', 'all'),
+    s.add_argument('--optimum', choices=('grid', 'boundary-paper', 'boundary-discon', 'all', 'motion-limit'),
                    help='which optimum of the results file: the grid, on the eq. 14 or DISCON boundary, or '
                    'overall (default: the set the file names, its "use")')
     s.add_argument('--start-time', type=_pos_float(0.0, 1e5, 's'), help='gust start, s')

@@ -30,59 +30,13 @@ import numba
 import numpy as np
 
 from .closed_loop import OK, model_arrays, plant_checks, run_steps, supports
+from .exact_sum import fsum as _fsum
+from .motion_metrics import (LIMIT_CYCLE_GROWTH, LIMIT_CYCLE_KURTOSIS, LIMIT_CYCLE_MIN_WINDOW, MOTION,
+                             channel_indices, motion_array, reduce_motion)
 from .simulate import make_plant, wind_samples
 
 #: Statistics per requested channel, in this order along the last axis of run_batch's array.
 STATS = ('mean', 'var', 'min', 'max')
-
-
-@numba.njit(cache=True)
-def _fsum(x):
-    """Exactly rounded sum of the finite floats x (CPython's math.fsum: Shewchuk's partials, then the
-    half-even correction across partials), so the same bits as math.fsum(x.tolist()). A non-finite sum gives
-    the plain sum (inf or nan), where math.fsum would raise or return it."""
-    p = np.empty(64)        # non-overlapping partials of doubles: at most about 2098 / 53 + 1 = 41
-    n = 0
-    for t in range(x.shape[0]):
-        v = x[t]
-        if not math.isfinite(v):
-            return np.sum(x)
-        i = 0
-        for j in range(n):
-            y = p[j]
-            if abs(v) < abs(y):
-                v, y = y, v
-            hi = v + y
-            lo = y - (hi - v)
-            if lo != 0.0:
-                p[i] = lo
-                i += 1
-            v = hi
-        n = i
-        if v != 0.0:
-            if not math.isfinite(v):
-                return np.sum(x)            # intermediate overflow
-            p[n] = v
-            n += 1
-    hi = 0.0
-    if n > 0:
-        n -= 1
-        hi = p[n]
-        lo = 0.0
-        while n > 0:
-            v = hi
-            n -= 1
-            y = p[n]
-            hi = v + y
-            lo = y - (hi - v)
-            if lo != 0.0:
-                break
-        if n > 0 and ((lo < 0.0 and p[n - 1] < 0.0) or (lo > 0.0 and p[n - 1] > 0.0)):
-            y = lo * 2.0
-            v = hi + y
-            if y == v - hi:
-                hi = v
-    return hi
 
 
 @numba.njit(cache=True)
@@ -126,10 +80,12 @@ def _stats(data, nrows, i_time, transient, req_ch, req_scale, out):
 
 @numba.njit(cache=True)
 def _one_record(r, n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap, strips, nkin, nch, i_speed,
-                check_idx, check_lim, i_time, transient, req_ch, req_scale, stats, status, k_end):
+                check_idx, check_lim, i_time, transient, req_ch, req_scale, stats, status, k_end,
+                mot_on, i_pitch, i_blade, max_rate, fine_pitch, growth_limit, kurt_limit, min_window, motion):
     """Record r: run_steps over its whole run (rows 0 .. n) from X[r], ACT[r] with the controller arrays CC[r],
     CS[r] (CS updated), the wind V[vi[r]] and the wave table W[wi[r]] (wi[r] < 0: still water), then its
-    statistics into stats[r]; status[r], k_end[r]: run_steps' result."""
+    statistics into stats[r] and, with mot_on, its motion figures (fwt_compose.motion_metrics) into motion[r]
+    (max_rate[r], fine_pitch[r]: its controller's PC_MaxRat, PC_MinPit); status[r], k_end[r]: run_steps' result."""
     x = X[r].copy()
     act = ACT[r].copy()
     cs = CS[r]
@@ -145,25 +101,32 @@ def _one_record(r, n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap,
     k_end[r] = k
     if code == OK:
         _stats(data, n + 1, i_time, transient, req_ch, req_scale, stats[r])
+        if mot_on:
+            reduce_motion(data, n + 1, i_time, i_pitch, i_blade, transient, max_rate[r], fine_pitch[r],
+                          growth_limit, kurt_limit, min_window, motion[r])
 
 
 @numba.njit(parallel=True, cache=True)
 def _run_records(n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap, strips, nkin, nch, i_speed,
-                 check_idx, check_lim, i_time, transient, req_ch, req_scale, stats, status, k_end):
+                 check_idx, check_lim, i_time, transient, req_ch, req_scale, stats, status, k_end,
+                mot_on, i_pitch, i_blade, max_rate, fine_pitch, growth_limit, kurt_limit, min_window, motion):
     """_one_record for every record, the records spread over numba's threads."""
     for r in numba.prange(X.shape[0]):
         _one_record(r, n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap, strips, nkin, nch, i_speed,
-                    check_idx, check_lim, i_time, transient, req_ch, req_scale, stats, status, k_end)
+                    check_idx, check_lim, i_time, transient, req_ch, req_scale, stats, status, k_end,
+                mot_on, i_pitch, i_blade, max_rate, fine_pitch, growth_limit, kurt_limit, min_window, motion)
 
 
 @numba.njit(cache=True)
 def _run_records_serial(n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap, strips, nkin, nch, i_speed,
-                        check_idx, check_lim, i_time, transient, req_ch, req_scale, stats, status, k_end):
+                        check_idx, check_lim, i_time, transient, req_ch, req_scale, stats, status, k_end,
+                mot_on, i_pitch, i_blade, max_rate, fine_pitch, growth_limit, kurt_limit, min_window, motion):
     """_one_record for every record in this thread (threads=1: no parallel launch, so any number of threads
     of a process, e.g. a Dask worker's, may call it at once; the same bits as _run_records)."""
     for r in range(X.shape[0]):
         _one_record(r, n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap, strips, nkin, nch, i_speed,
-                    check_idx, check_lim, i_time, transient, req_ch, req_scale, stats, status, k_end)
+                    check_idx, check_lim, i_time, transient, req_ch, req_scale, stats, status, k_end,
+                mot_on, i_pitch, i_blade, max_rate, fine_pitch, growth_limit, kurt_limit, min_window, motion)
 
 
 def channel_stats(data, channels, requests, transient: float) -> np.ndarray:
@@ -202,10 +165,12 @@ class Record:
 
 @dataclass
 class BatchResult:
-    """stats: (records, requests, 4) array of STATS; stopped: '' or why a record's run stopped early."""
+    """stats: (records, requests, 4) array of STATS; stopped: '' or why a record's run stopped early;
+    motion: (records, len(MOTION)) array of fwt_compose.motion_metrics.MOTION (run_batch's motion=True), or None."""
 
     stats: np.ndarray
     stopped: list
+    motion: np.ndarray | None = None
 
 
 def _prepare(rec: Record):
@@ -239,19 +204,22 @@ def _wave_table(sk, n: int) -> np.ndarray:
     return w
 
 
-def run_batch(records: Sequence[Record], requests, transient: float = 0.0, threads: int | None = None
-              ) -> BatchResult:
+def run_batch(records: Sequence[Record], requests, transient: float = 0.0, threads: int | None = None,
+              motion: bool = False) -> BatchResult:
     """The statistics of every record (see the module docstring).
 
     requests: [(channel name, scale)]: the statistics of scale · channel (a scale before the variance, as
     var(k·x) of a cost function, gives the bits of that, not of k²·var(x)); transient: s, rows before it are
-    left out. threads: numba threads (default: every core numba sees; 1: in the calling thread, no parallel
+    left out. motion: also the platform-motion and pitch-duty figures of every record (BatchResult.motion,
+    fwt_compose.motion_metrics, the same bits as motion_metrics on the run alone). threads: numba threads
+    (default: every core numba sees; 1: in the calling thread, no parallel
     launch). numba's default threading layer (workqueue) runs one parallel launch per process at a time: call
     with threads > 1 from one thread only. Records are grouped by model, step, duration and controller array
     sizes; each group is one compiled call.
     """
     requests = [(str(c), float(s)) for c, s in requests]
     out = np.full((len(records), len(requests), 4), math.nan)
+    mot_out = np.full((len(records), len(MOTION)), math.nan)
     stopped = [''] * len(records)
     groups: dict = {}
     for i, rec in enumerate(records):
@@ -296,21 +264,30 @@ def run_batch(records: Sequence[Record], requests, transient: float = 0.0, threa
             status = np.empty(R, np.int64)
             k_end = np.empty(R, np.int64)
             kernel = _run_records_serial if threads == 1 or R == 1 else _run_records
+            _, i_pitch, i_blade = channel_indices(model.channels)
+            max_rate = np.array([m[2].params.max_pitch_rate for m in members], dtype=float)
+            fine_pitch = np.array([m[2].params.min_pitch for m in members], dtype=float)
+            mot = np.full((R, len(MOTION)), math.nan)
             kernel(n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap, strips,
-                         plant0._kin.shape[0], len(model.channels), i_speed, check_idx, check_lim,
-                         names.index('time'), float(transient), req_ch, req_scale, stats, status, k_end)
+                   plant0._kin.shape[0], len(model.channels), i_speed, check_idx, check_lim,
+                   names.index('time'), float(transient), req_ch, req_scale, stats, status, k_end,
+                   bool(motion), i_pitch, i_blade, max_rate, fine_pitch, LIMIT_CYCLE_GROWTH,
+                   LIMIT_CYCLE_KURTOSIS, LIMIT_CYCLE_MIN_WINDOW, mot)
             for j, m in enumerate(members):
                 i = m[0]
                 if status[j] == OK:
                     out[i] = stats[j]
+                    mot_out[i] = mot[j]
                     m[2].kernel_state[:] = CS[j]      # the controller object ends as after its run alone
                 else:
                     res = _run_alone(records[i], m[2])
                     stopped[i] = res.stopped_early
                     out[i] = channel_stats(res.data, model.channels, requests, transient)
+                    if motion:
+                        mot_out[i] = motion_array(res.data, model.channels, transient, max_rate[j], fine_pitch[j])
     finally:
         numba.set_num_threads(old)
-    return BatchResult(out, stopped)
+    return BatchResult(out, stopped, mot_out if motion else None)
 
 
 def _run_alone(rec: Record, controller):

@@ -103,7 +103,7 @@ COMPARISON_SPEC = {
     'gains': {
         'source': Field('choice', choices=('optimize', 'reference'), default='optimize'),
         'file': Field('str', default=None),
-        'optimum': Field('choice', choices=('grid', 'boundary-paper', 'boundary-discon', 'all'),
+        'optimum': Field('choice', choices=('grid', 'boundary-paper', 'boundary-discon', 'all', 'motion-limit'),
                          default=None),
         'model': Field('choice', choices=MODELS, default='4dof'),
         'given': _given,
@@ -184,8 +184,8 @@ def _scenario(spar: str, sea: dict, seed: int, cfg: dict, model: str, gains: tup
 def run_case(spar: str, sea: dict, seed: int, cfg: dict, model: str = '4dof',
              gains: tuple | None = None) -> dict:
     """One simulation: its record (SI): rotor_speed_var [(rad/s)²], per DEL channel the normalized
-    and unnormalized DEL [N m], n_eq [-], mean_power [W], pitch_std [rad].  gains: (kp, Ti), default
-    the controller file's."""
+    and unnormalized DEL [N m], n_eq [-], mean_power [W], pitch_std [rad], motion (the platform-motion and
+    pitch-duty figures of fwt_compose.motion_metrics).  gains: (kp, Ti), default the controller file's."""
     from fwt_compose.simulate import run
     from .gains_file import reference
     gains = gains or reference('nrel5mw_oc3')
@@ -199,6 +199,8 @@ def run_case(spar: str, sea: dict, seed: int, cfg: dict, model: str = '4dof',
            'rotor_speed_var': float(np.var(r['rotor_speed'][keep])),
            'mean_power': float(np.mean(r['gen_power'][keep])), 'pitch_std': float(np.std(r['pitch'][keep])),
            'analysed_duration': span, 'dels': {}}
+    from fwt_compose.motion_metrics import motion_metrics
+    rec['motion'] = motion_metrics(r, cfg['transient'])      # platform motion, pitch duty (issue 19)
     for ch in cfg['del_channels']:
         if ch not in r.names:
             continue            # a channel of another model (the side-side moment of the 9-DOF model)
@@ -364,10 +366,31 @@ def summarize(records: list[dict]) -> dict:
                  'n_eq': float(np.mean([r['n_eq'] for r in rs])),
                  'dels': {ch: {k: float(np.mean([r['dels'][ch][k] for r in rs]))
                                for k in ('del', 'del_unnormalized')} for ch in rs[0]['dels']}}
+            if all('motion' in r for r in rs):
+                d['platform_pitch_std'] = float(np.mean([r['motion']['platform_pitch_std'] for r in rs]))
+                d['platform_pitch_max'] = float(np.max([r['motion']['platform_pitch_max'] for r in rs]))
+                d['limit_cycles'] = int(sum(r['motion']['limit_cycle'] for r in rs))
+                d['pitch_travel_per_hour'] = float(np.mean([r['motion']['pitch_travel_per_hour'] for r in rs]))
             if 'tower_base_moment_ss' in d['dels']:
                 d['tower_base_del_ss'] = d['dels']['tower_base_moment_ss']['del']
                 d['tower_base_del_ss_unnormalized'] = d['dels']['tower_base_moment_ss']['del_unnormalized']
             out[model][s] = d
+    return out
+
+
+def paired_differences(records: list[dict], model: str, first: str) -> dict:
+    """{quantity: {spar: paired difference}} of the spar ``first`` minus every other spar of ``model``'s records,
+    over the (sea state, seed) cases both ran (the same wind and waves): σ²(φ̇) and the unnormalized tower-base DEL
+    (fwt_studies.seed_spread.paired; mean < 0 and counts: ``first`` is lower by more than 2 standard errors)."""
+    from .seed_spread import paired
+    per: dict = {}
+    for r in records:
+        if r['model'] == model:
+            per.setdefault(r['spar'], {})[(r['wind'], r['Hs'], r['Tp'], r['seed'])] = r
+    out = {}
+    for q in ('rotor_speed_var', 'tower_base_del_unnormalized'):
+        a = {k: r[q] for k, r in per.get(first, {}).items()}
+        out[q] = {s: paired(a, {k: r[q] for k, r in rs.items()}) for s, rs in per.items() if s != first}
     return out
 
 

@@ -16,7 +16,11 @@ One JSON object (written atomically: temporary file, then rename) with
 * ``optimal``: {spar: {candidate set: point}} for the sets 'grid' (the rectangular grid), 'boundary-paper'
   (on the eq. 14 boundary), 'boundary-discon' (on the DISCON-schedule boundary) and 'all' (overall);
   a point is {kp [s], Ti [s], J, J_std, n_seeds, sigma_rotor_speed [rad/s], sigma_tower_top [m],
-  sigma_tower_base_moment [N m], overshoot [-], max_overshoot [-], mean_power [W], stopped};
+  sigma_tower_base_moment [N m], overshoot [-], max_overshoot [-], mean_power [W], stopped, J_seeds {seed: J},
+  the seed means of the platform-motion and pitch-duty figures (fwt_studies.optimum.MOTION_MEANS; rad, rad/h, -),
+  platform_pitch_max_seeds [rad] and limit_cycles (seeds in a limit cycle)}; and 'motion-limit' (the least J
+  within ``motion_limit``, absent for a spar none of whose points meets it);
+* ``motion_limit``: {platform_pitch_std [rad], no_limit_cycle} of the sweep config;
 * ``use``: the candidate set the next studies take by default.
 
 A consumer checks that the file was made with its variant, its platform, turbine and controller files
@@ -31,9 +35,10 @@ from fwt_config.schema import ConfigError
 
 FORMAT = 'fwt optimal gains'
 FORMAT_VERSION = 1
-SETS = ('grid', 'boundary-paper', 'boundary-discon', 'all')
+SETS = ('grid', 'boundary-paper', 'boundary-discon', 'all', 'motion-limit')
 SET_LABELS = {'grid': 'best on the grid', 'boundary-paper': 'on the eq. 14 boundary',
-              'boundary-discon': 'on the DISCON boundary', 'all': 'overall'}
+              'boundary-discon': 'on the DISCON boundary', 'all': 'overall',
+              'motion-limit': 'under the platform-motion limit'}
 MAKE_HINT = '`fwt optimize` makes it'
 
 
@@ -56,15 +61,16 @@ def resolved_variant(turbine: str, spars, added_mass: str | None, model: str = '
 
 
 def _clean(p: dict) -> dict:
-    return {k: (None if isinstance(v, float) and not math.isfinite(v) else v) for k, v in p.items()}
+    """JSON has no inf or nan: undefined figures (also inside a mapping such as J_seeds) are null."""
+    return {k: (_clean(v) if isinstance(v, dict) else None if isinstance(v, float) and not math.isfinite(v) else v)
+            for k, v in p.items()}
 
 
 def build(cfg: dict, grids: dict, rows: list, sweep_path: str, variant: dict) -> dict:
     """The results document of a finished sweep (see the module docstring)."""
     from . import optimum, sweep_config
     from .provenance import code_record, display_path, file_record, plant_files
-    sets = optimum.candidate_sets(grids, cfg)
-    optima = {name: optimum.optimal_gains(rows, cfg['spars'], among=among) for name, among in sets.items()}
+    optima = optimum.three_optima(rows, grids, cfg)
     ref = sweep_config.reference_gains(cfg)
     summ = optimum.summarize(rows)
     ref_pts = {s: p for s in summ for p in summ[s] if (p['kp'], p['Ti']) == ref}
@@ -92,6 +98,7 @@ def build(cfg: dict, grids: dict, rows: list, sweep_path: str, variant: dict) ->
         'reference': {'kp': ref[0], 'Ti': ref[1], 'per_spar': {s: _clean(p) for s, p in ref_pts.items()}},
         'optimal': {s: {name: _clean(optima[name][s]) for name in SETS if s in optima.get(name, {})}
                     for s in cfg['spars']},
+        'motion_limit': dict(cfg['motion_limit']),
         'use': cfg['optimum'],
     }
 

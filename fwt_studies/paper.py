@@ -428,7 +428,7 @@ def _sweep_inputs(cfg: dict) -> dict:
 def stage_optimize(chain: Chain, variant: str) -> dict:
     """Fig. 8: the gain sweep, its results file and the optima of every candidate set."""
     from . import gains_file
-    from . import optimum, sweep_file, sweep_plots, sweep_run
+    from . import optimum, seed_spread, sweep_file, sweep_plots, sweep_run
 
     def fn(d):
         cfg = optimize_config(chain, variant, d)
@@ -441,14 +441,28 @@ def stage_optimize(chain: Chain, variant: str) -> dict:
             doc = json.load(fh)
         png = sweep_plots.plot_cost_surface(rows, os.path.join(d, 'fig8_cost.png'), cfg, res.grids)
         summ = optimum.summarize(rows)
+        ref_gains = (doc['reference']['kp'], doc['reference']['Ti'])
         beyond = {}
         for s, g in res.grids.items():
             crit = {t: k for t, k in g.boundary}            # the sweep's schedule (discon) at the Ti axis
             pts = [p for p in summ[s] if p['Ti'] in crit and p['kp'] > crit[p['Ti']] * (1 + 1e-6)]
+            best = min((p for p in pts if math.isfinite(p['J'])), key=lambda p: p['J'], default=None)
+            ref = next((p for p in summ[s] if (p['kp'], p['Ti']) == ref_gains), None)
             beyond[s] = {'schedule': cfg['grid']['schedule'], 'points': len(pts),
                          'stopped': sum(p['stopped'] for p in pts),
                          'J_min': min((p['J'] for p in pts), default=None),
-                         'J_max': max((p['J'] for p in pts if math.isfinite(p['J'])), default=None)}
+                         'J_max': max((p['J'] for p in pts if math.isfinite(p['J'])), default=None),
+                         # the platform motion past the boundary (fwt_compose.motion_metrics): runs in a limit
+                         # cycle of all runs there, the largest seed-mean pitch std and oscillation half-amplitude
+                         'runs': sum(p['n_seeds'] for p in pts),
+                         'limit_cycles': sum(p.get('limit_cycles', 0) for p in pts),
+                         'pitch_std_max': max((p['platform_pitch_std'] for p in pts), default=None),
+                         'amplitude_max': max((p['limit_cycle_amplitude'] for p in pts), default=None),
+                         'best': None if best is None else {k: best[k] for k in (
+                             'kp', 'Ti', 'J', 'limit_cycles', 'n_seeds', 'platform_pitch_std')},
+                         # the best point past the boundary against the OC3 gains, paired over the same seeds
+                         'best_vs_reference': (None if best is None or ref is None else
+                                               seed_spread.paired(best['J_seeds'], ref['J_seeds']))}
         return {'results_file': _rel(chain, path), 'doc': doc, 'runs': res.total, 'sweep_wall_time': res.wall_time,
                 'computed': res.computed, 'beyond_boundary': beyond, 'figures': {'fig8': _rel(chain, png)}}
     cfg = optimize_config(chain, variant)
@@ -545,7 +559,7 @@ def _reference_gains(chain: Chain) -> bool:
 
 def stage_compare(chain: Chain, variant: str, optimized: dict) -> dict:
     """Table 3 / Fig. 10: each spar with its own optimal gains (and, for contrast, the OC3 gains)."""
-    from .comparison import compare, plot_comparison, ranking, resolve_gains, summarize
+    from .comparison import compare, paired_differences, plot_comparison, ranking, resolve_gains, summarize
     from .paper_data import value
 
     def fn(d):
@@ -565,7 +579,10 @@ def stage_compare(chain: Chain, variant: str, optimized: dict) -> dict:
             res = compare(c, gains, cfg['output'], workers=chain.workers, progress=chain.progress)
             summ = summarize(res['records'])
             out['runs'][name] = {'summary': summ, 'ranking': {m: ranking(sm) for m, sm in summ.items()},
-                                 'gains': {s: list(g) for s, g in gains.items()}, 'count': len(res['records'])}
+                                 'gains': {s: list(g) for s, g in gains.items()}, 'count': len(res['records']),
+                                 # the first spar against each other, paired over the same cases and seeds
+                                 'paired': {m: paired_differences(res['records'], m, cfg['spars'][0])
+                                            for m in summ}}
         png = plot_comparison(out['runs']['own']['summary'], cfg['plot'],
                               {'rotor_speed_var': value('fig10', 'rotor_speed_var_axis')[1],
                                'del': value('fig10', 'del_axis')[1]})

@@ -43,6 +43,10 @@ TOLERANCES = {
 }
 
 
+#: the platform-motion and pitch-duty figures of an optimum kept in the baseline (fwt_studies.optimum.summarize)
+_MOTION_KEYS = ('platform_pitch_std', 'platform_pitch_max_seeds', 'limit_cycles', 'pitch_travel_per_hour')
+
+
 def key_numbers(chain: dict) -> dict:
     """{group: {key: value}} of a chain run (SI)."""
     st = chain['stages']
@@ -75,9 +79,15 @@ def key_numbers(chain: dict) -> dict:
                 out['optimum'][f'{v}.{s}.{name}.kp'] = p['kp']
                 out['optimum'][f'{v}.{s}.{name}.Ti'] = p['Ti']
                 out['optimum_runs'][f'{v}.{s}.{name}.J'] = p['J']
+                for k in _MOTION_KEYS:          # the platform motion and pitch duty of the optima (issue 19)
+                    if k in p:
+                        out['optimum_runs'][f'{v}.{s}.{name}.{k}'] = p[k]
             r = doc['reference']['per_spar'].get(s)
             if r:
                 out['reference_runs'][f'{v}.{s}.oc3.J'] = r['J']
+                for k in _MOTION_KEYS:
+                    if k in r:
+                        out['reference_runs'][f'{v}.{s}.oc3.{k}'] = r[k]
         for s, g in st[f'gust-{v}']['spars'].items():
             out['reference_runs'][f'{v}.{s}.eog.oc3.overshoot'] = g['reference']['overshoot']
             out['optimum_runs'][f'{v}.{s}.eog.optimal.overshoot'] = g['optimal']['overshoot']

@@ -16,7 +16,8 @@ from .paper_data import SPARS, leaf, paper, value
 LABEL = {'platform': 'strip theory', 'strip_theory': 'strip theory', 'table1': 'Table 1 set'}
 MODEL_TEXT = {'4dof': '4-DOF model', '9dof': '9-DOF model'}
 SET_TEXT = {'grid': 'best on the grid', 'boundary-paper': 'on the eq. 14 boundary',
-            'boundary-discon': 'on the DISCON-schedule boundary', 'all': 'overall'}
+            'boundary-discon': 'on the DISCON-schedule boundary', 'all': 'overall',
+            'motion-limit': 'under the platform-motion limit'}
 N = {'spar1': 'spar 1', 'spar2': 'spar 2', 'spar3': 'spar 3'}
 WHY_THRESHOLD = 5.0          # %: a difference above this gets its reason
 
@@ -397,8 +398,24 @@ def _claim_fig7_Ti(ev: Evidence) -> dict:
     return {'fig7_Ti': per}
 
 
+#: s: the shortest analysed record (after the transient) that can show a platform-pitch limit cycle: from the steady
+#: start it builds up over 600-900 s past the linear boundary (fwt_compose/motion_metrics.py)
+LONG_RECORD = 1800.0
+
+
+def _window(ev: Evidence, v) -> float:
+    st = ev.doc(v)['settings']
+    return st['duration'] - st['transient']
+
+
 def _claim_beyond_boundary(ev: Evidence) -> dict:
-    """The verdict of claim beyond_boundary: {variant: (bool|None, evidence)}."""
+    """The verdict of claim beyond_boundary: {variant: (bool|None, evidence)}.
+
+    "Performs fairly well" past the linear boundary needs, on every spar: no run that left the physical range, no
+    run in a platform-pitch limit cycle (fwt_compose.motion_metrics), and the best point there lower in J than the
+    OC3 gains by more than two standard errors of the paired difference over the same seeds. Records shorter than
+    LONG_RECORD after the transient cannot show the limit cycle: not checked."""
+    from .seed_spread import text as spread
     vs, sp = ev.variants, ev.spars
     per = {}
     for v in vs:
@@ -406,10 +423,29 @@ def _claim_beyond_boundary(ev: Evidence) -> dict:
         ref = ev.doc(v)['reference']['per_spar']
         n = sum(x['points'] for x in bb.values())
         stopped = sum(x['stopped'] for x in bb.values())
-        better = all(bb[s]['J_min'] is not None and bb[s]['J_min'] < ref[s]['J'] for s in sp if s in bb)
-        per[v] = (n > 0 and stopped == 0 and better,
-                  f'{n} grid points above the DISCON-schedule boundary, {stopped} runs left the physical range; the '
-                  'best of them beats the OC3 gains on every spar' if better else 'not better than the OC3 gains')
+        runs = sum(x.get('runs', 0) for x in bb.values())
+        lc = sum(x.get('limit_cycles', 0) for x in bb.values())
+        pair = {s: bb[s].get('best_vs_reference') for s in sp if s in bb}
+        better = all(p is not None and p['counts'] and p['mean'] < 0 for p in pair.values())
+        stds = [bb[s]['pitch_std_max'] for s in sp if s in bb and bb[s].get('pitch_std_max') is not None]
+        amps = [bb[s]['amplitude_max'] for s in sp if s in bb and bb[s].get('amplitude_max') is not None]
+        motion = (f'{lc} of {runs} runs there in a platform-pitch limit cycle'
+                  + (f' (seed-mean pitch std up to {math.degrees(max(stds)):.2f}°, half-amplitude up to '
+                     f'{math.degrees(max(amps)):.2f}°)' if stds and amps else ''))
+        jtxt = '; best J there − OC3 J, paired over the seeds: ' + '; '.join(
+            f'{N[s]} ' + ('—' if p is None else spread(p)) for s, p in pair.items())
+        head = (f'{n} grid points above the DISCON-schedule boundary, {stopped} runs left the physical range; '
+                f'{motion}{jtxt}')
+        w = _window(ev, v)
+        if w < LONG_RECORD:
+            per[v] = (None, f'{w:g}-s records after the transient are too short to show the limit cycle (it builds '
+                      f'up over 600-900 s; the full profile analyses >= {LONG_RECORD:g} s): not checked. {head}')
+            continue
+        ok = n > 0 and stopped == 0 and lc == 0 and better
+        why = '' if ok else ('. Past the boundary the platform pitch goes into a limit cycle, which J (eq. 15) does '
+                             'not see' if lc else '. Not lower than the OC3 gains by more than 2 standard errors'
+                             if not better else '')
+        per[v] = (ok, head + why)
     return {'beyond_boundary': per}
 
 
@@ -528,7 +564,21 @@ def _claim_fig10(ev: Evidence) -> dict:
                 ' (spar 1 best in both, as the paper): the higher optimal k_p of spars 2 and 3, which follow their '
                 'higher linear boundary, buys them the lower rotor-speed variance'
                 if rr['first_best_in_both'] and not rk['first_best_in_both'] else '')
-        per[v] = (rk['first_best_in_both'], text)
+        pr = c.get('paired', {}).get(prim)
+        if pr is None:
+            per[v] = (rk['first_best_in_both'], text)
+        else:
+            from .seed_spread import text as spread
+            first = sp[0]
+            qs = (('rotor_speed_var', 'σ²(φ̇)', 1.0, '(rad/s)²'), ('tower_base_del_unnormalized', 'DEL', 1e-6, 'MN m'))
+            lower = all(p['counts'] and p['mean'] < 0 for q, _, _, _ in qs for p in pr[q].values())
+            n_pairs = max((p['n'] for q, _, _, _ in qs for p in pr[q].values()), default=0)
+            text += (f'. {N[first]} minus each other spar, paired over the same {n_pairs} cases (sea state, seed): '
+                     + '; '.join(f'{lab} [{unit}] ' + ', '.join(f'{N[s]} {spread(p, sc)}' for s, p in pr[q].items())
+                                 for q, lab, sc, unit in qs)
+                     + ('' if lower else f': {N[first]} best in both counts only when lower than every other spar by '
+                        'more than 2 standard errors'))
+            per[v] = (rk['first_best_in_both'] and lower, text)
         zc = {s: ev.mode(v, s, 'combi')['zeta'] for s in sp}
         by_z = sorted(sp, key=lambda s: -zc[s])
         perd[v] = (by_z == rk['by_tower_base_del'] and by_z == rk['by_rotor_speed_var'],
@@ -604,6 +654,39 @@ def _relative(chain: dict, text: str) -> str:
     return text.replace(out.rstrip(os.sep) + os.sep, '') if out else text
 
 
+def _three_optima(ev: Evidence) -> dict:
+    """The three optima of every variant and spar (issue 19: unconstrained, on the linear boundary of the sweep's
+    schedule, under the platform-motion limit) with their platform-motion and pitch-duty figures, as table cells."""
+    head = ['variant', 'spar', 'optimum', 'k_p [1e-3 s]', 'T_i [s]', 'J ± seed std', 'σβ_p [°]', 'max|β_p| [°]',
+            'limit cycle (seeds)', 'pitch travel [rad/h]', 'at rate limit', 'at fine pitch']
+    body, limits = [], {}
+    for v in ev.variants:
+        doc = ev.doc(v)
+        sched = doc['grid']['schedule']
+        lim = doc.get('motion_limit')
+        limits[v] = None if lim is None else {'pitch_std_deg': math.degrees(lim['platform_pitch_std']),
+                                              'no_limit_cycle': lim['no_limit_cycle'], 'window': _window(ev, v)}
+        for s in ev.spars:
+            o = doc['optimal'][s]
+            for label, key in (('unconstrained', 'all'), (f'on the {sched} boundary', f'boundary-{sched}'),
+                               ('under the platform-motion limit', 'motion-limit'), ('OC3 gains', None)):
+                p = doc['reference']['per_spar'].get(s) if key is None else o.get(key)
+                if p is None:
+                    body.append([LABEL.get(v, v), N[s], label] + ['—'] * 9)
+                    continue
+                m = 'platform_pitch_std' in p and p['platform_pitch_std'] is not None
+                deg = (lambda x: '—' if x is None else f'{math.degrees(x):.2f}')      # noqa: E731
+                body.append([LABEL.get(v, v), N[s], label, f'{p["kp"] * 1e3:.2f}', f'{p["Ti"]:.3g}',
+                             f'{_num(p["J"])} ± {_num(p.get("J_std"))}',
+                             deg(p.get('platform_pitch_std')) if m else '—',
+                             deg(p.get('platform_pitch_max_seeds')) if m else '—',
+                             f'{p["limit_cycles"]} of {p["n_seeds"]}' if m else '—',
+                             _num(p.get('pitch_travel_per_hour')) if m else '—',
+                             f'{100 * p["pitch_rate_limit_fraction"]:.2f} %' if m else '—',
+                             f'{100 * p["fine_pitch_fraction"]:.1f} %' if m else '—'])
+    return {'table': (head, body), 'limits': limits, 'long_record': LONG_RECORD}
+
+
 def report_context(chain: dict, baseline_note: str | None = None) -> dict:
     """Everything the report templates show, section by section: numbers (SI units as in the stage data, unless
     a key names another), the summary and claims tables as cells, and the figures' paths."""
@@ -645,6 +728,7 @@ def report_context(chain: dict, baseline_note: str | None = None) -> dict:
                               'optimal': ev.t2(v, s)['sets'].get(ev.use(v), {}).get('surge_discon')}
                              for v in vs for s in sp if ev.lin(v, s).get('surge_pole')],
                     'figure': damping_fig if os.path.exists(damping_fig) else None},
+        'three': _three_optima(ev),
         'optimize': {'sets': sets,
                      'rows': [{'variant': v, 'spar': s, 'optima': [ev.doc(v)['optimal'][s].get(n) for n in sets],
                                'reference': ev.doc(v)['reference']['per_spar'].get(s)} for v in vs for s in sp]},

@@ -81,8 +81,15 @@ OPTIMIZE_SPEC = {
     },
     'output': Field('str', default='out/optimize.csv'),
     'results': Field('str', default='out/optimal_gains.json'),
-    'optimum': Field('choice', choices=('grid', 'boundary-paper', 'boundary-discon', 'all'),
+    'optimum': Field('choice', choices=('grid', 'boundary-paper', 'boundary-discon', 'all', 'motion-limit'),
                      default='boundary-discon'),
+    # the third optimum of fwt optimize (fwt_studies.optimum.MOTION_SET): the least J among the points whose
+    # seed-mean platform-pitch standard deviation is at most platform_pitch_std and, with no_limit_cycle, no seed
+    # of which is in a limit cycle (fwt_compose.motion_metrics)
+    'motion_limit': {
+        'platform_pitch_std': Field('float', 0.0, 0.5, 'rad', default=0.03490659, lo_open=True),
+        'no_limit_cycle': Field('bool', default=True),
+    },
     'variant': validate_variant,
     'gust': {
         'mean': Field('float', 3.0, 25.0, 'm/s', default=16.0),

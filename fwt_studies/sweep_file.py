@@ -15,13 +15,21 @@ import os
 
 from fwt_config.schema import ConfigError
 
+#: The platform-motion and pitch-duty columns (fwt_compose.motion_metrics.MOTION, definitions there and in
+#: docs/results.md): platform_pitch_std rad, platform_pitch_max rad, limit_cycle_growth -, limit_cycle_amplitude
+#: rad, platform_pitch_kurtosis -, limit_cycle 0/1, pitch_travel_per_hour rad/h, pitch_rate_limit_fraction -,
+#: fine_pitch_fraction -.
+MOTION_COLUMNS = ('platform_pitch_std', 'platform_pitch_max', 'limit_cycle_growth', 'limit_cycle_amplitude',
+                  'platform_pitch_kurtosis', 'limit_cycle', 'pitch_travel_per_hour', 'pitch_rate_limit_fraction',
+                  'fine_pitch_fraction')
 #: CSV columns, in file order.  Units: kp s, Ti s, duration s, J -, sigma_rotor_speed rad/s,
-#: sigma_tower_top m, sigma_tower_base_moment N m, overshoot -, mean_power W, max_rotor_speed rad/s.
+#: sigma_tower_top m, sigma_tower_base_moment N m, overshoot -, mean_power W, max_rotor_speed rad/s;
+#: then MOTION_COLUMNS.
 COLUMNS = ('spar', 'kp', 'Ti', 'seed', 'J', 'sigma_rotor_speed', 'sigma_tower_top',
-           'sigma_tower_base_moment', 'overshoot', 'mean_power', 'max_rotor_speed', 'status')
+           'sigma_tower_base_moment', 'overshoot', 'mean_power', 'max_rotor_speed') + MOTION_COLUMNS + ('status',)
 KEY = ('spar', 'kp', 'Ti', 'seed')
 _FLOAT_COLS = ('kp', 'Ti', 'J', 'sigma_rotor_speed', 'sigma_tower_top', 'sigma_tower_base_moment',
-               'overshoot', 'mean_power', 'max_rotor_speed')
+               'overshoot', 'mean_power', 'max_rotor_speed') + tuple(c for c in MOTION_COLUMNS if c != 'limit_cycle')
 _MAGIC = '# fwt optimize sweep; settings: '
 
 
@@ -47,6 +55,9 @@ def _parse_row(fields: list) -> dict:
     for c in _FLOAT_COLS:
         row[c] = float(row[c])
     row['seed'] = int(row['seed'])
+    row['limit_cycle'] = int(row['limit_cycle'])
+    if row['limit_cycle'] not in (0, 1):
+        raise ValueError('limit_cycle is 0 or 1')
     return row
 
 
@@ -77,6 +88,10 @@ def read_sweep_file(path: str, repair: bool = False):
         settings = json.loads(lines[0][len(_MAGIC):])
     except (json.JSONDecodeError, RecursionError):        # RecursionError: nested thousands of levels deep
         raise ConfigError(f'{path}: line 1: the settings record is not valid JSON') from None
+    if lines[1] != ','.join(COLUMNS):
+        raise ConfigError(f'{path}: line 2: its columns are not those of this fwt (an older sweep file, without '
+                          f'the platform-motion columns {MOTION_COLUMNS[0]} ... {MOTION_COLUMNS[-1]}?); give '
+                          f'another --out or remove the file (its runs are then recomputed)')
     rows, seen = [], set()
     for fields in csv.reader(lines[2:]):
         try:

@@ -120,8 +120,20 @@ def evaluate(task: dict, wind=None) -> dict:
     from fwt_controller.baseline import load_controller_params
     p = load_controller_params(resolve_named(s['controller'], 'controller', 'controller'))
     stats = run_stats(res, s['transient'], p.rated_gen_speed / p.gearbox_ratio, s['k_phi'], s['k_xt'])
+    from fwt_compose.motion_metrics import motion_array
+    mo = motion_columns(motion_array(res.data, res.channels, s['transient'], p.max_pitch_rate, p.min_pitch))
+    status = stats.pop('status')
     return {'spar': task['spar'], 'kp': float(task['kp']), 'Ti': float(task['Ti']),
-            'seed': int(task['seed']), **stats}
+            'seed': int(task['seed']), **stats, **mo, 'status': status}
+
+
+def motion_columns(values) -> dict:
+    """The sweep row's platform-motion and pitch-duty columns (sweep_file.MOTION_COLUMNS) of a MOTION array of
+    fwt_compose.motion_metrics; limit_cycle as 0/1."""
+    from fwt_compose.motion_metrics import as_dict
+    d = as_dict(values)
+    d['limit_cycle'] = int(d['limit_cycle'])
+    return d
 
 
 def evaluate_batch(tasks: list[dict], wind=None, model=None, initial=None) -> list[dict]:
@@ -165,11 +177,11 @@ def batch_rows(tasks: list[dict], wind=None, threads: int = 1) -> list[dict]:
     # extras of sweep_cost.run_stats
     req = [('rotor_speed', s['k_phi']), ('tower_top', s['k_xt']), ('rotor_speed', 1.0), ('tower_top', 1.0),
            ('tower_base_moment', 1.0), ('gen_power', 1.0)]
-    res = run_batch(records, req, s['transient'], threads=threads)
+    res = run_batch(records, req, s['transient'], threads=threads, motion=True)
     p = load_controller_params(resolve_named(s['controller'], 'controller', 'controller'))
     rated = p.rated_gen_speed / p.gearbox_ratio
     rows = []
-    for t, st, stopped in zip(tasks, res.stats, res.stopped):
+    for t, st, mo, stopped in zip(tasks, res.stats, res.motion, res.stopped):
         J, status = st[0, 1] + st[1, 1], 'ok'
         if stopped:
             J = math.inf
@@ -178,7 +190,8 @@ def batch_rows(tasks: list[dict], wind=None, threads: int = 1) -> list[dict]:
         rows.append({'spar': t['spar'], 'kp': float(t['kp']), 'Ti': float(t['Ti']), 'seed': int(t['seed']),
                      'J': float(J), 'sigma_rotor_speed': math.sqrt(st[2, 1]), 'sigma_tower_top': math.sqrt(st[3, 1]),
                      'sigma_tower_base_moment': math.sqrt(st[4, 1]), 'overshoot': float(wmax / rated - 1.0),
-                     'mean_power': float(st[5, 0]), 'max_rotor_speed': float(wmax), 'status': status})
+                     'mean_power': float(st[5, 0]), 'max_rotor_speed': float(wmax), **motion_columns(mo),
+                     'status': status})
     return rows
 
 

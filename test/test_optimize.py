@@ -197,6 +197,30 @@ def test_optimal_gains_and_plot(tiny_cfg, serial_rows, tmp_path):
     assert os.path.getsize(png) > 10_000
 
 
+def test_three_optima_on_a_tiny_grid(tiny_cfg, serial_rows):
+    """The three optima of fwt optimize on the tiny sweep's rows: the unconstrained one is the least J of all;
+    the motion-limited one the least J among the points within the limit, so never below the unconstrained one;
+    a limit between the points' pitch std keeps the calmer ones only; a limit below every point leaves none
+    (and no seed in a limit cycle is required by default)."""
+    pts = optimum.summarize(serial_rows)['spar1']
+    assert all(p['limit_cycles'] in (0, 1, 2) and p['platform_pitch_std'] > 0 for p in pts)
+    stds = sorted(p['platform_pitch_std'] for p in pts)
+    for limit in (stds[-1] * 2, 0.5 * (stds[1] + stds[2])):
+        cfg = {**tiny_cfg, 'motion_limit': {'platform_pitch_std': limit, 'no_limit_cycle': False}}
+        o = optimum.three_optima(serial_rows, {}, cfg)
+        best, lim = o['all']['spar1'], o['motion-limit']['spar1']
+        calm = [p for p in pts if p['platform_pitch_std'] <= limit]
+        assert best['J'] == min(p['J'] for p in pts) and lim['J'] == min(p['J'] for p in calm)
+        assert best['J'] <= lim['J'] and lim['platform_pitch_std'] <= limit
+    cfg = {**tiny_cfg, 'motion_limit': {'platform_pitch_std': 0.5 * stds[0], 'no_limit_cycle': True}}
+    assert 'spar1' not in optimum.three_optima(serial_rows, {}, cfg)['motion-limit']
+    # the rows carry the figures of fwt_compose.motion_metrics, within their ranges
+    for r in serial_rows:
+        assert 0 < r['platform_pitch_std'] <= r['platform_pitch_max'] and r['limit_cycle'] in (0, 1)
+        assert r['pitch_travel_per_hour'] > 0 and 0 <= r['pitch_rate_limit_fraction'] <= 1
+        assert 0 <= r['fine_pitch_fraction'] <= 1
+
+
 def test_gust_overshoot(tmp_path):
     cfg = sweep_config.load_config('optimize', {'spars': ['spar1'],
                                         'gust': {'start_time': 10.0, 'duration': 40.0}})
@@ -242,6 +266,20 @@ def test_cli_results_file_feeds_gust(tmp_path, capsys, monkeypatch):
     for name, pts in members.items():
         best = doc['optimal']['spar1'][name]
         assert best['J'] == min(summ[p] for p in pts) and (best['kp'], best['Ti']) in pts
+    # the three optima (issue 19): unconstrained <= on the boundary and <= under the motion limit, which meets it
+    three = d['three_optima']['spar1']
+    assert three['unconstrained'] == doc['optimal']['spar1']['all']
+    assert three['boundary'] == doc['optimal']['spar1']['boundary-discon']
+    lim = doc['motion_limit']
+    assert lim == {'platform_pitch_std': pytest.approx(math.radians(2.0), rel=1e-6), 'no_limit_cycle': True}
+    ok = [p for p in optimum.summarize(rows)['spar1'] if optimum.within_motion_limit(p, lim)]
+    if ok:
+        m = three['motion_limited']
+        assert m == doc['optimal']['spar1']['motion-limit'] and m['J'] == min(p['J'] for p in ok)
+        assert m['platform_pitch_std'] <= lim['platform_pitch_std'] and m['limit_cycles'] == 0
+        assert three['unconstrained']['J'] <= min(m['J'], three['boundary']['J'])
+    else:
+        assert three['motion_limited'] is None and 'motion-limit' not in doc['optimal']['spar1']
     # fwt gust takes the file's optimum by default
     rc = main(['gust', '--spars', 'spar1', '--duration', '30', '--start-time', '5', '--no-plot', '--json'])
     assert rc == 0

@@ -32,8 +32,11 @@ def _row_the_long_way(task):
               engine='stepwise')
     p = load_controller_params(resolve_named(s['controller'], 'controller', 'controller'))
     stats = sweep_cost.run_stats(res, s['transient'], p.rated_gen_speed / p.gearbox_ratio, s['k_phi'], s['k_xt'])
+    from fwt_compose.motion_metrics import motion_array
+    motion = sweep_task.motion_columns(motion_array(res.data, res.channels, s['transient'], p.max_pitch_rate,
+                                                    p.min_pitch))
     return {'spar': task['spar'], 'kp': float(task['kp']), 'Ti': float(task['Ti']), 'seed': int(task['seed']),
-            **stats}
+            **stats, **motion}
 
 
 def test_sweep_rows_equal_the_plain_path_bit_for_bit(cfg):

@@ -51,6 +51,15 @@ results: out/optimal_gains.json   # the optimal gains per spar and candidate set
 # simulation runs), 'all' (every point). The paper takes "all gains which yield poles on the imaginary
 # axis" as its candidates; the boundary of the controller actually simulated is the DISCON one.
 optimum: boundary-discon
+# The third optimum (issue 19, 'motion-limit'): the least J among the gains whose platform motion stays within
+# this limit: the seed-mean platform-pitch standard deviation (after the transient) at most platform_pitch_std and,
+# with no_limit_cycle, no seed in a platform-pitch limit cycle (fwt_compose/motion_metrics.py). fwt's choice:
+# 2 deg is above what spars 1 and 3 show inside or on their linear stability boundary in 1800-s records
+# (0.8-2.0 deg) and below what the limit cycles past it reach (2.3-8.1 deg; docs/results.md "Platform motion"). `fwt optimize
+# --max-pitch-std DEG` overrides it.
+motion_limit:
+  platform_pitch_std: 0.03490659   # rad (2 deg)
+  no_limit_cycle: true
 variant:                      # model variant, the same for every spar (fwt_sim/variant.py)
   model: 4dof                 # degrees of freedom
   added_mass: platform        # as the platform files say (strip theory, C_M = 1); table1: the paper's Table 1 set
