@@ -680,7 +680,8 @@ def _three_optima(ev: Evidence) -> dict:
                              f'{_num(p["J"])} ± {_num(p.get("J_std"))}',
                              deg(p.get('platform_pitch_std')) if m else '—',
                              deg(p.get('platform_pitch_max_seeds')) if m else '—',
-                             f'{p["limit_cycles"]} of {p["n_seeds"]}' if m else '—',
+                             (f'{p["limit_cycles"]} of {p["n_seeds"]}' if _window(ev, v) >= LONG_RECORD
+                              else 'not decided (short)') if m else '—',
                              _num(p.get('pitch_travel_per_hour')) if m else '—',
                              f'{100 * p["pitch_rate_limit_fraction"]:.2f} %' if m else '—',
                              f'{100 * p["fine_pitch_fraction"]:.1f} %' if m else '—'])

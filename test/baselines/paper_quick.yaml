@@ -5,11 +5,11 @@
 # and its commit message says why the numbers moved (docs/results.md).
 written_by:
   fwt_version: 0.1.0
-  code_sha256: 6a29881780a5e4b63a9c4070b1642251e28b2e1b93f63d1fb85f29943c5de057
+  code_sha256: 57ebbbc8910f610e6a46af285806a7d201d6761a5a2efa399ccdfff37efb97ee
 profile: quick
 config:
   path: config/studies/paper.yaml
-  sha256: 2c27140c491989d30040ff9b1d84fac3f298a51ea7c8f6bd87561c9949a75f09
+  sha256: 4cd3a0d92616dbcb163ea6bf07ce21183946f6974cede8a54ef10ae0cd1022bc
 tolerances:
   table1:
     rel: 1.0e-08
@@ -172,16 +172,40 @@ values:
   reference_runs:
     platform.spar1.eog.oc3.overshoot: 0.14494209708864103
     platform.spar1.oc3.J: 2.056123886829677
+    platform.spar1.oc3.limit_cycles: 0.0
+    platform.spar1.oc3.pitch_travel_per_hour: 11.54383168950735
+    platform.spar1.oc3.platform_pitch_max_seeds: 0.11621772352204297
+    platform.spar1.oc3.platform_pitch_std: 0.03005132259321202
     platform.spar2.eog.oc3.overshoot: 0.14383131362547474
     platform.spar2.oc3.J: 1.6167202897724355
+    platform.spar2.oc3.limit_cycles: 0.0
+    platform.spar2.oc3.pitch_travel_per_hour: 10.453993279538526
+    platform.spar2.oc3.platform_pitch_max_seeds: 0.09048811936541747
+    platform.spar2.oc3.platform_pitch_std: 0.01998712070659425
     platform.spar3.eog.oc3.overshoot: 0.14283603529984124
     platform.spar3.oc3.J: 1.6021112882535757
+    platform.spar3.oc3.limit_cycles: 0.0
+    platform.spar3.oc3.pitch_travel_per_hour: 10.291308497036841
+    platform.spar3.oc3.platform_pitch_max_seeds: 0.09172283190826744
+    platform.spar3.oc3.platform_pitch_std: 0.021032012145776022
     table1.spar1.eog.oc3.overshoot: 0.1452339041941857
     table1.spar1.oc3.J: 1.8050265254558422
+    table1.spar1.oc3.limit_cycles: 0.0
+    table1.spar1.oc3.pitch_travel_per_hour: 10.081750308240881
+    table1.spar1.oc3.platform_pitch_max_seeds: 0.11667650647528155
+    table1.spar1.oc3.platform_pitch_std: 0.032060484731081924
     table1.spar2.eog.oc3.overshoot: 0.14590095914558576
     table1.spar2.oc3.J: 2.097393354289846
+    table1.spar2.oc3.limit_cycles: 0.0
+    table1.spar2.oc3.pitch_travel_per_hour: 11.644909793490756
+    table1.spar2.oc3.platform_pitch_max_seeds: 0.11434814923737872
+    table1.spar2.oc3.platform_pitch_std: 0.03211210105847725
     table1.spar3.eog.oc3.overshoot: 0.14647097318733304
     table1.spar3.oc3.J: 1.88135519154725
+    table1.spar3.oc3.limit_cycles: 0.0
+    table1.spar3.oc3.pitch_travel_per_hour: 11.178170454555108
+    table1.spar3.oc3.platform_pitch_max_seeds: 0.09749894433441794
+    table1.spar3.oc3.platform_pitch_std: 0.02540061590006567
   reference_dels: {}
   optimum:
     platform.spar1.all.Ti: 5.0
@@ -192,6 +216,8 @@ values:
     platform.spar1.boundary-paper.kp: 0.01054
     platform.spar1.grid.Ti: 5.0
     platform.spar1.grid.kp: 0.02267
+    platform.spar1.motion-limit.Ti: 36.67
+    platform.spar1.motion-limit.kp: 0.02267
     platform.spar2.all.Ti: 5.0
     platform.spar2.all.kp: 0.01796
     platform.spar2.boundary-discon.Ti: 36.67
@@ -200,6 +226,8 @@ values:
     platform.spar2.boundary-paper.kp: 0.01206
     platform.spar2.grid.Ti: 5.0
     platform.spar2.grid.kp: 0.01796
+    platform.spar2.motion-limit.Ti: 36.67
+    platform.spar2.motion-limit.kp: 0.02594
     platform.spar3.all.Ti: 36.67
     platform.spar3.all.kp: 0.02867
     platform.spar3.boundary-discon.Ti: 100.0
@@ -208,6 +236,8 @@ values:
     platform.spar3.boundary-paper.kp: 0.01333
     platform.spar3.grid.Ti: 36.67
     platform.spar3.grid.kp: 0.02867
+    platform.spar3.motion-limit.Ti: 36.67
+    platform.spar3.motion-limit.kp: 0.02867
     table1.spar1.all.Ti: 100.0
     table1.spar1.all.kp: 0.0207
     table1.spar1.boundary-discon.Ti: 100.0
@@ -216,6 +246,8 @@ values:
     table1.spar1.boundary-paper.kp: 0.009624
     table1.spar1.grid.Ti: 100.0
     table1.spar1.grid.kp: 0.0207
+    table1.spar1.motion-limit.Ti: 100.0
+    table1.spar1.motion-limit.kp: 0.0207
     table1.spar2.all.Ti: 36.67
     table1.spar2.all.kp: 0.02227
     table1.spar2.boundary-discon.Ti: 100.0
@@ -224,6 +256,8 @@ values:
     table1.spar2.boundary-paper.kp: 0.01035
     table1.spar2.grid.Ti: 36.67
     table1.spar2.grid.kp: 0.02227
+    table1.spar2.motion-limit.Ti: 36.67
+    table1.spar2.motion-limit.kp: 0.02227
     table1.spar3.all.Ti: 5.0
     table1.spar3.all.kp: 0.02332
     table1.spar3.boundary-discon.Ti: 100.0
@@ -232,70 +266,198 @@ values:
     table1.spar3.boundary-paper.kp: 0.01084
     table1.spar3.grid.Ti: 5.0
     table1.spar3.grid.kp: 0.02332
+    table1.spar3.motion-limit.Ti: 36.67
+    table1.spar3.motion-limit.kp: 0.02332
   optimum_runs:
     platform.4dof.spar1.own.del: 34930084.08604258
     platform.4dof.spar1.own.del_unnormalized: 168382933.38511762
-    platform.4dof.spar1.own.rotor_speed_var: 0.008963267926000535
-    platform.4dof.spar2.own.del: 49267292.20418594
-    platform.4dof.spar2.own.del_unnormalized: 237496456.08775964
-    platform.4dof.spar2.own.rotor_speed_var: 0.008407919438383649
-    platform.4dof.spar3.own.del: 59065284.77714324
-    platform.4dof.spar3.own.del_unnormalized: 284728370.1780948
-    platform.4dof.spar3.own.rotor_speed_var: 0.008001335393369965
-    platform.9dof.spar1.own.del: 35130490.75477659
-    platform.9dof.spar1.own.del_unnormalized: 169349007.86315918
-    platform.9dof.spar1.own.rotor_speed_var: 0.008927285363946276
-    platform.9dof.spar1.own.tower_base_moment_ss.del: 1321744.76201928
-    platform.9dof.spar1.own.tower_base_moment_ss.del_unnormalized: 6371563.826385151
-    platform.9dof.spar2.own.del: 49241051.65085319
-    platform.9dof.spar2.own.del_unnormalized: 237369961.65010145
-    platform.9dof.spar2.own.rotor_speed_var: 0.008297912428915012
-    platform.9dof.spar2.own.tower_base_moment_ss.del: 2823982.817525444
-    platform.9dof.spar2.own.tower_base_moment_ss.del_unnormalized: 13613208.301267982
-    platform.9dof.spar3.own.del: 60044620.222604655
-    platform.9dof.spar3.own.del_unnormalized: 289449325.74947596
-    platform.9dof.spar3.own.rotor_speed_var: 0.008111617153164651
-    platform.9dof.spar3.own.tower_base_moment_ss.del: 4710295.733291029
-    platform.9dof.spar3.own.tower_base_moment_ss.del_unnormalized: 22706312.722558502
+    platform.4dof.spar1.own.rotor_speed_var: 0.008963267926000525
+    platform.4dof.spar2.own.del: 49267292.204186074
+    platform.4dof.spar2.own.del_unnormalized: 237496456.0877603
+    platform.4dof.spar2.own.rotor_speed_var: 0.00840791943838366
+    platform.4dof.spar3.own.del: 59065284.77714301
+    platform.4dof.spar3.own.del_unnormalized: 284728370.1780937
+    platform.4dof.spar3.own.rotor_speed_var: 0.00800133539336992
+    platform.9dof.spar1.own.del: 35130490.75477661
+    platform.9dof.spar1.own.del_unnormalized: 169349007.86315927
+    platform.9dof.spar1.own.rotor_speed_var: 0.008927285363946283
+    platform.9dof.spar1.own.tower_base_moment_ss.del: 1321744.7620192647
+    platform.9dof.spar1.own.tower_base_moment_ss.del_unnormalized: 6371563.826385076
+    platform.9dof.spar2.own.del: 49241051.65085315
+    platform.9dof.spar2.own.del_unnormalized: 237369961.6501013
+    platform.9dof.spar2.own.rotor_speed_var: 0.008297912428914986
+    platform.9dof.spar2.own.tower_base_moment_ss.del: 2823982.817525486
+    platform.9dof.spar2.own.tower_base_moment_ss.del_unnormalized: 13613208.301268185
+    platform.9dof.spar3.own.del: 60044620.22260454
+    platform.9dof.spar3.own.del_unnormalized: 289449325.7494754
+    platform.9dof.spar3.own.rotor_speed_var: 0.008111617153164628
+    platform.9dof.spar3.own.tower_base_moment_ss.del: 4710295.733291057
+    platform.9dof.spar3.own.tower_base_moment_ss.del_unnormalized: 22706312.722558644
     platform.spar1.all.J: 0.646523036173524
+    platform.spar1.all.limit_cycles: 0.0
+    platform.spar1.all.pitch_travel_per_hour: 33.285247385122624
+    platform.spar1.all.platform_pitch_max_seeds: 0.17091737795251757
+    platform.spar1.all.platform_pitch_std: 0.05758733912704271
     platform.spar1.boundary-discon.J: 0.9062064572962406
+    platform.spar1.boundary-discon.limit_cycles: 0.0
+    platform.spar1.boundary-discon.pitch_travel_per_hour: 12.651260736035411
+    platform.spar1.boundary-discon.platform_pitch_max_seeds: 0.08846067252280482
+    platform.spar1.boundary-discon.platform_pitch_std: 0.017574360001493268
     platform.spar1.boundary-paper.J: 1.4771645697857996
+    platform.spar1.boundary-paper.limit_cycles: 0.0
+    platform.spar1.boundary-paper.pitch_travel_per_hour: 8.65845008810404
+    platform.spar1.boundary-paper.platform_pitch_max_seeds: 0.08318723359212005
+    platform.spar1.boundary-paper.platform_pitch_std: 0.01572531612075828
     platform.spar1.drivetrain.omega: 0.05707633812009953
     platform.spar1.drivetrain.zeta: 2.853816906004977
     platform.spar1.eog.optimal.overshoot: 0.12807123957938682
     platform.spar1.grid.J: 0.646523036173524
+    platform.spar1.grid.limit_cycles: 0.0
+    platform.spar1.grid.pitch_travel_per_hour: 33.285247385122624
+    platform.spar1.grid.platform_pitch_max_seeds: 0.17091737795251757
+    platform.spar1.grid.platform_pitch_std: 0.05758733912704271
+    platform.spar1.motion-limit.J: 0.6714620945285997
+    platform.spar1.motion-limit.limit_cycles: 0.0
+    platform.spar1.motion-limit.pitch_travel_per_hour: 17.33099544303697
+    platform.spar1.motion-limit.platform_pitch_max_seeds: 0.10555057276509154
+    platform.spar1.motion-limit.platform_pitch_std: 0.024886375953227537
     platform.spar2.all.J: 0.43385902939325993
+    platform.spar2.all.limit_cycles: 0.0
+    platform.spar2.all.pitch_travel_per_hour: 21.08003217684091
+    platform.spar2.all.platform_pitch_max_seeds: 0.1229880218784806
+    platform.spar2.all.platform_pitch_std: 0.03557693160991025
     platform.spar2.boundary-discon.J: 0.6691553946894954
+    platform.spar2.boundary-discon.limit_cycles: 0.0
+    platform.spar2.boundary-discon.pitch_travel_per_hour: 12.663943185544666
+    platform.spar2.boundary-discon.platform_pitch_max_seeds: 0.08137157343196885
+    platform.spar2.boundary-discon.platform_pitch_std: 0.016402003349546973
     platform.spar2.boundary-paper.J: 1.2202819946044552
+    platform.spar2.boundary-paper.limit_cycles: 0.0
+    platform.spar2.boundary-paper.pitch_travel_per_hour: 8.942391252652195
+    platform.spar2.boundary-paper.platform_pitch_max_seeds: 0.07330952453447462
+    platform.spar2.boundary-paper.platform_pitch_std: 0.01319809323367454
     platform.spar2.drivetrain.omega: 0.0984174010999838
     platform.spar2.drivetrain.zeta: 1.8044830491682031
     platform.spar2.eog.optimal.overshoot: 0.1255264509348193
     platform.spar2.grid.J: 0.43385902939325993
+    platform.spar2.grid.limit_cycles: 0.0
+    platform.spar2.grid.pitch_travel_per_hour: 21.08003217684091
+    platform.spar2.grid.platform_pitch_max_seeds: 0.1229880218784806
+    platform.spar2.grid.platform_pitch_std: 0.03557693160991025
+    platform.spar2.motion-limit.J: 0.4393875567114445
+    platform.spar2.motion-limit.limit_cycles: 0.0
+    platform.spar2.motion-limit.pitch_travel_per_hour: 15.538743284668751
+    platform.spar2.motion-limit.platform_pitch_max_seeds: 0.08506449259340021
+    platform.spar2.motion-limit.platform_pitch_std: 0.018457489941483083
     platform.spar3.all.J: 0.4649291630175556
+    platform.spar3.all.limit_cycles: 0.0
+    platform.spar3.all.pitch_travel_per_hour: 21.091436445102733
+    platform.spar3.all.platform_pitch_max_seeds: 0.10554112273249434
+    platform.spar3.all.platform_pitch_std: 0.030147461199184208
     platform.spar3.boundary-discon.J: 0.6254816185029466
+    platform.spar3.boundary-discon.limit_cycles: 0.0
+    platform.spar3.boundary-discon.pitch_travel_per_hour: 15.12788224445908
+    platform.spar3.boundary-discon.platform_pitch_max_seeds: 0.08252310260305737
+    platform.spar3.boundary-discon.platform_pitch_std: 0.02093471237028909
     platform.spar3.boundary-paper.J: 1.0996291021162614
+    platform.spar3.boundary-paper.limit_cycles: 0.0
+    platform.spar3.boundary-paper.pitch_travel_per_hour: 10.22364037771111
+    platform.spar3.boundary-paper.platform_pitch_max_seeds: 0.07493434797014875
+    platform.spar3.boundary-paper.platform_pitch_std: 0.015847730421844668
     platform.spar3.drivetrain.omega: 0.06417847509219249
     platform.spar3.drivetrain.zeta: 3.208923754609625
     platform.spar3.eog.optimal.overshoot: 0.12072239483340197
     platform.spar3.grid.J: 0.4649291630175556
+    platform.spar3.grid.limit_cycles: 0.0
+    platform.spar3.grid.pitch_travel_per_hour: 21.091436445102733
+    platform.spar3.grid.platform_pitch_max_seeds: 0.10554112273249434
+    platform.spar3.grid.platform_pitch_std: 0.030147461199184208
+    platform.spar3.motion-limit.J: 0.4649291630175556
+    platform.spar3.motion-limit.limit_cycles: 0.0
+    platform.spar3.motion-limit.pitch_travel_per_hour: 21.091436445102733
+    platform.spar3.motion-limit.platform_pitch_max_seeds: 0.10554112273249434
+    platform.spar3.motion-limit.platform_pitch_std: 0.030147461199184208
     table1.spar1.all.J: 0.7329315574305717
+    table1.spar1.all.limit_cycles: 0.0
+    table1.spar1.all.pitch_travel_per_hour: 14.094038901874832
+    table1.spar1.all.platform_pitch_max_seeds: 0.10988110105276781
+    table1.spar1.all.platform_pitch_std: 0.02655215348283611
     table1.spar1.boundary-discon.J: 0.9687042679592289
+    table1.spar1.boundary-discon.limit_cycles: 0.0
+    table1.spar1.boundary-discon.pitch_travel_per_hour: 11.658901902109394
+    table1.spar1.boundary-discon.platform_pitch_max_seeds: 0.10229932797697902
+    table1.spar1.boundary-discon.platform_pitch_std: 0.023687873192242435
     table1.spar1.boundary-paper.J: 1.5626657771082537
+    table1.spar1.boundary-paper.limit_cycles: 0.0
+    table1.spar1.boundary-paper.pitch_travel_per_hour: 7.95236383944924
+    table1.spar1.boundary-paper.platform_pitch_max_seeds: 0.09246492735740908
+    table1.spar1.boundary-paper.platform_pitch_std: 0.020680287623734816
     table1.spar1.drivetrain.omega: 0.05453237260356683
     table1.spar1.drivetrain.zeta: 2.726618630178341
     table1.spar1.eog.optimal.overshoot: 0.13025237086139674
     table1.spar1.grid.J: 0.7329315574305717
+    table1.spar1.grid.limit_cycles: 0.0
+    table1.spar1.grid.pitch_travel_per_hour: 14.094038901874832
+    table1.spar1.grid.platform_pitch_max_seeds: 0.10988110105276781
+    table1.spar1.grid.platform_pitch_std: 0.02655215348283611
+    table1.spar1.motion-limit.J: 0.7329315574305717
+    table1.spar1.motion-limit.limit_cycles: 0.0
+    table1.spar1.motion-limit.pitch_travel_per_hour: 14.094038901874832
+    table1.spar1.motion-limit.platform_pitch_max_seeds: 0.10988110105276781
+    table1.spar1.motion-limit.platform_pitch_std: 0.02655215348283611
     table1.spar2.all.J: 0.6938185906057157
+    table1.spar2.all.limit_cycles: 0.0
+    table1.spar2.all.pitch_travel_per_hour: 17.337240731999174
+    table1.spar2.all.platform_pitch_max_seeds: 0.10582309980005808
+    table1.spar2.all.platform_pitch_std: 0.02729893542041226
     table1.spar2.boundary-discon.J: 0.9227186456227136
+    table1.spar2.boundary-discon.limit_cycles: 0.0
+    table1.spar2.boundary-discon.pitch_travel_per_hour: 12.645959302666315
+    table1.spar2.boundary-discon.platform_pitch_max_seeds: 0.08731522370635043
+    table1.spar2.boundary-discon.platform_pitch_std: 0.019585303781262157
     table1.spar2.boundary-paper.J: 1.4987905758201545
+    table1.spar2.boundary-paper.limit_cycles: 0.0
+    table1.spar2.boundary-paper.pitch_travel_per_hour: 8.57767647233781
+    table1.spar2.boundary-paper.platform_pitch_max_seeds: 0.08053957686074892
+    table1.spar2.boundary-paper.platform_pitch_std: 0.017262109941365542
     table1.spar2.drivetrain.omega: 0.056558876330215384
     table1.spar2.drivetrain.zeta: 2.827943816510769
     table1.spar2.eog.optimal.overshoot: 0.1293087109507589
     table1.spar2.grid.J: 0.6938185906057157
+    table1.spar2.grid.limit_cycles: 0.0
+    table1.spar2.grid.pitch_travel_per_hour: 17.337240731999174
+    table1.spar2.grid.platform_pitch_max_seeds: 0.10582309980005808
+    table1.spar2.grid.platform_pitch_std: 0.02729893542041226
+    table1.spar2.motion-limit.J: 0.6938185906057157
+    table1.spar2.motion-limit.limit_cycles: 0.0
+    table1.spar2.motion-limit.pitch_travel_per_hour: 17.337240731999174
+    table1.spar2.motion-limit.platform_pitch_max_seeds: 0.10582309980005808
+    table1.spar2.motion-limit.platform_pitch_std: 0.02729893542041226
     table1.spar3.all.J: 0.3840708143760481
+    table1.spar3.all.limit_cycles: 0.0
+    table1.spar3.all.pitch_travel_per_hour: 27.03092103519362
+    table1.spar3.all.platform_pitch_max_seeds: 0.122378624037597
+    table1.spar3.all.platform_pitch_std: 0.04197727159851737
     table1.spar3.boundary-discon.J: 0.8060790827834982
+    table1.spar3.boundary-discon.limit_cycles: 0.0
+    table1.spar3.boundary-discon.pitch_travel_per_hour: 11.922967277732042
+    table1.spar3.boundary-discon.platform_pitch_max_seeds: 0.0636088285481476
+    table1.spar3.boundary-discon.platform_pitch_std: 0.012145414338157577
     table1.spar3.boundary-paper.J: 1.401451028866386
+    table1.spar3.boundary-paper.limit_cycles: 0.0
+    table1.spar3.boundary-paper.pitch_travel_per_hour: 8.557485357307444
+    table1.spar3.boundary-paper.platform_pitch_max_seeds: 0.06500358132840575
+    table1.spar3.boundary-paper.platform_pitch_std: 0.011980158509025764
     table1.spar3.drivetrain.omega: 0.05787591353721947
     table1.spar3.drivetrain.zeta: 2.8937956768609734
     table1.spar3.eog.optimal.overshoot: 0.12884247621089884
     table1.spar3.grid.J: 0.3840708143760481
+    table1.spar3.grid.limit_cycles: 0.0
+    table1.spar3.grid.pitch_travel_per_hour: 27.03092103519362
+    table1.spar3.grid.platform_pitch_max_seeds: 0.122378624037597
+    table1.spar3.grid.platform_pitch_std: 0.04197727159851737
+    table1.spar3.motion-limit.J: 0.5360487156877857
+    table1.spar3.motion-limit.limit_cycles: 0.0
+    table1.spar3.motion-limit.pitch_travel_per_hour: 15.113206248321497
+    table1.spar3.motion-limit.platform_pitch_max_seeds: 0.07077747805118507
+    table1.spar3.motion-limit.platform_pitch_std: 0.016214304272454252
