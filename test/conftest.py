@@ -63,18 +63,31 @@ def _starts_ros_graphs(path: str) -> bool:
     return any(k in src for k in ('run_graph(', 'start_node(', 'launch_nodes('))
 
 
-def pytest_collection_modifyitems(config, items):
-    # With pytest-xdist's --dist loadgroup (the README's test command) every test that starts ROS 2 nodes
-    # runs on one worker, one graph at a time, as in a serial run: the graphs' start-up and
-    # vanished-node time-outs (3 s) are product figures, and two graphs starting at once on two cores
-    # would test the machine's load instead. The other tests (numerics, CLI, studies) share the cores.
-    cache = {}
-    for item in items:
-        path = str(item.fspath)
-        if path not in cache:
-            cache[path] = _starts_ros_graphs(path)
-        if cache[path]:
-            item.add_marker(pytest.mark.xdist_group('ros'))
+_ROS_FILES: dict = {}
+
+
+def _is_ros_file(path: str) -> bool:
+    if path not in _ROS_FILES:
+        _ROS_FILES[path] = _starts_ros_graphs(path)
+    return _ROS_FILES[path]
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_xdist_make_scheduler(config, log):
+    """pytest-xdist (the README's `-n auto`): whole test files go to the workers, and every file that
+    starts ROS 2 nodes goes to ONE worker, one graph at a time, as in a serial run: the graphs' start-up
+    and vanished-node time-outs (3 s) are product figures, and two graphs starting at once on two cores
+    would test the machine's load instead. The other files (numerics, CLI, studies) share the cores.
+    (xdist's own --dist loadgroup does not work with pytest 9: it renames item._nodeid, which pytest 9
+    no longer reads.)"""
+    from xdist.scheduler import LoadScopeScheduling
+
+    class RosOnOneWorker(LoadScopeScheduling):
+        def _split_scope(self, nodeid: str) -> str:
+            path = nodeid.split('::', 1)[0]
+            return 'ROS 2 graphs' if _is_ros_file(os.path.join(str(config.rootpath), path)) else path
+
+    return RosOnOneWorker(config, log)
 
 
 @pytest.fixture(scope='session')
