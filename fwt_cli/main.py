@@ -239,7 +239,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         return p
     import importlib
     for mod in ('fwt_cli.run', 'fwt_cli.linear', 'fwt_cli.optimize',
-                'fwt_cli.compare', 'fwt_cli.paper'):
+                'fwt_cli.compare', 'fwt_cli.paper', 'fwt_cli.codesign'):
         try:
             m = importlib.import_module(mod)
         except ModuleNotFoundError as exc:

@@ -80,7 +80,11 @@ PAPER_SPEC = {
     'compare': {'study': Field('str', default='fig10'), 'overrides': _mapping,
                 'variants': _variants, 'reference_gains': Field('bool', default=True)},
     'quick': {'optimize': _mapping, 'compare': _mapping, 'gust': _mapping,
-              'reference_gains': Field('bool', default=False)},
+              'reference_gains': Field('bool', default=False),
+              'codesign': Field('bool', default=False)},
+    # beyond the paper (issue 19): hull and controller optimized together (fwt_studies.codesign)
+    'codesign': {'study': Field('str', default='codesign'), 'overrides': _mapping,
+                 'enabled': Field('bool', default=True)},
 }
 
 
@@ -125,6 +129,14 @@ def _check_studies(cfg: dict) -> None:
             except ConfigError as exc:
                 where = f"quick.{key}' or '{key}.overrides" if quick else f'{key}.overrides'
                 raise ConfigError(f"{path}: key '{where}' (merged into the {key} study {study}): {exc}") from None
+    c = cfg.get('codesign') or {}
+    if c.get('enabled'):
+        from .codesign_problem import load_codesign
+        try:
+            load_codesign(c['study'], c['overrides'])
+        except ConfigError as exc:
+            raise ConfigError(f"{path}: key 'codesign.overrides' (merged into the co-design study {c['study']}): "
+                              f"{exc}") from None
 
 
 def _merge(a: dict, b: dict) -> dict:
@@ -581,6 +593,36 @@ def stage_compare(chain: Chain, variant: str, optimized: dict) -> dict:
     return chain.run(f'compare-{variant}', inputs, fn)
 
 
+def _codesign_on(chain: Chain) -> bool:
+    """The co-design stage runs in the full chain (if enabled) and in the quick one only if quick.codesign."""
+    c = chain.cfg.get('codesign') or {}
+    return bool(c.get('enabled', False)) and (not chain.quick or chain.cfg['quick'].get('codesign', False))
+
+
+def codesign_config(chain: Chain) -> dict:
+    from .codesign_problem import load_codesign
+    c = chain.cfg['codesign']
+    return load_codesign(c['study'], c['overrides'])
+
+
+def stage_codesign(chain: Chain) -> dict:
+    """Beyond the paper (issue 19): the co-design front, the paper's spars on it, the re-evaluation with the second
+    model (fwt_studies.codesign); the stage keeps the front, the spars and the figures, codesign.json the rest."""
+    from . import codesign
+    from .codesign_plots import plot_front
+    from .codesign_problem import input_files
+
+    def fn(d):
+        cfg = codesign_config(chain)
+        res = codesign.run(cfg, d, workers=chain.workers, progress=chain.progress)
+        return codesign.stage_data(res, plot_front(res, d), lambda p: _rel(chain, p))
+    cfg = codesign_config(chain)
+    files = input_files(cfg)
+    files.pop('study', None)
+    inputs = {'files': files, 'study': {k: v for k, v in cfg.items() if k not in ('output', '_source', 'description')}}
+    return chain.run('codesign', inputs, fn)
+
+
 # ------------------------------------------------------------------------------------ the chain
 
 def run_chain(cfg: dict, out_dir: str, quick: bool = False, workers: int | None = None,
@@ -588,7 +630,8 @@ def run_chain(cfg: dict, out_dir: str, quick: bool = False, workers: int | None 
     """Every stage of the chain; returns {'stages': {name: data}, 'log': [...], 'wall_time': s, ...}."""
     chain = Chain(cfg, out_dir, quick, workers, progress, force)
     vs = cfg['variants']
-    chain.n_stages = 1 + 4 * len(vs) + len(cfg['compare']['variants'])
+    codesign_on = _codesign_on(chain)
+    chain.n_stages = 1 + 4 * len(vs) + len(cfg['compare']['variants']) + int(codesign_on)
     t0 = time.perf_counter()
     st = {'design': stage_design(chain)}
     for v in vs:
@@ -599,6 +642,8 @@ def run_chain(cfg: dict, out_dir: str, quick: bool = False, workers: int | None 
         st[f'gust-{v}'] = stage_gust(chain, v, st[f'optimize-{v}'])
     for v in cfg['compare']['variants']:
         st[f'compare-{v}'] = stage_compare(chain, v, st[f'optimize-{v}'])
+    if codesign_on:
+        st['codesign'] = stage_codesign(chain)
     return {'stages': st, 'log': chain.log, 'hashes': chain.hashes, 'wall_time': time.perf_counter() - t0,
             'quick': quick, 'variants': vs, 'spars': cfg['spars'], 'out': chain.out,
             'config': provenance.file_record(cfg['_source']), 'written_by': provenance.code_record()}

@@ -658,5 +658,119 @@ def report_context(chain: dict, baseline_note: str | None = None) -> dict:
                  for v in vs for s in sp for lab in ('reference', 'optimal')],
         'compare': [dict(st[f'compare-{v}'], variant=v, gains_source=_relative(chain, st[f'compare-{v}']['gains_source']))
                     for v in vs if st.get(f'compare-{v}')],
+        'codesign': codesign_context(st.get('codesign')),
         'baseline_note': baseline_note,
     }
+
+
+# ------------------------------------------------------------------------------------ beyond the paper (issue 19)
+
+def _se_text(v, se, scale, spec) -> str:
+    s = format(v * scale, spec)
+    return s + (f' ± {format(se * scale, spec)}' if se is not None and math.isfinite(se) else '')
+
+
+def _violations(e: dict) -> list[str]:
+    return [k for k, v in (e.get('constraints') or {}).items() if v is not None and v > 0]
+
+
+def codesign_context(c: dict | None) -> dict | None:
+    """The chapter "beyond the paper": the front table, the paper spars on the same axes with the paired comparisons
+    that decide whether a retuned hull between them dominates them (a difference counts beyond 2 standard errors of
+    the seed-paired differences, fwt_studies.codesign.paired), the re-evaluation with the second model."""
+    if not c:
+        return None
+    from .codesign import paired
+    objs = (('rotor_speed_var', 1e3, '.3f'), ('tower_base_del', 1e-8, '.4f'), ('hull_mass', 1e-6, '.3f'))
+    free = c['settings']['free_variables']
+
+    def row(tag, e):
+        d, o, se, fg = e['design'], e['objectives'], e['std_error'], e['figures']
+        return ([tag, f"{d['radius']:.3f}", f"{fg['draft']:.1f}"]
+                + ([f"{d['C55'] / 1e9:.3f}"] if 'C55' in free else [])
+                + [f"{d['kp'] * 1e3:.2f}", f"{d['Ti']:.1f}"] + ([f"{d['k_nv']:.4f}"] if 'k_nv' in free else [])
+                + [_se_text(o[k], se.get(k) if k != 'hull_mass' else None, s, spec) for k, s, spec in objs]
+                + [f"{math.degrees(fg['pitch_std']):.2f}", f"{fg['limit_cycle_growth']:.2f}"])
+    head = (['design', 'R [m]', 'draft [m]'] + (['C55 [GN m/rad]'] if 'C55' in free else [])
+            + ['k_p [1e-3 s]', 'T_i [s]'] + (['k_nv [rad/(m/s)]'] if 'k_nv' in free else [])
+            + ['σ²(φ̇) [1e-3 (rad/s)²]', 'DEL [1e8 N m]', 'hull mass [1e6 kg]', 'pitch std [°]', 'envelope growth'])
+    front = c['front']
+    best = c['best_compromise']
+    body = [row(f'#{i}' + (' (best compromise)' if i == best else ''), e) for i, e in enumerate(front)]
+    radii = [p['design']['radius'] for p in c['paper_spars']]
+    lo, hi = (min(radii), max(radii)) if radii else (math.nan, math.nan)
+    spars, verdicts = [], []
+    for p in c['paper_spars']:
+        spars.append(row(N.get(p['spar'], p['spar']) + ' (own gains)', p))
+        sig = p['significantly_dominated_by']
+        between = [i for i in sig if lo < front[i]['design']['radius'] < hi]
+        viol = _violations(p)
+        if sig:
+            # the strongest dominating design: the largest summed relative gain
+            def gain(i):
+                return sum((p['objectives'][k] - front[i]['objectives'][k]) / p['objectives'][k] for k, _, _ in objs)
+            i = max(sig, key=gain)
+            f = front[i]
+            parts = []
+            for k, s, spec in objs:
+                pr = paired(f, p, k) if k != 'hull_mass' else {'diff': f['objectives'][k] - p['objectives'][k], 'se': 0.0}
+                rel = 100 * pr['diff'] / p['objectives'][k]
+                parts.append(f"{k.replace('_', ' ')} {rel:+.1f} %" + (f" (± {100 * pr['se'] / p['objectives'][k]:.1f} %)"
+                                                                      if k != 'hull_mass' else ''))
+            inside = (f', {len(between)} of them with a radius between the paper spars ({lo:g}-{hi:g} m)'
+                      if between else '')
+            text = (f"dominated beyond 2 paired standard errors by {len(sig)} front design(s){inside}; e.g. #{i} "
+                    f"(R = {f['design']['radius']:.2f} m, k_p = {f['design']['kp'] * 1e3:.2f}e-3 s, "
+                    f"T_i = {f['design']['Ti']:.1f} s): " + ', '.join(parts))
+        elif p['dominated_by']:
+            text = (f"dominated by {len(p['dominated_by'])} front design(s), none beyond 2 paired standard errors: "
+                    'not a significant improvement')
+        else:
+            text = 'not dominated by any feasible design evaluated' + (' (on the front)' if p['on_front'] else '')
+        if viol:
+            text += f"; but the spar itself violates {', '.join(viol)}, so it is not on the (feasible) front"
+        verdicts.append({'spar': N.get(p['spar'], p['spar']), 'text': text, 'feasible': p['feasible'],
+                         'significantly_dominated': bool(sig), 'between': bool(between)})
+    r = c.get('recheck')
+    recheck = None
+    if r:
+        recheck = {'model': MODEL_TEXT.get(r['model'], r['model']), 'n': len(r['front']),
+                   'feasible': r['still_feasible'], 'non_dominated': r['still_non_dominated'],
+                   'rows': [row(f"#{x['index']}", x) for x in r['front']]
+                   + [row(N.get(x['spar'], x['spar']) + ' (own gains)', x) for x in r['paper_spars']],
+                   'spars': [{'spar': N.get(x['spar'], x['spar']), 'dominated': len(x['dominated_by']),
+                              'significant': len(x['significantly_dominated_by'])} for x in r['paper_spars']]}
+    s = c['settings']
+    return {'head': head, 'front': body, 'spars': spars, 'verdicts': verdicts, 'recheck': recheck,
+            'points': _scatter_points(front, c['paper_spars'], best),
+            'best': row(f'#{best}', front[best]) if front else None,
+            'model': MODEL_TEXT.get(c['model'], c['model']), 'evaluations': c['evaluations'],
+            'population': s['optimizer']['population'], 'generations': s['optimizer']['generations'],
+            'seeds': s['seeds'], 'cases': [f"{x['wind']:g} m/s, Hs {x['Hs']:g} m, Tp {x['Tp']:g} s"
+                                           for x in s['sea_states']],
+            'duration': s['duration'], 'transient': s['transient'], 'free': free, 'variables': s['variables'],
+            'constraints': s['constraints'], 'wall_time': c['timings'].get('total'), 'results_file': c['results_file']}
+
+
+def _scatter_points(front: list, spars: list, best: int) -> list[dict]:
+    """The points of the report's hover plot (σ²(φ̇) against the DEL): x, y in [0, 1] over the shown points, the
+    kind (front, best, spar) and the design behind the point as one line of text."""
+    pts = [(f'#{i}' + (' best compromise' if i == best else ''), 'best' if i == best else 'front', e)
+           for i, e in enumerate(front)] + [(N.get(p['spar'], p['spar']) + ' (own gains)', 'spar', p) for p in spars]
+    pts = [(a, k, e) for a, k, e in pts if all(isinstance(e['objectives'][q], (int, float)) and
+                                               math.isfinite(e['objectives'][q]) for q in ('rotor_speed_var',
+                                                                                            'tower_base_del'))]
+    if not pts:
+        return []
+    xs = [e['objectives']['rotor_speed_var'] for _, _, e in pts]
+    ys = [e['objectives']['tower_base_del'] for _, _, e in pts]
+    x0, x1, y0, y1 = min(xs), max(xs), min(ys), max(ys)
+    out = []
+    for (label, kind, e), x, y in zip(pts, xs, ys):
+        d = e['design']
+        text = (f"{label}: R = {d['radius']:.3f} m, draft {e['figures']['draft']:.1f} m, k_p = {d['kp'] * 1e3:.2f}e-3 s, "
+                f"T_i = {d['Ti']:.1f} s; σ²(φ̇) = {x * 1e3:.3f}e-3 (rad/s)², DEL = {y / 1e8:.4f}e8 N m, hull mass "
+                f"{e['objectives']['hull_mass'] / 1e6:.3f}e6 kg")
+        out.append({'x': (x - x0) / (x1 - x0) if x1 > x0 else 0.5, 'y': (y - y0) / (y1 - y0) if y1 > y0 else 0.5,
+                    'kind': kind, 'text': text})
+    return out

@@ -29,3 +29,11 @@ quick:
   compare: {seeds: [1], duration: 600.0}
   gust: {duration: 160.0}
   reference_gains: false     # the comparison with the OC3 gains runs in the full chain only
+  codesign: false            # the co-design chapter runs in the full chain only (fwt codesign --quick is its CI check)
+# Beyond the paper (issue 19): hull radius and PI gains optimized together, a Pareto front of rotor-speed variance,
+# tower-base DEL and hull mass under platform-motion constraints, the paper's spars on the same axes
+# (config/studies/codesign.yaml, fwt_studies/codesign.py; about 10 min on 2 cores).
+codesign:
+  study: codesign
+  overrides: {}
+  enabled: true
