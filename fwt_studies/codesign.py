@@ -261,15 +261,15 @@ def _objective_vector(summary: dict) -> np.ndarray:
 
 
 def paired(a: dict, b: dict, key: str) -> dict:
-    """Paired seed comparison of objective ``key`` between evaluated designs a and b (summaries with seed_means):
-    {'diff': mean(a - b), 'se': std error of the paired differences, 'significant': |diff| > 2 se}."""
+    """Paired seed comparison of objective ``key`` between evaluated designs a and b (summaries with seed_means, the
+    same seeds): {'diff': mean(a - b), 'se': its standard error, 'significant': |diff| > 2 se}
+    (fwt_studies.seed_spread.paired)."""
+    from .seed_spread import paired as seed_paired
     xa, xb = a['seed_means'][key], b['seed_means'][key]
     if len(xa) != len(xb) or not xa:
         return {'diff': math.nan, 'se': math.nan, 'significant': False}
-    d = np.asarray(xa) - np.asarray(xb)
-    se = float(np.std(d, ddof=1) / math.sqrt(len(d))) if len(d) > 1 else math.nan
-    diff = float(np.mean(d))
-    return {'diff': diff, 'se': se, 'significant': bool(math.isfinite(se) and abs(diff) > 2 * se)}
+    p = seed_paired(dict(enumerate(xa)), dict(enumerate(xb)))
+    return {'diff': p['mean'], 'se': p['se'], 'significant': bool(p['counts'])}
 
 
 def summarize(ev: dict, cfg: dict) -> dict:

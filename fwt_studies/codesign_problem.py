@@ -12,7 +12,7 @@ Every design runs every load case of Table 3 (16/18/20 m/s with their sea states
 and wave records for every design (common random numbers).  Per record (after the transient):
 
     rotor-speed variance σ²(φ̇) [(rad/s)²], tower-base fore-aft DEL (Σ n_i S_i^m)^(1/m) [N m] (fwt_studies.fatigue),
-    and the platform-motion and blade-pitch figures of fwt_compose.motion_metrics (see :func:`record_metrics`).
+    and the platform-motion and blade-pitch-duty figures of fwt_compose.motion_metrics (:func:`record_metrics`).
 
 Objectives (minimised): the mean over all records of σ²(φ̇) and of the DEL, and the hull mass (steel + ballast,
 kg, a cost proxy).  Their spread is the standard error over seeds: the records of one seed averaged over the cases,
@@ -40,7 +40,7 @@ CONSTRAINTS = (('runs_complete', None, 'every record runs to its end (none leave
                ('static_pitch', 'constraints.static_pitch_max', 'static platform pitch at rated thrust'),
                ('pitch_std', 'constraints.pitch_std_max', 'platform-pitch std (worst case, seed mean)'),
                ('limit_cycle', 'constraints.limit_cycle_growth_max', 'no platform-pitch limit cycle (envelope '
-                'growth, seed mean, worst case)'),
+                'growth, seed mean, worst case; no record flagged by fwt_compose.motion_metrics)'),
                ('draft', 'constraints.draft_margin', 'draft below the water depth minus the margin'),
                ('pitch_travel', 'constraints.pitch_travel_max', 'blade-pitch travel per hour (worst case)'),
                ('rate_limit', 'constraints.rate_limit_fraction_max', 'fraction of time at the pitch-rate limit '
@@ -339,47 +339,22 @@ def _scenario(s: dict, case: dict, seed: int, d: dict, model: str, platform_name
     return Scenario(validate(raw, SCENARIO_SPEC, '<fwt codesign>', base_dir='.'), '<fwt codesign>', '.')
 
 
-def record_metrics(data, names, transient: float, m: float, rate_limit: float, min_pitch: float, dt: float) -> dict:
+def record_metrics(data, channels, transient: float, m: float, rate_limit: float, min_pitch: float) -> dict:
     """The figures of one record (SI) over the rows with time >= transient: rotor_speed_var, tower_base_del (the
     unnormalized DEL of the fore-aft tower-base moment, Wöhler exponent m), mean_power, and the platform-motion and
-    blade-pitch figures of :func:`motion_figures`."""
+    blade-pitch-duty figures of fwt_compose.motion_metrics (platform_pitch_std, platform_pitch_max,
+    limit_cycle_growth, limit_cycle_amplitude, platform_pitch_kurtosis, limit_cycle, pitch_travel_per_hour,
+    pitch_rate_limit_fraction, fine_pitch_fraction)."""
+    from fwt_compose.motion_metrics import as_dict, motion_array
     from .fatigue import unnormalized_del
-    col = {n: i for i, n in enumerate(names)}
+    col = {c[0]: i for i, c in enumerate(channels)}
     keep = data[:, col['time']] >= transient - 1e-9
     x = data[keep]
     out = {'rotor_speed_var': float(np.var(x[:, col['rotor_speed']])),
            'tower_base_del': unnormalized_del(x[:, col['tower_base_moment']], m),
            'mean_power': float(np.mean(x[:, col['gen_power']]))}
-    out.update(motion_figures(x[:, col['time']], x[:, col['pitch']], x[:, col['blade_pitch']], rate_limit,
-                              min_pitch, dt))
+    out.update(as_dict(motion_array(data, channels, transient, rate_limit, min_pitch)))
     return out
-
-
-def motion_figures(t, pitch, blade_pitch, rate_limit: float, min_pitch: float, dt: float) -> dict:
-    """Platform-motion and blade-pitch-duty figures of one record's window, with the names and definitions of
-    fwt_compose.motion_metrics (issue 19.1):
-
-    platform_pitch_std, platform_pitch_max (|β_p|, rad); limit_cycle_growth (-): the RMS of the platform pitch about
-    its own mean over the last third of the window over that of the first third (a growing slow oscillation, the
-    limit cycle past the stability boundary, gives > 1; a stationary response about 1 with a sampling spread that
-    shrinks with the record length); pitch_travel_per_hour (rad/h): Σ|Δθ| of the blade pitch θ per hour;
-    pitch_rate_limit_fraction (-): fraction of steps with |Δθ| >= (1 − 1e-6) rate limit · Δt; fine_pitch_fraction
-    (-): fraction of samples within 1e-6 rad of the minimum (fine) pitch."""
-    n = len(t)
-    n3 = n // 3
-
-    def rms(y):
-        return float(np.sqrt(np.mean((y - np.mean(y)) ** 2))) if len(y) >= 2 else math.nan
-    r0, r1 = (rms(pitch[:n3]), rms(pitch[n - n3:])) if n3 >= 2 else (math.nan, math.nan)
-    growth = (r1 / r0 if r0 > 0 else (math.inf if r1 > 0 else 1.0)) if n3 >= 2 else math.nan
-    dth = np.abs(np.diff(blade_pitch))
-    span = float(t[-1] - t[0]) if n > 1 else 0.0
-    return {'platform_pitch_std': rms(pitch) if n >= 2 else 0.0, 'platform_pitch_max': float(np.max(np.abs(pitch))),
-            'limit_cycle_growth': growth, 'limit_cycle_amplitude': math.sqrt(2.0) * r1,
-            'pitch_travel_per_hour': float(np.sum(dth)) * 3600.0 / span if span > 0 else 0.0,
-            'pitch_rate_limit_fraction': (float(np.mean(dth >= (1 - 1e-6) * rate_limit * np.diff(t)))
-                                          if dth.size else 0.0),
-            'fine_pitch_fraction': float(np.mean(blade_pitch <= min_pitch + 1e-6))}
 
 
 _WINDS: dict = {}            # per worker process: the study's wind records (set by init_worker)
@@ -437,8 +412,8 @@ def evaluate(d: dict, s: dict, model: str = '4dof', wind_records: dict | None = 
             rec = {'wind': case['wind'], 'seed': int(seed), 'stopped': str(stopped or '')}
             if not stopped:
                 p = ctl.params
-                rec.update(record_metrics(data, [c[0] for c in mdl.channels], s['transient'], s['wohler_exponent'],
-                                          p.max_pitch_rate, p.min_pitch, scn.dt))
+                rec.update(record_metrics(data, mdl.channels, s['transient'], s['wohler_exponent'],
+                                          p.max_pitch_rate, p.min_pitch))
             recs.append(rec)
     return {'design': d, 'model': model, 'records': recs, 'hull': hfig, 'static_pitch': static,
             'cpu_time': time.process_time() - cpu0}
@@ -477,6 +452,8 @@ def summarize(ev: dict, cfg: dict) -> dict:
            'pitch_max': max((r['platform_pitch_max'] for r in ok), default=math.inf),
            'limit_cycle_growth': worst('limit_cycle_growth'),
            'limit_cycle_amplitude': worst('limit_cycle_amplitude'),
+           'platform_pitch_kurtosis': min((r['platform_pitch_kurtosis'] for r in ok), default=math.nan),
+           'limit_cycle_records': sum(1 for r in ok if r.get('limit_cycle')),
            'pitch_travel_per_hour': worst('pitch_travel_per_hour'),
            'pitch_rate_limit_fraction': worst('pitch_rate_limit_fraction'),
            'fine_pitch_fraction': worst('fine_pitch_fraction'),
@@ -485,7 +462,10 @@ def summarize(ev: dict, cfg: dict) -> dict:
     g = {'runs_complete': float(len(stopped)),
          'static_pitch': fig['static_pitch'] - c['static_pitch_max'],
          'pitch_std': fig['pitch_std'] - c['pitch_std_max'],
-         'limit_cycle': fig['limit_cycle_growth'] - c['limit_cycle_growth_max'],
+         # growing (the envelope of the window rises) or established (a record flagged by motion_metrics'
+         # limit_cycle: growth or kurtosis, decided in windows of at least 1800 s)
+         'limit_cycle': max(fig['limit_cycle_growth'] - c['limit_cycle_growth_max'],
+                            fig['limit_cycle_records'] - 0.5),
          'draft': fig['draft'] - (depth - c['draft_margin']),
          'pitch_travel': fig['pitch_travel_per_hour'] - c['pitch_travel_max'],
          'rate_limit': fig['pitch_rate_limit_fraction'] - c['rate_limit_fraction_max']}

@@ -25,7 +25,7 @@ sea_states:
   - {wind: 18.0, Hs: 4.7, Tp: 15.1}
   - {wind: 20.0, Hs: 5.1, Tp: 14.0}
 seeds: [1, 2]                 # wind and wave seeds of every case: the fewest that give a spread (a paired standard
-                              # error with 1 degree of freedom); --seeds 4 for firmer claims (docs/results.md §5)
+                              # error with 1 degree of freedom); --seeds 4 for firmer claims (docs/results.md §6)
 duration: 1260.0              # s simulated per record: 1200 s analysed, so that a third (400 s, 10-13 pitch periods)
                               # tells a growing limit cycle (e-folding 290-1600 s, issue 19) from sampling spread
 transient: 60.0               # s discarded before statistics
