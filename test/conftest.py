@@ -40,6 +40,18 @@ import signal  # noqa: E402
 signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
+def pytest_configure(config):
+    # Once, in the controlling process, before any worker or node starts: compile (cold cache) or load every
+    # kernel (test/warm_kernels.py says why). A worker of pytest-xdist has PYTEST_XDIST_WORKER set.
+    if os.environ.get('PYTEST_XDIST_WORKER') or os.environ.get('FWT_TEST_NO_WARMUP'):
+        return
+    import subprocess
+    r = subprocess.run([sys.executable, os.path.join(ROOT, 'test', 'warm_kernels.py')],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        raise pytest.UsageError('test/warm_kernels.py failed:\n' + r.stderr[-2000:])
+
+
 def _starts_ros_graphs(path: str) -> bool:
     """Whether a test file starts ROS 2 node processes (the graph, single nodes, `fwt run`)."""
     name = os.path.basename(path)
