@@ -41,12 +41,13 @@ CORNER = 1.570796             # rad/s
 
 class PIController(Node):
     def __init__(self):
-        super().__init__('pi_controller')
+        # relative topic names in the namespace /fwt (fwt run --namespace NS starts it with -r __ns:=/NS)
+        super().__init__('pi_controller', namespace='fwt')
         self.kp = self.declare_parameter('kp', 0.006275604).value      # s
         self.Ti = self.declare_parameter('Ti', 7.0).value               # s
-        self.pub = self.create_publisher(JointState, '/fwt/command', STEP)
-        self.create_subscription(JointState, '/fwt/measurement', self.on_measurement, STEP)
-        self.create_subscription(String, '/fwt/status', self.on_status, LATCHED)
+        self.pub = self.create_publisher(JointState, 'command', STEP)
+        self.create_subscription(JointState, 'measurement', self.on_measurement, STEP)
+        self.create_subscription(String, 'status', self.on_status, LATCHED)
         self.last_stamp = None
         self.last_cmd = None
         self.t_prev = None

@@ -47,7 +47,13 @@ def register(sub) -> None:
     s.add_argument('--domain-id', type=_int_range(0, 101),
                    help='ROS_DOMAIN_ID (default: an exported ROS_DOMAIN_ID, else a random free domain); a domain '
                    'another fwt graph uses is refused')
+    s.add_argument('--namespace', default='fwt', metavar='NS',
+                   help='ROS namespace of the nodes and topics (default %(default)s: /fwt/measurement, ...; with '
+                   'NS: /NS/measurement, ... and /NS/clock), so that several graphs can share one domain')
     s.add_argument('--duration', type=_float_range(0.05, 1e6, 's'), help='override the duration, s')
+    s.add_argument('--model', choices=('4dof', '9dof'), default=None,
+                   help="degrees of freedom of the plant (as fwt simulate --model): 4dof (the paper's planar model) "
+                   "or 9dof; default: the scenario's variant, else 4dof")
     s.add_argument('--command-timeout', type=_float_range(0.01, 3600, 's'), default=10.0,
                    help='stop if the controller does not answer within this many seconds (default %(default)s)')
     s.add_argument('--startup-timeout', type=_float_range(0.1, 3600, 's'), default=30.0,
@@ -126,7 +132,12 @@ def run_options(args):
                       real_time_factor=args.real_time_factor, replay_wind=args.replay_wind, storage=args.storage,
                       domain_id=args.domain_id, duration=args.duration, command_timeout=args.command_timeout,
                       startup_timeout=args.startup_timeout, controller_cmd=cmd, discon_lib=args.discon_lib,
-                      discon_in=args.discon_in)
+                      discon_in=args.discon_in, namespace=_namespace(args.namespace), model=args.model)
+
+
+def _namespace(ns: str) -> str:
+    from fwt_ros.topics import check_namespace
+    return check_namespace(ns)
 
 
 def cmd_run(args) -> int:
@@ -185,8 +196,8 @@ def cmd_analyze(args) -> int:
     b = read_bag(args.bag)
     if not b.outputs or b.outputs['time'].size == 0:
         raise ConfigError(f'{args.bag}: no /fwt/outputs messages (not an fwt run bag?)')
-    stats = statistics(b.outputs)
-    figs = key_figures(b.outputs, args.t_from)
+    figs = key_figures(b.outputs, args.t_from)         # first: it refuses a --from with too few samples
+    stats = statistics(b.outputs, args.t_from)
     pngs = []
     if not args.no_plot:
         out = args.out or _default_out(args.bag)
@@ -202,7 +213,8 @@ def cmd_analyze(args) -> int:
     print(f'{args.bag}: {b.outputs["time"].size} steps, t = {b.outputs["time"][0]:g} .. '
           f'{b.outputs["time"][-1]:g} s, run {st.get("state", "?")}' + (f' ({st["message"]})' if st.get('message')
                                                                        else ''))
-    print(f'{"signal":20s} {"unit":>6} {"mean":>12} {"std":>11} {"min":>12} {"max":>12}')
+    print(f'{"signal (t >= " + format(args.t_from, "g") + " s)":20s} {"unit":>6} {"mean":>12} {"std":>11} '
+          f'{"min":>12} {"max":>12}')
     for name, u, mean, std, lo, hi in _main_rows(stats, b.units):
         print(f'{name:20s} {u:>6} {mean:12.5g} {std:11.5g} {lo:12.5g} {hi:12.5g}')
     print(f'from t = {figs["t_from"]:g} s:')

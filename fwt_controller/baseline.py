@@ -583,6 +583,27 @@ class BaselineController:
         s[S_TRQ] = float(gen_torque)
         self._ready = True
 
+    def retuned(self, params: BaselineParams) -> 'BaselineController':
+        """A controller of the same kind with ``params`` (new gains K_P, K_I, k_nv, ...) that continues this
+        one without a bump: the filter, last pitch and last torque are carried over, and the integrator is
+        rescaled so that the PI sum K_P·e + K_I·∫e at the last filtered speed error e is the same with the
+        new gains (bumpless transfer):  ∫e' = (K_P·e + K_I·∫e − K_P'·e) / K_I'.
+
+        The next step's pitch then differs from the unchanged controller's only by
+        GK·[(K_P' − K_P)·Δe + (K_I' − K_I)·e·dt], with Δe the change of the error over one step: a 0.4 %
+        gain change moves the pitch by about 1e-6 rad instead of GK·ΔK_P·e (issue 20.2). Before the first
+        step (not started) the new controller simply starts as this one would."""
+        fresh = type(self)(params)
+        if self._ready:
+            s, c = self._s, self._c
+            e = s[S_WF] - c[C_REF]
+            pi_sum = c[C_KP] * e + c[C_KI] * s[S_INT]
+            fs = fresh._s
+            fs[:] = s
+            fs[S_INT] = (pi_sum - fresh._c[C_KP] * e) / fresh._c[C_KI]
+            fresh._ready = True
+        return fresh
+
     def start(self, m: Measurement) -> None:
         """Initialise from the first measurement as DISCON's first call does, unless :meth:`reset` was called."""
         if not self._ready:

@@ -107,9 +107,13 @@ class Runtime:
         rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.NO)
         #: parameters that may be set at run time (declared with read_only=False)
         self.writable: list[str] = []
+        from . import topics as T
+        # default namespace /fwt (the contract's /fwt/<x>); fwt run --namespace gives -r __ns:=/NS, which wins
         self.node = _guarded_node_class(Node)(
-            name, automatically_declare_parameters_from_overrides=False,
+            name, namespace=T.DEFAULT_NS, automatically_declare_parameters_from_overrides=False,
             parameter_overrides=[Parameter('use_sim_time', value=True)])
+        #: the graph's namespace without slashes ('fwt' unless remapped)
+        self.namespace = self.node.get_namespace().strip('/') or T.DEFAULT_NS
         self.node.fwt_writable = self.writable
         self.name = name
         from rcl_interfaces.msg import ParameterDescriptor, ParameterType
@@ -143,15 +147,32 @@ class Runtime:
     def param(self, name: str, default, lo=None, hi=None, unit: str = '', choices=None, doc: str = '',
               read_only: bool = True):
         """Declare and return a parameter; ConfigError naming it and the accepted range/choices."""
-        from rcl_interfaces.msg import ParameterDescriptor
-        from rclpy.exceptions import InvalidParameterTypeException
+        from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
+        from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
         desc = ParameterDescriptor(description=(doc + (f' [{unit}]' if unit else '')).strip(),
                                    read_only=read_only)
+        if choices is not None:
+            desc.additional_constraints = 'one of ' + ', '.join(map(str, choices))
+        # the range in the descriptor: `ros2 param describe` shows it (issue 20.10). rclpy checks it at the
+        # declaration, so an override out of range is checked here first (our message names the range and unit)
+        if lo is not None and hi is not None and not isinstance(default, bool) and isinstance(default, (int, float)):
+            given = getattr(self.node, '_parameter_overrides', {}).get(name)     # rclpy internals (7.1.6)
+            gv = getattr(given, 'value', None)
+            if isinstance(gv, (int, float)) and not isinstance(gv, bool) and isinstance(gv, type(default)):
+                if not math.isfinite(gv) or gv < lo or gv > hi:
+                    raise ConfigError(f"parameter '{name}': {gv!r} is out of range; expected "
+                                      f'{_range_text(lo, hi, unit, None)}')
+            if isinstance(default, float) and (given is None or isinstance(gv, float)):
+                desc.floating_point_range = [FloatingPointRange(from_value=float(lo), to_value=float(hi), step=0.0)]
+            elif isinstance(default, int) and (given is None or isinstance(gv, int)):
+                desc.integer_range = [IntegerRange(from_value=int(lo), to_value=int(hi), step=1)]
         try:
             p = self.node.declare_parameter(name, default, desc)
         except InvalidParameterTypeException:
             raise ConfigError(f"parameter '{name}': wrong type; expected "
                               f'{type(default).__name__} {_range_text(lo, hi, unit, choices)}'.rstrip()) from None
+        except InvalidParameterValueException as exc:
+            raise ConfigError(f"parameter '{name}': {exc}") from None
         if not read_only:
             self.writable.append(name)
         v = p.value
@@ -184,7 +205,7 @@ class Runtime:
     def publisher(self, topic: str, msg_type=None, qos=None):
         from . import topics as T
         cls = msg_type or T.msg_class(T.TYPES[topic])
-        pub = self.node.create_publisher(cls, topic, qos or T.qos(topic),
+        pub = self.node.create_publisher(cls, T.ros_name(topic), qos or T.qos(topic),
                                          event_callbacks=self._qos_events(topic, 'publisher'))
         self._pubs.append(pub)
         return pub
@@ -193,7 +214,7 @@ class Runtime:
         """A subscription taken by hand (:meth:`take`, :meth:`wait`); its QoS events are served."""
         from . import topics as T
         cls = msg_type or T.msg_class(T.TYPES[topic])
-        sub = self.node.create_subscription(cls, topic, lambda _m: None, qos or T.qos(topic), raw=raw,
+        sub = self.node.create_subscription(cls, T.ros_name(topic), lambda _m: None, qos or T.qos(topic), raw=raw,
                                             callback_group=self._io,
                                             event_callbacks=self._qos_events(topic, 'subscription'))
         for h in sub.event_handlers:       # QoS events run in the housekeeping executor
@@ -347,15 +368,31 @@ def _guarded_node_class(Node):
     class FwtNode(Node):
         fwt_writable: list = []
 
+        fwt_validate = None      # params -> reason or None: the node's own check, ahead of rclpy's range check
+
         def _fwt_refusal(self, params):
-            return refusal(self.get_name(), [p.name for p in params], self.fwt_writable)
+            return refusal(self.get_fully_qualified_name().lstrip('/'), [p.name for p in params], self.fwt_writable)
 
         def set_parameters_atomically(self, parameter_list):
             reason = self._fwt_refusal(parameter_list)
             if reason:
                 self.get_logger().warning(f'refused: {reason}')
                 return SetParametersResult(successful=False, reason=reason)
+            parameter_list = [self._as_double(p) for p in parameter_list]
+            if self.fwt_validate is not None:
+                reason = self.fwt_validate(parameter_list)
+                if reason:
+                    return SetParametersResult(successful=False, reason=reason)
             return super().set_parameters_atomically(parameter_list)
+
+        def _as_double(self, p):
+            """An integer for a float parameter is taken as that float (`ros2 param set /fwt/controller Ti 8`);
+            rclpy would refuse the type."""
+            from rclpy.parameter import Parameter
+            if p.type_ == Parameter.Type.INTEGER and self.has_parameter(p.name) and \
+                    self.get_parameter(p.name).type_ == Parameter.Type.DOUBLE:
+                return Parameter(p.name, Parameter.Type.DOUBLE, float(p.value))
+            return p
 
         def set_parameters(self, parameter_list):
             out = []
@@ -378,7 +415,13 @@ def _range_text(lo, hi, unit, choices):
 def scenario_param(rt: Runtime, overrides: dict | None = None):
     """The scenario named by the ``scenario`` parameter (path or shipped name), with overrides."""
     from fwt_compose.scenario import load_scenario
+    from fwt_sim.variant import MODELS
     name = rt.param('scenario', 'default', doc='scenario YAML path or shipped name')
+    model = rt.param('model', '', choices=('', *MODELS), doc="degrees of freedom ('': the scenario's; fwt run "
+                     '--model)')
+    if model:
+        overrides = dict(overrides or {})
+        overrides['variant'] = {**overrides.get('variant', {}), 'model': model}
     return load_scenario(name, overrides)
 
 

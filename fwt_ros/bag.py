@@ -114,15 +114,30 @@ def _open_reader(path):
     return r
 
 
+def bag_namespace(names_types) -> str:
+    """The graph namespace of a bag's channels [(topic, msgtype)]: NS of its /NS/measurement (JointState), or the
+    default when there is none (fwt run --namespace NS records /NS/<x> and /NS/clock)."""
+    from . import topics as T
+    for topic, typ in names_types:
+        parts = topic.split('/')
+        if len(parts) == 3 and parts[2] == 'measurement' and typ == T.TYPES[T.MEASUREMENT]:
+            return parts[1]
+    return T.DEFAULT_NS
+
+
 def read_raw(path, topics=None):
-    """[(topic, msgtype, t_ns, raw bytes)] in file order for the given topics (None: all)."""
+    """[(topic, msgtype, t_ns, raw bytes)] in file order for the given topics (None: all). Topics have their
+    contract names (/fwt/<x>, /clock) whatever the namespace of the recorded graph (bag_namespace)."""
+    from . import topics as T
     r = _open_reader(path)
     try:
-        conns = [c for c in r.connections if topics is None or c.topic in topics]
+        ns = bag_namespace([(c.topic, c.msgtype) for c in r.connections])
+        name = {c.id: T.contract_name(c.topic, ns) for c in r.connections}
+        conns = [c for c in r.connections if topics is None or name[c.id] in topics]
         out = []
         try:
             for c, t, raw in r.messages(connections=conns):
-                out.append((c.topic, c.msgtype, int(t), bytes(raw)))
+                out.append((name[c.id], c.msgtype, int(t), bytes(raw)))
         except Exception as exc:
             raise BagError(f'{path}: damaged bag ({" ".join(str(exc).split())}); try: fwt recover-bag {path}') \
                 from None
@@ -329,6 +344,7 @@ def _mcap_messages(path):
     if not buf.startswith(MCAP_MAGIC):
         raise BagError(f'{path}: not an mcap file (bad magic)')
     schemas, channels, msgs = {}, {}, []
+    qos: dict = {}              # channel id -> the raw metadata map of its record
 
     def string(b, p, end):
         (n,) = struct.unpack_from('<I', b, p)
@@ -356,8 +372,16 @@ def _mcap_messages(path):
             schemas[sid] = (name, bytes(b[q + 4:q + 4 + n]).decode('utf-8'))
         elif op == 0x04:
             cid, sid = struct.unpack_from('<HH', b, a)
-            topic, _q = string(b, a + 4, z)
+            topic, q = string(b, a + 4, z)
             channels[cid] = (topic, sid)
+            try:                              # metadata map: rosbag2's offered_qos_profiles (issue 20.4)
+                _enc, q = string(b, q, z)
+                (n,) = struct.unpack_from('<I', b, q)
+                meta = bytes(b[q + 4:q + 4 + n])
+                if q + 4 + n <= z:
+                    qos[cid] = meta
+            except (struct.error, ValueError, UnicodeDecodeError):
+                pass
         elif op == 0x05:
             if z < a + 22:
                 raise ValueError('message record shorter than its header')
@@ -397,7 +421,46 @@ def _mcap_messages(path):
             pos = z
     except (struct.error, ValueError, UnicodeDecodeError, IndexError):
         pass                                          # damaged from here on: keep what came before
+    _mcap_messages.qos = qos
     return schemas, channels, msgs
+
+
+def _recovered_final_status(rows: list) -> None:
+    """A recovered recording without a final /fwt/status (the recorder was killed) gets one, 'error' naming the
+    recorder, at the last time of the recording: the bag then says that the run did not end normally
+    (issue 20.5) instead of 'running'. Appended to ``rows`` (t, topic, msgtype, raw), which stay in order."""
+    from . import cdr
+    from . import topics as T
+    status = [r for r in rows if r[1].endswith('/status') and r[2] == T.TYPES[T.STATUS]
+              and (r[1] == T.STATUS or r[1].count('/') == 2)]
+    if not status:
+        return
+    try:
+        last = json.loads(cdr.read_string(status[-1][3]))
+    except (ValueError, cdr.CdrError):
+        return
+    if last.get('state') in ('done', 'error', 'stopped'):
+        return
+    t = rows[-1][0]
+    text = json.dumps({'state': 'error', 't': t / T.NS, 'k': None, 'by': 'fwt recover-bag',
+                       'message': f'the recorder ended without closing the bag (killed?) at t = {t / T.NS:.3f} s; '
+                                  f'recovered by fwt recover-bag, the run\'s own end is not recorded'})
+    rows.append((t, status[-1][1], status[-1][2], cdr.string(text)))
+
+
+def set_ros_distro(bag) -> None:
+    """metadata.yaml says ``ros_distro: jazzy`` (the distro of the messages and QoS written; rosbags writes
+    'rosbags'). Rewritten through a temporary file and a rename."""
+    meta = Path(bag) / 'metadata.yaml'
+    try:
+        text = meta.read_text('utf-8')
+    except OSError:
+        return
+    new = text.replace('ros_distro: rosbags', 'ros_distro: jazzy')
+    if new != text:
+        tmp = meta.with_suffix('.yaml.tmp')
+        tmp.write_text(new, 'utf-8')
+        os.replace(tmp, meta)
 
 
 def _bag_root(p: Path) -> Path | None:
@@ -463,9 +526,17 @@ def recover_bag(path, out=None) -> tuple[str, int]:
     ts = typestore()
     try:
         rows = []       # (t, topic, msgtype, raw)
+        offered = {}    # topic -> [rosbags Qos] of the killed file's channel
         if src.suffix == '.mcap':
+            from rosbags.rosbag2.storage_mcap import get_qos
             schemas, channels, msgs = _mcap_messages(src)
             plugin = StoragePlugin.MCAP
+            for cid, meta in _mcap_messages.qos.items():
+                if cid in channels:
+                    try:
+                        offered[channels[cid][0]] = get_qos(meta)
+                    except Exception:  # noqa: BLE001 - a damaged profile: the channel is kept without it
+                        pass
             for t, cid, raw in msgs:
                 if cid in channels and channels[cid][1] in schemas:
                     topic, sid = channels[cid]
@@ -474,6 +545,8 @@ def recover_bag(path, out=None) -> tuple[str, int]:
             plugin = StoragePlugin.SQLITE3
             try:
                 with Reader(src) as r:
+                    for c in r.connections:
+                        offered[c.topic] = list(getattr(c.ext, 'offered_qos_profiles', []) or [])
                     for c, t, raw in r.messages():
                         rows.append((t, c.topic, c.msgtype, bytes(raw)))
             except Exception as exc:
@@ -484,6 +557,7 @@ def recover_bag(path, out=None) -> tuple[str, int]:
             raise BagError(f'{src}: no complete message to recover (the file is cut or damaged before its '
                            f'first message); nothing written')
         rows.sort(key=lambda r: r[0])
+        _recovered_final_status(rows)
         staged = tmpdir / dst.name
         try:
             w = Writer(staged, version=9, storage_plugin=plugin)
@@ -492,9 +566,11 @@ def recover_bag(path, out=None) -> tuple[str, int]:
             for t, topic, typ, raw in rows:
                 key = (topic, typ)
                 if key not in conns:
-                    conns[key] = w.add_connection(topic, typ, typestore=ts)
+                    conns[key] = w.add_connection(topic, typ, typestore=ts,
+                                                  offered_qos_profiles=offered.get(topic, []))
                 w.write(conns[key], t, raw)
             w.close()
+            set_ros_distro(staged)
             os.chmod(staged, default_mode(directory=True))     # mkdtemp's 0700 would hide the bag from others
             for f in staged.iterdir():
                 os.chmod(f, default_mode())

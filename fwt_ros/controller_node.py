@@ -11,9 +11,9 @@ The gains are ROS parameters that can be changed during a run (``ros2 param set
 /controller kp 0.008`` or the SetParameters service): ``kp`` (s) and ``Ti`` (s), the
 paper's notation (DISCON's PC_KP = kp, PC_KI = kp/Ti), and ``k_nv`` (rad/(m/s)) for the
 nacelle-feedback controller. A value out of range is rejected with the accepted range as
-the reason. An accepted change applies from the next measurement on; the integrator is
-re-initialised so that the PI output at zero speed error equals the last pitch command
-(DISCON's own initialisation), so the pitch does not jump.
+the reason. An accepted change applies from the next measurement on, bumplessly: the integrator is
+rescaled so that the PI output is continuous (BaselineController.retuned), so the pitch does
+not jump (a 0.4 % gain change moves it by about 1e-6 rad in the next step).
 """
 from __future__ import annotations
 
@@ -50,15 +50,19 @@ class Gains:
             self.names.append('k_nv')
             values['k_nv'] = ctl.k_nv
         for name in self.names:
-            rt.param(name, float(values[name]), read_only=False,
-                     doc={'kp': 'proportional gain on the generator-speed error (PC_KP), s',
-                          'Ti': 'integral time constant, PC_KI = kp/Ti, s',
-                          'k_nv': 'nacelle-velocity feedback gain, rad/(m/s)'}[name])
+            f = self.spec[name]     # the range goes into the descriptor (ros2 param describe shows it)
+            rt.param(name, float(values[name]), f.lo, f.hi, f.unit, read_only=False,
+                     doc={'kp': 'proportional gain on the generator-speed error (PC_KP)',
+                          'Ti': 'integral time constant, PC_KI = kp/Ti',
+                          'k_nv': 'nacelle-velocity feedback gain'}[name])
         self.values = values
+        self._new = None
+        rt.node.fwt_validate = self._validate     # ours first: the reason names the node and the range
         rt.node.add_on_set_parameters_callback(self._on_set)
 
-    def _on_set(self, params):
-        from rcl_interfaces.msg import SetParametersResult
+    def _validate(self, params):
+        """None if every gain in ``params`` is a number in its range (integers count: the node takes them as
+        floats), else the reason; keeps the accepted set for _on_set."""
         from fwt_config.schema import ConfigError, check_value
         new = dict(self.values)
         for prm in params:
@@ -68,24 +72,28 @@ class Gains:
             if isinstance(v, int) and not isinstance(v, bool):
                 v = float(v)
             if not isinstance(v, float):
-                return SetParametersResult(successful=False, reason=f"parameter '{prm.name}': expected a number")
+                return f"/{self.rt.node.get_fully_qualified_name().lstrip('/')}: parameter '{prm.name}': expected a number"
             try:
-                new[prm.name] = check_value(f'/{self.rt.name}', prm.name, v, self.spec[prm.name])
+                new[prm.name] = check_value(self.rt.node.get_fully_qualified_name(), prm.name, v, self.spec[prm.name])
             except ConfigError as exc:
-                return SetParametersResult(successful=False, reason=str(exc))
-        if new != self.values:
-            self._apply(new)
+                return str(exc)
+        self._new = new
+        return None
+
+    def _on_set(self, params):
+        from rcl_interfaces.msg import SetParametersResult
+        reason = self._validate(params)
+        if reason:
+            return SetParametersResult(successful=False, reason=reason)
+        if self._new != self.values:
+            self._apply(self._new)
         return SetParametersResult(successful=True)
 
     def _apply(self, new):
         ctl = self.holder[0]
         p = replace(ctl.params, KP=new['kp'], KI=new['kp'] / new['Ti'],
                     **({'k_nv': new['k_nv']} if 'k_nv' in new else {}))
-        fresh = type(ctl)(p)
-        wf, _integral, pitch, torque = ctl.state
-        if self.holder[1]:
-            fresh.reset(gen_speed=wf, pitch=pitch, gen_torque=torque)
-        self.holder[0] = fresh
+        self.holder[0] = ctl.retuned(p)     # bumpless: the PI output is continuous (fwt_controller.baseline)
         self.values = new
         self.rt.log('gains now ' + ', '.join(f'{k} = {v:g}' for k, v in new.items()))
 

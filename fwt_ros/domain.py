@@ -9,12 +9,13 @@ import time
 GRAPH_NODES = ('plant', 'environment', 'recorder', 'player')
 
 
-def probe_domain(domain_id: int, wait: float = 0.6) -> dict:
+def probe_domain(domain_id: int, wait: float = 0.6, namespace: str = 'fwt') -> dict:
     """What runs on a ROS domain (loopback discovery): {'nodes': [...], 'graph': bool}.
 
-    ``graph`` is true when an fwt graph uses the domain (a plant, environment, recorder or player
-    node, or a publisher of /fwt/measurement). Waits up to ``wait`` s for discovery (the fast
-    discovery profile answers within about 0.1 s) and returns as soon as an fwt graph is seen.
+    ``graph`` is true when an fwt graph uses the domain in ``namespace`` (a plant, environment, recorder or
+    player node in /NAMESPACE, or a publisher of /NAMESPACE/measurement); graphs of other namespaces may
+    share the domain. ``nodes``: every node's fully qualified name. Waits up to ``wait`` s for discovery
+    (the fast discovery profile answers within about 0.1 s) and returns as soon as an fwt graph is seen.
     """
     import rclpy
     from rclpy.node import Node
@@ -27,8 +28,10 @@ def probe_domain(domain_id: int, wait: float = 0.6) -> dict:
         names: list = []
         graph = False
         while True:
-            names = sorted({n for n, _ns in node.get_node_names_and_namespaces() if n != '_fwt_domain_probe'})
-            graph = any(n in GRAPH_NODES for n in names) or node.count_publishers('/fwt/measurement') > 0
+            found = [(n, ns) for n, ns in node.get_node_names_and_namespaces() if n != '_fwt_domain_probe']
+            names = sorted({(ns.rstrip('/') + '/' + n) for n, ns in found})
+            graph = (any(n in GRAPH_NODES and ns.strip('/') == namespace for n, ns in found)
+                     or node.count_publishers(f'/{namespace}/measurement') > 0)
             if graph or time.monotonic() >= end:
                 break
             time.sleep(0.05)

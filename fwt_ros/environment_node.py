@@ -91,7 +91,7 @@ def feed(rt, streams, lookahead: float, startup_timeout: float, exit_on_end: boo
 
 
 def _environment(rt) -> None:
-    from fwt_compose.scenario import build_waves, build_wind
+    from fwt_compose.scenario import build_wind
     from fwt_config.schema import ConfigError
     duration = rt.param('duration', 0.0, 0.0, 1e6, 's')
     scn = scenario_param(rt, {'duration': duration} if duration > 0 else None)
@@ -110,21 +110,29 @@ def _environment(rt) -> None:
     stamps = np.array([T.stamp_ns(t) for t in times], dtype=np.int64)
     pk = T.Packer()
     streams = [(rt.publisher(T.WIND), stamps, lambda i: pk.wind(int(stamps[i]), v[i]))]
-    waves = build_waves(scn)
-    if waves is not None and type(waves).__name__ != 'NoWaves':
-        eta = np.asarray(waves.elevation(times), dtype=float)
-        streams.append((rt.publisher(T.WAVE_ELEVATION), stamps, lambda i: pk.wave_elevation(int(stamps[i]), eta[i])))
-        sea = {k: v for k, v in scn.data['waves']['_raw'].items()}
-        sea.update(description=getattr(waves, 'description', ''), Hs_m=float(getattr(waves, 'Hs', 0.0)))
-        sea_pub = rt.publisher(T.SEA_STATE)
-    else:
-        sea_pub = sea = None
+    more, start = wave_streams(rt, scn, pk, times, stamps)
+    streams += more
     check = ScenarioCheck(rt, scn)
+    feed(rt, streams, lookahead, startup_timeout, exit_on_end, poll, plant_timeout, check, start)
+
+
+def wave_streams(rt, scn, pk, times, stamps):
+    """(streams, start) of the scenario's sea: /fwt/wave_elevation on the control grid and a start() that
+    publishes /fwt/sea_state (latched); ([], no-op) for a scenario without waves. The environment node and
+    the player (a --replay-wind run: the waves still come from the scenario) use it."""
+    from fwt_compose.scenario import build_waves
+    waves = build_waves(scn)
+    if waves is None or type(waves).__name__ == 'NoWaves':
+        return [], lambda: None
+    eta = np.asarray(waves.elevation(times), dtype=float)
+    streams = [(rt.publisher(T.WAVE_ELEVATION), stamps, lambda i: pk.wave_elevation(int(stamps[i]), eta[i]))]
+    sea = {k: v for k, v in scn.data['waves']['_raw'].items()}
+    sea.update(description=getattr(waves, 'description', ''), Hs_m=float(getattr(waves, 'Hs', 0.0)))
+    sea_pub = rt.publisher(T.SEA_STATE)
 
     def start():
-        if sea_pub is not None:
-            sea_pub.publish(pk.string(json.dumps(sea, default=str)))
-    feed(rt, streams, lookahead, startup_timeout, exit_on_end, poll, plant_timeout, check, start)
+        sea_pub.publish(pk.string(json.dumps(sea, default=str)))
+    return streams, start
 
 
 if __name__ == '__main__':

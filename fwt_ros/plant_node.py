@@ -47,6 +47,48 @@ class _Const:
         return self._np.full(self._np.shape(t), self._v)
 
 
+class _Diagnostics:
+    """/diagnostics (diagnostic_msgs/DiagnosticArray) beside /fwt/status: one DiagnosticStatus named
+    '/NS/plant: simulation', hardware_id the namespace, level OK (starting, running, done), WARN (stopped) or
+    ERROR (error), stamped with the simulated time; the status's JSON fields as key-value pairs."""
+
+    LEVEL = {'error': 2, 'stopped': 1}
+
+    def __init__(self, rt, pub):
+        from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+        self.rt, self.pub = rt, pub
+        self._types = (DiagnosticArray, DiagnosticStatus, KeyValue)
+        self.name = rt.node.get_fully_qualified_name() + ': simulation'
+
+    def publish(self, state: str, t: float, fields: dict) -> None:
+        DiagnosticArray, DiagnosticStatus, KeyValue = self._types
+        arr = DiagnosticArray()
+        T.set_stamp(arr.header.stamp, T.stamp_ns(t))
+        st = DiagnosticStatus(level=bytes([self.LEVEL.get(state, 0)]), name=self.name,
+                              message=(fields.get('message') or state)[:1000], hardware_id=self.rt.namespace)
+        st.values = [KeyValue(key=str(k), value=str(v)) for k, v in fields.items() if k != 'message']
+        arr.status = [st]
+        self.pub.publish(arr)
+
+    def wrap(self, pub_status, pk):
+        def publish_status(state, t, k, message='', **extra):
+            text = status_text(state, t, k, message, **extra)
+            pub_status.publish(pk.string(text))
+            self.publish(state, t, json.loads(text))
+        return publish_status
+
+
+def _stop_reason(path: str) -> str:
+    """The launcher's reason for stopping the plant (first line of ``path``), or ''."""
+    if not path:
+        return ''
+    try:
+        with open(path, encoding='utf-8') as fh:
+            return fh.readline().strip()
+    except OSError:
+        return ''
+
+
 def main(argv=None) -> int:
     return run_node('plant', _plant, argv)
 
@@ -71,6 +113,8 @@ def _plant(rt) -> None:
         raise ConfigError('parameters pitch_min < pitch_max and torque_min < torque_max are required')
     progress_period = rt.param('progress_period', 0.0, 0.0, 3600.0, 's')
     publish_loads = rt.param('publish_loads', True)
+    reason_file = rt.param('stop_reason_file', '', doc="file where the launcher writes why it stops the plant "
+                           "(a node of the graph died): the final status is then 'error' with that reason")
     domain = os.environ.get('ROS_DOMAIN_ID', '0')
 
     dt = scn.dt
@@ -93,7 +137,10 @@ def _plant(rt) -> None:
     sub_ready = rt.subscription(T.RECORDER_READY) if wait_rec else None
     pub_names.publish(pk.string(','.join(f'{c}[{u}]' for c, u, _ in model.channels)))
     pub_scn.publish(pk.string(json.dumps(scenario_record(scn), default=str)))
-    pub_status.publish(pk.string(status_text('starting', 0.0, 0)))
+    pub_diag = rt.publisher(T.DIAGNOSTICS)
+    diag = _Diagnostics(rt, pub_diag)
+    publish_status = diag.wrap(pub_status, pk)
+    publish_status('starting', 0.0, 0)
 
     controller = build_controller(scn)
     t0_ns = 0
@@ -144,9 +191,11 @@ def _plant(rt) -> None:
     def other_graph():
         """Another fwt plant on this domain (a second publisher of /fwt/measurement or /clock)."""
         for topic in (T.MEASUREMENT, T.CLOCK):
-            if rt.node.count_publishers(topic) > 1:
-                return (f'another fwt graph is running on ROS_DOMAIN_ID {domain} (a second publisher on {topic}); '
-                        f'give each run its own domain (fwt run --domain-id, or export ROS_DOMAIN_ID)')
+            name = T.resolved(topic, rt.namespace)
+            if rt.node.count_publishers(name) > 1:
+                return (f'another fwt graph is running on ROS_DOMAIN_ID {domain} in namespace /{rt.namespace} (a '
+                        f'second publisher on {name}); give each run its own domain or namespace (fwt run '
+                        f'--domain-id or --namespace, or export ROS_DOMAIN_ID)')
         return None
 
     # --- start-up barrier: inputs, controller, recorder -------------------------------------------
@@ -209,9 +258,11 @@ def _plant(rt) -> None:
     except (NodeError, Stop, ConfigError) as exc:
         # the run never started: still tell the other nodes (and the bag) why
         st, msg = (('stopped', f'stopped by {exc} at start-up') if isinstance(exc, Stop) else ('error', str(exc)))
+        if isinstance(exc, Stop) and _stop_reason(reason_file):
+            st, msg = 'error', f'{_stop_reason(reason_file)} (at start-up)'
         info = {'steps': 0, 'n': n, 'wall': 0.0, 't_outputs': None, 'rtf': 0.0,
                 'mode': 'real_time' if rtf > 0 else 'lockstep'}     # the fields of every final status
-        pub_status.publish(pk.string(status_text(st, 0.0, 0, msg, **info)))
+        publish_status(st, 0.0, 0, msg, **info)
         rt.flush_publishers(1.0)
         emit('RESULT', state=st, message=msg, t=0.0, **info)
         raise
@@ -234,8 +285,8 @@ def _plant(rt) -> None:
         x = plant.x
         last_meas[0] = pk.measurement(t_ns, x[i_az] * N, m['pitch'], m['nacelle_position'], m['gen_speed'],
                                       m['nacelle_velocity'], plant.gen_torque, m['nacelle_acceleration'])
+        pub_clock.publish(pk.clock(t_ns))     # /clock(t_k) first: a use_sim_time controller reads now() = t_k
         pub_meas.publish(last_meas[0])
-        pending.append((pub_clock, pk.clock(t_ns)))
         pending.append((pub_state, pk.state(t_ns, x)))
         rt.set_sim_time(t_ns)
         return t_ns
@@ -247,7 +298,7 @@ def _plant(rt) -> None:
             pub, data = pending.popleft()
             pub.publish(data)
 
-    pub_status.publish(pk.string(status_text('running', 0.0, 0, mode='real_time' if rtf > 0 else 'lockstep')))
+    publish_status('running', 0.0, 0, mode='real_time' if rtf > 0 else 'lockstep')
     emit('RUNNING', n=n)      # start-up over (for the launcher): the first measurement comes next
     wall0 = time.monotonic()
     last_progress = wall0
@@ -281,8 +332,8 @@ def _plant(rt) -> None:
                                         f'{cmd_timeout:g} s: the environment (or player) is not publishing')
                     if now - beat[0] > HEARTBEAT:
                         beat[0] = now
-                        pub_meas.publish(last_meas[0])
                         pub_clock.publish(pk.clock(t_ns))
+                        pub_meas.publish(last_meas[0])
                     if now >= deadline:
                         rt.wait(0.05)                      # late: an input is missing
                     elif deadline - now > 0.002:
@@ -314,8 +365,8 @@ def _plant(rt) -> None:
                         # later: a heartbeat for the other nodes, and the input nodes may have missed
                         # /clock. Re-send (receivers de-duplicate by stamp).
                         nudge = now
-                        pub_meas.publish(last_meas[0])
                         pub_clock.publish(pk.clock(t_ns))
+                        pub_meas.publish(last_meas[0])
                         rt.housekeeping()
                     if pending:
                         pub, data = pending.popleft()   # one at a time, while the controller computes
@@ -363,6 +414,9 @@ def _plant(rt) -> None:
         raise
     except Stop as exc:
         final, message = 'stopped', f'stopped by {exc} at t = {plant.time:.3f} s'
+        why = _stop_reason(reason_file)
+        if why:                 # the launcher stopped the plant because another node died: an error
+            final, message = 'error', f'{why} (plant stopped at t = {plant.time:.3f} s)'
         raise
     except Exception as exc:  # a bug: the bag and the other nodes still learn that the run failed
         final, message = 'error', f'internal error at t = {plant.time:.3f} s: {exc!r}'
@@ -381,7 +435,7 @@ def _plant(rt) -> None:
         # the other nodes leave on the final status, and Fast DDS drops a leaving writer's samples from
         # the recorder's queue, which it takes every 20 ms: give it the last commands first
         time.sleep(FINAL_STATUS_DELAY)
-        pub_status.publish(pk.string(status_text(final, plant.time, k, message, **info)))
+        publish_status(final, plant.time, k, message, **info)
         rt.flush_publishers(3.0)
         emit('RESULT', state=final, message=message, t=plant.time, **info)
         if final == 'done':

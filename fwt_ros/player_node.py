@@ -60,8 +60,25 @@ def _player(rt) -> None:
                               f'up to t = {duration:g} s (shorten the run or record a longer one)')
         data = [rows[int(s)] for s in stamps]
         streams.append((rt.publisher(topic), stamps, lambda i, d=data: d[i]))
+    start = None
+    scenario = rt.param('scenario', '', doc="scenario of the run (fwt run sets it): its waves are published "
+                        "(/fwt/wave_elevation, /fwt/sea_state) unless the bag's are replayed; '': none")
+    if scenario and T.WAVE_ELEVATION not in topics and streams:
+        from fwt_compose.scenario import load_scenario
+        from fwt_sim.variant import MODELS
+        from .environment_node import wave_streams
+        model = rt.param('model', '', choices=('', *MODELS), doc="degrees of freedom ('': the scenario's)")
+        over = {'duration': duration} if duration > 0 else {}
+        if model:
+            over['variant'] = {'model': model}
+        scn = load_scenario(scenario, over or None)
+        n = int(round(scn.duration / scn.dt))
+        times = np.arange(n + 1) * scn.dt             # the grid of fwt_compose.simulate.run (t0 = 0)
+        more, start = wave_streams(rt, scn, T.Packer(), times,
+                                   np.array([T.stamp_ns(t) for t in times], dtype=np.int64))
+        streams += more
     rt.log(f'replaying {", ".join(f"{t}" for t in topics)} from {path}')
-    feed(rt, streams, lookahead, startup_timeout, exit_on_end, poll, plant_timeout)
+    feed(rt, streams, lookahead, startup_timeout, exit_on_end, poll, plant_timeout, None, start)
 
 
 if __name__ == '__main__':

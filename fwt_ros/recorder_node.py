@@ -64,6 +64,46 @@ def _qos(topic):
                avoid_ros_namespace_conventions=False)
 
 
+#: node names of an fwt graph (fwt_studies.graph_spec.NODES): such a node in another namespace is another graph's
+FWT_NODES = ('plant', 'environment', 'recorder', 'player', 'controller', 'controller_nacelle_feedback',
+             'controller_discon')
+
+
+def _own_graph(rt, ns: str):
+    """mine(topic, raw): whether a message of a ROS 2 standard topic that every graph on the domain shares
+    (/parameter_events, /rosout, /diagnostics) is one to record: not one of another fwt graph's, so that two
+    namespaced graphs on one domain keep apart. Another graph's: from an fwt node (FWT_NODES) in another
+    namespace, or from any node of a namespace where a plant has been seen; a tool's own node (a parameter
+    client, ...) is recorded."""
+    from .bag import deserialize
+    others = {'at': -1.0, 'set': set()}
+
+    def other_graphs() -> set:
+        now = time.monotonic()
+        if now - others['at'] > 1.0:
+            others['at'] = now
+            others['set'] |= {n_s.strip('/') for n, n_s in rt.node.get_node_names_and_namespaces()
+                              if n == 'plant' and n_s.strip('/') != ns}        # sticky: a graph that ended too
+        return others['set']
+
+    def mine(topic, raw) -> bool:
+        try:
+            m = deserialize(raw, T.TYPES[topic])
+        except Exception:  # noqa: BLE001 - not ours to judge
+            return False
+        if topic == T.PARAMETER_EVENTS:
+            where, _, node = m.node.rpartition('/')                     # /NS/node
+        elif topic == T.ROSOUT:
+            where, _, node = m.name.rpartition('.')                     # logger NS.node
+        else:
+            where, _, node = (m.status[0].name.split(':')[0] if m.status else '').rpartition('/')
+        where = where.strip('/').replace('.', '/')
+        if where == ns:
+            return True
+        return node not in FWT_NODES and where not in other_graphs()
+    return mine
+
+
 def open_writer(path: str, storage: str, reserved: bool):
     """A rosbags Writer on ``path``. reserved: the directory exists already, empty, created by the caller
     (fwt run reserves the path atomically with mkdir before it starts the graph)."""
@@ -127,17 +167,21 @@ def _recorder(rt) -> None:
     plant_topics = {T.CLOCK, T.MEASUREMENT, T.STATE, T.OUTPUTS, T.STATUS, T.ROTOR_LOADS, T.TOWER_BASE_LOADS}
     try:
         subs = []
+        ns = rt.namespace
         for topic in topics:
             typ = T.TYPES[topic]
-            conn = w.add_connection(topic, typ, typestore=ts, offered_qos_profiles=[_qos(topic)])
             sub = rt.subscription(topic, raw=True)
+            # the channel has the name on the wire (/NS/measurement under fwt run --namespace NS)
+            conn = w.add_connection(sub.topic_name, typ, typestore=ts, offered_qos_profiles=[_qos(topic)])
             subs.append((topic, typ, conn, sub, topic in plant_topics))
             counts[topic] = 0
+        mine = _own_graph(rt, ns)
         pub_ready = rt.publisher(T.RECORDER_READY)
         need = [s for (tp, _, _, s, _) in subs if tp in require]
         ready = False
         last = {tp: -1 for tp in topics}
         latest = [0]
+        plant_t = [0]                 # the latest stamp of a plant message (the time the plant reached)
         wall_warned = [False]
         ending = None
         last_flush = time.monotonic()
@@ -148,6 +192,20 @@ def _recorder(rt) -> None:
         end_t = [0]
         step_topics = [tp for tp in (T.CLOCK, T.WIND, T.MEASUREMENT, T.COMMAND, T.STATE, T.OUTPUTS, T.ROTOR_LOADS,
                                      T.TOWER_BASE_LOADS) if tp in topics]
+
+        def own_final(state: str, message: str) -> None:
+            """The bag's final /fwt/status when the plant's never came (the recorder stops or fails first):
+            says who ended the recording (issue 20.5), at the last simulated time the plant reached."""
+            if end_state[0] or T.STATUS not in topics:
+                return
+            from ._node import status_text
+            conn = next(c for tp, _typ, c, _s, _p in subs if tp == T.STATUS)
+            t = plant_t[0]
+            raw = T.Packer().string(status_text(state, t / T.NS, None, message, by='recorder'))
+            storage_write(conn, t, raw)
+            wcounts[conn.id] += 1
+            counts[T.STATUS] += 1
+            tmm[0], tmm[1] = min(tmm[0], t), max(tmm[1], t)
 
         def complete() -> bool:
             """After a 'done' status: every step topic has reached the final stamp (a reliable sample the
@@ -166,13 +224,20 @@ def _recorder(rt) -> None:
                         watch.arm()          # the plant is stepping
                     watch.seen()
                 for raw in msgs:
-                    if typ in T.HEADER_FIRST:
+                    if topic in T.SHARED and not mine(topic, raw):
+                        continue                # another graph's (namespace) on this domain
+                    if topic == T.DIAGNOSTICS:
+                        t = T.header_stamp_ns(raw)      # every status change, at its simulated time
+                    elif typ in T.HEADER_FIRST:
                         t = T.header_stamp_ns(raw)
                         if t <= last[topic]:
                             continue
                         last[topic] = t
                         if t > latest[0]:
                             latest[0] = t
+                        if from_plant and t > plant_t[0]:
+                            # the plant's own stamps: the inputs run ahead of it (the environment's look-ahead)
+                            plant_t[0] = t
                             watch.t_sim = t / T.NS
                     elif topic == T.OUTPUTS:
                         from .bag import _f64_multiarray
@@ -245,16 +310,20 @@ def _recorder(rt) -> None:
                     rt.sleep(poll_period)
                 elif not got:
                     rt.wait(0.05 if ending is not None else 0.1)
-        except Stop:
+        except Stop as exc:
             drain()
-        except NodeError:
+            own_final('stopped', f'recorder stopped by {exc} before the plant\'s final status')
+        except NodeError as exc:
             drain()
+            own_final('error', f'recorder: {exc}')
             raise
     finally:
         try:
             w.min_timestamp = min(w.min_timestamp, tmm[0])
             w.max_timestamp = max(w.max_timestamp, tmm[1])
             w.close()
+            from .bag import set_ros_distro
+            set_ros_distro(path)
         finally:
             total = sum(counts.values())
             rt.log(f'bag {path}: {total} messages ({", ".join(f"{k} {v}" for k, v in counts.items() if v)})')

@@ -30,6 +30,13 @@ STATUS = '/fwt/status'                # plant, latched: JSON {"state": ..., "t":
 RECORDER_READY = '/fwt/recorder/ready'  # recorder, latched: published once all recorded topics have publishers
 SCENARIO = '/fwt/scenario'            # plant, latched: JSON of the plant's effective scenario (provenance, checks)
 PARAMETER_EVENTS = '/parameter_events'  # ROS 2 standard: parameter changes (the recorder keeps the changes)
+ROSOUT = '/rosout'                    # ROS 2 standard: the nodes' log (the recorder keeps its graph's lines)
+DIAGNOSTICS = '/diagnostics'          # ROS 2 standard: the plant's status as diagnostic_msgs/DiagnosticArray
+
+#: the namespace of a graph's nodes and topics (fwt run --namespace): the names above are those of the default
+#: namespace; under namespace NS every /fwt/<x> is /NS/<x> and /clock is /NS/clock (each graph has its own
+#: simulated time); the nodes use relative names (ros_name) and are started with -r __ns:=/NS
+DEFAULT_NS = 'fwt'
 
 TYPES = {
     CLOCK: 'rosgraph_msgs/msg/Clock',
@@ -47,13 +54,17 @@ TYPES = {
     RECORDER_READY: 'std_msgs/msg/String',
     SCENARIO: 'std_msgs/msg/String',
     PARAMETER_EVENTS: 'rcl_interfaces/msg/ParameterEvent',
+    ROSOUT: 'rcl_interfaces/msg/Log',
+    DIAGNOSTICS: 'diagnostic_msgs/msg/DiagnosticArray',
 }
 
 #: topics the recorder writes by default (everything of the run except its own ready flag)
 RECORDED = (CLOCK, WIND, MEASUREMENT, COMMAND, STATE, OUTPUTS, OUTPUT_NAMES, ROTOR_LOADS,
             TOWER_BASE_LOADS, STATUS, SCENARIO)
 #: recorded topics that are optional (no publisher in every run)
-OPTIONAL = (WAVE_ELEVATION, SEA_STATE, PARAMETER_EVENTS)
+OPTIONAL = (WAVE_ELEVATION, SEA_STATE, PARAMETER_EVENTS, ROSOUT, DIAGNOSTICS)
+#: ROS 2 standard topics shared by every graph on a domain: the recorder keeps only its own graph's messages
+SHARED = (PARAMETER_EVENTS, ROSOUT, DIAGNOSTICS)
 #: latched topics (TRANSIENT_LOCAL): late joiners get the history
 LATCHED = (OUTPUT_NAMES, STATUS, RECORDER_READY, SEA_STATE, SCENARIO)
 #: latched topics published once at start-up: their bag time is 0 (deterministic)
@@ -80,6 +91,48 @@ CMD_JOINTS = ('blade_pitch', 'generator')
 #: default accepted command range (plant parameters pitch_min/pitch_max, torque_min/torque_max)
 PITCH_RANGE = (-math.pi / 2, math.pi / 2)   # rad
 TORQUE_RANGE = (-1.0e6, 1.0e6)              # N m on the HSS
+
+
+def ros_name(topic: str) -> str:
+    """The name a node uses for a contract topic: relative ('measurement') for /fwt/<x>, so that it resolves
+    under the node's namespace; the others (/clock, /parameter_events, /rosout, /diagnostics) as they are."""
+    prefix = '/' + DEFAULT_NS + '/'
+    return topic[len(prefix):] if topic.startswith(prefix) else topic
+
+
+def resolved(topic: str, namespace: str = DEFAULT_NS) -> str:
+    """The wire name of a contract topic in a graph of ``namespace``: /NS/<x>, and /NS/clock for /clock
+    (fwt run remaps /clock for a namespace other than the default)."""
+    ns = namespace.strip('/')
+    if ns == DEFAULT_NS:
+        return topic
+    if topic == CLOCK:
+        return f'/{ns}/clock'
+    name = ros_name(topic)
+    return topic if name.startswith('/') else f'/{ns}/{name}'
+
+
+def contract_name(topic: str, namespace: str) -> str:
+    """Inverse of :func:`resolved`: the contract name (/fwt/<x>, /clock) of a wire name of ``namespace``."""
+    ns = namespace.strip('/')
+    if ns == DEFAULT_NS:
+        return topic
+    if topic == f'/{ns}/clock':
+        return CLOCK
+    if topic.startswith(f'/{ns}/'):
+        return f'/{DEFAULT_NS}/' + topic[len(ns) + 2:]
+    return topic
+
+
+def check_namespace(ns: str, what: str = '--namespace') -> str:
+    """A graph namespace (one ROS name token, no slashes) or ConfigError naming ``what``."""
+    import re
+    from fwt_config.schema import ConfigError
+    t = str(ns).strip('/')
+    if not re.fullmatch(r'[A-Za-z][A-Za-z0-9_]{0,62}', t) or '__' in t:
+        raise ConfigError(f"{what}: '{ns}' is not accepted; expected one ROS name token: a letter, then letters, "
+                          f"digits or single underscores (at most 63 characters), e.g. t1")
+    return t
 
 
 def stamp_ns(t: float) -> int:
@@ -117,6 +170,12 @@ def qos(topic: str):
     if topic == PARAMETER_EVENTS:
         from rclpy.qos import qos_profile_parameter_events
         return qos_profile_parameter_events
+    if topic == ROSOUT:                 # rcl's /rosout publisher: reliable, KEEP_LAST 1000, transient local
+        return QoSProfile(depth=1000, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    if topic == DIAGNOSTICS:            # the diagnostic_updater's default: reliable, KEEP_LAST 10, volatile
+        return QoSProfile(depth=10, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.VOLATILE)
     if topic in LATCHED:
         return QoSProfile(depth=10, history=HistoryPolicy.KEEP_LAST, reliability=ReliabilityPolicy.RELIABLE,
                           durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -131,6 +190,10 @@ def qos_description(topic: str) -> dict:
     """The offered QoS of a topic as plain values (rosbag2 metadata ``offered_qos_profiles``)."""
     if topic == PARAMETER_EVENTS:
         return {'history': 'keep_last', 'depth': 1000, 'reliability': 'reliable', 'durability': 'volatile'}
+    if topic == ROSOUT:
+        return {'history': 'keep_last', 'depth': 1000, 'reliability': 'reliable', 'durability': 'transient_local'}
+    if topic == DIAGNOSTICS:
+        return {'history': 'keep_last', 'depth': 10, 'reliability': 'reliable', 'durability': 'volatile'}
     if topic in LATCHED:
         return {'history': 'keep_last', 'depth': 10, 'reliability': 'reliable', 'durability': 'transient_local'}
     if topic in INPUTS:

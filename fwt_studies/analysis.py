@@ -23,11 +23,12 @@ MIN_SAMPLES = 8
 PSD_CHANNELS = ('rotor_speed', 'pitch', 'tower_top', 'blade_pitch', 'tower_base_moment')
 
 
-def statistics(outputs: dict) -> dict:
-    """{channel: {'mean', 'std', 'min', 'max'}} over all samples (SI units)."""
+def statistics(outputs: dict, t_from: float = 0.0) -> dict:
+    """{channel: {'mean', 'std', 'min', 'max'}} over the samples from t >= t_from (s; SI units)."""
     out = {}
+    sel = np.asarray(outputs['time']) >= t_from if 'time' in outputs else slice(None)
     for name, x in outputs.items():
-        x = np.asarray(x, dtype=float)
+        x = np.asarray(x, dtype=float)[sel]
         if name == 'time' or x.size == 0:
             continue
         out[name] = {'mean': float(np.mean(x)), 'std': float(np.std(x)), 'min': float(np.min(x)),

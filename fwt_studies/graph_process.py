@@ -43,6 +43,8 @@ class Graph:
     running: bool = False                           # the plant's RUNNING line came: its start-up is over
     cpu: dict = field(default_factory=dict)         # role -> CPU seconds (user + system), last sample
     leftovers: dict = field(default_factory=dict)   # role -> PIDs of its group still alive after its leader
+    shm: dict = field(default_factory=dict)         # role -> Fast DDS segments (/dev/shm names) its process mapped
+    shm_removed: list = field(default_factory=list)  # segments of killed nodes that close() removed
     t_start: float = field(default_factory=time.monotonic)
 
 
@@ -141,6 +143,9 @@ def _start_node(g: Graph, node: NodeSpec, show) -> None:
     fh = open(node.log, 'w', encoding='utf-8')
     g.files.append(fh)
     env = {**g.spec.env, **node.env}
+    if node.foreign:
+        from .graph_spec import foreign_env
+        env = foreign_env(env)
     try:
         if node.reads_stdout:
             p = subprocess.Popen(node.command, env=env, stdout=subprocess.PIPE, stderr=fh, text=True,
@@ -164,6 +169,7 @@ def join_readers(g: Graph, timeout: float = 5.0) -> None:
 
 def close(g: Graph) -> None:
     join_readers(g)
+    clean_shm(g)
     for fh in g.files:
         fh.close()
     g.files.clear()
@@ -174,6 +180,51 @@ def sample_cpu(g: Graph) -> None:
         c = cpu_seconds(p.pid) if p.poll() is None else None
         if c is not None:
             g.cpu[name] = c
+            if name not in g.shm or not g.shm[name]:
+                g.shm[name] = shm_segments(p.pid)
+
+
+def shm_segments(pid: int) -> set:
+    """The per-participant Fast DDS segments (/dev/shm/fastrtps_<id> and its _el) that process ``pid`` has
+    mapped; the port files shared by every participant of a domain are left out."""
+    out = set()
+    try:
+        with open(f'/proc/{pid}/maps', encoding='utf-8', errors='replace') as fh:
+            for line in fh:
+                if '/dev/shm/fastrtps_' in line:
+                    f = line.rsplit('/dev/shm/', 1)[1].strip().replace(' (deleted)', '')
+                    if 'port' not in f:
+                        out.add(f)
+    except OSError:
+        pass
+    return out
+
+
+def _mapped_anywhere(names: set) -> set:
+    """The subset of /dev/shm ``names`` that some live process still maps."""
+    found = set()
+    for d in os.listdir('/proc'):
+        if d.isdigit() and names - found:
+            found |= shm_segments(int(d)) & names
+    return found
+
+
+def clean_shm(g: Graph) -> None:
+    """Remove the Fast DDS segments of the graph's nodes that died of a signal (SIGKILL: no clean exit removes
+    them; ros2-wheels.md §6.4), only those that the node's own process had mapped (known by its PID) and that
+    no live process maps any more (issue 20.6). A clean exit removes its own."""
+    dead = set()
+    for name, p in g.procs.items():
+        if p.returncode is not None and p.returncode < 0:
+            dead |= g.shm.get(name, set())
+    if not dead:
+        return
+    for f in sorted(dead - _mapped_anywhere(dead)):
+        try:
+            os.unlink(os.path.join('/dev/shm', f))
+            g.shm_removed.append(f)
+        except OSError:
+            pass
 
 
 @dataclass
@@ -193,10 +244,29 @@ def watch(g: Graph) -> Failure | None:
             last_sample = time.monotonic()
         failed = next((f for f in (node_failure(g, n, pending) for n in g.procs if n != 'plant') if f), None)
         if failed:
+            tell_plant(g, failed.message)
             stop(g, ['plant'])
             return failed
         time.sleep(0.05)
     return None
+
+
+def tell_plant(g: Graph, why: str) -> None:
+    """Write why the plant is being stopped where it reads it (its parameter stop_reason_file) before the
+    SIGTERM: its final /fwt/status, and so the bag, then says 'error' with the dead node's name instead of
+    'stopped by SIGTERM' (issue 20.5). Written to a temporary name and renamed: the plant reads all or nothing."""
+    path = stop_reason_path(g.spec)
+    tmp = path + '.tmp'
+    try:
+        with open(tmp, 'w', encoding='utf-8') as fh:
+            fh.write(why.replace('\n', ' ') + '\n')
+        os.replace(tmp, path)
+    except OSError:
+        pass
+
+
+def stop_reason_path(spec: GraphSpec) -> str:
+    return os.path.join(spec.log_dir, 'stop_reason')
 
 
 def node_failure(g: Graph, name: str, pending: dict) -> Failure | None:

@@ -69,6 +69,8 @@ class RunOptions:
     controller_params: dict | None = None
     discon_lib: str | None = None
     discon_in: str | None = None
+    namespace: str = 'fwt'                  # of the nodes and topics (/NS/...); see fwt_ros.topics.DEFAULT_NS
+    model: str | None = None                # 4dof | 9dof: the scenario's variant.model overridden (fwt run --model)
 
 
 @dataclass
@@ -88,6 +90,7 @@ class NodeSpec:
     executable: str | None = None           # the fwt node (lib/fwt/<executable>); None: the user's command
     env: dict = field(default_factory=dict)  # set on top of GraphSpec.env for this process
     reads_stdout: bool = False              # the plant: PROGRESS / RUNNING / RESULT lines on stdout
+    foreign: bool = False                   # a hosted controller (--controller-cmd): gets foreign_env
 
 
 @dataclass
@@ -114,6 +117,7 @@ class GraphSpec:
     parameters: dict                        # section ('/**' or node name) -> ROS parameters
     env: dict                               # environment of every process
     nodes: list                             # NodeSpec, in start order (the plant last)
+    namespace: str = 'fwt'                  # the nodes' namespace (fwt run --namespace)
 
     @property
     def external(self) -> bool:
@@ -149,6 +153,53 @@ def graph_env(domain_id: int, log_dir: str, base=None) -> dict:
     return env
 
 
+#: variables that carry fwt's interpreter into a child; never given to a hosted controller
+#: (_ROS_WHEELS_BOOTSTRAP_COMPLETE: the ROS wheels' re-exec guard, ros2-wheels.md pitfall 2: a python of
+#: another venv that inherits it does not re-exec and loads fwt's librcl.so with fwt's LD_LIBRARY_PATH)
+FOREIGN_DROP = ('_ROS_WHEELS_BOOTSTRAP_COMPLETE', 'PYTHONHOME', 'PYTHONEXECUTABLE', '__PYVENV_LAUNCHER__')
+#: path lists whose fwt entries (under fwt's venv or source tree) are dropped for a hosted controller
+FOREIGN_PATHS = ('LD_LIBRARY_PATH', 'PYTHONPATH', 'AMENT_PREFIX_PATH', 'PATH', 'CMAKE_PREFIX_PATH')
+
+
+def fwt_prefixes() -> list[str]:
+    """Directories that belong to fwt's interpreter: its venv (sys.prefix) and fwt's source tree."""
+    here = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    out = {os.path.realpath(sys.prefix), os.path.realpath(here)}
+    if os.environ.get('VIRTUAL_ENV'):
+        out.add(os.path.realpath(os.environ['VIRTUAL_ENV']))
+    return sorted(out)
+
+
+def foreign_env(env: dict, prefixes=None) -> dict:
+    """The environment of a hosted controller (--controller-cmd): the run's, less fwt's interpreter.
+
+    Kept: ROS_DOMAIN_ID, ROS_AUTOMATIC_DISCOVERY_RANGE, RMW_*, ROS_LOG_DIR, the discovery profile, FWT_*, and
+    every path entry that is not fwt's. Dropped: the ROS wheels' bootstrap guard, VIRTUAL_ENV (if it is fwt's
+    venv) and every entry of LD_LIBRARY_PATH, PYTHONPATH, AMENT_PREFIX_PATH, PATH, CMAKE_PREFIX_PATH under fwt's
+    venv or source tree (issue 20.1): a controller of another venv or a colcon workspace then sets up its own
+    libraries, exactly as when it is started by hand."""
+    prefixes = fwt_prefixes() if prefixes is None else prefixes
+
+    def ours(entry: str) -> bool:
+        if not entry:
+            return True
+        r = os.path.realpath(entry)
+        return any(r == p or r.startswith(p + os.sep) for p in prefixes)
+    out = {k: v for k, v in env.items() if k not in FOREIGN_DROP}
+    if out.get('VIRTUAL_ENV') and ours(out['VIRTUAL_ENV']):
+        del out['VIRTUAL_ENV']
+    for key in FOREIGN_PATHS:
+        if key in out:
+            kept = [e for e in out[key].split(os.pathsep) if not ours(e)]
+            if kept:
+                out[key] = os.pathsep.join(kept)
+            else:
+                del out[key]
+    if 'PATH' not in out:
+        out['PATH'] = os.defpath
+    return out
+
+
 def write_discovery_profile(log_dir: str) -> str:
     """The fast-discovery Fast DDS profile that graph_env points at (ros2-wheels.md §6.6)."""
     os.makedirs(log_dir, exist_ok=True)
@@ -165,9 +216,18 @@ def ros_env(domain_id: int, log_dir: str, base=None) -> dict:
     return graph_env(domain_id, log_dir, base)
 
 
+def namespace_args(namespace: str) -> list:
+    """--ros-args rules that put a node into the graph namespace ``namespace``: ``-r __ns:=/NS``, and for a
+    namespace other than the default, ``-r /clock:=/NS/clock`` (each graph has its own simulated time)."""
+    from fwt_ros.topics import DEFAULT_NS
+    if namespace == DEFAULT_NS:
+        return []
+    return ['-r', f'__ns:=/{namespace}', '-r', f'/clock:=/{namespace}/clock']
+
+
 def write_params(path: str, per_node: dict) -> str:
-    """--params-file with one section per node name."""
-    doc = {name: {'ros__parameters': p} for name, p in per_node.items()}
+    """--params-file with one section per node name, in any namespace (``/**/NAME``; ``/**``: every node)."""
+    doc = {(name if name.startswith('/') else f'/**/{name}'): {'ros__parameters': p} for name, p in per_node.items()}
     with open(path, 'w', encoding='utf-8') as fh:
         yaml.safe_dump(doc, fh, sort_keys=True)
     return path
@@ -184,6 +244,8 @@ def check_options(o: RunOptions) -> None:
         raise ConfigError('--discon-lib/--discon-in need --controller discon')
     if o.storage not in STORAGES:
         raise ConfigError(f"--storage: '{o.storage}' is not accepted; expected mcap or sqlite3")
+    from fwt_ros.topics import check_namespace
+    check_namespace(o.namespace)
     if not (0.0 <= o.real_time_factor <= 1000.0):
         raise ConfigError(f'--real-time-factor: {o.real_time_factor:g} is out of range; expected [0, 1000] '
                           f'(0 = lockstep, as fast as possible)')
@@ -198,7 +260,9 @@ def resolve_inputs(o: RunOptions) -> Inputs:
     overrides = {'controller': {'kind': kind}} if kind else {}
     if o.duration:
         overrides['duration'] = o.duration
-    scn = load_scenario(o.scenario, overrides, {'duration': '--duration'})
+    if o.model:
+        overrides['variant'] = {'model': o.model}
+    scn = load_scenario(o.scenario, overrides, {'duration': '--duration', 'variant': '--model'})
     discon = None
     if o.controller == 'discon':
         from fwt_controller.discon import resolve_files
@@ -233,10 +297,12 @@ def node_parameters(o: RunOptions, inp: Inputs, bag: str | None, log_dir: str) -
     path = os.path.abspath(scn.source)
     common = {'scenario': path, 'duration': float(scn.duration), 'startup_timeout': float(o.startup_timeout)}
     per_node = {
-        '/**': {'scenario': path, 'duration': float(scn.duration), 'use_sim_time': True},
+        '/**': {'scenario': path, 'duration': float(scn.duration), 'use_sim_time': True,
+                **({'model': o.model} if o.model else {})},
         'plant': {**common, 'real_time_factor': float(o.real_time_factor),
                   'command_timeout': float(o.command_timeout), 'wait_for_recorder': bag is not None,
-                  'progress_period': 0.5, **(o.plant_params or {})},
+                  'progress_period': 0.5, 'stop_reason_file': os.path.join(log_dir, 'stop_reason'),
+                  **(o.plant_params or {})},
     }
     exe = controller_executable(o)
     if exe:
@@ -284,14 +350,16 @@ def build_spec(o: RunOptions, inp: Inputs, domain_id: int, domain_how: str, log_
     env.update(FWT_SCENARIO=path, FWT_DURATION=repr(float(scn.duration)), FWT_DT=repr(float(scn.dt)))
     nodes = []
     for name, exe in start_order(o, bag is not None, inp.replay_wind is not None):
+        ns_args = namespace_args(o.namespace)
         if exe is None:
-            cmd = list(o.controller_cmd) + ['--ros-args', '--params-file', params_file]
+            cmd = list(o.controller_cmd) + ['--ros-args', '--params-file', params_file, *ns_args]
         else:
-            cmd = node_command(exe, params_file)
+            cmd = node_command(exe, params_file, ns_args)
         # a DISCON library runs inside the node's process: Python's fault handler writes the Python stack of a
         # crash in it to the log (the process still dies of the signal)
         extra = {'PYTHONFAULTHANDLER': '1'} if exe == 'controller_discon' else {}
-        nodes.append(NodeSpec(name, cmd, os.path.join(log_dir, f'{name}.log'), exe, extra, name == 'plant'))
+        nodes.append(NodeSpec(name, cmd, os.path.join(log_dir, f'{name}.log'), exe, extra, name == 'plant',
+                              foreign=exe is None))
     return GraphSpec(
         scenario_name=scn.name, scenario_path=path, duration=float(scn.duration), dt=float(scn.dt),
         controller=o.controller, controller_cmd=list(o.controller_cmd) if o.controller_cmd else None,
@@ -299,7 +367,7 @@ def build_spec(o: RunOptions, inp: Inputs, domain_id: int, domain_how: str, log_
         real_time_factor=float(o.real_time_factor), domain_id=domain_id, domain_how=domain_how, bag=bag,
         storage=o.storage, replay_wind=inp.replay_wind, startup_timeout=float(o.startup_timeout),
         command_timeout=float(o.command_timeout), log_dir=log_dir, params_file=params_file,
-        parameters=node_parameters(o, inp, bag, log_dir), env=env, nodes=nodes)
+        parameters=node_parameters(o, inp, bag, log_dir), env=env, nodes=nodes, namespace=o.namespace)
 
 
 def launch_nodes(controller: str, scenario: str, bag: str, storage: str, real_time_factor: float,

@@ -50,9 +50,53 @@ class RunResult:
     warnings: list = field(default_factory=list)   # a node stopped after a complete run, a node's logged warning
 
 
-def choose_domain(domain_id: int | None, stream=None) -> tuple[int, str]:
+def lock_domain(domain_id: int, namespace: str):
+    """Hold the machine-wide lock of (domain, namespace) for this run: an open file with an exclusive flock,
+    or None if another fwt run holds it. Two runs started at the same instant both find the domain empty
+    (discovery takes time); the lock lets exactly one of them have it (issue 20.6). The kernel drops the lock
+    when the holder exits, also on SIGKILL: no stale locks."""
+    import fcntl
+    path = os.path.join(tempfile.gettempdir(), f'fwt-domain-{int(domain_id)}-{namespace}.lock')
+    try:
+        fh = open(path, 'a+', encoding='ascii')
+    except OSError:
+        return False                     # cannot lock (read-only /tmp): fall back to the discovery check
+    try:
+        fcntl.flock(fh, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        fh.close()
+        return None
+    fh.seek(0)
+    fh.truncate()
+    fh.write(f'{os.getpid()}\n')
+    fh.flush()
+    return fh
+
+
+def _lock_holder(domain_id: int, namespace: str) -> str:
+    path = os.path.join(tempfile.gettempdir(), f'fwt-domain-{int(domain_id)}-{namespace}.lock')
+    try:
+        with open(path, encoding='ascii') as fh:
+            pid = fh.read().strip()
+        return f' (PID {pid})' if pid.isdigit() else ''
+    except OSError:
+        return ''
+
+
+_LOCKS: dict = {}       # (domain, namespace) -> the lock file this process holds
+
+
+def release_domain(domain_id: int, namespace: str) -> None:
+    fh = _LOCKS.pop((domain_id, namespace), None)
+    if fh:
+        fh.close()
+
+
+def choose_domain(domain_id: int | None, stream=None, namespace: str = 'fwt') -> tuple[int, str]:
     """(domain, how): the explicit ``--domain-id``, else an exported ROS_DOMAIN_ID, else a random free
-    one. An explicit or exported domain that another fwt graph uses is refused (ConfigError)."""
+    one. An explicit or exported domain that another fwt graph uses in ``namespace`` is refused
+    (ConfigError). The chosen (domain, namespace) is locked for this process (lock_domain) until
+    release_domain."""
     how = 'given'
     if domain_id is None and os.environ.get('ROS_DOMAIN_ID', '').strip():
         raw = os.environ['ROS_DOMAIN_ID'].strip()
@@ -65,11 +109,21 @@ def choose_domain(domain_id: int | None, stream=None) -> tuple[int, str]:
         if not (0 <= domain_id <= 101):
             raise ConfigError(f'--domain-id: {domain_id} is out of range; expected [0, 101]')
         from fwt_ros.domain import probe_domain
-        seen = probe_domain(domain_id, wait=1.0)
+        seen = probe_domain(domain_id, wait=1.0, namespace=namespace)
+        ns_text = '' if namespace == 'fwt' else f' in namespace /{namespace}'
         if seen['graph']:
-            who = (f'nodes {", ".join(seen["nodes"])}' if seen['nodes'] else 'a publisher on /fwt/measurement')
-            raise ConfigError(f'ROS_DOMAIN_ID {domain_id} ({how}): another fwt graph is running there ({who}); '
-                              f'choose another --domain-id, or leave it unset for a free one')
+            who = (f'nodes {", ".join(seen["nodes"])}' if seen['nodes'] else
+                   f'a publisher on /{namespace}/measurement')
+            raise ConfigError(f'ROS_DOMAIN_ID {domain_id} ({how}): another fwt graph is running there{ns_text} '
+                              f'({who}); choose another --domain-id or --namespace, or leave the domain unset for '
+                              f'a free one')
+        fh = lock_domain(domain_id, namespace)
+        if fh is None:
+            raise ConfigError(f'ROS_DOMAIN_ID {domain_id} ({how}): another fwt graph is starting there{ns_text} '
+                              f'at the same time (fwt run{_lock_holder(domain_id, namespace)} holds it); choose '
+                              f'another --domain-id or --namespace, or leave the domain unset for a free one')
+        if fh:
+            _LOCKS[(domain_id, namespace)] = fh
         return domain_id, how
     from fwt_ros.domain import probe_domain
     rng = random.Random()
@@ -79,7 +133,12 @@ def choose_domain(domain_id: int | None, stream=None) -> tuple[int, str]:
         if d in tried:
             continue
         tried.add(d)
-        if not probe_domain(d, wait=0.4)['nodes']:
+        if not probe_domain(d, wait=0.4, namespace=namespace)['nodes']:
+            fh = lock_domain(d, namespace)
+            if fh is None:
+                continue                     # another run took it just now
+            if fh:
+                _LOCKS[(d, namespace)] = fh
             return d, 'random, free'
     raise ConfigError('no free ROS domain in 1..101 (every one has ROS nodes on it); give --domain-id')
 
@@ -126,8 +185,12 @@ def prepare(options: RunOptions, log_dir: str | None) -> tuple[GraphSpec, bool]:
     """Check the options, choose the domain, reserve the bag, make the log folder: (spec, log folder is ours).
     Every check comes before the bag is reserved and the folder made, so a refused run leaves nothing."""
     inputs = resolve_inputs(options)
-    domain_id, domain_how = choose_domain(options.domain_id)
-    bag = reserve_bag(options.bag) if options.bag is not None else None     # from here on the path is ours
+    domain_id, domain_how = choose_domain(options.domain_id, namespace=options.namespace)
+    try:
+        bag = reserve_bag(options.bag) if options.bag is not None else None     # from here on the path is ours
+    except ConfigError:
+        release_domain(domain_id, options.namespace)
+        raise
     own_logs = log_dir is None
     log_dir = log_dir or tempfile.mkdtemp(prefix='fwt-run-')
     os.makedirs(log_dir, exist_ok=True)
@@ -139,6 +202,13 @@ def run(options: RunOptions, progress: bool = True, stream=None, log_dir: str | 
     """Prepare, start, watch and stop the graph of ``options``; see :func:`run_graph`."""
     stream = stream or sys.stderr
     spec, own_logs = prepare(options, log_dir)
+    try:
+        return _run(spec, own_logs, stream, progress, keep_logs)
+    finally:
+        release_domain(spec.domain_id, spec.namespace)
+
+
+def _run(spec: GraphSpec, own_logs: bool, stream, progress: bool, keep_logs: bool) -> RunResult:
     if spec.external:
         tell_external(spec, stream)
     g = gp.Graph(spec)

@@ -39,7 +39,7 @@ def _graph(context):
         raise RuntimeError(f"controller: '{arg['controller']}' is not one of {', '.join(CONTROLLERS)}")
     nodes = launch_nodes(arg['controller'], arg['scenario'], arg['bag'], arg['storage'],
                          float(arg['real_time_factor']), arg['discon_lib'], arg['discon_in'])
-    return [Node(package='fwt', executable=exe, name=exe, output='screen',
+    return [Node(package='fwt', executable=exe, name=exe, namespace='fwt', output='screen',
                  parameters=[os.path.join(share, 'config', 'ros', f'{exe}.yaml'), params])
             for exe, params in nodes]
 

@@ -39,6 +39,11 @@ def wait_stepping(node, timeout=60.0):
     node.destroy_subscription(sub)
 
 
+def fqn(target: str) -> str:
+    """/fwt/NODE (fwt's default namespace) for a bare node name; a name with a slash as it is."""
+    return target if target.startswith('/') else f'/fwt/{target}'
+
+
 def main():
     target = sys.argv[1]
     rclpy.init()
@@ -48,8 +53,8 @@ def main():
                              QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
                                         durability=DurabilityPolicy.TRANSIENT_LOCAL))
     wait_stepping(node)
-    get = node.create_client(GetParameters, f'/{target}/get_parameters')
-    sset = node.create_client(SetParameters, f'/{target}/set_parameters')
+    get = node.create_client(GetParameters, f'{fqn(target)}/get_parameters')
+    sset = node.create_client(SetParameters, f'{fqn(target)}/set_parameters')
     r = call(node, get, GetParameters.Request(names=['kp', 'Ti', 'use_sim_time']))
     print(json.dumps({'get': [v.double_value if v.type == ParameterType.PARAMETER_DOUBLE else v.bool_value
                               for v in r.values]}), flush=True)

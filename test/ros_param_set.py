@@ -36,6 +36,11 @@ def plain(v):
             }.get(v.type)
 
 
+def fqn(target: str) -> str:
+    """/fwt/NODE (fwt's default namespace) for a bare node name; a name with a slash as it is."""
+    return target if target.startswith('/') else f'/fwt/{target}'
+
+
 def main():
     rclpy.init()
     node = Node('param_setter')
@@ -45,8 +50,8 @@ def main():
         target, rest = arg.split(':', 1)
         name, text = rest.split('=', 1)
         if target not in clients:
-            clients[target] = (node.create_client(GetParameters, f'/{target}/get_parameters'),
-                               node.create_client(SetParameters, f'/{target}/set_parameters'))
+            clients[target] = (node.create_client(GetParameters, f'{fqn(target)}/get_parameters'),
+                               node.create_client(SetParameters, f'{fqn(target)}/set_parameters'))
         r = call(node, clients[target][1],
                  SetParameters.Request(parameters=[Parameter(name=name, value=value_msg(json.loads(text)))]))
         res = r.results[0]

@@ -545,3 +545,35 @@ def test_step_is_fast(oc3):
         best = min(best, (time.perf_counter() - t0) / len(ms))
     assert best < 10e-6, f'{best * 1e6:.2f} µs per step'
     assert isinstance(c.step(ms[0]), Command)
+
+
+@pytest.mark.parametrize('kp_factor, ti_factor', [(1.004, 1.0), (1.0, 7.03 / 7.0), (0.012 / 0.006275604, 1.0)])
+def test_gain_change_is_bumpless(kp_factor, ti_factor, oc3):
+    """Issue 20.2: gains changed between two steps (BaselineController.retuned) keep the PI sum
+    K_P·e + K_I·∫e at the last error (to 1e-12 relative: one rounding of the rescaling); the next pitch then
+    differs from the unchanged controller's by GK·[ΔK_P·Δe + ΔK_I·e·dt] (the two terms the rescaling cannot
+    know in advance), which for the issue's +0.4 % kp and 7.0 -> 7.03 s Ti is below 1e-4 rad (it used to be
+    0.02 rad: the integrator was reset to zero error)."""
+    from dataclasses import replace
+    from fwt_controller.baseline import C_KI, C_KP, C_REF, S_INT, S_WF
+    a, b = BaselineController(oc3), BaselineController(oc3)
+    meas = [Measurement(0.05 * k, oc3.rated_gen_speed * (1.0 + 0.02 * math.sin(0.3 * k)), 0.1 + 0.001 * k)
+            for k in range(40)]
+    for m in meas[:30]:
+        a.step(m)
+        b.step(m)
+    kp, ti = oc3.KP * kp_factor, oc3.Ti * ti_factor
+    s, c = b.kernel_state, b.kernel_constants
+    e = s[S_WF] - c[C_REF]
+    before = c[C_KP] * e + c[C_KI] * s[S_INT]
+    b = b.retuned(replace(oc3, KP=kp, KI=kp / ti))
+    s, c = b.kernel_state, b.kernel_constants
+    assert abs(c[C_KP] * e + c[C_KI] * s[S_INT] - before) <= 1e-12 * abs(before)
+    pa, pb = a.step(meas[30]).pitch, b.step(meas[30]).pitch
+    sa = a.kernel_state
+    de = sa[S_WF] - e - c[C_REF]                     # error change over the step
+    # GK <= 1 (pitch >= 0) and the limits only clip: the bound without GK holds
+    bound = abs(kp - oc3.KP) * abs(de) + abs(kp / ti - oc3.KI) * abs(e + de) * oc3.dt
+    assert abs(pb - pa) <= 1.01 * bound + 1e-12
+    if kp_factor < 1.01:
+        assert abs(pb - pa) < 1e-4

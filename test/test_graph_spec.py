@@ -45,7 +45,8 @@ def test_default_graph_from_the_command_line(tmp_path):
     p = spec.parameters
     assert p['/**'] == {'scenario': scn, 'duration': 1.0, 'use_sim_time': True}
     assert p['plant'] == {'scenario': scn, 'duration': 1.0, 'startup_timeout': 30.0, 'real_time_factor': 0.0,
-                          'command_timeout': 10.0, 'wait_for_recorder': True, 'progress_period': 0.5}
+                          'command_timeout': 10.0, 'wait_for_recorder': True, 'progress_period': 0.5,
+                          'stop_reason_file': os.path.join(logs, 'stop_reason')}
     assert p['controller'] == {'scenario': scn, 'duration': 1.0, 'startup_timeout': 30.0,
                                'min_command_subscribers': 2, 'kind': 'baseline'}   # the plant and the recorder
     assert p['environment'] == {'scenario': scn, 'duration': 1.0, 'startup_timeout': 30.0}

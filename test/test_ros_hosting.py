@@ -167,7 +167,7 @@ def test_parameter_services_and_gain_change(tmp_path):
     ev = [(t, deserialize(raw, typ)) for _tp, typ, t, raw in read_raw(tmp_path / 'bag', {'/parameter_events'})]
     assert len(ev) == 1
     t, e = ev[0]
-    assert e.node == '/controller' and e.changed_parameters[0].name == 'kp'
+    assert e.node == '/fwt/controller' and e.changed_parameters[0].name == 'kp'
     assert e.changed_parameters[0].value.double_value == 0.007 and 0 < t < 40e9
 
 

@@ -83,7 +83,7 @@ def test_only_the_gains_are_writable(tmp_path):
     # rosbags gives the end as one past the last stamp; the last stamp is the final step's (t = 40 s)
     assert start == 0 and end - 1 == int(DURATION * NS), (start, end)      # not 57 years
     ev = [(t, deserialize(raw, typ)) for _tp, typ, t, raw in read_raw(tmp_path / 'bag', {'/parameter_events'})]
-    ours = [(t, e) for t, e in ev if e.node == '/controller']
+    ours = [(t, e) for t, e in ev if e.node == '/fwt/controller']
     assert sorted(e.changed_parameters[0].name for _t, e in ours) == ['Ti', 'kp']
     assert all(0 < t < DURATION * NS for t, _e in ev)
     foreign = [(t, e) for t, e in ev if e.node == '/param_setter']

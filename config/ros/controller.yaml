@@ -1,5 +1,5 @@
 # Parameters of the `controller` node (baseline gain-scheduled PI, fwt_controller.baseline).
-controller:
+/**/controller:   # this node in any namespace (default /fwt)
   ros__parameters:
     scenario: default          # the controller block of this scenario gives file, gains and dt
     kind: baseline             # baseline | nacelle_feedback

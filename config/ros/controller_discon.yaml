@@ -1,5 +1,5 @@
 # Parameters of the `controller_discon` node (a Bladed-style DISCON library, ROSCO by default).
-controller_discon:
+/**/controller_discon:   # this node in any namespace (default /fwt)
   ros__parameters:
     scenario: default          # duration, dt and gearbox ratio; the library has its own parameter file
     discon_lib: ''             # '' = ROSCO's libdiscon.so from the rosco wheel (bash setup.sh installs it)

@@ -1,5 +1,5 @@
 # Parameters of the `environment` node (wind, and wave elevation if the scenario has waves).
-environment:
+/**/environment:   # this node in any namespace (default /fwt)
   ros__parameters:
     scenario: default
     duration: 0.0              # s; 0 = the scenario's duration

@@ -1,6 +1,6 @@
 # Parameters of the `plant` node (ros2 run fwt plant --ros-args --params-file plant.yaml).
 # SI units. Every node of a run must use the same scenario.
-plant:
+/**/plant:   # this node in any namespace (default /fwt)
   ros__parameters:
     scenario: default          # scenario YAML path or shipped name (config/scenarios/)
     duration: 0.0              # s; 0 = the scenario's duration
@@ -14,3 +14,4 @@ plant:
     torque_max: 1000000.0
     progress_period: 0.0       # s of wall time between PROGRESS lines on stdout (0 = none)
     publish_loads: true        # /fwt/rotor_loads and /fwt/tower_base_loads
+    stop_reason_file: ''       # the launcher writes why it stops the plant there (a node died): final status 'error'

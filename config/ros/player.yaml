@@ -1,5 +1,5 @@
 # Parameters of the `player` node (replays recorded inputs in step with the plant's clock).
-player:
+/**/player:   # this node in any namespace (default /fwt)
   ros__parameters:
     bag: out/bags/run          # a bag recorded by fwt run
     topics: ['/fwt/wind']      # input topics to replay (/fwt/wind, /fwt/wave_elevation)

@@ -1,5 +1,5 @@
 # Parameters of the `recorder` node (rosbag2 bag written with rosbags).
-recorder:
+/**/recorder:   # this node in any namespace (default /fwt)
   ros__parameters:
     bag: out/bags/run          # bag directory to create (must not exist)
     storage: mcap              # mcap | sqlite3
