@@ -9,12 +9,16 @@
   <maintainer email="fwt@example.org">fwt developers</maintainer>
   <license>Apache-2.0</license>
 
+  <!-- Every run-time dependency of the nodes and the fwt command (issue 20.3); requirements.txt pins the
+       versions. rosdep keys where one exists; the others are pip packages, named in a comment. -->
   <exec_depend>rclpy</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>      <!-- /diagnostics -->
+  <exec_depend>rmw_fastrtps_cpp</exec_depend>     <!-- the RMW fwt is tested with (the discovery profile is Fast DDS XML) -->
   <exec_depend>ament_index_python</exec_depend>
   <!-- launch/fwt.launch.py only (not on PyPI; a full ROS 2 install has them) -->
   <exec_depend>launch</exec_depend>
@@ -22,7 +26,16 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
-  <exec_depend>python3-jinja2</exec_depend>
+  <exec_depend>python3-jinja2</exec_depend>       <!-- fwt paper: the report -->
+  <exec_depend>python3-numba</exec_depend>        <!-- every node: the plant model and the controller kernels -->
+  <exec_depend>python3-matplotlib</exec_depend>   <!-- fwt analyze / compare / studies: the plots -->
+  <exec_depend>python3-sympy</exec_depend>        <!-- fwt_sim.derive: regenerating the equations of motion -->
+  <!-- No rosdep key (pip install them, versions in requirements.txt):
+       rosbags==0.11.9   the recorder, the player and every bag reader (fwt analyze, compare, recover-bag)
+       rosco==2.10.6     the controller_discon node's default DISCON library (pip install - -no-deps rosco)
+       control==0.10.2   fwt linear and the frequency-domain studies
+       rainflow==3.2.0   the fatigue study
+       distributed==2026.11.0 (with dask) the parallel sweeps -->
 
   <test_depend>python3-pytest</test_depend>
 

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from fwt_config.schema import ConfigError
 
 from . import graph_process as gp
-from .graph_spec import GraphSpec, RunOptions, build_spec, resolve_inputs
+from .graph_spec import GraphSpec, RunOptions, build_spec, namespace_args, resolve_inputs
 from .node_logs import ended, error_line, log_warnings
 
 #: nodes whose presence on a domain means another fwt graph uses it
@@ -235,7 +235,8 @@ def tell_external(spec: GraphSpec, stream) -> None:
     stream.write(f'{spec.scenario_name}: external controller: start it on ROS_DOMAIN_ID={d} '
                  f'(ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST), for example\n'
                  f'    ROS_DOMAIN_ID={d} ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST '
-                 f'python examples/pi_controller.py --ros-args --params-file {spec.params_file}\n'
+                 f'python examples/pi_controller.py --ros-args --params-file {spec.params_file}'
+                 f'{"".join(" " + a for a in namespace_args(spec.namespace))}\n'
                  f'  it must answer each /fwt/measurement with one /fwt/command of the same stamp '
                  f'(docs/interfaces.md); waiting up to {spec.startup_timeout:g} s for it\n')
     stream.flush()

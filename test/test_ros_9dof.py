@@ -17,6 +17,7 @@ from fwt_compose.simulate import run
 from ros_helpers import domain_id, write_scenario
 
 TOL = 1e-9
+NINE = {'variant': {'model': '9dof'}}     # what fwt run --model 9dof overrides
 
 
 @pytest.fixture(scope='module')
@@ -24,10 +25,10 @@ def graph9(tmp_path_factory):
     from fwt_studies.launcher import run_graph
     d = tmp_path_factory.mktemp('graph9')
     scn = write_scenario(d, name='nine', duration=20.0,
-                         extra='variant: {model: 9dof}\n'
-                               'waves: {type: jonswap, Hs: 4.3, Tp: 13.5, seed: 2, depth: 320, heading: 0.5236}\n')
+                         extra='waves: {type: jonswap, Hs: 4.3, Tp: 13.5, seed: 2, depth: 320, heading: 0.5236}\n')
     bag = d / 'bag9'
-    r = run_graph(scn, bag=str(bag), domain_id=domain_id(), progress=False, log_dir=str(bag) + '.logs')
+    # the 9-DOF model by the run's option (fwt run --model 9dof), not the scenario file
+    r = run_graph(scn, bag=str(bag), domain_id=domain_id(), progress=False, log_dir=str(bag) + '.logs', model='9dof')
     assert r.rc == 0, (r.message, r.logs and {k: open(v).read()[-2000:] for k, v in r.logs.items()})
     return {'scn': scn, 'bag': bag}
 
@@ -38,7 +39,7 @@ def test_9dof_graph_matches_in_process_run(graph9):
     names the nine coordinates and carries q and q̇ of each; every step topic has one message per
     control step."""
     b = read_bag(graph9['bag'])
-    ref = run(load_scenario(graph9['scn']))
+    ref = run(load_scenario(graph9['scn'], NINE))
     n1 = ref.data.shape[0]
     assert n1 == 401
     assert list(b.outputs) == ref.names and len(ref.names) == 38
@@ -62,3 +63,18 @@ def test_9dof_graph_matches_in_process_run(graph9):
         assert np.ptp(ref[ch]) > 0.0, ch
     assert np.ptp(ref['keel_fk_force']) > 1e4
     assert b.final_status['state'] == 'done'
+    assert b.counts['/fwt/sea_state'] == 1 and b.counts['/fwt/wave_elevation'] == n1   # from the environment
+
+
+def test_9dof_outputs_equal_the_measurement(graph9):
+    """Issue 20.6: /fwt/outputs tower_top_abs and nacelle_velocity equal /fwt/measurement's nacelle
+    displacement and velocity bit for bit (one kinematics computation for both; they were one float step
+    apart); the run's scenario on /fwt/scenario has the --model override."""
+    b = read_bag(graph9['bag'])
+    assert np.array_equal(b['tower_top_abs'], b.measurement['nacelle_displacement'])
+    assert np.array_equal(b['nacelle_velocity'], b.measurement['nacelle_velocity'])
+    import json
+    from fwt_ros import cdr
+    from fwt_ros.bag import read_raw
+    (raw,) = [r[3] for r in read_raw(graph9['bag'], {'/fwt/scenario'})]
+    assert json.loads(cdr.read_string(raw))['scenario']['variant']['model'] == '9dof'

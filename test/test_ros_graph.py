@@ -151,14 +151,16 @@ def test_fwt_run_cli_default_scenario(tmp_path):
     assert _max_diff(read_bag(bag).outputs, ref) <= TOL
 
 
-def test_graph_with_waves_matches_in_process_run(tmp_path):
+def test_graph_with_waves_matches_in_process_run(work, tmp_path):
     """With an irregular sea the plant node evaluates the same wave kinematics at its hull strips
     (same sea state and seed as the in-process run), so the graph still equals the in-process run
-    to 1e-9; the environment publishes the elevation and the latched sea state, one per step."""
+    to 1e-9. The wind is replayed (--replay-wind) from the baseline bag (the same step wind, recorded
+    without waves): the player publishes the scenario's elevation and latched sea state too, one per step
+    (issue 20.6; test/test_ros_9dof.py checks the environment's)."""
     scn = write_scenario(tmp_path, name='sea', duration=10.0,
                          extra='waves: {type: jonswap, Hs: 4.3, Tp: 13.5, seed: 2, depth: 320.0}')
     bag = tmp_path / 'bag'
-    _graph(scn, bag)
+    _graph(scn, bag, replay_wind=str(work['bag_a']))
     b = read_bag(bag)
     ref = run(load_scenario(scn))
     assert _max_diff(b.outputs, ref) <= TOL

@@ -193,7 +193,12 @@ def test_plant_killed(tmp_path):
                     if ppid == p.pid and 'plant_node' in cmd:
                         plant = int(pid)
         assert plant is not None
-        time.sleep(5.0)                    # start-up (about 2-3 s), then real-time steps at 10x
+        # start-up (about 2-3 s on an idle machine, 10 s and more on a loaded one), then real-time steps at
+        # 10x: kill once the recorder has flushed stepping data (the bag grows by about 25 kB per 1 s flush)
+        mcap = tmp_path / 'bag' / 'bag.mcap'
+        end = time.monotonic() + 90
+        while time.monotonic() < end and not (mcap.exists() and mcap.stat().st_size > 60_000):
+            time.sleep(0.2)
         t0 = time.monotonic()
         os.kill(plant, signal.SIGKILL)
         out, err = p.communicate(timeout=60)
@@ -207,7 +212,12 @@ def test_plant_killed(tmp_path):
     b = read_bag(tmp_path / 'bag')
     n = b.counts['/fwt/outputs']
     assert n > 20 and np.array_equal(b['time'], np.arange(n) * 0.05)     # every step up to the kill
-    assert not b.status or b.final_status['state'] == 'running'
+    # the recorder noticed the vanished plant: the bag's final status is its error, at the time the plant
+    # reached (the last outputs row), not the environment's look-ahead (issue 20.6)
+    st = b.final_status
+    assert st['state'] == 'error' and st['by'] == 'recorder' and 'no message from the plant' in st['message'], st
+    assert f'last at t = {b["time"][-1]:.3f} s' in st['message'] or \
+        f'last at t = {b["time"][-1] + 0.05:.3f} s' in st['message'], (st, b['time'][-1])
 
 
 def test_qos_mismatch_named(tmp_path):
@@ -297,7 +307,7 @@ def test_bag_metadata_for_ros_tools(tmp_path):
             latched = t['topic_metadata']['name'] in ('/fwt/sea_state', '/fwt/outputs/names', '/fwt/status',
                                                       '/fwt/scenario')
             assert (q[0]['durability'] == 'transient_local') == (
-                latched or t['topic_metadata']['name'] in ('/fwt/wind', '/fwt/wave_elevation'))
+                latched or t['topic_metadata']['name'] in ('/fwt/wind', '/fwt/wave_elevation', '/rosout'))
         times.append(sorted((tp, t) for tp, _typ, t, _raw in read_raw(bag, {'/fwt/sea_state', '/fwt/outputs/names',
                                                                             '/fwt/scenario', '/fwt/status'})))
     assert times[0] == times[1]
