@@ -35,7 +35,8 @@
        rosco==2.10.6     the controller_discon node's default DISCON library (pip install - -no-deps rosco)
        control==0.10.2   fwt linear and the frequency-domain studies
        rainflow==3.2.0   the fatigue study
-       distributed==2026.11.0 (with dask) the parallel sweeps -->
+       distributed==2026.11.0 (with dask) the parallel sweeps
+       weio==2.0.0       fwt simulate - -output X.outb and fwt export: OpenFAST binary output (pip install - -no-deps) -->
 
   <test_depend>python3-pytest</test_depend>
 
