@@ -102,9 +102,11 @@ def test_parameter_ranges_and_integer_gains(gain):
 
 def test_clock_comes_before_the_measurement(gain):
     """Issue 20.10: /clock(t_k) is published before /fwt/measurement(t_k): a use_sim_time node (rclpy's own
-    TimeSource) reads now() >= t_k in every measurement callback (1201 stamps)."""
+    TimeSource) reads now() >= t_k in every measurement callback: every stamp it received, at least the half
+    of the 1201 (the client is not part of the start-up barrier: on a loaded machine it may match the plant
+    after the first steps, which a volatile topic does not replay)."""
     c = gain['client']
-    assert c['done'] and c['measurements'] == 1201 and c['clock_behind'] == 0, c
+    assert c['done'] and 600 <= c['measurements'] <= 1201 and c['clock_behind'] == 0, c
 
 
 def test_standard_topics_in_the_bag(gain):
