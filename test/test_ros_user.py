@@ -104,9 +104,12 @@ def test_clock_comes_before_the_measurement(gain):
     """Issue 20.10: /clock(t_k) is published before /fwt/measurement(t_k): a use_sim_time node (rclpy's own
     TimeSource) reads now() >= t_k in every measurement callback: every stamp it received, at least the half
     of the 1201 (the client is not part of the start-up barrier: on a loaded machine it may match the plant
-    after the first steps, which a volatile topic does not replay)."""
+    after the first steps, which a volatile topic does not replay). Tolerance: at most 1 % of the callbacks may
+    see the clock one step behind: rclpy's /clock subscription is best effort (a sample may be lost under load)
+    and DDS does not order the samples of two writers (ros2-wheels.md pitfall 8); seen: 0 or 1 of 1201."""
     c = gain['client']
-    assert c['done'] and 600 <= c['measurements'] <= 1201 and c['clock_behind'] == 0, c
+    assert c['done'] and 600 <= c['measurements'] <= 1201, c
+    assert c['clock_behind'] <= 0.01 * c['measurements'], c
 
 
 def test_standard_topics_in_the_bag(gain):
