@@ -37,6 +37,11 @@ DIAGNOSTICS = '/diagnostics'          # ROS 2 standard: the plant's status as di
 #: namespace; under namespace NS every /fwt/<x> is /NS/<x> and /clock is /NS/clock (each graph has its own
 #: simulated time); the nodes use relative names (ros_name) and are started with -r __ns:=/NS
 DEFAULT_NS = 'fwt'
+# the 3-D view (fwt_compose/scene.py), made by the recorder from /fwt/state: in the bag, on DDS, in the live view
+PLATFORM_POSE = '/fwt/platform_pose'  # pose of the platform frame in world (PoseStamped), one per step
+MARKERS = '/fwt/markers'              # hull, tower, nacelle, hub and blades in world (MarkerArray), one per step
+TF = '/tf'                            # bag and live view only (the Jazzy wheels have no tf2_msgs typesupport)
+TF_STATIC = '/tf_static'              # bag and live view only, once
 
 TYPES = {
     CLOCK: 'rosgraph_msgs/msg/Clock',
@@ -56,6 +61,10 @@ TYPES = {
     PARAMETER_EVENTS: 'rcl_interfaces/msg/ParameterEvent',
     ROSOUT: 'rcl_interfaces/msg/Log',
     DIAGNOSTICS: 'diagnostic_msgs/msg/DiagnosticArray',
+    PLATFORM_POSE: 'geometry_msgs/msg/PoseStamped',
+    MARKERS: 'visualization_msgs/msg/MarkerArray',
+    TF: 'tf2_msgs/msg/TFMessage',
+    TF_STATIC: 'tf2_msgs/msg/TFMessage',
 }
 
 #: topics the recorder writes by default (everything of the run except its own ready flag)
@@ -65,8 +74,10 @@ RECORDED = (CLOCK, WIND, MEASUREMENT, COMMAND, STATE, OUTPUTS, OUTPUT_NAMES, ROT
 OPTIONAL = (WAVE_ELEVATION, SEA_STATE, PARAMETER_EVENTS, ROSOUT, DIAGNOSTICS)
 #: ROS 2 standard topics shared by every graph on a domain: the recorder keeps only its own graph's messages
 SHARED = (PARAMETER_EVENTS, ROSOUT, DIAGNOSTICS)
+#: the 3-D view: written (and the first two published) by the recorder itself, not subscribed
+SCENE = (PLATFORM_POSE, MARKERS, TF, TF_STATIC)
 #: latched topics (TRANSIENT_LOCAL): late joiners get the history
-LATCHED = (OUTPUT_NAMES, STATUS, RECORDER_READY, SEA_STATE, SCENARIO)
+LATCHED = (OUTPUT_NAMES, STATUS, RECORDER_READY, SEA_STATE, SCENARIO, TF_STATIC)
 #: latched topics published once at start-up: their bag time is 0 (deterministic)
 STARTUP_LATCHED = (OUTPUT_NAMES, SEA_STATE, SCENARIO)
 #: input topics: RELIABLE, KEEP_ALL, TRANSIENT_LOCAL (published ahead of the clock, late joiners get all)
@@ -76,6 +87,7 @@ INPUTS = (WIND, WAVE_ELEVATION)
 FRAME_WORLD = 'world'          # x downwind, z up, origin at the mean sea level (REP-103)
 FRAME_HUB = 'hub'
 FRAME_TOWER_BASE = 'tower_base'
+FRAME_PLATFORM = 'platform'    # all frames: fwt_compose/scene.py (world, platform, tower_base, tower_top, nacelle, hub)
 
 #: /fwt/measurement joints. position: [generator azimuth rad, applied blade pitch rad,
 #: nacelle fore-aft displacement m, nacelle fore-aft acceleration m/s^2]; velocity: [generator speed rad/s, 0,

@@ -71,6 +71,7 @@ class RunOptions:
     discon_in: str | None = None
     namespace: str = 'fwt'                  # of the nodes and topics (/NS/...); see fwt_ros.topics.DEFAULT_NS
     model: str | None = None                # 4dof | 9dof: the scenario's variant.model overridden (fwt run --model)
+    foxglove: int | None = None             # live view: Foxglove WebSocket port on loopback (0: any free), None: off
 
 
 @dataclass
@@ -246,6 +247,12 @@ def check_options(o: RunOptions) -> None:
         raise ConfigError(f"--storage: '{o.storage}' is not accepted; expected mcap or sqlite3")
     from fwt_ros.topics import check_namespace
     check_namespace(o.namespace)
+    if o.foxglove is not None:
+        if o.bag is None:
+            raise ConfigError('--foxglove: the live view is served by the recorder; it needs a bag '
+                              '(drop --no-bag)')
+        if not (isinstance(o.foxglove, int) and 0 <= o.foxglove <= 65535):
+            raise ConfigError(f'--foxglove: port {o.foxglove!r} is out of range; expected [0, 65535] (0: any free)')
     if not (0.0 <= o.real_time_factor <= 1000.0):
         raise ConfigError(f'--real-time-factor: {o.real_time_factor:g} is out of range; expected [0, 1000] '
                           f'(0 = lockstep, as fast as possible)')
@@ -320,6 +327,8 @@ def node_parameters(o: RunOptions, inp: Inputs, bag: str | None, log_dir: str) -
     if bag:
         per_node['recorder'] = {'bag': bag, 'bag_reserved': True, 'storage': o.storage,
                                 'plant_timeout': 3.0, **(o.recorder_params or {})}
+        if o.foxglove is not None:
+            per_node['recorder']['foxglove_port'] = int(o.foxglove)
     return per_node
 
 

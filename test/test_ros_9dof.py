@@ -25,9 +25,10 @@ def graph9(tmp_path_factory):
     from fwt_studies.launcher import run_graph
     d = tmp_path_factory.mktemp('graph9')
     scn = write_scenario(d, name='nine', duration=20.0,
-                         extra='waves: {type: jonswap, Hs: 4.3, Tp: 13.5, seed: 2, depth: 320, heading: 0.5236}\n')
+                         extra='variant: {model: 9dof}\n'
+                               'waves: {type: jonswap, Hs: 4.3, Tp: 13.5, seed: 2, depth: 320, heading: 0.5236}\n')
     bag = d / 'bag9'
-    # the 9-DOF model by the run's option (fwt run --model 9dof), not the scenario file
+    # fwt run --model 9dof on top (every node takes the 'model' parameter: their scenario digests still agree)
     r = run_graph(scn, bag=str(bag), domain_id=domain_id(), progress=False, log_dir=str(bag) + '.logs', model='9dof')
     assert r.rc == 0, (r.message, r.logs and {k: open(v).read()[-2000:] for k, v in r.logs.items()})
     return {'scn': scn, 'bag': bag}
@@ -69,7 +70,7 @@ def test_9dof_graph_matches_in_process_run(graph9):
 def test_9dof_outputs_equal_the_measurement(graph9):
     """Issue 20.6: /fwt/outputs tower_top_abs and nacelle_velocity equal /fwt/measurement's nacelle
     displacement and velocity bit for bit (one kinematics computation for both; they were one float step
-    apart); the run's scenario on /fwt/scenario has the --model override."""
+    apart); the run's scenario on /fwt/scenario has the 9-DOF model."""
     b = read_bag(graph9['bag'])
     assert np.array_equal(b['tower_top_abs'], b.measurement['nacelle_displacement'])
     assert np.array_equal(b['nacelle_velocity'], b.measurement['nacelle_velocity'])
@@ -78,3 +79,11 @@ def test_9dof_outputs_equal_the_measurement(graph9):
     from fwt_ros.bag import read_raw
     (raw,) = [r[3] for r in read_raw(graph9['bag'], {'/fwt/scenario'})]
     assert json.loads(cdr.read_string(raw))['scenario']['variant']['model'] == '9dof'
+
+
+def test_9dof_bag_has_the_moving_scene(graph9):
+    """The 3-D view of the 9-DOF run (every coordinate moves: sway, heave, roll, yaw, side-side too): /tf,
+    /tf_static, /fwt/platform_pose and /fwt/markers place every frame and part where the model's kinematics put
+    them at each recorded state, to 1e-9 m (test/scene_check.py)."""
+    from scene_check import check_scene
+    assert check_scene(graph9['bag'], graph9['scn']) == 401
