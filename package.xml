@@ -36,7 +36,9 @@
        control==0.10.2   fwt linear and the frequency-domain studies
        rainflow==3.2.0   the fatigue study
        distributed==2026.11.0 (with dask) the parallel sweeps
-       weio==2.0.0       fwt simulate - -output X.outb and fwt export: OpenFAST binary output (pip install - -no-deps) -->
+       weio==2.0.0       fwt simulate - -output X.outb and fwt export: OpenFAST binary output (pip install - -no-deps)
+       foxglove-sdk==0.30.3  fwt run - -foxglove: the live view's WebSocket server (import foxglove) -->
+  <exec_depend>visualization_msgs</exec_depend>   <!-- /fwt/markers (the 3-D view) -->
 
   <test_depend>python3-pytest</test_depend>
 
