@@ -534,9 +534,6 @@ def outputs_k(t, x, p, ap, strips, v_wind, pitch, gen_torque, w, out, k):
     out[19] = aux[4]
     out[20] = aux[5]
     out[21] = aux[6]
-    # the tower-top channels from the kinematics alone, as nacelle_motion (the sensors, /fwt/measurement) computes
-    # them: the full evaluation's common subexpressions give the 9-DOF values one rounding apart (issue 20.6)
-    _kin(x[:n], x[n:], p, k)
     out[22] = k[_K_XTOP]
     out[23] = k[_K_XDTOP]
     if lay[4] > 24:
