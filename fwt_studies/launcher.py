@@ -203,12 +203,12 @@ def run(options: RunOptions, progress: bool = True, stream=None, log_dir: str | 
     stream = stream or sys.stderr
     spec, own_logs = prepare(options, log_dir)
     try:
-        return _run(spec, own_logs, stream, progress, keep_logs)
+        return _run(options, spec, own_logs, stream, progress, keep_logs)
     finally:
         release_domain(spec.domain_id, spec.namespace)
 
 
-def _run(spec: GraphSpec, own_logs: bool, stream, progress: bool, keep_logs: bool) -> RunResult:
+def _run(options: RunOptions, spec: GraphSpec, own_logs: bool, stream, progress: bool, keep_logs: bool) -> RunResult:
     if spec.external:
         tell_external(spec, stream)
     if options.foxglove is not None:

@@ -213,8 +213,10 @@ def _kill_mid_run(tmp, name, victim, dur=30.0):
     pid, segs = None, set()
     end = time.monotonic() + 90
     while time.monotonic() < end and th.is_alive():
-        try:
-            stepping = 'PROGRESS' in open(logs / 'plant.log', encoding='utf-8').read()
+        mcap = tmp / name / f'{name}.mcap'
+        try:        # stepping, and step data flushed to the bag (the recorder flushes every 1 s)
+            stepping = 'PROGRESS' in open(logs / 'plant.log', encoding='utf-8').read() and \
+                mcap.stat().st_size > 60_000
         except OSError:
             stepping = False
         if stepping:
