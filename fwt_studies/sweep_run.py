@@ -171,8 +171,11 @@ def _run_pool(todo, winds, writer, prog, workers: int) -> None:
                 if nxt is not None:
                     pending.add(submit(nxt))
     except BaseException:
+        # the worker processes are read before shutdown(), which forgets them (sets _processes to None):
+        # a Ctrl-C must not wait for the batches still running
+        procs = list((getattr(ex, '_processes', None) or {}).values())
         ex.shutdown(wait=False, cancel_futures=True)
-        for p in list((getattr(ex, '_processes', None) or {}).values()):
+        for p in procs:
             p.terminate()
         raise
     ex.shutdown(wait=True)
