@@ -80,7 +80,11 @@ PAPER_SPEC = {
     'compare': {'study': Field('str', default='fig10'), 'overrides': _mapping,
                 'variants': _variants, 'reference_gains': Field('bool', default=True)},
     'quick': {'optimize': _mapping, 'compare': _mapping, 'gust': _mapping,
-              'reference_gains': Field('bool', default=False)},
+              'reference_gains': Field('bool', default=False),
+              'codesign': Field('bool', default=False)},
+    # beyond the paper (issue 19): hull and controller optimized together (fwt_studies.codesign)
+    'codesign': {'study': Field('str', default='codesign'), 'overrides': _mapping,
+                 'enabled': Field('bool', default=True)},
 }
 
 
@@ -125,6 +129,14 @@ def _check_studies(cfg: dict) -> None:
             except ConfigError as exc:
                 where = f"quick.{key}' or '{key}.overrides" if quick else f'{key}.overrides'
                 raise ConfigError(f"{path}: key '{where}' (merged into the {key} study {study}): {exc}") from None
+    c = cfg.get('codesign') or {}
+    if c.get('enabled'):
+        from .codesign_problem import load_codesign
+        try:
+            load_codesign(c['study'], c['overrides'])
+        except ConfigError as exc:
+            raise ConfigError(f"{path}: key 'codesign.overrides' (merged into the co-design study {c['study']}): "
+                              f"{exc}") from None
 
 
 def _merge(a: dict, b: dict) -> dict:
@@ -428,7 +440,7 @@ def _sweep_inputs(cfg: dict) -> dict:
 def stage_optimize(chain: Chain, variant: str) -> dict:
     """Fig. 8: the gain sweep, its results file and the optima of every candidate set."""
     from . import gains_file
-    from . import optimum, sweep_file, sweep_plots, sweep_run
+    from . import optimum, seed_spread, sweep_file, sweep_plots, sweep_run
 
     def fn(d):
         cfg = optimize_config(chain, variant, d)
@@ -441,14 +453,28 @@ def stage_optimize(chain: Chain, variant: str) -> dict:
             doc = json.load(fh)
         png = sweep_plots.plot_cost_surface(rows, os.path.join(d, 'fig8_cost.png'), cfg, res.grids)
         summ = optimum.summarize(rows)
+        ref_gains = (doc['reference']['kp'], doc['reference']['Ti'])
         beyond = {}
         for s, g in res.grids.items():
             crit = {t: k for t, k in g.boundary}            # the sweep's schedule (discon) at the Ti axis
             pts = [p for p in summ[s] if p['Ti'] in crit and p['kp'] > crit[p['Ti']] * (1 + 1e-6)]
+            best = min((p for p in pts if math.isfinite(p['J'])), key=lambda p: p['J'], default=None)
+            ref = next((p for p in summ[s] if (p['kp'], p['Ti']) == ref_gains), None)
             beyond[s] = {'schedule': cfg['grid']['schedule'], 'points': len(pts),
                          'stopped': sum(p['stopped'] for p in pts),
                          'J_min': min((p['J'] for p in pts), default=None),
-                         'J_max': max((p['J'] for p in pts if math.isfinite(p['J'])), default=None)}
+                         'J_max': max((p['J'] for p in pts if math.isfinite(p['J'])), default=None),
+                         # the platform motion past the boundary (fwt_compose.motion_metrics): runs in a limit
+                         # cycle of all runs there, the largest seed-mean pitch std and oscillation half-amplitude
+                         'runs': sum(p['n_seeds'] for p in pts),
+                         'limit_cycles': sum(p.get('limit_cycles', 0) for p in pts),
+                         'pitch_std_max': max((p['platform_pitch_std'] for p in pts), default=None),
+                         'amplitude_max': max((p['limit_cycle_amplitude'] for p in pts), default=None),
+                         'best': None if best is None else {k: best[k] for k in (
+                             'kp', 'Ti', 'J', 'limit_cycles', 'n_seeds', 'platform_pitch_std')},
+                         # the best point past the boundary against the OC3 gains, paired over the same seeds
+                         'best_vs_reference': (None if best is None or ref is None else
+                                               seed_spread.paired(best['J_seeds'], ref['J_seeds']))}
         return {'results_file': _rel(chain, path), 'doc': doc, 'runs': res.total, 'sweep_wall_time': res.wall_time,
                 'computed': res.computed, 'beyond_boundary': beyond, 'figures': {'fig8': _rel(chain, png)}}
     cfg = optimize_config(chain, variant)
@@ -545,7 +571,7 @@ def _reference_gains(chain: Chain) -> bool:
 
 def stage_compare(chain: Chain, variant: str, optimized: dict) -> dict:
     """Table 3 / Fig. 10: each spar with its own optimal gains (and, for contrast, the OC3 gains)."""
-    from .comparison import compare, plot_comparison, ranking, resolve_gains, summarize
+    from .comparison import compare, paired_differences, plot_comparison, ranking, resolve_gains, summarize
     from .paper_data import value
 
     def fn(d):
@@ -565,7 +591,10 @@ def stage_compare(chain: Chain, variant: str, optimized: dict) -> dict:
             res = compare(c, gains, cfg['output'], workers=chain.workers, progress=chain.progress)
             summ = summarize(res['records'])
             out['runs'][name] = {'summary': summ, 'ranking': {m: ranking(sm) for m, sm in summ.items()},
-                                 'gains': {s: list(g) for s, g in gains.items()}, 'count': len(res['records'])}
+                                 'gains': {s: list(g) for s, g in gains.items()}, 'count': len(res['records']),
+                                 # the first spar against each other, paired over the same cases and seeds
+                                 'paired': {m: paired_differences(res['records'], m, cfg['spars'][0])
+                                            for m in summ}}
         png = plot_comparison(out['runs']['own']['summary'], cfg['plot'],
                               {'rotor_speed_var': value('fig10', 'rotor_speed_var_axis')[1],
                                'del': value('fig10', 'del_axis')[1]})
@@ -581,6 +610,36 @@ def stage_compare(chain: Chain, variant: str, optimized: dict) -> dict:
     return chain.run(f'compare-{variant}', inputs, fn)
 
 
+def _codesign_on(chain: Chain) -> bool:
+    """The co-design stage runs in the full chain (if enabled) and in the quick one only if quick.codesign."""
+    c = chain.cfg.get('codesign') or {}
+    return bool(c.get('enabled', False)) and (not chain.quick or chain.cfg['quick'].get('codesign', False))
+
+
+def codesign_config(chain: Chain) -> dict:
+    from .codesign_problem import load_codesign
+    c = chain.cfg['codesign']
+    return load_codesign(c['study'], c['overrides'])
+
+
+def stage_codesign(chain: Chain) -> dict:
+    """Beyond the paper (issue 19): the co-design front, the paper's spars on it, the re-evaluation with the second
+    model (fwt_studies.codesign); the stage keeps the front, the spars and the figures, codesign.json the rest."""
+    from . import codesign
+    from .codesign_plots import plot_front
+    from .codesign_problem import input_files
+
+    def fn(d):
+        cfg = codesign_config(chain)
+        res = codesign.run(cfg, d, workers=chain.workers, progress=chain.progress)
+        return codesign.stage_data(res, plot_front(res, d), lambda p: _rel(chain, p))
+    cfg = codesign_config(chain)
+    files = input_files(cfg)
+    files.pop('study', None)
+    inputs = {'files': files, 'study': {k: v for k, v in cfg.items() if k not in ('output', '_source', 'description')}}
+    return chain.run('codesign', inputs, fn)
+
+
 # ------------------------------------------------------------------------------------ the chain
 
 def run_chain(cfg: dict, out_dir: str, quick: bool = False, workers: int | None = None,
@@ -588,7 +647,8 @@ def run_chain(cfg: dict, out_dir: str, quick: bool = False, workers: int | None 
     """Every stage of the chain; returns {'stages': {name: data}, 'log': [...], 'wall_time': s, ...}."""
     chain = Chain(cfg, out_dir, quick, workers, progress, force)
     vs = cfg['variants']
-    chain.n_stages = 1 + 4 * len(vs) + len(cfg['compare']['variants'])
+    codesign_on = _codesign_on(chain)
+    chain.n_stages = 1 + 4 * len(vs) + len(cfg['compare']['variants']) + int(codesign_on)
     t0 = time.perf_counter()
     st = {'design': stage_design(chain)}
     for v in vs:
@@ -599,6 +659,8 @@ def run_chain(cfg: dict, out_dir: str, quick: bool = False, workers: int | None 
         st[f'gust-{v}'] = stage_gust(chain, v, st[f'optimize-{v}'])
     for v in cfg['compare']['variants']:
         st[f'compare-{v}'] = stage_compare(chain, v, st[f'optimize-{v}'])
+    if codesign_on:
+        st['codesign'] = stage_codesign(chain)
     return {'stages': st, 'log': chain.log, 'hashes': chain.hashes, 'wall_time': time.perf_counter() - t0,
             'quick': quick, 'variants': vs, 'spars': cfg['spars'], 'out': chain.out,
             'config': provenance.file_record(cfg['_source']), 'written_by': provenance.code_record()}

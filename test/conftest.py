@@ -40,6 +40,18 @@ import signal  # noqa: E402
 signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
+def pytest_configure(config):
+    # Once, in the controlling process, before any worker or node starts: compile (cold cache) or load every
+    # kernel (test/warm_kernels.py says why). A worker of pytest-xdist has PYTEST_XDIST_WORKER set.
+    if os.environ.get('PYTEST_XDIST_WORKER') or os.environ.get('FWT_TEST_NO_WARMUP'):
+        return
+    import subprocess
+    r = subprocess.run([sys.executable, os.path.join(ROOT, 'test', 'warm_kernels.py')],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        raise pytest.UsageError('test/warm_kernels.py failed:\n' + r.stderr[-2000:])
+
+
 def _starts_ros_graphs(path: str) -> bool:
     """Whether a test file starts ROS 2 node processes (the graph, single nodes, `fwt run`)."""
     name = os.path.basename(path)
@@ -51,18 +63,31 @@ def _starts_ros_graphs(path: str) -> bool:
     return any(k in src for k in ('run_graph(', 'start_node(', 'launch_nodes('))
 
 
-def pytest_collection_modifyitems(config, items):
-    # With pytest-xdist's --dist loadgroup (the README's test command) every test that starts ROS 2 nodes
-    # runs on one worker, one graph at a time, as in a serial run: the graphs' start-up and
-    # vanished-node time-outs (3 s) are product figures, and two graphs starting at once on two cores
-    # would test the machine's load instead. The other tests (numerics, CLI, studies) share the cores.
-    cache = {}
-    for item in items:
-        path = str(item.fspath)
-        if path not in cache:
-            cache[path] = _starts_ros_graphs(path)
-        if cache[path]:
-            item.add_marker(pytest.mark.xdist_group('ros'))
+_ROS_FILES: dict = {}
+
+
+def _is_ros_file(path: str) -> bool:
+    if path not in _ROS_FILES:
+        _ROS_FILES[path] = _starts_ros_graphs(path)
+    return _ROS_FILES[path]
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_xdist_make_scheduler(config, log):
+    """pytest-xdist (the README's `-n auto`): whole test files go to the workers, and every file that
+    starts ROS 2 nodes goes to ONE worker, one graph at a time, as in a serial run: the graphs' start-up
+    and vanished-node time-outs (3 s) are product figures, and two graphs starting at once on two cores
+    would test the machine's load instead. The other files (numerics, CLI, studies) share the cores.
+    (xdist's own --dist loadgroup does not work with pytest 9: it renames item._nodeid, which pytest 9
+    no longer reads.)"""
+    from xdist.scheduler import LoadScopeScheduling
+
+    class RosOnOneWorker(LoadScopeScheduling):
+        def _split_scope(self, nodeid: str) -> str:
+            path = nodeid.split('::', 1)[0]
+            return 'ROS 2 graphs' if _is_ros_file(os.path.join(str(config.rootpath), path)) else path
+
+    return RosOnOneWorker(config, log)
 
 
 @pytest.fixture(scope='session')
