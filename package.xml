@@ -37,7 +37,11 @@
        rainflow==3.2.0   the fatigue study
        distributed==2026.11.0 (with dask) the parallel sweeps
        weio==2.0.0       fwt simulate - -output X.outb and fwt export: OpenFAST binary output (pip install - -no-deps)
-       foxglove-sdk==0.30.3  fwt run - -foxglove: the live view's WebSocket server (import foxglove) -->
+       foxglove-sdk==0.30.3  fwt run - -foxglove: the live view's WebSocket server (import foxglove)
+       orjson==3.13.0    fwt simulate: the exact CSV writer
+       pymoo==0.6.2      fwt codesign: NSGA-II
+       moorpy==1.3.0     platforms with a catenary mooring: the line tables
+       gymnasium==1.4.0  fwt_learn: the learning environment -->
   <exec_depend>visualization_msgs</exec_depend>   <!-- /fwt/markers (the 3-D view) -->
 
   <test_depend>python3-pytest</test_depend>

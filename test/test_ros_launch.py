@@ -27,7 +27,8 @@ def test_launch_file_compiles_and_names_what_exists():
 #: import name -> how package.xml names it, where it is not python3-<name> or the ROS package itself
 ROSDEP = {'yaml': 'python3-yaml', 'jinja2': 'python3-jinja2', 'rosbags': 'rosbags==', 'control': 'control==',
           'rainflow': 'rainflow==', 'distributed': 'distributed==', 'dask': 'dask', 'weio': 'weio==',
-          'foxglove': 'foxglove-sdk=='}
+          'foxglove': 'foxglove-sdk==', 'orjson': 'orjson==', 'pymoo': 'pymoo==', 'moorpy': 'moorpy==',
+          'gymnasium': 'gymnasium=='}
 
 
 def test_package_xml_declares_every_run_time_dependency():

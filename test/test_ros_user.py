@@ -46,10 +46,13 @@ def _meta(bag):
 # --- one run with a user's client: gain change, parameter ranges, integer gains, /clock first ---------------------
 @pytest.fixture(scope='module')
 def gain(tmp_path_factory):
-    """`fwt run --model 4dof` (60 s simulated, lockstep) with ros_user_client.py beside it: at t >= 2 s it
+    """`fwt run --model 4dof` (400 s simulated, lockstep) with ros_user_client.py beside it: at t >= 2 s it
     describes kp and Ti and sets Ti := 7 (an integer), at t >= 5 s kp := 0.0063."""
     d = tmp_path_factory.mktemp('gain')
-    scn = write_scenario(d, duration=60.0)
+    # 400 s (a few seconds of wall time in lockstep): the client's calls at t = 2 s and 5 s must be answered while
+    # the graph still runs, also when the other pytest worker keeps a core busy (60 s was too short then: the client matched late and its calls queued behind
+    # its measurement callbacks; measured: calls answered at t = 85-150 s with 200 s)
+    scn = write_scenario(d, duration=400.0)
     dom = domain_id()
     env = dict(os.environ, ROS_DOMAIN_ID=str(dom), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
     client = subprocess.Popen([sys.executable, os.path.join(HERE, 'ros_user_client.py'), '2.0', '7', '5.0',
@@ -80,7 +83,7 @@ def test_gain_change_is_bumpless(gain):
     diff = np.flatnonzero(pitch != ref['blade_pitch'])
     assert diff.size > 0, 'the gain change had no effect'
     k = diff[0]
-    assert 5.0 <= t[k] < 60.0
+    assert 5.0 <= t[k] < 400.0
     assert abs(pitch[k] - ref['blade_pitch'][k]) < 1e-4, pitch[k] - ref['blade_pitch'][k]
     assert np.max(np.abs(np.diff(pitch[k - 1:k + 2]) - np.diff(ref['blade_pitch'][k - 1:k + 2]))) < 1e-4
     ev = [(tt, deserialize(raw, typ)) for _tp, typ, tt, raw in read_raw(gain['bag'], {'/parameter_events'})]
@@ -103,12 +106,12 @@ def test_parameter_ranges_and_integer_gains(gain):
 def test_clock_comes_before_the_measurement(gain):
     """Issue 20.10: /clock(t_k) is published before /fwt/measurement(t_k): a use_sim_time node (rclpy's own
     TimeSource) reads now() >= t_k in every measurement callback: every stamp it received, at least the half
-    of the 1201 (the client is not part of the start-up barrier: on a loaded machine it may match the plant
+    of 500 of the 8001 (the client is not part of the start-up barrier: on a loaded machine it may match the plant
     after the first steps, which a volatile topic does not replay). Tolerance: at most 1 % of the callbacks may
     see the clock one step behind: rclpy's /clock subscription is best effort (a sample may be lost under load)
-    and DDS does not order the samples of two writers (ros2-wheels.md pitfall 8); seen: 0 or 1 of 1201."""
+    and DDS does not order the samples of two writers (ros2-wheels.md pitfall 8); seen: 0 or 1 of 1201 in a 60 s run."""
     c = gain['client']
-    assert c['done'] and 600 <= c['measurements'] <= 1201, c
+    assert c['done'] and 500 <= c['measurements'] <= 8001, c
     assert c['clock_behind'] <= 0.01 * c['measurements'], c
 
 
@@ -121,7 +124,7 @@ def test_standard_topics_in_the_bag(gain):
     states = [m.status[0].message for _t, m in diag]
     assert states == ['starting', 'running', 'done'], states
     assert all(m.status[0].name == '/fwt/plant: simulation' and _level(m.status[0]) == 0 for _t, m in diag)
-    assert diag[-1][0] == 60 * NS and dict((kv.key, kv.value) for kv in diag[-1][1].status[0].values)['k'] == '1200'
+    assert diag[-1][0] == 400 * NS and dict((kv.key, kv.value) for kv in diag[-1][1].status[0].values)['k'] == '8000'
     logs = [deserialize(raw, typ) for tp, typ, t, raw in rows if tp == '/rosout']
     assert any(m.name == 'fwt.controller' and 'gains now' in m.msg and 'kp = 0.0063' in m.msg for m in logs)
     md = _meta(gain['bag'])
