@@ -253,7 +253,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
         return p
     import importlib
     for mod in ('fwt_cli.run', 'fwt_cli.export', 'fwt_cli.linear', 'fwt_cli.optimize',
-                'fwt_cli.compare', 'fwt_cli.paper', 'fwt_cli.codesign'):
+                'fwt_cli.compare', 'fwt_cli.paper', 'fwt_cli.codesign', 'fwt_cli.import_openfast'):
         try:
             m = importlib.import_module(mod)
         except ModuleNotFoundError as exc:
