@@ -25,7 +25,7 @@ def cmd_import_openfast(args) -> int:
     imp = import_deck(fst, name=args.name, water_depth=depth)
     name = args.name or os.path.splitext(os.path.basename(fst))[0]
     deck_dir = os.path.dirname(fst)
-    inputs = [os.path.join(deck_dir, f) for f in os.listdir(deck_dir)]
+    inputs = imp.inputs + [os.path.join(deck_dir, f) for f in os.listdir(deck_dir)]
     out = check_output(os.path.join(args.out, name + '.yaml'), '--out', inputs, suffixes=('.yaml',))
     os.makedirs(os.path.dirname(out), exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix='.' + name + '.', suffix='.yaml.tmp', dir=os.path.dirname(out))

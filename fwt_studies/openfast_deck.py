@@ -159,6 +159,7 @@ class Import:
 
     def __init__(self):
         self.taken, self.unused, self.notes = [], [], []
+        self.inputs = []            # the deck files read (an output must not replace one)
         self.yaml = ''
 
     def take(self, f: DeckFile, entry: str, key: str, value) -> None:
@@ -193,6 +194,7 @@ def import_deck(fst: str, name: str | None = None, water_depth: float | None = N
     ed = DeckFile(_resolve(fst, top.string('EDFile')), top.where('EDFile'))
     hd = DeckFile(_resolve(fst, top.string('HydroFile')), top.where('HydroFile'))
     mp = DeckFile(_resolve(fst, top.string('MooringFile')), top.where('MooringFile')) if mooring == 1 else None
+    out.inputs = [f.path for f in (top, ed, hd, mp) if f is not None]
     for key in ('TMax', 'DT'):
         if key in top.entries:
             out.skip(top, key, 'a scenario entry (duration, controller.dt), not a platform one')
@@ -295,6 +297,7 @@ def import_deck(fst: str, name: str | None = None, water_depth: float | None = N
         wamit = _resolve(hd.path, root) + '.1'
         if os.path.isfile(wamit):
             A = read_wamit_added_mass(wamit, rho, ulen)
+            out.inputs.append(wamit)
             added = {'A11': A[0, 0], 'A15': A[0, 4], 'A55': A[4, 4], 'A33': A[2, 2]}
             out.take(hd, f'PotFile ({os.path.basename(wamit)}, PER = 0, WAMITULEN {ulen:g} m)',
                      'added_mass.A11, A15, A33, A55', 'infinite frequency')
