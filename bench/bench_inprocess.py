@@ -41,6 +41,7 @@ def _kernel_breakdown(scn, n: int = 20000, repeat: int = 5) -> dict:
     from fwt_controller.baseline import controller_step
     from fwt_compose import closed_loop as cl
     from fwt_compose.simulate import make_plant
+    from fwt_sim.model import work_size
 
     model, ctl, wind, plant = make_plant(scn)
     p, ap, strips = cl.model_arrays(model)
@@ -56,22 +57,23 @@ def _kernel_breakdown(scn, n: int = 20000, repeat: int = 5) -> dict:
     B = cl.borrow
 
     @numba.njit
-    def t_advance(m, x, p, ap, strips, w):
+    def t_advance(m, x, p, ap, strips, w, M, work, xn):
         s = 0.0
-        xb, pb, apb, wb = B(x), B(p), B(ap), B(w)
+        xb, pb, apb, wb, Mb, workb, xnb = B(x), B(p), B(ap), B(w), B(M), B(work), B(xn)
         sb = cl._borrow_strips(strips)
         for k in range(m):
-            y = cl._advance(xb, pb, apb, sb, 0.05, 2, 16.0, 16.01, 0.2, 43093.55, wb[k], wb[k + 1])
-            s += y[1]
+            cl._advance(xb, pb, apb, sb, 0.05, 2, 16.0, 16.01, 0.2, 43093.55, wb[k], wb[k + 1], Mb, workb, xnb)
+            s += xnb[1]
         return s
 
     @numba.njit
-    def t_outputs(m, x, p, ap, strips, w, out):
-        xb, pb, apb, wb, ob = B(x), B(p), B(ap), B(w), B(out)
+    def t_outputs(m, x, p, ap, strips, w, out, kin, i_speed):
+        xb, pb, apb, wb, ob, kb = B(x), B(p), B(ap), B(w), B(out), B(kin)
         sb = cl._borrow_strips(strips)
+        cl._sensors(xb, pb, apb, kb, i_speed)          # the kinematics _record reuses, as in the loop
         s = 0.0
         for k in range(m):
-            cl._record(k * 0.05, xb, pb, apb, sb, 16.0, 0.2, 43093.55, wb[k], ob)
+            cl._record(k * 0.05, xb, pb, apb, sb, 16.0, 0.2, 43093.55, wb[k], ob, kb)
             s += ob[13]
         return s
 
@@ -93,9 +95,11 @@ def _kernel_breakdown(scn, n: int = 20000, repeat: int = 5) -> dict:
             fn(n, *args)
             ts.append(time.process_time() - t0)
         return statistics.median(ts) / n * 1e9
-    out = {'advance (2 RK4 steps = 8 right-hand sides)': med(t_advance, x, p, ap, strips, w),
+    nx = x.shape[0]
+    M, work, xn = np.empty((nx // 2, nx // 2)), np.empty(work_size(nx, strips[5][5])), np.empty(nx)
+    out = {'advance (2 RK4 steps = 8 right-hand sides)': med(t_advance, x, p, ap, strips, w, M, work, xn),
            f'outputs (1 load evaluation + {len(model.channels)} channels)': med(t_outputs, x, p, ap, strips, w,
-                                                                                 out0),
+                                                                                 out0, kin0, i_speed),
            'sensors + controller + state check': med(t_sensors_controller_check, x, p, ap, cc, cs, kin0, i_speed,
                                                      cidx, clim)}
     if plant.waves is not None:

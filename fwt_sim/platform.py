@@ -203,7 +203,7 @@ PLATFORM_SPEC = {
         'strips': Field('int', 2, 2000),
         'linear_damping': _linear_damping_spec,
     },
-    'mooring': lambda value, source, key, base_dir: _mooring_spec(value, source, key, base_dir),
+    'mooring': None,        # _mooring_spec, below (it needs the linear model's spec defined first)
 }
 
 _LINEAR_MOORING_SPEC = {
@@ -237,6 +237,11 @@ def _mooring_spec(value, source, key, base_dir):
     out = validate(value, _LINEAR_MOORING_SPEC, source, key + '.', base_dir)
     out['lines'] = ()
     return out
+
+
+# The linear model's Field tree, for whoever walks the specs (the bad-input fuzzer mutates every key of it).
+_mooring_spec.fields = _LINEAR_MOORING_SPEC
+PLATFORM_SPEC['mooring'] = _mooring_spec
 
 
 @dataclass(frozen=True)

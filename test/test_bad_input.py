@@ -28,6 +28,9 @@ def _leaves(spec, prefix=()):
             yield prefix + (k,), sub
         elif isinstance(sub, dict):
             yield from _leaves(sub, prefix + (k,))
+        elif callable(sub) and isinstance(getattr(sub, 'fields', None), dict):
+            yield prefix + (k,), None                        # a section with its own check (e.g. mooring) ...
+            yield from _leaves(sub.fields, prefix + (k,))     # ... and the Field tree it validates with
         else:
             yield prefix + (k,), None
 
