@@ -122,7 +122,10 @@ def test_standard_topics_in_the_bag(gain):
     rows = read_raw(gain['bag'], {'/diagnostics', '/rosout'})
     diag = [(t, deserialize(raw, typ)) for tp, typ, t, raw in rows if tp == '/diagnostics']
     states = [m.status[0].message for _t, m in diag]
-    assert states == ['starting', 'running', 'done'], states
+    # /diagnostics is volatile (as in ROS's diagnostics convention): the plant's 'starting' can precede the
+    # recorder's match (seen once in a CI run with the other pytest worker busy); running and done come
+    # after the start-up barrier, so the bag always has them
+    assert states in (['starting', 'running', 'done'], ['running', 'done']), states
     assert all(m.status[0].name == '/fwt/plant: simulation' and _level(m.status[0]) == 0 for _t, m in diag)
     assert diag[-1][0] == 400 * NS and dict((kv.key, kv.value) for kv in diag[-1][1].status[0].values)['k'] == '8000'
     logs = [deserialize(raw, typ) for tp, typ, t, raw in rows if tp == '/rosout']
