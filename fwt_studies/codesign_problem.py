@@ -27,6 +27,8 @@ import numpy as np
 
 from fwt_config.schema import ConfigError, Field, check_named, load_mapping, resolve_named, validate
 
+from .comparison import sea_states_spec
+
 #: The design variables in vector order: (key, unit, what).
 VARIABLES = (('radius', 'm', 'hull radius R'), ('C55', 'N m/rad', 'hydrostatic pitch stiffness C55'),
              ('kp', 's', 'PI proportional gain k_p'), ('Ti', 's', 'PI integral time T_i'),
@@ -73,14 +75,6 @@ def _variables(value, source, key, base_dir):
     return out
 
 
-def _sea_states(value, source, key, base_dir):
-    if not isinstance(value, list) or not value:
-        raise ConfigError(f"{source}: key '{key}': expected a non-empty list of {{wind, Hs, Tp}}")
-    spec = {'wind': Field('float', 11.5, 25.0, 'm/s'), 'Hs': Field('float', 0.0, 20.0, 'm'),
-            'Tp': Field('float', 2.0, 30.0, 's')}
-    return [validate(v, spec, source, f'{key}[{i}].', base_dir) for i, v in enumerate(value)]
-
-
 def _seeds(value, source, key, base_dir):
     if not isinstance(value, list) or not value or not all(
             isinstance(v, int) and not isinstance(v, bool) and 0 <= v < 2**31 for v in value):
@@ -114,7 +108,7 @@ CODESIGN_SPEC = {
     'design_space': Field('str', default='design_space'),
     'variables': _variables,
     'turbulence_class': Field('choice', choices=('A+', 'A', 'B', 'C'), default='A'),
-    'sea_states': _sea_states,
+    'sea_states': sea_states_spec,
     'seeds': _seeds,
     'duration': Field('float', 60.0, 1e5, 's'),
     'transient': Field('float', 0.0, 1e4, 's'),

@@ -30,9 +30,11 @@ from .fatigue import both_dels, check_record
 _LOG_MAGIC = 'fwt compare-spars runs'
 
 
-def _sea_states(value, source, key, base_dir):
+def sea_states_spec(value, source, key, base_dir):
+    """A study's ``sea_states``: a non-empty list of {wind m/s, Hs m, Tp s} (Table 3's load cases); the
+    spar comparison and the co-design study share it."""
     if not isinstance(value, list) or not value:
-        raise ConfigError(f"{source}: key '{key}': expected a list of {{wind, Hs, Tp}}")
+        raise ConfigError(f"{source}: key '{key}': expected a non-empty list of {{wind, Hs, Tp}}")
     spec = {'wind': Field('float', 11.5, 25.0, 'm/s'), 'Hs': Field('float', 0.0, 20.0, 'm'),
             'Tp': Field('float', 2.0, 30.0, 's')}
     return [validate(v, spec, source, f'{key}[{i}].', base_dir) for i, v in enumerate(value)]
@@ -92,7 +94,7 @@ COMPARISON_SPEC = {
     'description': Field('str', default=''),
     'spars': _str_list,
     'turbulence_class': Field('choice', choices=('A+', 'A', 'B', 'C')),
-    'sea_states': _sea_states,
+    'sea_states': sea_states_spec,
     'duration': Field('float', 60.0, 1e5, 's'),
     'transient': Field('float', 0.0, 1e4, 's'),
     'seeds': _int_list,
