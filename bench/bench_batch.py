@@ -6,7 +6,10 @@ A sweep-like batch: spar 1, the 4-DOF model, IEC A turbulence at 16 m/s (the `tu
 wave table). The model, the wind records and the steady state are built once, as the sweep does. The batch runs
 with 1 thread and with --threads threads, --repeat times each (median); efficiency = t_1 / (threads · t_threads)
 on wall time, and the CPU time of the process is reported alongside (on a shared machine the wall time of the
-threaded run includes waiting for a core). The statistics of both runs must be identical (checked).
+threaded run includes waiting for a core), with the cores the OTHER processes kept busy during the runs
+(/proc/stat's busy time minus this process's CPU time, per second of wall time; median over the repeats): the
+wall efficiency means something only when that is near 0. The statistics of both runs must be identical
+(checked).
 
     .venv/bin/python bench/bench_batch.py [--pairs 8] [--seeds 3] [--duration 600] [--threads 2] [--repeat 3]
                                           [--waves]
@@ -19,6 +22,16 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
+
+
+def _busy():
+    """Busy CPU time of the whole machine so far, s (None without /proc/stat)."""
+    try:
+        with open('/proc/stat') as f:
+            v = [int(x) for x in f.readline().split()[1:9]]
+    except OSError:
+        return None
+    return (sum(v) - v[3] - v[4]) / os.sysconf('SC_CLK_TCK')
 
 
 def main() -> int:
@@ -54,15 +67,19 @@ def main() -> int:
     run_batch(records[:2], req, 60.0, threads=args.threads)          # compile or load the numba cache
     results = {}
     for th in (1, args.threads):
-        walls, cpus = [], []
+        walls, cpus, others = [], [], []
         for _ in range(args.repeat):
-            c0, w0 = time.process_time(), time.perf_counter()
+            b0, c0, w0 = _busy(), time.process_time(), time.perf_counter()
             res = run_batch(records, req, 60.0, threads=th)
             walls.append(time.perf_counter() - w0)
             cpus.append(time.process_time() - c0)
-        results[th] = (statistics.median(walls), statistics.median(cpus), res)
+            b1 = _busy()
+            if b0 is not None:
+                others.append(max(b1 - b0 - cpus[-1], 0.0) / walls[-1])
+        results[th] = (statistics.median(walls), statistics.median(cpus), res,
+                       statistics.median(others) if others else float('nan'))
     n = len(records)
-    (w1, c1, r1), (wt, ct, rt) = results[1], results[args.threads]
+    (w1, c1, r1, o1), (wt, ct, rt, ot) = results[1], results[args.threads]
     # the serial part: the per-record Python preparation (make_plant, the controller's start; the sea state, wave
     # vectors and wind samples once per batch), as run_batch does it
     from fwt_compose.batch import _prepare, _Shared
@@ -79,9 +96,10 @@ def main() -> int:
     sim = n * args.duration
     print(f'{n} records ({args.pairs} gain pairs x {args.seeds} seeds x {args.duration:g} s, spar 1, 4-DOF, '
           f'{"Table 3 waves" if args.waves else "still water"}):')
-    print(f'  1 thread : {w1:.2f} s wall, {c1:.2f} s CPU, {n / w1:.1f} records/s, {sim / w1:.0f}x real time')
+    print(f'  1 thread : {w1:.2f} s wall, {c1:.2f} s CPU, {n / w1:.1f} records/s, {sim / w1:.0f}x real time; '
+          f'other processes kept {o1:.2f} cores busy')
     print(f'  {args.threads} threads: {wt:.2f} s wall, {ct:.2f} s CPU, {n / wt:.1f} records/s, '
-          f'{sim / wt:.0f}x real time')
+          f'{sim / wt:.0f}x real time; other processes kept {ot:.2f} cores busy')
     print(f'  efficiency t_1 / ({args.threads} t_{args.threads}) = {w1 / (args.threads * wt):.2f} (wall); CPU time '
           f'{args.threads}-thread / 1-thread = {ct / c1:.2f}; statistics identical: {same}')
     print(f'  serial Python preparation {prep:.3f} s CPU ({prep / n * 1e3:.1f} ms per record), compiled runs '

@@ -1,9 +1,9 @@
 """Many records in one call: the compiled closed loop over a batch of runs, statistics only, on every core.
 
 A study (a gain sweep: designs × seeds × cases) hands :func:`run_batch` its records and gets, per record, the
-statistics of chosen output channels back: one compiled call runs every record of a model (numba
-``prange`` over the records, threads on all cores, no Python between the steps of a run nor between runs),
-each record exactly as :func:`fwt_compose.simulate.run` runs it alone (the same kernels in the same order:
+statistics of chosen output channels back: the records run in compiled calls without the GIL, one record per
+call, on threads of all cores that take them from one queue (:func:`_run_groups`; no Python between the steps
+of a run), each record exactly as :func:`fwt_compose.simulate.run` runs it alone (the same kernels in the same order:
 :func:`fwt_compose.closed_loop.run_steps` over the whole record), and reduces its rows to
 
     mean, population variance, min, max of  scale · channel  over the rows with time >= transient − 1e-9
@@ -83,12 +83,12 @@ def _one_record(r, n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap,
                 check_idx, check_lim, i_time, transient, req_ch, req_scale, stats, status, k_end,
                 mot_on, i_pitch, i_blade, max_rate, fine_pitch, growth_limit, kurt_limit, min_window, motion):
     """Record r: run_steps over its whole run (rows 0 .. n) from X[r], ACT[r] with the controller arrays CC[r],
-    CS[r] (CS updated), the wind V[vi[r]] and the wave table W[wi[r]] (wi[r] < 0: still water), then its
+    CS[r] (CS[r] updated at the end), the wind V[vi[r]] and the wave table W[wi[r]] (wi[r] < 0: still water), then its
     statistics into stats[r] and, with mot_on, its motion figures (fwt_compose.motion_metrics) into motion[r]
     (max_rate[r], fine_pitch[r]: its controller's PC_MaxRat, PC_MinPit); status[r], k_end[r]: run_steps' result."""
     x = X[r].copy()
     act = ACT[r].copy()
-    cs = CS[r]
+    cs = CS[r].copy()      # private while it runs: the rows of CS (32 B) of records running at once share a line
     data = np.empty((n + 1, nch))
     kin = np.empty(nkin)
     if wi[r] < 0:
@@ -97,6 +97,7 @@ def _one_record(r, n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap,
     else:
         code, k = run_steps(0, n + 1, n, t0, dt, n_sub, x, act, CC[r], cs, V[vi[r]], W[wi[r]], 0, p, ap,
                             strips, data, kin, i_speed, check_idx, check_lim)
+    CS[r] = cs
     status[r] = code
     k_end[r] = k
     if code == OK:
@@ -106,27 +107,16 @@ def _one_record(r, n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap,
                           growth_limit, kurt_limit, min_window, motion[r])
 
 
-@numba.njit(parallel=True, cache=True)
-def _run_records(n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap, strips, nkin, nch, i_speed,
+@numba.njit(cache=True, nogil=True)
+def _run_records(lo, hi, n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap, strips, nkin, nch, i_speed,
                  check_idx, check_lim, i_time, transient, req_ch, req_scale, stats, status, k_end,
-                mot_on, i_pitch, i_blade, max_rate, fine_pitch, growth_limit, kurt_limit, min_window, motion):
-    """_one_record for every record, the records spread over numba's threads."""
-    for r in numba.prange(X.shape[0]):
+                 mot_on, i_pitch, i_blade, max_rate, fine_pitch, growth_limit, kurt_limit, min_window, motion):
+    """_one_record for the records lo .. hi-1, in the calling thread and without the GIL (run_batch's worker
+    threads each call it for the records they take from the batch's queue)."""
+    for r in range(lo, hi):
         _one_record(r, n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap, strips, nkin, nch, i_speed,
                     check_idx, check_lim, i_time, transient, req_ch, req_scale, stats, status, k_end,
-                mot_on, i_pitch, i_blade, max_rate, fine_pitch, growth_limit, kurt_limit, min_window, motion)
-
-
-@numba.njit(cache=True)
-def _run_records_serial(n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap, strips, nkin, nch, i_speed,
-                        check_idx, check_lim, i_time, transient, req_ch, req_scale, stats, status, k_end,
-                mot_on, i_pitch, i_blade, max_rate, fine_pitch, growth_limit, kurt_limit, min_window, motion):
-    """_one_record for every record in this thread (threads=1: no parallel launch, so any number of threads
-    of a process, e.g. a Dask worker's, may call it at once; the same bits as _run_records)."""
-    for r in range(X.shape[0]):
-        _one_record(r, n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap, strips, nkin, nch, i_speed,
-                    check_idx, check_lim, i_time, transient, req_ch, req_scale, stats, status, k_end,
-                mot_on, i_pitch, i_blade, max_rate, fine_pitch, growth_limit, kurt_limit, min_window, motion)
+                    mot_on, i_pitch, i_blade, max_rate, fine_pitch, growth_limit, kurt_limit, min_window, motion)
 
 
 def channel_stats(data, channels, requests, transient: float) -> np.ndarray:
@@ -252,11 +242,11 @@ def run_batch(records: Sequence[Record], requests, transient: float = 0.0, threa
     requests: [(channel name, scale)]: the statistics of scale · channel (a scale before the variance, as
     var(k·x) of a cost function, gives the bits of that, not of k²·var(x)); transient: s, rows before it are
     left out. motion: also the platform-motion and pitch-duty figures of every record (BatchResult.motion,
-    fwt_compose.motion_metrics, the same bits as motion_metrics on the run alone). threads: numba threads
-    (default: every core numba sees; 1: in the calling thread, no parallel
-    launch). numba's default threading layer (workqueue) runs one parallel launch per process at a time: call
-    with threads > 1 from one thread only. Records are grouped by model, step, duration and controller array
-    sizes; each group is one compiled call.
+    fwt_compose.motion_metrics, the same bits as motion_metrics on the run alone). threads: how many threads run
+    the records (default: every core numba sees, numba.config.NUMBA_NUM_THREADS, which also caps it; 1: in the
+    calling thread). Records are grouped by model, step, duration and controller array sizes; see
+    :func:`_run_groups` for how the threads share them. Any number of threads of a process (a Dask worker's, say)
+    may call it at once.
     """
     requests = [(str(c), float(s)) for c, s in requests]
     out = np.full((len(records), len(requests), 4), math.nan)
@@ -269,68 +259,114 @@ def run_batch(records: Sequence[Record], requests, transient: float = 0.0, threa
         key = (id(model), n, plant.t0, plant.dt, plant.substeps, controller.kernel_constants.shape,
                controller.kernel_state.shape)
         groups.setdefault(key, []).append((i, model, controller, plant, v))
-    old = numba.get_num_threads()
-    if threads is not None:
-        numba.set_num_threads(max(1, min(int(threads), numba.config.NUMBA_NUM_THREADS)))
-    try:
-        for (_, n, t0, dt, n_sub, _, _), members in groups.items():
-            model = members[0][1]
-            plant0 = members[0][3]
-            p, ap, strips = model_arrays(model)
-            i_speed, check_idx, check_lim = plant_checks(plant0)
-            names = [c[0] for c in model.channels]
-            req_ch = np.array([names.index(c) for c, _ in requests], dtype=np.int64)
-            req_scale = np.array([s for _, s in requests], dtype=float)
-            R = len(members)
-            X = np.array([m[3].x for m in members])
-            ACT = np.array([[m[3].pitch, m[3].gen_torque] for m in members])
-            CC = np.array([m[2].kernel_constants for m in members])
-            CS = np.array([m[2].kernel_state for m in members])
-            winds, vi = {}, np.empty(R, np.int64)
-            for j, m in enumerate(members):       # shared samples are one array: its id, else its bytes
-                vkey = ('id', id(m[4])) if any(m[4] is e[1] for e in shared._v.values()) else m[4].tobytes()
-                vi[j] = winds.setdefault(vkey, (len(winds), m[4]))[0]
-            V = np.array([w for _, w in sorted(winds.values(), key=lambda e: e[0])])
-            seas, wi = {}, np.full(R, -1, np.int64)
-            for j, m in enumerate(members):
-                sk = m[3].waves
-                if sk is None:
-                    continue
-                skey = (sk._key, sk.chunk) if sk._key is not None else ('own', j)
-                if skey not in seas:
-                    seas[skey] = (len(seas), _wave_table(sk, n))
-                wi[j] = seas[skey][0]
-            W = (np.array([t for _, t in sorted(seas.values(), key=lambda e: e[0])]) if seas
-                 else np.zeros((1, 1, model.wave_size)))
-            still = np.ascontiguousarray(model.still_water[None, :])
-            stats = np.full((R, len(requests), 4), math.nan)
-            status = np.empty(R, np.int64)
-            k_end = np.empty(R, np.int64)
-            kernel = _run_records_serial if threads == 1 or R == 1 else _run_records
-            _, i_pitch, i_blade = channel_indices(model.channels)
-            max_rate = np.array([m[2].params.max_pitch_rate for m in members], dtype=float)
-            fine_pitch = np.array([m[2].params.min_pitch for m in members], dtype=float)
-            mot = np.full((R, len(MOTION)), math.nan)
-            kernel(n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap, strips,
-                   plant0._kin.shape[0], len(model.channels), i_speed, check_idx, check_lim,
-                   names.index('time'), float(transient), req_ch, req_scale, stats, status, k_end,
-                   bool(motion), i_pitch, i_blade, max_rate, fine_pitch, LIMIT_CYCLE_GROWTH,
-                   LIMIT_CYCLE_KURTOSIS, LIMIT_CYCLE_MIN_WINDOW, mot)
-            for j, m in enumerate(members):
-                i = m[0]
-                if status[j] == OK:
-                    out[i] = stats[j]
-                    mot_out[i] = mot[j]
-                    m[2].kernel_state[:] = CS[j]      # the controller object ends as after its run alone
-                else:
-                    res = _run_alone(records[i], m[2])
-                    stopped[i] = res.stopped_early
-                    out[i] = channel_stats(res.data, model.channels, requests, transient)
-                    if motion:
-                        mot_out[i] = motion_array(res.data, model.channels, transient, max_rate[j], fine_pitch[j])
-    finally:
-        numba.set_num_threads(old)
+    batch = [_Group(key[1:5], members, requests, transient, motion, shared) for key, members in groups.items()]
+    nt = numba.config.NUMBA_NUM_THREADS if threads is None else int(threads)
+    _run_groups(batch, max(1, min(nt, numba.config.NUMBA_NUM_THREADS)))
+    for g in batch:
+        model = g.members[0][1]
+        for j, m in enumerate(g.members):
+            i = m[0]
+            if g.status[j] == OK:
+                out[i] = g.stats[j]
+                mot_out[i] = g.mot[j]
+                m[2].kernel_state[:] = g.CS[j]      # the controller object ends as after its run alone
+            else:
+                res = _run_alone(records[i], m[2])
+                stopped[i] = res.stopped_early
+                out[i] = channel_stats(res.data, model.channels, requests, transient)
+                if motion:
+                    mot_out[i] = motion_array(res.data, model.channels, transient, g.max_rate[j],
+                                              g.fine_pitch[j])
     return BatchResult(out, stopped, mot_out if motion else None)
+
+
+class _Group:
+    """The arrays of one group of records (one model, step, duration, controller array sizes) as _run_records
+    takes them (``args``, after lo, hi), and its outputs: stats, status, k_end, mot, CS (the controller states)."""
+
+    def __init__(self, steps, members, requests, transient: float, motion: bool, shared: _Shared):
+        """steps: (n, t0, dt, substeps) of its records; members: [(index, model, controller, plant, v)]."""
+        model, plant0 = members[0][1], members[0][3]
+        n, t0, dt, n_sub = steps
+        self.members = members
+        p, ap, strips = model_arrays(model)
+        i_speed, check_idx, check_lim = plant_checks(plant0)
+        names = [c[0] for c in model.channels]
+        req_ch = np.array([names.index(c) for c, _ in requests], dtype=np.int64)
+        req_scale = np.array([s for _, s in requests], dtype=float)
+        R = self.size = len(members)
+        X = np.array([m[3].x for m in members])
+        ACT = np.array([[m[3].pitch, m[3].gen_torque] for m in members])
+        CC = np.array([m[2].kernel_constants for m in members])
+        self.CS = CS = np.array([m[2].kernel_state for m in members])
+        winds, vi = {}, np.empty(R, np.int64)
+        for j, m in enumerate(members):       # shared samples are one array: its id, else its bytes
+            vkey = ('id', id(m[4])) if any(m[4] is e[1] for e in shared._v.values()) else m[4].tobytes()
+            vi[j] = winds.setdefault(vkey, (len(winds), m[4]))[0]
+        V = np.array([w for _, w in sorted(winds.values(), key=lambda e: e[0])])
+        seas, wi = {}, np.full(R, -1, np.int64)
+        for j, m in enumerate(members):
+            sk = m[3].waves
+            if sk is None:
+                continue
+            skey = (sk._key, sk.chunk) if sk._key is not None else ('own', j)
+            if skey not in seas:
+                seas[skey] = (len(seas), _wave_table(sk, n))
+            wi[j] = seas[skey][0]
+        W = (np.array([t for _, t in sorted(seas.values(), key=lambda e: e[0])]) if seas
+             else np.zeros((1, 1, model.wave_size)))
+        still = np.ascontiguousarray(model.still_water[None, :])
+        self.stats = np.full((R, len(requests), 4), math.nan)
+        self.status = np.empty(R, np.int64)
+        k_end = np.empty(R, np.int64)
+        _, i_pitch, i_blade = channel_indices(model.channels)
+        self.max_rate = np.array([m[2].params.max_pitch_rate for m in members], dtype=float)
+        self.fine_pitch = np.array([m[2].params.min_pitch for m in members], dtype=float)
+        self.mot = np.full((R, len(MOTION)), math.nan)
+        self.args = (n, t0, dt, n_sub, X, ACT, CC, CS, V, vi, W, wi, still, p, ap, strips,
+                     plant0._kin.shape[0], len(model.channels), i_speed, check_idx, check_lim,
+                     names.index('time'), float(transient), req_ch, req_scale, self.stats, self.status, k_end,
+                     bool(motion), i_pitch, i_blade, self.max_rate, self.fine_pitch, LIMIT_CYCLE_GROWTH,
+                     LIMIT_CYCLE_KURTOSIS, LIMIT_CYCLE_MIN_WINDOW, self.mot)
+        #: the relative cost of one of its records: steps × state size (a 9-DOF step costs about twice a 4-DOF one)
+        self.cost = n * X.shape[1]
+
+
+def _run_groups(batch: list, threads: int) -> None:
+    """Every record of every _Group of ``batch``. threads = 1: one compiled call per group in the calling thread.
+    Otherwise the calling thread and threads − 1 others take the records ONE AT A TIME from one queue over all
+    groups, the costliest groups' first, each running its record in a compiled call without the GIL: dynamic
+    balancing, so records that stop early, groups of a few records or of different lengths leave no thread idle
+    but at the very end (numba's prange split the records of a group statically, in equal shares). Which
+    thread runs a record changes no bit of it (every record writes only its own rows of the outputs)."""
+    if threads == 1 or sum(g.size for g in batch) <= 1:
+        for g in batch:
+            _run_records(0, g.size, *g.args)
+        return
+    from concurrent.futures import ThreadPoolExecutor
+    import threading
+    queue = [(g, j) for g in sorted(batch, key=lambda g: -g.cost) for j in range(g.size)]
+    lock = threading.Lock()
+    state = {'next': 0, 'stop': False}
+
+    def work():
+        while True:
+            with lock:
+                if state['stop'] or state['next'] >= len(queue):
+                    return
+                g, j = queue[state['next']]
+                state['next'] += 1
+            _run_records(j, j + 1, *g.args)
+
+    extra = min(threads, len(queue)) - 1
+    with ThreadPoolExecutor(extra, thread_name_prefix='fwt-batch') as pool:
+        others = [pool.submit(work) for _ in range(extra)]
+        try:
+            work()
+        finally:
+            state['stop'] = True                  # an interrupt or error here: the others take no new record
+        for f in others:
+            f.result()
 
 
 def _run_alone(rec: Record, controller):
