@@ -78,3 +78,20 @@ def test_the_sweeps_batch_rows_equal_its_runs_one_at_a_time():
     rows = batch_rows(tasks, wind, threads=2)
     assert rows == [evaluate(t, wind) for t in tasks]
     assert all(r['status'] == 'ok' and r['J'] > 0 for r in rows)
+
+
+def test_two_threads_of_a_process_may_run_batches_at_once():
+    """run_batch's threads (threads=2) take the records of all its groups from one queue; two callers in two
+    threads of one process at once (as a Dask worker's threads may call it) each get the statistics of their
+    records run alone, bit for bit: no record writes another's outputs, whichever thread runs it."""
+    from concurrent.futures import ThreadPoolExecutor
+    scns = [load_scenario('turbulent', {'duration': 10.0, 'waves': None, 'wind': {'seed': s}}) for s in (1, 2, 3)]
+    scns.append(load_scenario('default', {'duration': 8.0}))                             # a second group
+    alone = [channel_stats(r.data, r.channels, REQUESTS, 2.0) for r in (run(s) for s in scns)]
+    with ThreadPoolExecutor(2) as ex:
+        got = list(ex.map(lambda recs: run_batch(recs, REQUESTS, transient=2.0, threads=2),
+                          [[Record(s) for s in scns], [Record(s) for s in scns[::-1]]]))
+    for res, order in zip(got, (alone, alone[::-1])):
+        assert res.stopped == [''] * len(scns)
+        for a, b in zip(order, res.stats):
+            assert np.array_equal(a, b)
