@@ -151,9 +151,9 @@ def evaluate_batch(tasks: list[dict], wind=None, model=None, initial=None) -> li
 
 
 def batch_rows(tasks: list[dict], wind=None, threads: int = 1) -> list[dict]:
-    """The rows of tasks of one sweep (one settings signature) through ONE compiled call of
-    fwt_compose.batch.run_batch (numba threads over the runs; 1 inside a pool worker, where the pool uses the
-    cores): the same bits as evaluate() per task (test/test_batch.py), without a Python round trip per run."""
+    """The rows of tasks of one sweep (one settings signature) through ONE call of fwt_compose.batch.run_batch
+    (compiled runs, threads over the runs; 1 inside a pool worker, where the pool uses the cores): the same
+    bits as evaluate() per task (test/test_batch.py), without a Python round trip per run."""
     import math
 
     from fwt_compose.batch import Record, run_batch
