@@ -41,7 +41,9 @@
        orjson==3.13.0    fwt simulate: the exact CSV writer
        pymoo==0.6.2      fwt codesign: NSGA-II
        moorpy==1.3.0     platforms with a catenary mooring: the line tables
-       gymnasium==1.4.0  fwt_learn: the learning environment -->
+       gymnasium==1.4.0  fwt_learn: the learning environment
+       capytaine==3.0.0  fwt import-openfast: the panel-method added mass of a deck without its WAMIT file (pip install
+                         - -no-deps; its imports xarray==2026.9.0, rich==15.0.0) -->
   <exec_depend>visualization_msgs</exec_depend>   <!-- /fwt/markers (the 3-D view) -->
 
   <test_depend>python3-pytest</test_depend>

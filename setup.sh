@@ -32,9 +32,14 @@ if [ ! -f "$stamp" ] || [ requirements.txt -nt "$stamp" ] || [ setup.py -nt "$st
   # openpyxl, deepdiff) out of the venv. Pinned, pure-Python wheels (requirements.txt says why).
   .venv/bin/python -m pip install --disable-pip-version-check -q --no-deps weio==2.0.0 openfast-io==5.0.0 2>&1 \
     | { grep -v '^WARNING: Location' || true; }
+  # Capytaine (the panel method of fwt import-openfast's added mass, requirements.txt says why): --no-deps because
+  # its metadata caps pandas < 3 while fwt pins pandas 3 (the solver fwt calls does not need pandas < 3; its imports
+  # xarray and rich are pinned in requirements.txt). Pinned; cp311 manylinux_2_28 x86_64 wheel.
+  .venv/bin/python -m pip install --disable-pip-version-check -q --no-deps capytaine==3.0.0 2>&1 \
+    | { grep -v '^WARNING: Location' || true; }
   .venv/bin/python -m pip install --disable-pip-version-check -q --no-deps -e . 2>&1 \
     | { grep -v '^WARNING: Location' || true; }
-  .venv/bin/python -c 'import fwt_sim, rclpy, rosbags, numba, weio.fast_output_file, openfast_io.FAST_output_reader, pCrunch' # fails loudly if an install failed
+  .venv/bin/python -c 'import fwt_sim, rclpy, rosbags, numba, weio.fast_output_file, openfast_io.FAST_output_reader, pCrunch, capytaine' # fails loudly if an install failed
   touch "$stamp"
 fi
 # Byte code of fwt's own modules (an editable install has none, and with PYTHONDONTWRITEBYTECODE=1 every process

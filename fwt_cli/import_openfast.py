@@ -22,7 +22,7 @@ def cmd_import_openfast(args) -> int:
         raise ConfigError(f'FST: {args.fst}: file not found')
     turbine = load_turbine(args.turbine)
     depth = args.water_depth if args.water_depth is not None else turbine.env['water_depth']
-    imp = import_deck(fst, name=args.name, water_depth=depth)
+    imp = import_deck(fst, name=args.name, water_depth=depth, added_mass=args.added_mass)
     name = args.name or os.path.splitext(os.path.basename(fst))[0]
     deck_dir = os.path.dirname(fst)
     inputs = imp.inputs + [os.path.join(deck_dir, f) for f in os.listdir(deck_dir)]
@@ -33,7 +33,7 @@ def cmd_import_openfast(args) -> int:
         with os.fdopen(fd, 'w') as f:
             f.write(imp.yaml)
         try:   # the written platform must load: an import fwt cannot use is an error, not a file
-            load_platform(tmp, turbine)
+            p = load_platform(tmp, turbine)
         except ConfigError as exc:
             raise ConfigError(f'{fst}: the imported platform does not validate: {exc}') from None
         os.replace(tmp, out)
@@ -41,23 +41,32 @@ def cmd_import_openfast(args) -> int:
         if os.path.exists(tmp):
             os.unlink(tmp)
         raise
-    print(report(imp))
+    a11, a15, a55 = p.added_mass     # about MSL, as fwt uses them
+    print(report(imp, {'A11': a11, 'A15': a15, 'A33': p.heave_added_mass, 'A55': a55}))
     print(f'platform: {out}')
     return 0
 
 
 def register(sub) -> None:
+    from fwt_studies.openfast_deck import ADDED_MASS_SOURCES
     from .args import float_arg, output_dir_arg
     s = sub.add_parser('import-openfast', help='an OpenFAST deck (.fst, ElastoDyn, HydroDyn, MAP++) as an fwt '
                        'platform YAML',
                        description='Read the platform entries of an OpenFAST deck (ElastoDyn platform mass and '
                        'inertia, HydroDyn members, coefficients and additional matrices, the WAMIT .1 added mass if '
-                       'present, MAP++ lines) and write DIR/<name>.yaml in fwt\'s platform format; print what was '
-                       'taken (file, entry -> key) and what was not used (docs/openfast.md, "Inputs").')
+                       'present, else the panel method\'s, MAP++ lines) and write DIR/<name>.yaml in fwt\'s platform '
+                       'format; print what was taken (file, entry -> key), what was not used and where each added-mass '
+                       'value came from (docs/openfast.md, "Inputs").')
     s.add_argument('fst', help='the OpenFAST .fst file')
     s.add_argument('--out', required=True, type=output_dir_arg(), help='directory of the platform YAML')
     s.add_argument('--name', help='platform name and file stem (default: the .fst stem)')
     s.add_argument('--turbine', default='nrel5mw', help='turbine the platform is validated with (default %(default)s)')
     s.add_argument('--water-depth', type=float_arg(1.0, 10000.0, 'm'),
-                   help="MAP++'s 'depth' when the deck has no WtrDpth (default: the turbine's environment.water_depth)")
+                   help="MAP++'s 'depth' and the panel method's when the deck has no WtrDpth (default: the turbine's "
+                   'environment.water_depth)')
+    s.add_argument('--added-mass', choices=ADDED_MASS_SOURCES, default='auto',
+                   help="infinite-frequency added mass: auto (default: as HydroDyn, the WAMIT .1 with PotMod = 1, "
+                   'strip theory with PotMod = 0; the panel method, Capytaine, on the HydroDyn members when the .1 is '
+                   'missing, strip theory when Capytaine is missing too), wamit (the .1 must exist), panel, '
+                   'strip_theory')
     s.set_defaults(func=cmd_import_openfast)

@@ -7,6 +7,10 @@ openfast_io's ``InputReader_OpenFAST`` reads a whole deck (AeroDyn, ServoDyn, Be
 fwt does not need and a stripped deck lacks) and raises on the first file it cannot open, without the name of the
 entry.  Errors are :class:`ConfigError` lines naming the file and the entry.
 
+Added mass (infinite frequency, about MSL) with PotMod = 1: the WAMIT ``<PotFile>.1`` when the deck has it; else
+the panel method of fwt_sim/potential_flow.py (Capytaine) on the hull of the HydroDyn members; else (Capytaine not
+importable) strip theory.  With PotMod = 0 strip theory, as HydroDyn.  ``added_mass`` of :func:`import_deck` chooses; the report says which source each value came from.
+
 Units: SI throughout (OpenFAST's own units for these entries are SI; its degrees are not read here).
 """
 from __future__ import annotations
@@ -153,14 +157,20 @@ def _fmt(v: float) -> str:
     return f'{v:.10g}' if v == 0 or 1e-3 <= abs(v) < 1e7 else f'{v:.6e}'.replace('e+0', 'e+').replace('e-0', 'e-')
 
 
+#: the added-mass sources of :func:`import_deck` (``fwt import-openfast --added-mass``)
+ADDED_MASS_SOURCES = ('auto', 'wamit', 'panel', 'strip_theory')
+
+
 class Import:
     """The result: yaml (the platform file's text), taken [(file, entry, fwt key, value text)], unused
-    [(file, entry, reason)], notes [str]."""
+    [(file, entry, reason)], notes [str], added_mass_source {A11, A15, A33, A55: where the value came from}."""
 
     def __init__(self):
         self.taken, self.unused, self.notes = [], [], []
         self.inputs = []            # the deck files read (an output must not replace one)
         self.yaml = ''
+        self.added_mass_source = {}     # {A11, A15, A33, A55: where the value came from}
+        self.added_mass_comment = ''    # the YAML comment of added_mass
 
     def take(self, f: DeckFile, entry: str, key: str, value) -> None:
         self.taken.append((os.path.basename(f.path), entry, key, value if isinstance(value, str) else _fmt(value)))
@@ -176,12 +186,18 @@ _ED_TURBINE = ('TipRad', 'HubRad', 'PreCone(1)', 'OverHang', 'ShftTilt', 'Twr2Sh
                'DTTorSpr', 'DTTorDmp', 'BldFile(1)', 'TwrFile')
 
 
-def import_deck(fst: str, name: str | None = None, water_depth: float | None = None) -> Import:
+def import_deck(fst: str, name: str | None = None, water_depth: float | None = None,
+                added_mass: str = 'auto') -> Import:
     """Read the deck of the .fst file fst; return an :class:`Import` (yaml text, taken, unused, notes).
 
     water_depth (m): MAP++'s ``depth`` when the deck has no WtrDpth (the .fst of OpenFAST < 3.5 and HydroDyn
-    since 3.5 moved it to SeaState, which the deck may not ship).
+    since 3.5 moved it to SeaState, which the deck may not ship); also the depth of the panel method.
+    added_mass: 'auto' (with PotMod = 1 the WAMIT .1 if present, else the panel method, else strip theory when
+    Capytaine cannot be imported; with PotMod = 0 strip theory, as HydroDyn's Morison strips), 'wamit' (the .1 must
+    exist), 'panel' (the panel method even beside a .1), 'strip_theory'.
     """
+    if added_mass not in ADDED_MASS_SOURCES:
+        raise ConfigError(f"added_mass {added_mass!r}: accepted: {', '.join(ADDED_MASS_SOURCES)}")
     out = Import()
     top = DeckFile(fst)
     for key in ('CompElast', 'CompHydro', 'CompMooring', 'CompSub'):
@@ -244,7 +260,7 @@ def import_deck(fst: str, name: str | None = None, water_depth: float | None = N
         except (ValueError, IndexError):
             raise ConfigError(f"{hd.where('NPropSets')}: row {' '.join(r)!r}: PropD is not a number") from None
     members = hd.table('NMembers')
-    secs, coef_mods, proppot = [], set(), set()
+    secs, coef_mods, proppot = [], set(), set()     # secs: [z_bottom, z_top, d_bottom, d_top, member id]
     for r in members:
         if len(r) < 8:
             raise ConfigError(f"{hd.where('NMembers')}: member row {' '.join(r)!r}: expected 8 columns")
@@ -259,14 +275,16 @@ def import_deck(fst: str, name: str | None = None, water_depth: float | None = N
                               'axisymmetric column along z (accepted: joints with x = y = 0)')
         if z1 > z2:
             z1, z2, d1, d2 = z2, z1, d2, d1
-        secs.append([z1, z2, d1, d2])
+        secs.append([z1, z2, d1, d2, r[0]])
         coef_mods.add(r[6])
         proppot.add(r[7].upper() in ('TRUE', 'T'))
-    secs.sort()
+    secs.sort(key=lambda s: (s[0], s[1]))
     for a, b in zip(secs, secs[1:]):
         if abs(a[1] - b[0]) > 1e-9:
-            raise ConfigError(f"{hd.where('NMembers')}: members leave a gap or overlap at z = {a[1]:g} m; fwt's "
-                              'hull sections must follow each other')
+            raise ConfigError(f"{hd.where('NMembers')}: members {a[4]} and {b[4]} leave a gap or overlap at z = "
+                              f"{a[1]:g} m; fwt's hull sections must follow each other")
+    member_ids = [f'member {s[4]}' for s in secs]
+    secs = [s[:4] for s in secs]
     out.take(hd, 'NJoints/NMembers/NPropSets (Jointzi, PropD)', 'hull.sections', f'{len(secs)} sections')
     if coef_mods != {'1'}:
         raise ConfigError(f"{hd.where('NMembers')}: MCoefMod {sorted(coef_mods)}; fwt import-openfast reads the "
@@ -289,22 +307,6 @@ def import_deck(fst: str, name: str | None = None, water_depth: float | None = N
     out.take(hd, f'AxCd (joint axial set {keel[3]}, the keel)', 'hydrodynamics.end_drag_coefficient (AxCd / 2)',
              axcd / 2)
 
-    # added mass: WAMIT .1 (infinite frequency) or strip theory
-    added = None
-    if pot == 1:
-        root = hd.string('PotFile')
-        ulen = hd.number('WAMITULEN', 1e-6, 1e6)
-        wamit = _resolve(hd.path, root) + '.1'
-        if os.path.isfile(wamit):
-            A = read_wamit_added_mass(wamit, rho, ulen)
-            out.inputs.append(wamit)
-            added = {'A11': A[0, 0], 'A15': A[0, 4], 'A55': A[4, 4], 'A33': A[2, 2]}
-            out.take(hd, f'PotFile ({os.path.basename(wamit)}, PER = 0, WAMITULEN {ulen:g} m)',
-                     'added_mass.A11, A15, A33, A55', 'infinite frequency')
-        else:
-            out.notes.append(f"{hd.where('PotFile')}: WAMIT file {wamit} not found: added mass from strip theory "
-                             f'(C_M = 1 on the hull, keel disc for heave) instead of WAMIT\'s infinite-frequency '
-                             'values')
     ca_strip = ca
     if all(proppot) and pot == 1:
         # HydroDyn applies no Morison added mass on PropPot members (WAMIT has it); the file's SimplCa is then
@@ -347,9 +349,78 @@ def import_deck(fst: str, name: str | None = None, water_depth: float | None = N
     if mp is not None:
         lines = _map_lines(mp, out, water_depth, hd, top)
 
+    # last: the panel method takes about a second, after every cheaper check of the deck
+    added = _added_mass(hd, out, pot, rho, secs, member_ids, added_mass, _deck_depth(top, hd, water_depth))
     name = name or os.path.splitext(os.path.basename(fst))[0]
     out.yaml = _yaml(name, fst, secs, mass, cmz, pin, yin, added, cd, ca_strip, axcd / 2, damp, stiff, lines, out)
     return out
+
+
+def _deck_depth(top: DeckFile, hd: DeckFile, water_depth):
+    """WtrDpth of the .fst or HydroDyn, else the water_depth argument, else None (m)."""
+    for f in (top, hd):
+        if 'WtrDpth' in f.entries:
+            return f.number('WtrDpth', 1.0, 1e4)
+    return water_depth
+
+
+def _added_mass(hd: DeckFile, out: Import, pot: int, rho: float, secs, member_ids, mode: str, depth):
+    """The added mass {A11, A15, A55, A33} about MSL, or None for strip theory; its sources, the YAML comment and
+    the notes in out.  'auto' does what HydroDyn does with the deck (WAMIT's .1 with PotMod = 1, Morison strips
+    with PotMod = 0), with the panel method in place of a missing .1."""
+    keys = ('A11', 'A15', 'A33', 'A55')
+    wamit = found = None
+    if pot == 1:
+        ulen = hd.number('WAMITULEN', 1e-6, 1e6)
+        wamit = _resolve(hd.path, hd.string('PotFile')) + '.1'
+        found = os.path.isfile(wamit)
+        if found and mode in ('auto', 'wamit'):
+            A = read_wamit_added_mass(wamit, rho, ulen)
+            out.inputs.append(wamit)
+            out.take(hd, f'PotFile ({os.path.basename(wamit)}, PER = 0, WAMITULEN {ulen:g} m)',
+                     'added_mass.A11, A15, A33, A55', 'infinite frequency')
+            out.added_mass_source = dict.fromkeys(keys, f'WAMIT file {wamit} (PER = 0, rho = {rho:g} kg/m^3, '
+                                                  f'WAMITULEN {ulen:g} m)')
+            out.added_mass_comment = 'HydroDyn PotFile .1, WAMIT infinite frequency (PER = 0), about MSL'
+            return {'A11': A[0, 0], 'A15': A[0, 4], 'A55': A[4, 4], 'A33': A[2, 2]}
+    if mode == 'wamit':
+        raise ConfigError(f"{hd.where('PotFile')}: WAMIT file {wamit} not found (--added-mass wamit; accepted "
+                          'without it: auto, panel, strip_theory)' if wamit else
+                          f"{hd.where('PotMod')}: 0, no WAMIT file (--added-mass wamit needs PotMod = 1)")
+    why = (f"{hd.where('PotFile')}: WAMIT file {wamit} not found" if wamit and not found else
+           f"{hd.where('PotFile')}: WAMIT file {wamit} not used (--added-mass {mode})" if wamit else
+           f"{hd.where('PotMod')}: 0 (no potential flow), --added-mass {mode}")
+    if mode == 'panel' or (mode == 'auto' and pot == 1):
+        from fwt_sim.potential_flow import added_mass as panel_added_mass, capytaine_version
+        if capytaine_version() is not None:
+            pm = panel_added_mass(secs, rho, math.inf if depth is None else depth, source=hd.where('NMembers'),
+                                  names=member_ids)
+            out.take(hd, 'NJoints/NMembers/NPropSets (the hull below MSL)', 'added_mass.A11, A15, A33, A55',
+                     pm.describe())
+            out.notes.append(f"{why}: added mass from the {pm.describe()} on the HydroDyn members"
+                             + (" instead of WAMIT's infinite-frequency values" if wamit and not found else ''))
+            out.added_mass_source = dict.fromkeys(keys, pm.describe())
+            out.added_mass_comment = (f'{pm.describe()}, about MSL'
+                                      + (': FALLBACK, the WAMIT file of HydroDyn PotFile is missing'
+                                         if wamit and not found else ''))
+            return {'A11': pm.A11, 'A15': pm.A15, 'A55': pm.A55, 'A33': pm.A33}
+        if mode == 'panel':
+            raise ConfigError(f"{hd.where('NMembers')}: --added-mass panel needs Capytaine, which cannot be imported "
+                              '(setup.sh installs capytaine==3.0.0; accepted without it: auto, wamit, strip_theory)')
+        out.notes.append(f'{why}; Capytaine cannot be imported (setup.sh installs it): added mass from strip theory '
+                         '(C_M = 1 on the hull, keel disc for heave)')
+        out.added_mass_comment = ('FALLBACK: the WAMIT file of HydroDyn PotFile is missing and Capytaine cannot be '
+                                  'imported')
+    elif pot == 1:
+        out.notes.append(f'{why}: added mass from strip theory (C_M = 1 on the hull, keel disc for heave)')
+        out.added_mass_comment = 'fwt import-openfast --added-mass strip_theory'
+    else:
+        out.added_mass_comment = 'HydroDyn PotMod 0 (no potential flow): Morison strips, as HydroDyn'
+    out.added_mass_source = {'A11': 'strip theory (fwt_sim/platform.py: integral of rho pi r^2 C_M dz)',
+                             'A15': 'strip theory (integral of rho pi r^2 C_M z dz)',
+                             'A55': 'strip theory (integral of rho pi r^2 C_M z^2 dz)',
+                             'A33': 'keel disc (8/3) rho a^3 (fwt_sim/platform.py)'}
+    return None
 
 
 def _map_section(mp: DeckFile, title: str) -> list[list[str]]:
@@ -472,13 +543,11 @@ def _yaml(name, fst, secs, mass, cmz, pin, yin, added, cd, ca, cd_end, damp, sti
           f'  pitch_inertia: {_fmt(pin)}   # kg m^2 about the platform CM, ElastoDyn PtfmPIner (roll = pitch)',
           f'  yaw_inertia: {_fmt(yin)}     # kg m^2, ElastoDyn PtfmYIner']
     if added:
-        y += ['added_mass:                 # HydroDyn PotFile .1, WAMIT infinite frequency (PER = 0), about MSL']
+        y += [f'added_mass:                 # {out.added_mass_comment}']
         y += [f'  {k}: {_fmt(added[k])}' for k in ('A11', 'A15', 'A55', 'A33')]
         y += ['  about: msl']
     else:
-        why = ('FALLBACK: the WAMIT file of HydroDyn PotFile is missing' if any('PotFile' in n for n in out.notes)
-               else 'HydroDyn PotMod 0 (no potential flow)')
-        y += [f'added_mass: strip_theory    # {why}; strip theory with',
+        y += [f'added_mass: strip_theory    # {out.added_mass_comment}; strip theory with',
               '                            # C_M = added_mass_coefficient (fwt_sim/platform.py), heave: keel disc']
     y += ['hydrodynamics:',
           f'  drag_coefficient: {_fmt(cd)}     # HydroDyn SimplCd',
@@ -506,11 +575,17 @@ def _yaml(name, fst, secs, mass, cmz, pin, yin, added, cd, ca, cd_end, damp, sti
     return '\n'.join(y) + '\n'
 
 
-def report(imp: Import) -> str:
-    """The import report: what was taken (file, entry -> fwt key), what not, and the notes."""
+def report(imp: Import, values: dict | None = None) -> str:
+    """The import report: what was taken (file, entry -> fwt key), what not, where each added-mass value came
+    from (values: {A11, A15, A33, A55} of the loaded platform about MSL, SI, printed beside), and the notes."""
     r = ['taken:']
     r += [f'  {f}: {e} -> {k} = {v}' for f, e, k, v in imp.taken]
     r += ['not used:'] + [f'  {f}: {e}: {why}' for f, e, why in imp.unused]
+    units = {'A11': 'kg', 'A15': 'kg m', 'A33': 'kg', 'A55': 'kg m^2'}
+    if imp.added_mass_source:
+        r += ['added mass (infinite frequency, about MSL):']
+        r += [f'  {k}' + (f' = {_fmt(values[k])} {units[k]}' if values else '') + f': {src}'
+              for k, src in imp.added_mass_source.items()]
     if imp.notes:
         r += ['notes:'] + [f'  {n}' for n in imp.notes]
     return '\n'.join(r)

@@ -1,9 +1,12 @@
 """``fwt import-openfast`` (issue 21.3): OpenFAST's OC3-Hywind deck (test/data/openfast_oc3, r-test) imported as an
-fwt platform gives the shipped oc3_hywind_catenary.yaml's inputs and six rigid-body periods; the WAMIT .1 reader;
-bad decks give one-line errors naming file and entry, exit 2, nothing written."""
+fwt platform gives the shipped oc3_hywind_catenary.yaml's inputs and six rigid-body periods: without the WAMIT .1
+(not shipped) through the panel method's added mass (fwt_sim/potential_flow.py), within 1 %; strip theory as the
+fallback without Capytaine; the WAMIT .1 reader; bad decks give one-line errors naming file and entry, exit 2,
+nothing written."""
 import dataclasses
 import os
 import shutil
+import sys
 
 import numpy as np
 import pytest
@@ -20,9 +23,9 @@ HD = 'NRELOffshrBsline5MW_OC3Hywind_HydroDyn.dat'
 RHO = 1025.0
 
 
-def _import(tmp_path, deck=DECK, name='oc3_imported'):
+def _import(tmp_path, deck=DECK, name='oc3_imported', *extra):
     out = tmp_path / 'out'
-    rc = main(['import-openfast', os.path.join(deck, FST), '--out', str(out), '--name', name])
+    rc = main(['import-openfast', os.path.join(deck, FST), '--out', str(out), '--name', name, *extra])
     return rc, out / (name + '.yaml')
 
 
@@ -35,8 +38,17 @@ def shipped(turbine):
 
 @pytest.fixture(scope='module')
 def imported(tmp_path_factory, turbine):
+    """The deck as it is (no WAMIT file): the panel method's added mass."""
     tmp = tmp_path_factory.mktemp('imp')
     rc, path = _import(tmp)
+    assert rc == 0
+    return load_platform(str(path), turbine), path
+
+
+@pytest.fixture(scope='module')
+def imported_strip(tmp_path_factory, turbine):
+    tmp = tmp_path_factory.mktemp('imp_strip')
+    rc, path = _import(tmp, DECK, 'oc3_strip', '--added-mass', 'strip_theory')
     assert rc == 0
     return load_platform(str(path), turbine), path
 
@@ -61,17 +73,38 @@ def test_imported_inputs_equal_the_shipped_platform(imported, shipped):
         for k in b:
             assert np.asarray(a[k], float) == pytest.approx(np.asarray(b[k], float), rel=1e-6, abs=1e-5), k
     text = path.read_text()
-    assert 'added_mass: strip_theory    # FALLBACK' in text and 'Spar.1 not found' in text
+    assert 'panel method (Capytaine 3.0.0, 1120 panels' in text and 'FALLBACK' in text
+    assert 'Spar.1 not found' in text
 
 
-def test_strip_fallback_moves_the_periods_by_at_most_half_the_added_mass_change(imported, shipped, turbine):
-    """Without the WAMIT file (not shipped) the added mass is strip theory (C_M = 1): A11 +6.0 %, A55 +8.0 %, A33
-    (keel disc) +17.6 % over WAMIT's. A period goes with sqrt(inertia), and the added mass is only part of the
-    inertia, so each period moves by less than half the relative change of its added mass: surge/sway +1.5 %
+def test_panel_method_added_mass_gives_the_shipped_periods_within_1_percent(imported, shipped, turbine, capsys):
+    """Without the WAMIT file (not shipped) the panel method (Capytaine, omega = inf, 1120 panels, water depth 320 m)
+    on the HydroDyn members gives A11, A15, A55 within 0.5 % and A33 within 1 % of WAMIT's values ([BMI] hydro_M,
+    in the shipped file; measured +0.06, +0.10, +0.18, +0.26 %). The tolerances: the mesh's own error (against a
+    mesh of 9840 panels: A11, A15, A55 within 0.13 %, A33 0.1 %; docs/openfast.md's convergence table) plus that of
+    WAMIT's mesh, which is not known; heave's tolerance is wider because A33 comes mostly from the keel edge, where
+    the panels' error is largest (the table's A33 moves by up to 0.8 % between meshes). The six periods are within
+    1 % of the shipped platform's (issue 21.3; measured within 0.05 %: a period moves by less than half the
+    relative change of its added mass). The report says where each value came from."""
+    p, _ = imported
+    ps, per_s = shipped
+    (a11, a15, a55), (w11, w15, w55) = p.added_mass, ps.added_mass
+    assert a11 == pytest.approx(w11, rel=0.005) and a15 == pytest.approx(w15, rel=0.005)
+    assert a55 == pytest.approx(w55, rel=0.005) and a15 < 0     # the surge force of a pitch about +y, hull below MSL
+    assert p.heave_added_mass == pytest.approx(ps.heave_added_mass, rel=0.01)
+    per = _periods(turbine, p)
+    assert len(per) == 6 and per == pytest.approx(per_s, rel=0.01), (per, per_s)
+
+
+def test_strip_fallback_moves_the_periods_by_at_most_half_the_added_mass_change(imported_strip, shipped, turbine):
+    """``--added-mass strip_theory`` (and the fallback without Capytaine): strip theory (C_M = 1): A11 +6.0 %, A55
+    +8.0 %, A33 (keel disc) +17.6 % over WAMIT's. A period goes with sqrt(inertia), and the added mass is only part of
+    the inertia, so each period moves by less than half the relative change of its added mass: surge/sway +1.5 %
     (bound 3.0 %), roll/pitch +2.5 % (bound 4.0 %), heave +0.25 % (bound 8.8 %); yaw (A66 = 0 in both) within
     1e-4. With the WAMIT values in place of the strip ones the six periods equal the shipped ones within 1e-6
     (same inputs to 6 digits)."""
-    p, _ = imported
+    p, path = imported_strip
+    assert 'added_mass: strip_theory    # fwt import-openfast --added-mass strip_theory' in path.read_text()
     ps, per_s = shipped
     per = _periods(turbine, p)
     assert len(per) == 6 and len(per_s) == 6, (per, per_s)
@@ -86,6 +119,23 @@ def test_strip_fallback_moves_the_periods_by_at_most_half_the_added_mass_change(
     assert 0 < rel[4] < d11 / 2 and 0 < rel[5] < d11 / 2
     wamit = dataclasses.replace(p, added_mass=ps.added_mass, heave_added_mass=ps.heave_added_mass)
     assert _periods(turbine, wamit) == pytest.approx(per_s, rel=1e-6)
+
+
+def test_without_capytaine_the_import_falls_back_to_strip_theory(tmp_path, monkeypatch, capsys, imported_strip):
+    """Capytaine not importable (None in sys.modules makes ``import capytaine`` raise ImportError): the importer
+    says so and writes strip theory, the platform of ``--added-mass strip_theory``; ``--added-mass panel`` is then
+    an error."""
+    monkeypatch.setitem(sys.modules, 'capytaine', None)
+    rc, path = _import(tmp_path)
+    out = capsys.readouterr().out
+    assert rc == 0 and 'Capytaine cannot be imported' in out and 'A11 = 8227363.775 kg: strip theory' in out, out
+    text = path.read_text()
+    assert 'added_mass: strip_theory    # FALLBACK: the WAMIT file of HydroDyn PotFile is missing and Capytaine' in text
+    body = lambda t: t.split('hydrodynamics:')[1].split('# Notes')[0]      # the notes say why, differently
+    assert body(text) == body(imported_strip[1].read_text())
+    rc, _ = _import(tmp_path, DECK, 'x', '--added-mass', 'panel')
+    err = capsys.readouterr().err.strip()
+    assert rc == 2 and "entry 'NMembers': --added-mass panel needs Capytaine" in err and '\n' not in err, err
 
 
 def _copy_deck(tmp_path):
@@ -128,7 +178,7 @@ def test_deck_with_a_wamit_file_gives_the_shipped_periods(tmp_path, shipped, tur
     rc, path = _import(tmp_path, str(d))
     assert rc == 0
     text = path.read_text()
-    assert 'strip_theory' not in text and 'WAMIT infinite frequency' in text
+    assert 'strip_theory' not in text and 'panel method' not in text and 'WAMIT infinite frequency' in text
     per = _periods(turbine, load_platform(str(path), turbine))
     assert per == pytest.approx(per_s, rel=0.01)
     assert per == pytest.approx(per_s, rel=1e-6)
@@ -144,11 +194,19 @@ def test_deck_with_a_wamit_file_gives_the_shipped_periods(tmp_path, shipped, tur
     (lambda d: _edit(d / HD, '100000             0             0             0             0             0   AddBLin',
                      '100000             0             0          zero             0             0   AddBLin'),
      "entry 'AddBLin(1,4)': 'zero' is not a number"),
+    # a member off the axis (inclined, here): neither the panel method's body of revolution nor fwt's hull
+    (lambda d: _edit(d / HD, '    2     0.00000     0.00000   -12.00000', '    2     1.00000     0.00000   -12.00000'),
+     "entry 'NMembers': member 1 is off the platform axis"),
+    # the panel method: a keel below the sea bed; a member of zero diameter; the WAMIT file demanded
+    (lambda d: ('--water-depth', '100'), "entry 'NMembers': member 1: keel at z = -120 m is not above the sea bed"),
+    (lambda d: _edit(d / HD, '    2        6.50000        0.00010', '    2        0.00000        0.00010'),
+     "entry 'NMembers': member 3: [-4, 10, 0, 0] cannot be meshed as a body of revolution"),
+    (lambda d: ('--added-mass', 'wamit'), "entry 'PotFile': WAMIT file "),
 ])
 def test_bad_deck_one_line_error_exit_2_nothing_written(tmp_path, capsys, edit, message):
     d = _copy_deck(tmp_path)
-    edit(d)
-    rc, path = _import(tmp_path, str(d))
+    extra = edit(d) or ()
+    rc, path = _import(tmp_path, str(d), 'oc3_imported', *extra)
     err = capsys.readouterr().err.strip()
     assert rc == 2 and message in err and '\n' not in err, err
     assert not (tmp_path / 'out').exists() or not any((tmp_path / 'out').iterdir())
@@ -157,6 +215,6 @@ def test_bad_deck_one_line_error_exit_2_nothing_written(tmp_path, capsys, edit, 
 def test_refuses_to_write_over_an_input(tmp_path, capsys):
     d = _copy_deck(tmp_path)
     (d / 'x.yaml').write_text('keep\n')
-    rc = main(['import-openfast', str(d / FST), '--out', str(d), '--name', 'x'])
+    rc = main(['import-openfast', str(d / FST), '--out', str(d), '--name', 'x', '--added-mass', 'strip_theory'])
     assert rc == 2 and 'is an input' in capsys.readouterr().err
     assert (d / 'x.yaml').read_text() == 'keep\n'

@@ -28,7 +28,7 @@ def test_launch_file_compiles_and_names_what_exists():
 ROSDEP = {'yaml': 'python3-yaml', 'jinja2': 'python3-jinja2', 'rosbags': 'rosbags==', 'control': 'control==',
           'rainflow': 'rainflow==', 'distributed': 'distributed==', 'dask': 'dask', 'weio': 'weio==',
           'foxglove': 'foxglove-sdk==', 'orjson': 'orjson==', 'pymoo': 'pymoo==', 'moorpy': 'moorpy==',
-          'gymnasium': 'gymnasium=='}
+          'gymnasium': 'gymnasium==', 'capytaine': 'capytaine=='}
 
 
 def test_package_xml_declares_every_run_time_dependency():

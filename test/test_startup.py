@@ -3,8 +3,8 @@
 A ``fwt simulate --no-plot`` process needs numpy and numba, not scipy's modules (its section integrals use a numpy
 Simpson rule, its steady state, turbulence coherence and rotor table come from fwt_config/diskcache.py
 once computed), nor matplotlib (no plot), nor rclpy (no node), nor coverage (numba imports it only to
-report to a running measurement), nor weio and pandas (only an OpenFAST .outb output needs them). The
-caches must give the floats a recomputation gives, bit for bit.
+report to a running measurement), nor weio and pandas (only an OpenFAST .outb output needs them), nor
+capytaine and xarray. The caches must give the floats a recomputation gives, bit for bit.
 """
 from __future__ import annotations
 
@@ -52,9 +52,10 @@ def test_simulate_imports_no_scipy_matplotlib_rclpy(tmp_path):
     assert 'scipy.integrate' not in first_mods           # the numpy Simpson rule, even on a cold cache
     mods, second = _simulate(tmp_path, cache)
     # numba's own version check imports the bare scipy package (scipy/__init__.py, a few ms): allowed
-    # nor the OpenFAST file libraries (weio and its pandas: only a .outb output imports them)
+    # nor the OpenFAST file libraries (weio and its pandas: only a .outb output imports them), nor Capytaine and
+    # its xarray (fwt import-openfast's panel method, fwt_sim/potential_flow.py, imports them inside the call)
     heavy = sorted(m for m in mods if m.split('.')[0] in ('matplotlib', 'rclpy', 'coverage', 'weio', 'pandas',
-                                                           'openfast_io', 'pCrunch')
+                                                           'openfast_io', 'pCrunch', 'capytaine', 'xarray')
                    or m.split('.')[:2] in (['scipy', s] for s in ('integrate', 'optimize', 'interpolate', 'linalg',
                                                                     'special', 'sparse')))
     assert heavy == [], heavy
