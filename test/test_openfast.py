@@ -25,9 +25,6 @@ from fwt_compose.simulate import read_result
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-# one pytest-xdist worker for the whole file: its module fixtures (three runs, a bag) are made once
-pytestmark = pytest.mark.xdist_group('openfast')
-
 SCENARIO = """name: of_roundtrip
 platform: spar1
 controller: {file: nrel5mw_oc3, kind: baseline, dt: 0.05}
