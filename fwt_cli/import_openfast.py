@@ -1,12 +1,14 @@
 """``fwt import-openfast FST --out DIR``: an OpenFAST deck as an fwt platform YAML (registered by fwt_cli/main.py).
 
 The deck reading is fwt_studies/openfast_deck.py; this module checks the paths, validates the written platform
-with fwt_sim.platform.load_platform (so the file it leaves behind loads) and writes it to a temporary name that is
-renamed when complete.
+with fwt_sim.platform.load_platform and builds the 9-DOF model of it (which solves the catenary lines, so a mooring
+with no equilibrium is refused here, not at the first run), writes it to a temporary name that is renamed when
+complete, and names the deck file and entry behind any value the platform rules refuse.
 """
 from __future__ import annotations
 
 import os
+import re
 import tempfile
 
 from fwt_config.schema import ConfigError
@@ -14,6 +16,7 @@ from fwt_config.schema import ConfigError
 
 def cmd_import_openfast(args) -> int:
     from fwt_config.files import check_output
+    from fwt_sim.model import build_model
     from fwt_sim.platform import load_platform
     from fwt_sim.turbine import load_turbine
     from fwt_studies.openfast_deck import import_deck, report
@@ -32,10 +35,11 @@ def cmd_import_openfast(args) -> int:
     try:
         with os.fdopen(fd, 'w') as f:
             f.write(imp.yaml)
-        try:   # the written platform must load: an import fwt cannot use is an error, not a file
-            load_platform(tmp, turbine)
+        try:   # the written platform must load and build: an import fwt cannot use is an error, not a file
+            build_model(turbine, load_platform(tmp, turbine), model='9dof')
         except ConfigError as exc:
-            raise ConfigError(f'{fst}: the imported platform does not validate: {exc}') from None
+            raise ConfigError(f'{fst}: the imported platform does not validate: {_in_deck_terms(exc, tmp, imp)}') \
+                from None
         os.replace(tmp, out)
     except BaseException:
         if os.path.exists(tmp):
@@ -44,6 +48,33 @@ def cmd_import_openfast(args) -> int:
     print(report(imp))
     print(f'platform: {out}')
     return 0
+
+
+def deck_source(key: str, taken) -> str | None:
+    """'FILE: ENTRY' of the deck entry an fwt platform key was taken from (Import.taken rows (file, entry, keys,
+    value); keys such as 'mooring.lines[i].diameter, mass_per_length, EA'), or None."""
+    generic = re.sub(r'\[\d+\]', '[i]', key)
+    best = None
+    for f, entry, keys, _ in taken:
+        names = [k.strip() for k in keys.split(',')]
+        head = names[0].split(' ')[0]
+        prefix = head.rsplit('.', 1)[0] + '.' if '.' in head else ''
+        for i, name in enumerate(names):
+            full = (name if i == 0 else prefix + name).split(' ')[0]
+            if generic == full or generic.startswith(full + '.'):
+                return f'{f}: {entry}'
+            if best is None and full.startswith(generic + '.'):
+                best = f'{f}: {entry}'
+    return best
+
+
+def _in_deck_terms(exc: ConfigError, tmp: str, imp) -> str:
+    """The platform rule's message about the temporary file, told of the imported platform and of the deck
+    entry behind the key it names."""
+    msg = str(exc).replace(tmp + ': ', '').replace(tmp, 'the imported platform')
+    m = re.search(r"key '([^']+)'", msg)
+    src = deck_source(m.group(1), imp.taken) if m else None
+    return f'{msg} (from {src})' if src else msg
 
 
 def register(sub) -> None:

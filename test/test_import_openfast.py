@@ -160,3 +160,26 @@ def test_refuses_to_write_over_an_input(tmp_path, capsys):
     rc = main(['import-openfast', str(d / FST), '--out', str(d), '--name', 'x'])
     assert rc == 2 and 'is an input' in capsys.readouterr().err
     assert (d / 'x.yaml').read_text() == 'keep\n'
+
+
+MAP = 'NRELOffshrBsline5MW_OC3Hywind_MAP.dat'
+
+
+@pytest.mark.parametrize('old, new, message', [
+    # 300 m cannot span the 884.7 m from anchor to fairlead: no equilibrium short of breaking, found by the
+    # model build (fwt_sim.mooring), which the importer runs before it writes the file
+    ('Material   902.2 ', 'Material   300.0 ', "key 'mooring.lines[0].length': 300 m is shorter than the "
+     "anchor-fairlead distance 884.73 m"),
+    ('77.7066 ', '0.5 ', "key 'mooring.lines[0].mass_per_length': 0.5 kg/m floats"),
+    ('384.243E6', '-5', "key 'mooring.lines[0].EA': -5 is out of range"),
+])
+def test_mooring_without_equilibrium_names_the_map_entry(tmp_path, capsys, old, new, message):
+    """A MAP++ line fwt cannot use is refused at import: one line naming the platform key and the MAP++ file and
+    section it came from (not the importer's temporary file), exit 2, nothing written."""
+    d = _copy_deck(tmp_path)
+    _edit(d / MAP, old, new)
+    rc, path = _import(tmp_path, str(d))
+    err = capsys.readouterr().err.strip()
+    assert rc == 2 and message in err and f'(from {MAP}: ' in err and '\n' not in err, err
+    assert '.tmp' not in err, err
+    assert not (tmp_path / 'out').exists() or not any((tmp_path / 'out').iterdir())
