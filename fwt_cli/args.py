@@ -78,6 +78,36 @@ def text_arg(what: str = 'a value'):
     return parse
 
 
+def input_file_arg(what: str):
+    """argparse type: an existing regular file (what: what it must be, for the message)."""
+    import os
+
+    def parse(text: str) -> str:
+        if not text.strip():
+            raise argparse.ArgumentTypeError(f'an empty string; expected {what}')
+        if os.path.isdir(text):
+            raise argparse.ArgumentTypeError(f'{text}: is a directory; expected {what}')
+        if not os.path.exists(text):
+            raise argparse.ArgumentTypeError(f'{text}: no such file; expected {what}')
+        if not os.path.isfile(text):          # read without end (/dev/zero) or blocking (FIFO)
+            raise argparse.ArgumentTypeError(f'{text}: not a regular file (a device, pipe or socket); expected {what}')
+        return text
+    return parse
+
+
+def name_arg(what: str):
+    """argparse type: a file stem: not empty, no path separator, not '.' or '..'."""
+    import os
+
+    def parse(text: str) -> str:
+        if not text.strip():
+            raise argparse.ArgumentTypeError(f'an empty string; expected {what}')
+        if os.sep in text or (os.altsep and os.altsep in text) or text in ('.', '..') or '\0' in text:
+            raise argparse.ArgumentTypeError(f"{text!r}: expected {what} (a file stem without '/'), not a path")
+        return text
+    return parse
+
+
 def named_arg(subdir: str, kind: str):
     """argparse type: a shipped name of config/<subdir>/ or a path to an existing YAML file."""
     import os

@@ -13,7 +13,7 @@ import os
 import sys
 
 from fwt_config.schema import ConfigError
-from .args import float_arg, int_arg, named_arg, text_arg
+from .args import float_arg, input_file_arg, int_arg, named_arg, output_arg, output_dir_arg, text_arg
 from .optimize import _scheduler
 
 RPM = 30.0 / math.pi
@@ -110,6 +110,8 @@ def cmd_codesign(args) -> int:
         raise ConfigError(f'--out {out}: exists and is not a directory; expected the output directory of the study')
     if args.gains:
         _gains_from_file(cfg, args.gains)
+    if args.baseline:
+        codesign.read_baseline(args.baseline)       # a bad baseline file fails now, not after the study
     try:
         res = codesign.run(cfg, out, workers=args.workers, scheduler=args.scheduler, progress=not args.quiet,
                            recheck=not args.no_recheck)
@@ -200,13 +202,13 @@ def register(sub) -> None:
                    help="the paper spars' own gains from a results file of fwt optimize (default: the study file's)")
     s.add_argument('--workers', type=int_arg(1, 4096), help='local worker processes (default: all cores; 1 = here)')
     s.add_argument('--scheduler', metavar='ADDR', type=_scheduler, help='dask.distributed scheduler address')
-    s.add_argument('--out', metavar='DIR', help='output directory (default: study output, out/codesign; '
+    s.add_argument('--out', metavar='DIR', type=output_dir_arg(), help='output directory (default: study output, out/codesign; '
                    'out/codesign_quick with --quick)')
     s.add_argument('--no-recheck', action='store_true', help='skip the re-evaluation with the second model')
     s.add_argument('--no-plot', action='store_true', help='no PNG plots')
-    s.add_argument('--baseline', metavar='FILE', help='compare with a stored baseline (front size, paper spars); '
+    s.add_argument('--baseline', metavar='FILE', type=input_file_arg('a baseline YAML of fwt codesign'), help='compare with a stored baseline (front size, paper spars); '
                    'exit 1 if it differs')
-    s.add_argument('--update-baseline', metavar='FILE', help='write the baseline of this run')
+    s.add_argument('--update-baseline', metavar='FILE', type=output_arg('.yaml'), help='write the baseline of this run')
     s.add_argument('--json', action='store_true', help='print JSON (SI units)')
     s.add_argument('--quiet', action='store_true', help='no progress line')
     s.set_defaults(func=cmd_codesign)

@@ -78,16 +78,16 @@ def _in_deck_terms(exc: ConfigError, tmp: str, imp) -> str:
 
 
 def register(sub) -> None:
-    from .args import float_arg, output_dir_arg
+    from .args import float_arg, input_file_arg, name_arg, output_dir_arg
     s = sub.add_parser('import-openfast', help='an OpenFAST deck (.fst, ElastoDyn, HydroDyn, MAP++) as an fwt '
                        'platform YAML',
                        description='Read the platform entries of an OpenFAST deck (ElastoDyn platform mass and '
                        'inertia, HydroDyn members, coefficients and additional matrices, the WAMIT .1 added mass if '
                        'present, MAP++ lines) and write DIR/<name>.yaml in fwt\'s platform format; print what was '
                        'taken (file, entry -> key) and what was not used (docs/openfast.md, "Inputs").')
-    s.add_argument('fst', help='the OpenFAST .fst file')
+    s.add_argument('fst', type=input_file_arg('the OpenFAST .fst file'), help='the OpenFAST .fst file')
     s.add_argument('--out', required=True, type=output_dir_arg(), help='directory of the platform YAML')
-    s.add_argument('--name', help='platform name and file stem (default: the .fst stem)')
+    s.add_argument('--name', type=name_arg('a platform name'), help='platform name and file stem (default: the .fst stem)')
     s.add_argument('--turbine', default='nrel5mw', help='turbine the platform is validated with (default %(default)s)')
     s.add_argument('--water-depth', type=float_arg(1.0, 10000.0, 'm'),
                    help="MAP++'s 'depth' when the deck has no WtrDpth (default: the turbine's environment.water_depth)")

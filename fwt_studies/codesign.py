@@ -538,8 +538,9 @@ def write_baseline(res: dict, path: str) -> str:
     return write_atomic(path, head + yaml.safe_dump(doc, sort_keys=False))
 
 
-def check_baseline(res: dict, path: str) -> list[str]:
-    """Differences between this run and a stored baseline (empty: it matches)."""
+def read_baseline(path: str) -> dict:
+    """A stored baseline of write_baseline (ConfigError naming --baseline if it is unreadable or not one): the
+    command reads it before the study runs, so a bad file fails at once, not after the run."""
     from fwt_config.schema import load_yaml
     try:
         base = load_yaml(path)
@@ -547,6 +548,12 @@ def check_baseline(res: dict, path: str) -> list[str]:
         raise ConfigError(f'--baseline {path}: cannot read it ({exc.strerror or exc})') from None
     if not isinstance(base, dict) or 'paper_spars' not in base:
         raise ConfigError(f'--baseline {path}: not a baseline of fwt codesign (no paper_spars)')
+    return base
+
+
+def check_baseline(res: dict, path: str) -> list[str]:
+    """Differences between this run and a stored baseline (empty: it matches)."""
+    base = read_baseline(path)
     now = baseline_numbers(res)
     rel = float((base.get('tolerances') or {}).get('paper_spars_rel', BASELINE_REL))
     bad = []

@@ -134,6 +134,20 @@ PATH_CASES = [
     (['simulate', '--platform', './adir', '--duration', '1'], 'adir: is a directory'),
     (['design-space', '--c55', '-inf'], '--c55: -inf is out of range'),       # not 'expected one argument'
     (['oppoint', '--wind', '-1e5'], '--wind: -100000 is out of range'),
+    # output and input paths of the newer commands, each refused before any work (codesign's --out '' used to
+    # start the default study in out/codesign; a bad --baseline failed only after the whole run)
+    (['codesign', '--out', ''], '--out'),
+    (['codesign', '--out', 'afile'], '--out'),
+    (['codesign', '--baseline', 'missing.yaml'], 'missing.yaml'),
+    (['codesign', '--baseline', 'adir'], '--baseline'),
+    (['codesign', '--baseline', 'afile'], '--baseline afile: not a baseline of fwt codesign'),
+    (['codesign', '--update-baseline', 'adir'], '--update-baseline'),
+    (['codesign', '--update-baseline', '/proc/x.yaml'], '--update-baseline'),
+    (['import-openfast', 'adir', '--out', 'o'], 'adir: is a directory'),
+    (['import-openfast', 'afile', '--out', 'o', '--name', '../x'], '--name'),
+    (['import-openfast', 'afile', '--out', 'o', '--name', ''], '--name'),
+    (['export', 'missing', 'x.outb'], 'missing'),
+    (['export', 'adir', 'x.outb'], 'adir'),
 ]
 
 
