@@ -43,7 +43,7 @@
        moorpy==1.3.0     platforms with a catenary mooring: the line tables
        gymnasium==1.4.0  fwt_learn: the learning environment
        capytaine==3.0.0  fwt import-openfast: the panel-method added mass of a deck without its WAMIT file (pip install
-                         - -no-deps; its imports xarray==2026.9.0, rich==15.0.0) -->
+                         - -no-deps; its imports xarray==2026.9.0, rich==15.0.0, and threadpoolctl==3.8.0) -->
   <exec_depend>visualization_msgs</exec_depend>   <!-- /fwt/markers (the 3-D view) -->
 
   <test_depend>python3-pytest</test_depend>

@@ -167,10 +167,12 @@ def added_mass(sections, rho: float, water_depth: float = math.inf, n_theta: int
     try:
         # one solver, one mesh: the influence matrices and their LU decomposition are built once for the
         # three problems. _check_wavelength=False: the check of irregular frequencies (a mesh-connectivity
-        # estimate, about 1 s on 1000 panels) cannot apply at omega = inf.
+        # estimate, about 1 s on 1000 panels) cannot apply at omega = inf. n_threads=1 (through threadpoolctl):
+        # the matrices of a wedge are 70 x 70; with the default threads the Fortran's OpenMP workers spin while
+        # OpenBLAS's threads do the small block products, and a solve took 1 to 7 s instead of 0.6 s.
         res = {dof: solver.solve(cpt.RadiationProblem(body=body, radiating_dof=dof, omega=np.inf,
                                                       water_depth=water_depth, rho=rho),
-                                 keep_details=False, _check_wavelength=False).added_mass
+                                 keep_details=False, n_threads=1, _check_wavelength=False).added_mass
                for dof in ('Surge', 'Heave', 'Pitch')}
     finally:
         log.setLevel(level)
