@@ -20,7 +20,7 @@ of revolution A22 = A11, A44 = A55, A24 = -A15, A66 = 0 (fwt_sim/platform.py).
 Mesh: ``n_theta`` panels around, and the profile cut into pieces no longer than the panels' width at the
 largest radius, 2 pi r_max / n_theta (about square panels there; the mesh of a hull scaled by s is the mesh of
 the hull scaled by s).  The "direct" (potential) boundary-integral formulation is used: on OC3-Hywind's hull it
-converges from the first meshes (A11 within 0.4 % of the finest mesh at n_theta = 8), while the source
+converges from the first meshes (A11 within 0.22 % of the finest mesh at n_theta = 8), while the source
 ("indirect") formulation's A11 converges as 1/n_theta (+6.7 % at 16, +2.1 % at 64): docs/openfast.md, "Added
 mass by the panel method".
 
@@ -37,8 +37,9 @@ import numpy as np
 
 from fwt_config.schema import ConfigError
 
-#: panels around the axis of the default mesh: the coarsest whose A11, A15, A55 of OC3-Hywind's hull are within
-#: 0.1 % and A33 within 0.5 % of the finest mesh computed (docs/openfast.md, the convergence table)
+#: panels around the axis of the default mesh: the coarsest whose A11, A15, A55 and A33 of OC3-Hywind's hull are
+#: within 0.13 % of the finest mesh computed, 48 around (12 around: A55 0.26 %, A33 0.7 %; docs/openfast.md, the
+#: convergence table)
 N_THETA = 16
 
 

@@ -3,7 +3,9 @@ fwt platform gives the shipped oc3_hywind_catenary.yaml's inputs and six rigid-b
 (not shipped) through the panel method's added mass (fwt_sim/potential_flow.py), within 1 %; strip theory as the
 fallback without Capytaine; the WAMIT .1 reader; bad decks give one-line errors naming file and entry, exit 2,
 nothing written."""
+import contextlib
 import dataclasses
+import io
 import os
 import shutil
 import sys
@@ -38,11 +40,12 @@ def shipped(turbine):
 
 @pytest.fixture(scope='module')
 def imported(tmp_path_factory, turbine):
-    """The deck as it is (no WAMIT file): the panel method's added mass."""
+    """The deck as it is (no WAMIT file): the panel method's added mass; the platform, its file, the report."""
     tmp = tmp_path_factory.mktemp('imp')
-    rc, path = _import(tmp)
+    with contextlib.redirect_stdout(io.StringIO()) as report:
+        rc, path = _import(tmp)
     assert rc == 0
-    return load_platform(str(path), turbine), path
+    return load_platform(str(path), turbine), path, report.getvalue()
 
 
 @pytest.fixture(scope='module')
@@ -61,7 +64,7 @@ def test_imported_inputs_equal_the_shipped_platform(imported, shipped):
     """Hull, mass model, damping, AddCLin and the three lines equal oc3_hywind_catenary.yaml's (which was written
     from the same deck by hand): to 1e-6 relative (the importer writes line coordinates to 6 decimals, the
     shipped file to 5; 1e-5 m on 739 m)."""
-    p, path = imported
+    p, path, _ = imported
     ps = shipped[0]
     assert np.allclose(p.sections, ps.sections)
     assert (p.mass, p.cm_z, p.pitch_inertia, p.yaw_inertia) == pytest.approx(
@@ -77,16 +80,21 @@ def test_imported_inputs_equal_the_shipped_platform(imported, shipped):
     assert 'Spar.1 not found' in text
 
 
-def test_panel_method_added_mass_gives_the_shipped_periods_within_1_percent(imported, shipped, turbine, capsys):
+def test_panel_method_added_mass_gives_the_shipped_periods_within_1_percent(imported, shipped, turbine):
     """Without the WAMIT file (not shipped) the panel method (Capytaine, omega = inf, 1120 panels, water depth 320 m)
     on the HydroDyn members gives A11, A15, A55 within 0.5 % and A33 within 1 % of WAMIT's values ([BMI] hydro_M,
     in the shipped file; measured +0.06, +0.10, +0.18, +0.26 %). The tolerances: the mesh's own error (against a
-    mesh of 9840 panels: A11, A15, A55 within 0.13 %, A33 0.1 %; docs/openfast.md's convergence table) plus that of
+    mesh of 9840 panels: all four within 0.13 %; docs/openfast.md's convergence table) plus that of
     WAMIT's mesh, which is not known; heave's tolerance is wider because A33 comes mostly from the keel edge, where
     the panels' error is largest (the table's A33 moves by up to 0.8 % between meshes). The six periods are within
     1 % of the shipped platform's (issue 21.3; measured within 0.05 %: a period moves by less than half the
-    relative change of its added mass). The report says where each value came from."""
-    p, _ = imported
+    relative change of its added mass). The report gives each value about MSL and where it came from."""
+    p, _, report = imported
+    src = 'panel method (Capytaine 3.0.0, 1120 panels, 16 around, omega = inf, water depth 320 m)'
+    for key, value in (('A11', p.added_mass[0]), ('A15', p.added_mass[1]), ('A33', p.heave_added_mass),
+                       ('A55', p.added_mass[2])):
+        line = next(ln for ln in report.splitlines() if ln.startswith(f'  {key} = '))
+        assert line.endswith(src) and float(line.split()[2]) == pytest.approx(value, rel=1e-6), line
     ps, per_s = shipped
     (a11, a15, a55), (w11, w15, w55) = p.added_mass, ps.added_mass
     assert a11 == pytest.approx(w11, rel=0.005) and a15 == pytest.approx(w15, rel=0.005)
