@@ -2,10 +2,12 @@
 """Real-time factor of the in-process simulation (issue 12: >= 10,000x for the 4-DOF model; 9-DOF >= 2,000x with waves).
 
 1 h of IEC class A turbulence at a 16 m/s mean (the shipped `turbulent` scenario: spar 1, seed 1) with the
-OC3 baseline controller at 20 Hz and RK4 at 25 ms, in still water and with the Table 3 sea state (JONSWAP
-Hs 4.3 m, Tp 13.5 s). Each case runs --repeat times through `fwt_compose.simulate.run` (the compiled closed loop)
-and once step at a time (engine='stepwise', the path of the node graph) for comparison; both must give the
-same numbers, which is checked here too.
+OC3 baseline controller at 20 Hz and RK4 with the shipped step (substeps 2: two steps of 25 ms per control step;
+--substeps 1: one of 50 ms), in still water and with the Table 3 sea state (JONSWAP Hs 4.3 m, Tp 13.5 s). Each case
+runs --repeat times through `fwt_compose.simulate.run` (the compiled closed loop) and once step at a time
+(engine='stepwise', the path of the node graph) for comparison; both must give the same numbers, which is checked
+here too. --substeps 1,2 times both step sizes, their repeats interleaved (1, 2, 1, 2, ...: the same minutes of a
+shared machine), and prints the ratio of their CPU time per control step.
 
 Reported per case: the median real-time factor over wall time (what a user sees) and over the process's CPU
 time (less sensitive to other work on a shared machine), and the cost per control step split into the
@@ -13,7 +15,7 @@ compiled kernels. --memory also runs `fwt simulate turbulent` (1 h with waves) i
 its peak resident memory.
 
     .venv/bin/python bench/bench_inprocess.py [--model 4dof|9dof] [--platform spar1] [--repeat 5] [--duration 3600]
-                                              [--memory]
+                                              [--substeps 1[,2]] [--memory]
 """
 import argparse
 import os
@@ -57,12 +59,12 @@ def _kernel_breakdown(scn, n: int = 20000, repeat: int = 5) -> dict:
     B = cl.borrow
 
     @numba.njit
-    def t_advance(m, x, p, ap, strips, w, M, work, xn):
+    def t_advance(m, x, p, ap, strips, w, M, work, xn, nsub):
         s = 0.0
         xb, pb, apb, wb, Mb, workb, xnb = B(x), B(p), B(ap), B(w), B(M), B(work), B(xn)
         sb = cl._borrow_strips(strips)
         for k in range(m):
-            cl._advance(xb, pb, apb, sb, 0.05, 2, 16.0, 16.01, 0.2, 43093.55, wb[k], wb[k + 1], Mb, workb, xnb)
+            cl._advance(xb, pb, apb, sb, 0.05, nsub, 16.0, 16.01, 0.2, 43093.55, wb[k], wb[k + 1], Mb, workb, xnb)
             s += xnb[1]
         return s
 
@@ -97,7 +99,9 @@ def _kernel_breakdown(scn, n: int = 20000, repeat: int = 5) -> dict:
         return statistics.median(ts) / n * 1e9
     nx = x.shape[0]
     M, work, xn = np.empty((nx // 2, nx // 2)), np.empty(work_size(nx, strips[5][5])), np.empty(nx)
-    out = {'advance (2 RK4 steps = 8 right-hand sides)': med(t_advance, x, p, ap, strips, w, M, work, xn),
+    nsub = plant.substeps
+    out = {f'advance ({nsub} RK4 step{"s" if nsub > 1 else ""} = {4 * nsub} right-hand sides)':
+           med(t_advance, x, p, ap, strips, w, M, work, xn, nsub),
            f'outputs (1 load evaluation + {len(model.channels)} channels)': med(t_outputs, x, p, ap, strips, w,
                                                                                  out0, kin0, i_speed),
            'sensors + controller + state check': med(t_sensors_controller_check, x, p, ap, cc, cs, kin0, i_speed,
@@ -147,6 +151,9 @@ def main() -> int:
     ap.add_argument('--model', choices=('4dof', '9dof'), default='4dof')
     ap.add_argument('--repeat', type=int, default=5)
     ap.add_argument('--duration', type=float, default=3600.0)
+    ap.add_argument('--substeps', default=None,
+                    help="RK4 steps per control step, or a comma-separated list such as 1,2 timed interleaved "
+                         "(default: the scenario's, the shipped 2)")
     ap.add_argument('--no-stepwise', action='store_true', help='skip the step-at-a-time comparison run')
     ap.add_argument('--memory', action='store_true', help='peak RSS of `fwt simulate turbulent` (1 h, waves)')
     args = ap.parse_args()
@@ -155,24 +162,40 @@ def main() -> int:
     from fwt_compose.scenario import load_scenario
     from fwt_compose.simulate import run
 
+    try:
+        substeps = [int(x) for x in args.substeps.split(',')] if args.substeps else [None]
+        assert all(x is None or x >= 1 for x in substeps)
+    except (ValueError, AssertionError):
+        ap.error(f'--substeps {args.substeps}: expected positive integers separated by commas, e.g. 1 or 1,2')
     print(f'load average at start: {os.getloadavg()}')
     variant = {'variant': {'model': args.model}}
     run(load_scenario('turbulent', {'duration': 10.0, **variant}))       # compile or load the numba cache
     for label, over in (('still water', {'waves': None}), ('Table 3 waves (Hs 4.3 m, Tp 13.5 s)', {})):
-        scn = load_scenario('turbulent', {'platform': args.platform, 'duration': args.duration, **variant,
-                                          **over})
+        scns = [load_scenario('turbulent', {'platform': args.platform, 'duration': args.duration, **variant,
+                                            **over, **({'substeps': s} if s else {})}) for s in substeps]
+        scn = scns[0]
         n = int(round(args.duration / scn.dt))
-        walls, cpus = [], []
+        walls, cpus = [[] for _ in scns], [[] for _ in scns]
+        results = [None] * len(scns)
         for _ in range(args.repeat):
-            r, w, c = _time_run(run, scn)
-            walls.append(w)
-            cpus.append(c)
-        wall, cpu = statistics.median(walls), statistics.median(cpus)
-        print(f'{label}: {args.model}, {args.platform}, {args.duration:.0f} s turbulent 16 m/s, 20 Hz, RK4 25 ms, '
-              f'compiled loop: '
-              f'{args.duration / wall:.0f}x real time (wall, median of {args.repeat}: '
-              f'{", ".join(f"{args.duration / x:.0f}" for x in walls)}), {args.duration / cpu:.0f}x per CPU second; '
-              f'{cpu / n * 1e6:.2f} us CPU per control step')
+            for i, sc in enumerate(scns):            # interleaved: every step size sees the same load
+                results[i], w, c = _time_run(run, sc)
+                walls[i].append(w)
+                cpus[i].append(c)
+        per_step = []
+        for i, sc in enumerate(scns):
+            wall, cpu = statistics.median(walls[i]), statistics.median(cpus[i])
+            per_step.append(cpu / n * 1e6)
+            h = sc.dt / sc.data['substeps']
+            print(f'{label}: {args.model}, {args.platform}, {args.duration:.0f} s turbulent 16 m/s, 20 Hz, '
+                  f'RK4 {h * 1e3:g} ms (substeps {sc.data["substeps"]}), compiled loop: '
+                  f'{args.duration / wall:.0f}x real time (wall, median of {args.repeat}: '
+                  f'{", ".join(f"{args.duration / x:.0f}" for x in walls[i])}), {args.duration / cpu:.0f}x per CPU '
+                  f'second; {cpu / n * 1e6:.2f} us CPU per control step')
+        if len(scns) > 1:
+            print(f'    CPU per control step, substeps {substeps[0]} / substeps {substeps[1]}: '
+                  f'{per_step[0] / per_step[1]:.3f} (medians of {args.repeat} interleaved runs)')
+        r = results[0]
         from fwt_compose.scenario import build_waves
         if getattr(build_waves(scn), 'Hs', 0.0) > 0.0:
             # the repeats share the wave chunks (fwt_compose.wave_kinematics.CACHE, as the runs of a study with
@@ -189,8 +212,9 @@ def main() -> int:
                   f'{c / n * 1e6:.2f} us CPU per step; identical to the compiled loop: {same}')
             if not same:
                 return 1
-        for part, ns in _kernel_breakdown(scn).items():
-            print(f'    {part:48s} {ns:7.0f} ns per step')
+        for sc in scns:
+            for part, ns in _kernel_breakdown(sc).items():
+                print(f'    {part:48s} {ns:7.0f} ns per step')
         print(f'    rotor-speed std {np.std(r["rotor_speed"]) * 30 / np.pi:.3f} rpm')
     if args.memory:
         with tempfile.TemporaryDirectory() as tmp:
