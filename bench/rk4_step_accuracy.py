@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Accuracy of the RK4 step (issue 18): one step of 50 ms per control step (substeps 1) or two of 25 ms
-(substeps 2), each against a reference of eight steps of 6.25 ms (substeps 8; RK4's error falls 16x per halving,
-so the reference's own error is 1/256 of substeps 2's, 1/4096 of substeps 1's).
+(substeps 2), each against a reference of eight steps of 6.25 ms (substeps 8). RK4's error falls 16x per halving
+of the step in theory; measured from substeps 1 to 2: 15-16x (9-DOF), 2.5-16x (4-DOF): docs/model.md §2.2.
 
 Cases: the shipped scenarios (default: step 16 m/s, still water, 600 s; turbulent: IEC class A 16 m/s with the
 Table 3 sea state, 1 h, and the same in still water; eog; learn: 600 s with waves), the catenary platform
