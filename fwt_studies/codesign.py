@@ -44,17 +44,9 @@ _RECORD_MODULES = ('fwt_studies/codesign_problem.py', 'fwt_studies/design_space.
 
 def records_code_hash() -> str:
     """SHA-256 over the sources that change a design's records (_RECORD_MODULES and the packages below
-    fwt_studies) and the pinned requirements."""
-    import hashlib
-
-    from fwt_config import jitcache
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    h = hashlib.sha256(jitcache.sources_digest(packages=('fwt_config', 'fwt_sim', 'fwt_controller', 'fwt_env',
-                                                         'fwt_compose')).encode())
-    for rel in _RECORD_MODULES + ('requirements.txt',):
-        with open(os.path.join(root, rel), 'rb') as fh:
-            h.update(rel.encode() + b'\0' + fh.read())
-    return h.hexdigest()
+    fwt_studies) and the pinned requirements (fwt_studies.provenance.records_code_hash)."""
+    from .provenance import records_code_hash as study_hash
+    return study_hash(_RECORD_MODULES)
 
 
 def signature(cfg: dict) -> dict:

@@ -235,12 +235,21 @@ def cases(cfg: dict) -> list[tuple]:
             for s in cfg['spars']]
 
 
+#: study modules whose code changes a record (run_case, case_record and the fatigue they call)
+_RECORD_MODULES = ('fwt_studies/comparison.py', 'fwt_studies/fatigue.py')
+
+
 def settings_signature(cfg: dict) -> dict:
     """What changes a run's numbers besides its case and gains (which key each run): stored in the run
-    log's first line."""
-    from .provenance import plant_files
+    log's first line. With the integration (controller dt, RK4 substeps: the scenario defaults _scenario
+    leaves in place) and the hash of the code that computes a record, so a resumed log never mixes runs of
+    two step sizes or code versions."""
+    from .provenance import plant_files, records_code_hash
     files = plant_files('nrel5mw', cfg['spars'], 'nrel5mw_oc3', cfg['variant']['added_mass'])
-    return {'turbulence_class': cfg['turbulence_class'], 'duration': cfg['duration'],
+    probe = _scenario(cfg['spars'][0], cfg['sea_states'][0], 1, cfg, cfg['models'][0], (0.01, 10.0))
+    return {'integration': {'dt': probe.dt, 'substeps': probe.data['substeps']},
+            'code_sha256': records_code_hash(_RECORD_MODULES),
+            'turbulence_class': cfg['turbulence_class'], 'duration': cfg['duration'],
             'transient': cfg['transient'], 'wohler_exponent': cfg['wohler_exponent'],
             'equivalent_frequency': cfg['equivalent_frequency'], 'del_channels': cfg['del_channels'],
             'added_mass': cfg['variant']['added_mass'],

@@ -81,6 +81,20 @@ def code_hash() -> str:
     return _CODE_HASH
 
 
+def records_code_hash(modules=()) -> str:
+    """SHA-256 over the sources that change a study's records: the packages below the studies (fwt_config,
+    fwt_sim, fwt_controller, fwt_env, fwt_compose), the study's own ``modules`` (paths from the repository root)
+    and the pinned requirements. Stored in a study's cache or run log, so a resume never mixes records of
+    two code versions (the co-design cache, the compare-spars run log)."""
+    from fwt_config import jitcache
+    h = hashlib.sha256(jitcache.sources_digest(packages=('fwt_config', 'fwt_sim', 'fwt_controller', 'fwt_env',
+                                                         'fwt_compose')).encode())
+    for rel in tuple(modules) + ('requirements.txt',):
+        with open(os.path.join(_ROOT, rel), 'rb') as fh:
+            h.update(rel.encode() + b'\0' + fh.read())
+    return h.hexdigest()
+
+
 def code_record() -> dict:
     return {'fwt_version': fwt_version(), 'code_sha256': code_hash()}
 

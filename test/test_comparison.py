@@ -107,3 +107,21 @@ def test_9dof_beside_4dof_in_one_study(tmp_path):
     assert 'tower_base_del_ss' in s9 and s9['tower_base_del_ss'] > 1e5 and 'tower_base_del_ss' not in s4
     assert abs(s9['tower_base_del'] / s4['tower_base_del'] - 1.0) < 0.1
     assert (tmp_path / 'f.png').stat().st_size > 10_000
+
+
+def test_run_log_records_integration_and_code_and_refuses_others(tmp_path):
+    """The run log's first line holds the step sizes (controller dt, RK4 substeps) and the hash of the code that
+    computes a record: a log written with another step or another code version is refused on resume, naming
+    what differs (a resume never mixes records of two integrations or code versions). No simulation runs."""
+    from fwt_config.schema import ConfigError
+    from fwt_studies.comparison import RunLog, load_comparison, settings_signature
+    from fwt_studies.provenance import records_code_hash
+    cfg = load_comparison('fig10')
+    sig = settings_signature(cfg)
+    assert sig['integration'] == {'dt': 0.05, 'substeps': 2}       # the shipped scenario defaults
+    assert sig['code_sha256'] == records_code_hash(('fwt_studies/comparison.py', 'fwt_studies/fatigue.py'))
+    for key, other in (('integration', {'dt': 0.05, 'substeps': 1}), ('code_sha256', '0' * 64)):
+        path = str(tmp_path / f'{key}.jsonl')
+        RunLog(path, {**sig, key: other}).close()
+        with pytest.raises(ConfigError, match=f'other settings \\({key}\\)'):
+            RunLog(path, sig)
