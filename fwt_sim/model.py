@@ -233,34 +233,41 @@ def _solve(M, b, hy, ofree, locked, out):
 
 
 @numba.njit(cache=True, inline='always')
-def _hermite(hy, o, nx, nz, x0, hx, z0, hz, X, Z):
+def _hermite(hy, o, nx, nz, x0, rhx, z0, rhz, X, Z):
     """(H, V) of a mooring-line table at hy[o:] (fwt_sim.mooring.cell_coefficients: per cell the power-basis
     coefficients of the bicubic Hermite interpolant, 16 for H then 16 for V) at span X, height Z; X, Z clamped
-    to the grid."""
-    u = min(max((X - x0) / hx, 0.0), nx - 1.0)
-    v = min(max((Z - z0) / hz, 0.0), nz - 1.0)
+    to the grid (nx × nz points from (x0, z0), steps 1/rhx, 1/rhz: the header's reciprocals, no division)."""
+    u = min(max((X - x0) * rhx, 0.0), nx - 1.0)
+    v = min(max((Z - z0) * rhz, 0.0), nz - 1.0)
     i = min(int(u), nx - 2)
     j = min(int(v), nz - 2)
     s = u - i
     t = v - j
     c = o + 32 * (i * (nz - 1) + j)
-    r0 = ((hy[c + 15] * t + hy[c + 14]) * t + hy[c + 13]) * t + hy[c + 12]
-    r0 = r0 * s + (((hy[c + 11] * t + hy[c + 10]) * t + hy[c + 9]) * t + hy[c + 8])
-    r0 = r0 * s + (((hy[c + 7] * t + hy[c + 6]) * t + hy[c + 5]) * t + hy[c + 4])
-    r0 = r0 * s + (((hy[c + 3] * t + hy[c + 2]) * t + hy[c + 1]) * t + hy[c])
+    # Estrin's scheme (pairs, then the squares) rather than Horner: the same polynomial in half the dependent
+    # multiply-adds (the lookup's latency is what a right-hand side waits for)
+    t2 = t * t
+    s2 = s * s
+    p0 = (hy[c] + hy[c + 1] * t) + t2 * (hy[c + 2] + hy[c + 3] * t)
+    p1 = (hy[c + 4] + hy[c + 5] * t) + t2 * (hy[c + 6] + hy[c + 7] * t)
+    p2 = (hy[c + 8] + hy[c + 9] * t) + t2 * (hy[c + 10] + hy[c + 11] * t)
+    p3 = (hy[c + 12] + hy[c + 13] * t) + t2 * (hy[c + 14] + hy[c + 15] * t)
+    r0 = (p0 + p1 * s) + s2 * (p2 + p3 * s)
     c += 16
-    r1 = ((hy[c + 15] * t + hy[c + 14]) * t + hy[c + 13]) * t + hy[c + 12]
-    r1 = r1 * s + (((hy[c + 11] * t + hy[c + 10]) * t + hy[c + 9]) * t + hy[c + 8])
-    r1 = r1 * s + (((hy[c + 7] * t + hy[c + 6]) * t + hy[c + 5]) * t + hy[c + 4])
-    r1 = r1 * s + (((hy[c + 3] * t + hy[c + 2]) * t + hy[c + 1]) * t + hy[c])
+    p0 = (hy[c] + hy[c + 1] * t) + t2 * (hy[c + 2] + hy[c + 3] * t)
+    p1 = (hy[c + 4] + hy[c + 5] * t) + t2 * (hy[c + 6] + hy[c + 7] * t)
+    p2 = (hy[c + 8] + hy[c + 9] * t) + t2 * (hy[c + 10] + hy[c + 11] * t)
+    p3 = (hy[c + 12] + hy[c + 13] * t) + t2 * (hy[c + 14] + hy[c + 15] * t)
+    r1 = (p0 + p1 * s) + s2 * (p2 + p3 * s)
     return r0, r1
 
 
 @numba.njit(cache=True, inline='always')
-def _line_force(hy, om, ln, ox, oy, oz, a1x, a1y, a1z, a2x, a2y, a2z, a3x, a3y, a3z):
+def _line_force(hy, om, ln, nx, nz, x0, rhx, z0, rhz, ox, oy, oz, a1x, a1y, a1z, a2x, a2y, a2z, a3x, a3y, a3z):
     """Force (world axes, N) of catenary line ln (the mooring block at hy[om:], fwt_sim.mooring.pack) on its
-    fairlead, the fairlead's lever from O (m) and its tension (N), for the platform at O = (ox, oy, oz) with
-    body axes a1, a2, a3: the line's table at the fairlead's exact span and height."""
+    fairlead, the fairlead's lever from O (m) and the line's (H, V) there (N), for
+    the platform at O = (ox, oy, oz) with body axes a1, a2, a3: the line's table (grid nx, nz, x0, rhx, z0, rhz
+    from the block's header, read once by the caller) at the fairlead's exact span and height."""
     b = om + _MOOR_HEAD + 7 * ln
     rbx, rby, rbz = hy[b + 3], hy[b + 4], hy[b + 5]
     dx = rbx * a1x + rby * a2x + rbz * a3x          # fairlead from O, world axes
@@ -270,25 +277,38 @@ def _line_force(hy, om, ln, ox, oy, oz, a1x, a1y, a1z, a2x, a2y, a2z, a3x, a3y, 
     ey = oy + dy - hy[b + 1]
     X = math.sqrt(ex * ex + ey * ey)
     Z = oz + dz - hy[b + 2]
-    H, V = _hermite(hy, om + int(hy[b + 6]), int(hy[om + 1]), int(hy[om + 2]), hy[om + 3], hy[om + 4],
-                    hy[om + 5], hy[om + 6], X, Z)
-    return -H * ex / X, -H * ey / X, -V, dx, dy, dz, math.sqrt(H * H + V * V)
+    rX = 1.0 / X          # the horizontal direction: divided while the table is read, not after
+    cx = ex * rX
+    cy = ey * rX
+    H, V = _hermite(hy, om + int(hy[b + 6]), nx, nz, x0, rhx, z0, rhz, X, Z)
+    return -H * cx, -H * cy, -V, dx, dy, dz, H, V
 
 
 @numba.njit(cache=True)
 def _tensions_at(x, hy, om, out, nb):
     """Fairlead tensions into out[nb:] at state x from the pose alone (z-y-x Tait-Bryan angles, as derive.py:
-    R = R_z(yaw) R_y(pitch) R_x(roll); test_mooring checks them against the loads' own kinematics)."""
-    i = [int(hy[om + 7 + j]) for j in range(6)]
-    c = [x[i[j]] if i[j] >= 0 else 0.0 for j in range(6)]
-    cf, sf = math.cos(c[3]), math.sin(c[3])
-    ct, st = math.cos(c[4]), math.sin(c[4])
-    cp, sp = math.cos(c[5]), math.sin(c[5])
+    R = R_z(yaw) R_y(pitch) R_x(roll); test_mooring checks them against the loads' own kinematics).  Scalars
+    only: a list here (numba allocates it on the heap) cost more than the three lines' tables."""
+    i0, i1, i2 = int(hy[om + 7]), int(hy[om + 8]), int(hy[om + 9])
+    i3, i4, i5 = int(hy[om + 10]), int(hy[om + 11]), int(hy[om + 12])
+    ox = x[i0] if i0 >= 0 else 0.0
+    oy = x[i1] if i1 >= 0 else 0.0
+    oz = x[i2] if i2 >= 0 else 0.0
+    roll = x[i3] if i3 >= 0 else 0.0
+    pitch = x[i4] if i4 >= 0 else 0.0
+    yaw = x[i5] if i5 >= 0 else 0.0
+    cf, sf = math.cos(roll), math.sin(roll)
+    ct, st = math.cos(pitch), math.sin(pitch)
+    cp, sp = math.cos(yaw), math.sin(yaw)
     a1x, a1y, a1z = cp * ct, sp * ct, -st
     a2x, a2y, a2z = cp * st * sf - sp * cf, sp * st * sf + cp * cf, ct * sf
     a3x, a3y, a3z = cp * st * cf + sp * sf, sp * st * cf - cp * sf, ct * cf
+    nx, nz = int(hy[om + 1]), int(hy[om + 2])
+    x0, rhx, z0, rhz = hy[om + 3], hy[om + 4], hy[om + 5], hy[om + 6]
     for ln in range(int(hy[om])):
-        out[nb + ln] = _line_force(hy, om, ln, c[0], c[1], c[2], a1x, a1y, a1z, a2x, a2y, a2z, a3x, a3y, a3z)[6]
+        r = _line_force(hy, om, ln, nx, nz, x0, rhx, z0, rhz, ox, oy, oz,
+                        a1x, a1y, a1z, a2x, a2y, a2z, a3x, a3y, a3z)
+        out[nb + ln] = math.sqrt(r[6] * r[6] + r[7] * r[7])
 
 
 @numba.njit(cache=True)
@@ -431,16 +451,21 @@ def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w0, w1, alpha, M, f, k, 
         ox = q[i0] if i0 >= 0 else 0.0
         oy = q[i1] if i1 >= 0 else 0.0
         oz = q[i2] if i2 >= 0 else 0.0
+        nx, nz = int(hy[om + 1]), int(hy[om + 2])
+        x0, rhx, z0, rhz = hy[om + 3], hy[om + 4], hy[om + 5], hy[om + 6]
+        # the tensions only where the scratch holds them (_line_tensions'); the loop's work array has no room
+        keep = aux.shape[0] > _N_AUX + 6
         for ln in range(int(hy[om])):
-            fx, fy, fz, dx, dy, dz, T = _line_force(hy, om, ln, ox, oy, oz, a1x, a1y, a1z, a2x, a2y, a2z,
-                                                    a3x, a3y, a3z)
+            fx, fy, fz, dx, dy, dz, H, V = _line_force(hy, om, ln, nx, nz, x0, rhx, z0, rhz,
+                                                       ox, oy, oz, a1x, a1y, a1z, a2x, a2y, a2z, a3x, a3y, a3z)
             Fx += fx
             Fy += fy
             Fz += fz
             Mx += dy * fz - dz * fy
             My += dz * fx - dx * fz
             Mz += dx * fy - dy * fx
-            aux[_N_AUX + 6 + ln] = T
+            if keep:
+                aux[_N_AUX + 6 + ln] = math.sqrt(H * H + V * V)
     jo = _NK + 2 * n
     jw = _NK + 5 * n
     for i in range(n):

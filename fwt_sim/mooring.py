@@ -35,7 +35,8 @@ X_LO, X_HI, H_X = -60.0, 40.0, 2.5
 Z_HALF, H_Z = 20.0, 4.0
 #: at most this many lines (the kernels' scratch holds one tension per line)
 MAX_LINES = 12
-#: header floats of the packed block: n_lines, nx, nz, x0, hx, z0, hz, the state indices of surge, sway, heave,
+#: header floats of the packed block: n_lines, nx, nz, x0, 1/hx, z0, 1/hz (reciprocals: the kernel multiplies
+#: instead of dividing at every lookup), the state indices of surge, sway, heave,
 #: roll, pitch, yaw (-1: not a coordinate of the model); fwt_sim.model._MOOR_HEAD
 N_HEAD = 13
 N_PER_LINE = 7   # anchor xyz, fairlead xyz (platform axes), table offset
@@ -223,7 +224,7 @@ def pack(lines, rho: float, g: float, dof_names, source: str = '<mooring>') -> n
     for c in idx:
         if c in dof_names:
             idx[c] = dof_names.index(c)
-    head = [len(lines), nx, nz, x_lo, H_X, z_lo, H_Z, *idx.values()]
+    head = [len(lines), nx, nz, x_lo, 1.0 / H_X, z_lo, 1.0 / H_Z, *idx.values()]
     per, blobs, offsets = [], [], {}
     off = N_HEAD + N_PER_LINE * len(lines)   # relative to the block start
     for ln, t in zip(lines, tabs):
