@@ -10,11 +10,13 @@ right-hand sides; outputs: the channel row, fairlead tensions included), timed i
 bench_inprocess.py does.
 
 --callgrind N also counts instructions per control step under ``valgrind --tool=callgrind`` (no other job's
-load changes them; this VM has no hardware counters for ``perf stat -e instructions``): per platform, a process
-that runs N steps against one that runs N/2 (start-up, imports and the numba cache load cancel in the
-difference); see :func:`callgrind`.
+load changes them; this VM has no hardware counters for ``perf stat -e instructions``): the model kernels of the
+loop (sensors' kinematics, output row, advance; bench/_mooring_count.py, one cached compiled function) per
+platform, a process that runs N steps against one that runs N/2 (start-up, imports and the numba cache load
+cancel in the difference); --callgrind-only skips the timings.
 
-    .venv/bin/python bench/bench_mooring.py [--repeat 7] [--duration 3600] [--callgrind 4000]
+    .venv/bin/python bench/bench_mooring.py [--repeat 7] [--duration 3600] [--no-kernels] [--callgrind 2000]
+                                            [--callgrind-only]
 """
 import argparse
 import os
@@ -115,25 +117,55 @@ def _jit():
     return _JIT[0]
 
 
-def callgrind(n: int) -> dict:
-    """Instructions per control step (Ir, callgrind) of each platform: the difference between a process that runs
-    n steps of it and one that runs n/2, over n/2 (start-up, imports and the numba cache load cancel)."""
-    res = {}
+def prepare(path: str, n: int) -> None:
+    """Initial state, held command and n + 1 wave vectors of each platform (its scenario's plant) into path."""
+    import numpy as np
+
+    from fwt_compose.simulate import make_plant
+    d = {}
     for pf in PLATFORMS:
-        irs = {}
-        for m in (n // 2, n):
-            with tempfile.TemporaryDirectory() as tmp:
-                code = ('import sys; sys.argv = ["x", "--count-one", sys.argv[1], sys.argv[2]]; '
-                        f'sys.path.insert(0, {os.path.join(ROOT, "bench")!r}); import bench_mooring; '
-                        'bench_mooring.main()')
-                out = os.path.join(tmp, 'cg.out')
-                r = subprocess.run(['valgrind', '--tool=callgrind', f'--callgrind-out-file={out}', sys.executable,
-                                    '-c', code, pf, str(m)], cwd=ROOT, capture_output=True, text=True)
+        _, _, _, plant = make_plant(_scenario(pf, n * 0.05))
+        d[pf + '/x'] = plant.x.copy()
+        d[pf + '/w'] = np.array([plant.waves.at(k) for k in range(n + 1)])
+        d[pf + '/cmd'] = np.array([plant.pitch, plant.gen_torque])
+    np.savez(path, **d)
+
+
+def callgrind(n: int) -> dict:
+    """Instructions (callgrind's Ir) per control step of the model kernels of each platform (bench/_mooring_count.py:
+    sensors' kinematics, output row, advance): a process that runs n steps against one that runs n/2, the
+    difference over n/2 (start-up, imports and the numba cache load cancel)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        prep = os.path.join(tmp, 'prep.npz')
+        prepare(prep, n)
+        drv = os.path.join(ROOT, 'bench', '_mooring_count.py')
+        # numba keys its cache on the CPU's name and features, which valgrind's emulated CPU does not share: with
+        # a generic target both see the same key, and the valgrind processes load what the native ones compiled
+        # (compiling under valgrind takes tens of minutes)
+        env = dict(os.environ, NUMBA_CPU_NAME='generic', NUMBA_CPU_FEATURES='', PYTHONHASHSEED='0')
+        for pf in PLATFORMS:
+            subprocess.run([sys.executable, drv, prep, pf, '2'], cwd=ROOT, check=True, capture_output=True, env=env)
+        res = {}
+        for pf in PLATFORMS:
+            irs = {}
+            for m in (n // 2, n):
+                out = os.path.join(tmp, f'cg.{pf}.{m}')
+                r = subprocess.run(['valgrind', '--tool=callgrind', '--trace-children=yes', '--separate-threads=yes',
+                                    f'--callgrind-out-file={out}.%p', '--zero-before=getppid', '--dump-before=getpgrp',
+                                    sys.executable, drv, prep, pf, str(m)], cwd=ROOT, capture_output=True, text=True,
+                                   env=env)
                 if r.returncode != 0:
                     raise RuntimeError(r.stderr[-3000:])
-                mt = re.search(r'Collected : (\d+)', r.stderr)
-                irs[m] = int(mt.group(1))
-        res[pf] = (irs[n] - irs[n // 2]) / (n - n // 2)
+                # the ROS wheels' bootstrap (a .pth of the venv) re-executes the interpreter with its library path:
+                # valgrind follows it (--trace-children). The main thread's dump of the counted part (part 1,
+                # thread 01) is what the steps cost: the process's other threads run work of their own meanwhile
+                # (1-2 x 10^7 instructions over the counted part, more with the catenary's imports)
+                dumps = [f for f in os.listdir(tmp) if f.startswith(f'cg.{pf}.{m}.') and f.endswith('.1-01')]
+                if len(dumps) != 1:
+                    raise RuntimeError(f'callgrind: expected one dump of the counted part, found {dumps}')
+                with open(os.path.join(tmp, dumps[0])) as fh:
+                    irs[m] = int(re.search(r'^summary: (\d+)', fh.read(), re.M).group(1))
+            res[pf] = (irs[n] - irs[n // 2]) / (n - n // 2)
     return res
 
 
@@ -144,14 +176,13 @@ def main() -> int:
     ap.add_argument('--no-kernels', action='store_true', help='skip the per-kernel breakdown')
     ap.add_argument('--callgrind', type=int, default=0, metavar='N',
                     help='also count instructions per step under valgrind (runs of N and N/2 steps)')
-    ap.add_argument('--count-one', nargs=2, metavar=('PLATFORM', 'STEPS'), help=argparse.SUPPRESS)
+    ap.add_argument('--callgrind-only', action='store_true', help='only the instruction counts')
     args = ap.parse_args()
-    if args.count_one:
-        from fwt_compose.simulate import run
-        pf, m = args.count_one
-        run(_scenario('oc3_hywind', 1.0))          # both processes load the same kernels before the counted run
-        run(_scenario(pf, 1.0))
-        run(_scenario(pf, int(m) * 0.05))
+    if args.callgrind_only:
+        ir = callgrind(args.callgrind or 2000)
+        a, b = ir[PLATFORMS[0]], ir[PLATFORMS[1]]
+        print(f'instructions per control step of the model kernels (callgrind): linear {a:.0f}, catenary {b:.0f}, '
+              f'ratio {b / a:.4f} ({b - a:+.0f})')
         return 0
     print(f'load average at start: {os.getloadavg()}')
     scns = {pf: _scenario(pf, args.duration) for pf in PLATFORMS}
@@ -189,8 +220,8 @@ def main() -> int:
     if args.callgrind:
         ir = callgrind(args.callgrind)
         a, b = ir[PLATFORMS[0]], ir[PLATFORMS[1]]
-        print(f'instructions per control step (callgrind, {args.callgrind} vs {args.callgrind // 2} steps): '
-              f'linear {a:.0f}, catenary {b:.0f}, ratio {b / a:.3f} ({b - a:+.0f})')
+        print(f'instructions per control step of the model kernels (callgrind, {args.callgrind} vs '
+              f'{args.callgrind // 2} steps): linear {a:.0f}, catenary {b:.0f}, ratio {b / a:.4f} ({b - a:+.0f})')
     print(f'load average at end: {os.getloadavg()}')
     return 0
 
