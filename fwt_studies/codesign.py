@@ -44,17 +44,9 @@ _RECORD_MODULES = ('fwt_studies/codesign_problem.py', 'fwt_studies/design_space.
 
 def records_code_hash() -> str:
     """SHA-256 over the sources that change a design's records (_RECORD_MODULES and the packages below
-    fwt_studies) and the pinned requirements."""
-    import hashlib
-
-    from fwt_config import jitcache
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    h = hashlib.sha256(jitcache.sources_digest(packages=('fwt_config', 'fwt_sim', 'fwt_controller', 'fwt_env',
-                                                         'fwt_compose')).encode())
-    for rel in _RECORD_MODULES + ('requirements.txt',):
-        with open(os.path.join(root, rel), 'rb') as fh:
-            h.update(rel.encode() + b'\0' + fh.read())
-    return h.hexdigest()
+    fwt_studies) and the pinned requirements (fwt_studies.provenance.records_code_hash)."""
+    from .provenance import records_code_hash as study_hash
+    return study_hash(_RECORD_MODULES)
 
 
 def signature(cfg: dict) -> dict:
@@ -538,8 +530,9 @@ def write_baseline(res: dict, path: str) -> str:
     return write_atomic(path, head + yaml.safe_dump(doc, sort_keys=False))
 
 
-def check_baseline(res: dict, path: str) -> list[str]:
-    """Differences between this run and a stored baseline (empty: it matches)."""
+def read_baseline(path: str) -> dict:
+    """A stored baseline of write_baseline (ConfigError naming --baseline if it is unreadable or not one): the
+    command reads it before the study runs, so a bad file fails at once, not after the run."""
     from fwt_config.schema import load_yaml
     try:
         base = load_yaml(path)
@@ -547,6 +540,12 @@ def check_baseline(res: dict, path: str) -> list[str]:
         raise ConfigError(f'--baseline {path}: cannot read it ({exc.strerror or exc})') from None
     if not isinstance(base, dict) or 'paper_spars' not in base:
         raise ConfigError(f'--baseline {path}: not a baseline of fwt codesign (no paper_spars)')
+    return base
+
+
+def check_baseline(res: dict, path: str) -> list[str]:
+    """Differences between this run and a stored baseline (empty: it matches)."""
+    base = read_baseline(path)
     now = baseline_numbers(res)
     rel = float((base.get('tolerances') or {}).get('paper_spars_rel', BASELINE_REL))
     bad = []
