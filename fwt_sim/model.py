@@ -244,20 +244,22 @@ def _hermite(hy, o, nx, nz, x0, rhx, z0, rhz, X, Z):
     s = u - i
     t = v - j
     c = o + 32 * (i * (nz - 1) + j)
+    # the cell's coefficients as a view: numba then indexes with constants, which need no check for negative
+    # indices (hy[c + k] tests c + k < 0 for each of the 32; a borrowed hy makes the view free of reference counts)
+    e = hy[c:c + 32]
     # Estrin's scheme (pairs, then the squares) rather than Horner: the same polynomial in half the dependent
     # multiply-adds (the lookup's latency is what a right-hand side waits for)
     t2 = t * t
     s2 = s * s
-    p0 = (hy[c] + hy[c + 1] * t) + t2 * (hy[c + 2] + hy[c + 3] * t)
-    p1 = (hy[c + 4] + hy[c + 5] * t) + t2 * (hy[c + 6] + hy[c + 7] * t)
-    p2 = (hy[c + 8] + hy[c + 9] * t) + t2 * (hy[c + 10] + hy[c + 11] * t)
-    p3 = (hy[c + 12] + hy[c + 13] * t) + t2 * (hy[c + 14] + hy[c + 15] * t)
+    p0 = (e[0] + e[1] * t) + t2 * (e[2] + e[3] * t)
+    p1 = (e[4] + e[5] * t) + t2 * (e[6] + e[7] * t)
+    p2 = (e[8] + e[9] * t) + t2 * (e[10] + e[11] * t)
+    p3 = (e[12] + e[13] * t) + t2 * (e[14] + e[15] * t)
     r0 = (p0 + p1 * s) + s2 * (p2 + p3 * s)
-    c += 16
-    p0 = (hy[c] + hy[c + 1] * t) + t2 * (hy[c + 2] + hy[c + 3] * t)
-    p1 = (hy[c + 4] + hy[c + 5] * t) + t2 * (hy[c + 6] + hy[c + 7] * t)
-    p2 = (hy[c + 8] + hy[c + 9] * t) + t2 * (hy[c + 10] + hy[c + 11] * t)
-    p3 = (hy[c + 12] + hy[c + 13] * t) + t2 * (hy[c + 14] + hy[c + 15] * t)
+    p0 = (e[16] + e[17] * t) + t2 * (e[18] + e[19] * t)
+    p1 = (e[20] + e[21] * t) + t2 * (e[22] + e[23] * t)
+    p2 = (e[24] + e[25] * t) + t2 * (e[26] + e[27] * t)
+    p3 = (e[28] + e[29] * t) + t2 * (e[30] + e[31] * t)
     r1 = (p0 + p1 * s) + s2 * (p2 + p3 * s)
     return r0, r1
 
@@ -269,18 +271,19 @@ def _line_force(hy, om, ln, nx, nz, x0, rhx, z0, rhz, ox, oy, oz, a1x, a1y, a1z,
     the platform at O = (ox, oy, oz) with body axes a1, a2, a3: the line's table (grid nx, nz, x0, rhx, z0, rhz
     from the block's header, read once by the caller) at the fairlead's exact span and height."""
     b = om + _MOOR_HEAD + 7 * ln
-    rbx, rby, rbz = hy[b + 3], hy[b + 4], hy[b + 5]
+    ld = hy[b:b + 7]                                  # a view: constant indices (see _hermite)
+    rbx, rby, rbz = ld[3], ld[4], ld[5]
     dx = rbx * a1x + rby * a2x + rbz * a3x          # fairlead from O, world axes
     dy = rbx * a1y + rby * a2y + rbz * a3y
     dz = rbx * a1z + rby * a2z + rbz * a3z
-    ex = ox + dx - hy[b]
-    ey = oy + dy - hy[b + 1]
+    ex = ox + dx - ld[0]
+    ey = oy + dy - ld[1]
     X = math.sqrt(ex * ex + ey * ey)
-    Z = oz + dz - hy[b + 2]
+    Z = oz + dz - ld[2]
     rX = 1.0 / X          # the horizontal direction: divided while the table is read, not after
     cx = ex * rX
     cy = ey * rX
-    H, V = _hermite(hy, om + int(hy[b + 6]), nx, nz, x0, rhx, z0, rhz, X, Z)
+    H, V = _hermite(hy, om + int(ld[6]), nx, nz, x0, rhx, z0, rhz, X, Z)
     return -H * cx, -H * cy, -V, dx, dy, dz, H, V
 
 
