@@ -201,10 +201,9 @@ def main() -> int:
               f'{med[pf]:.2f} us CPU per control step (median of {args.repeat}: '
               f'{", ".join(f"{x:.2f}" for x in cpu[pf])})')
     ratio = med[PLATFORMS[1]] / med[PLATFORMS[0]]
-    pair = [c / l_ for l_, c in zip(*cpu.values())]
-    print(f'ratio catenary / linear: {ratio:.3f} (pairwise: median {statistics.median(pair):.3f}, '
-          f'{min(pair):.3f}-{max(pair):.3f}); extra {med[PLATFORMS[1]] - med[PLATFORMS[0]]:.2f} us per step; '
-          f'idle projection at 13.6 us/step linear: {0.05 / (13.6e-6 * ratio):.0f}x real time')
+    pair = statistics.median(c / l_ for l_, c in zip(*cpu.values()))    # a repeat's two runs share their minute
+    print(f'ratio catenary / linear: pairwise median {pair:.3f} (of the medians {ratio:.3f}); idle projection at '
+          f'13.6 us per step for the linear mooring: {0.05 / (13.6e-6 * pair):.0f}x real time')
     if not args.no_kernels:
         kern = {pf: _Kernels(scns[pf]) for pf in PLATFORMS}
         t = {pf: {'advance': [], 'outputs': []} for pf in PLATFORMS}
