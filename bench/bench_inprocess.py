@@ -35,6 +35,44 @@ def _time_run(run, scn, **kw):
     return r, time.perf_counter() - w0, time.process_time() - c0
 
 
+_LOOPS = []
+
+
+def kernel_loops():
+    """(t_advance, t_outputs): the loop's advance and output row, each in a compiled loop over m steps (no Python
+    dispatch), as run_steps calls them on borrowed views; compiled once per process (bench_mooring.py uses them too).
+    t_advance(m, x, p, ap, strips, w, M, work, xn, nsub); t_outputs(m, x, p, ap, strips, w, out, kin, i_speed)."""
+    if _LOOPS:
+        return _LOOPS[0]
+    import numba
+
+    from fwt_compose import closed_loop as cl
+    B = cl.borrow
+
+    @numba.njit
+    def t_advance(m, x, p, ap, strips, w, M, work, xn, nsub):
+        s = 0.0
+        xb, pb, apb, wb, Mb, workb, xnb = B(x), B(p), B(ap), B(w), B(M), B(work), B(xn)
+        sb = cl._borrow_strips(strips)
+        for k in range(m):
+            cl._advance(xb, pb, apb, sb, 0.05, nsub, 16.0, 16.01, 0.2, 43093.55, wb[k], wb[k + 1], Mb, workb, xnb)
+            s += xnb[1]
+        return s
+
+    @numba.njit
+    def t_outputs(m, x, p, ap, strips, w, out, kin, i_speed):
+        xb, pb, apb, wb, ob, kb = B(x), B(p), B(ap), B(w), B(out), B(kin)
+        sb = cl._borrow_strips(strips)
+        cl._sensors(xb, pb, apb, kb, i_speed)          # the kinematics _record reuses, as in the loop
+        s = 0.0
+        for k in range(m):
+            cl._record(k * 0.05, xb, pb, apb, sb, 16.0, 0.2, 43093.55, wb[k], ob, kb)
+            s += ob[13]
+        return s
+    _LOOPS.append((t_advance, t_outputs))
+    return _LOOPS[0]
+
+
 def _kernel_breakdown(scn, n: int = 20000, repeat: int = 5) -> dict:
     """ns per control step of each compiled part of the loop, timed inside compiled loops (as run_steps calls them)."""
     import numba
@@ -58,26 +96,7 @@ def _kernel_breakdown(scn, n: int = 20000, repeat: int = 5) -> dict:
     out0 = np.empty(len(model.channels))
     B = cl.borrow
 
-    @numba.njit
-    def t_advance(m, x, p, ap, strips, w, M, work, xn, nsub):
-        s = 0.0
-        xb, pb, apb, wb, Mb, workb, xnb = B(x), B(p), B(ap), B(w), B(M), B(work), B(xn)
-        sb = cl._borrow_strips(strips)
-        for k in range(m):
-            cl._advance(xb, pb, apb, sb, 0.05, nsub, 16.0, 16.01, 0.2, 43093.55, wb[k], wb[k + 1], Mb, workb, xnb)
-            s += xnb[1]
-        return s
-
-    @numba.njit
-    def t_outputs(m, x, p, ap, strips, w, out, kin, i_speed):
-        xb, pb, apb, wb, ob, kb = B(x), B(p), B(ap), B(w), B(out), B(kin)
-        sb = cl._borrow_strips(strips)
-        cl._sensors(xb, pb, apb, kb, i_speed)          # the kinematics _record reuses, as in the loop
-        s = 0.0
-        for k in range(m):
-            cl._record(k * 0.05, xb, pb, apb, sb, 16.0, 0.2, 43093.55, wb[k], ob, kb)
-            s += ob[13]
-        return s
+    t_advance, t_outputs = kernel_loops()
 
     @numba.njit
     def t_sensors_controller_check(m, x, p, ap, cc, cs, kin, i_speed, cidx, clim):

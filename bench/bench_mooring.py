@@ -48,7 +48,7 @@ def _cpu_run(scn):
 
 class _Kernels:
     """The compiled loop's two model kernels per control step, each in a compiled loop over m steps (no Python
-    dispatch; as bench_inprocess.py's breakdown, with module-level functions compiled once for both platforms)."""
+    dispatch; bench_inprocess.kernel_loops, compiled once for both platforms)."""
 
     def __init__(self, scn, m: int = 20000):
         import numpy as np
@@ -60,6 +60,7 @@ class _Kernels:
         self.p, self.ap, self.strips = cl.model_arrays(model)
         self.i_speed = cl.plant_checks(plant)[0]
         self.x = plant.x.copy()
+        self.substeps = plant.substeps
         self.w = np.array([plant.waves.at(k) for k in range(m + 1)])
         self.kin = np.empty(plant._kin.shape[0])
         self.out = np.empty(len(model.channels))
@@ -73,48 +74,14 @@ class _Kernels:
     def time(self, part: str, m: int = 0) -> float:
         """ns per control step of ``part`` (advance or outputs) over m steps (default: all)."""
         m = m or self.m
-        f = _jit()
+        from bench_inprocess import kernel_loops
+        t_advance, t_outputs = kernel_loops()
         t0 = time.process_time()
         if part == 'advance':
-            f[0](m, self.x, self.p, self.ap, self.strips, self.w, self.M, self.work, self.xn)
+            t_advance(m, self.x, self.p, self.ap, self.strips, self.w, self.M, self.work, self.xn, self.substeps)
         else:
-            f[1](m, self.x, self.p, self.ap, self.strips, self.w, self.out, self.kin, self.i_speed)
+            t_outputs(m, self.x, self.p, self.ap, self.strips, self.w, self.out, self.kin, self.i_speed)
         return (time.process_time() - t0) / m * 1e9
-
-
-_JIT = []
-
-
-def _jit():
-    if _JIT:
-        return _JIT[0]
-    import numba
-
-    from fwt_compose import closed_loop as cl
-    B = cl.borrow
-
-    @numba.njit
-    def t_advance(m, x, p, ap, strips, w, M, work, xn):
-        s = 0.0
-        xb, pb, apb, wb, Mb, workb, xnb = B(x), B(p), B(ap), B(w), B(M), B(work), B(xn)
-        sb = cl._borrow_strips(strips)
-        for k in range(m):
-            cl._advance(xb, pb, apb, sb, 0.05, 2, 16.0, 16.01, 0.2, 43093.55, wb[k], wb[k + 1], Mb, workb, xnb)
-            s += xnb[1]
-        return s
-
-    @numba.njit
-    def t_outputs(m, x, p, ap, strips, w, out, kin, i_speed):
-        xb, pb, apb, wb, ob, kb = B(x), B(p), B(ap), B(w), B(out), B(kin)
-        sb = cl._borrow_strips(strips)
-        cl._sensors(xb, pb, apb, kb, i_speed)          # the kinematics _record reuses, as in the loop
-        s = 0.0
-        for k in range(m):
-            cl._record(k * 0.05, xb, pb, apb, sb, 16.0, 0.2, 43093.55, wb[k], ob, kb)
-            s += ob[13]
-        return s
-    _JIT.append((t_advance, t_outputs))
-    return _JIT[0]
 
 
 def prepare(path: str, n: int) -> None:

@@ -52,30 +52,12 @@ def cmd_import_openfast(args) -> int:
     return 0
 
 
-def deck_source(key: str, taken) -> str | None:
-    """'FILE: ENTRY' of the deck entry an fwt platform key was taken from (Import.taken rows (file, entry, keys,
-    value); keys such as 'mooring.lines[i].diameter, mass_per_length, EA'), or None."""
-    generic = re.sub(r'\[\d+\]', '[i]', key)
-    best = None
-    for f, entry, keys, _ in taken:
-        names = [k.strip() for k in keys.split(',')]
-        head = names[0].split(' ')[0]
-        prefix = head.rsplit('.', 1)[0] + '.' if '.' in head else ''
-        for i, name in enumerate(names):
-            full = (name if i == 0 else prefix + name).split(' ')[0]
-            if generic == full or generic.startswith(full + '.'):
-                return f'{f}: {entry}'
-            if best is None and full.startswith(generic + '.'):
-                best = f'{f}: {entry}'
-    return best
-
-
 def _in_deck_terms(exc: ConfigError, tmp: str, imp) -> str:
     """The platform rule's message about the temporary file, told of the imported platform and of the deck
     entry behind the key it names."""
     msg = str(exc).replace(tmp + ': ', '').replace(tmp, 'the imported platform')
     m = re.search(r"key '([^']+)'", msg)
-    src = deck_source(m.group(1), imp.taken) if m else None
+    src = imp.source_of(m.group(1)) if m else None
     return f'{msg} (from {src})' if src else msg
 
 

@@ -175,6 +175,23 @@ class Import:
     def take(self, f: DeckFile, entry: str, key: str, value) -> None:
         self.taken.append((os.path.basename(f.path), entry, key, value if isinstance(value, str) else _fmt(value)))
 
+    def source_of(self, key: str) -> str | None:
+        """'FILE: ENTRY' of the deck entry a platform key was taken from (the ``taken`` rows' keys such as
+        'mooring.lines[i].diameter, mass_per_length, EA'; an index in ``key`` matches [i]), or None."""
+        generic = re.sub(r'\[\d+\]', '[i]', key)
+        best = None
+        for f, entry, keys, _ in self.taken:
+            names = [k.strip() for k in keys.split(',')]
+            head = names[0].split(' ')[0]
+            prefix = head.rsplit('.', 1)[0] + '.' if '.' in head else ''
+            for i, name in enumerate(names):
+                full = (name if i == 0 else prefix + name).split(' ')[0]
+                if generic == full or generic.startswith(full + '.'):
+                    return f'{f}: {entry}'
+                if best is None and full.startswith(generic + '.'):
+                    best = f'{f}: {entry}'
+        return best
+
     def skip(self, f: DeckFile, entry: str, reason: str) -> None:
         self.unused.append((os.path.basename(f.path), entry, reason))
 
