@@ -174,7 +174,7 @@ def read_rotor_table(path: str) -> RotorTable:
     return RotorTable(tsr_arr, pitch, cp, ct, source=path)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline='always')
 def _locate(grid, x):
     """Index i and weight w with x ≈ (1-w)·grid[i] + w·grid[i+1], clamped to the grid."""
     n = grid.shape[0]
@@ -182,13 +182,14 @@ def _locate(grid, x):
         return 0, 0.0
     if x >= grid[n - 1]:
         return n - 2, 1.0
-    lo, hi = 0, n - 1
-    while hi - lo > 1:
-        mid = (lo + hi) // 2
-        if grid[mid] <= x:
-            lo = mid
-        else:
-            hi = mid
+    # the cell grid[lo] <= x < grid[lo + 1] is unique: guessed as if the grid were uniform (the shipped tables
+    # are), then walked to; a non-uniform grid only walks further (fewer branches than a bisection)
+    g = (x - grid[0]) * ((n - 1) / (grid[n - 1] - grid[0]))
+    lo = int(g) if g < n - 2 else n - 2        # a NaN x takes the else branch: no undefined int(NaN)
+    while lo < n - 2 and grid[lo + 1] <= x:
+        lo += 1
+    while lo > 0 and grid[lo] > x:
+        lo -= 1
     return lo, (x - grid[lo]) / (grid[lo + 1] - grid[lo])
 
 
@@ -201,7 +202,7 @@ def interp2(xg, yg, table, x, y):
             + wx * ((1.0 - wy) * table[i + 1, j] + wy * table[i + 1, j + 1]))
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline='always')
 def rotor_loads(v_rel, omega, pitch, radius, rho_air, tsr_grid, pitch_grid, cp_tab, ct_tab):
     """Aerodynamic thrust F_a [N] and torque M_a [N·m] on the rotor (eq. 11-12, nonlinear).
 

@@ -164,7 +164,7 @@ _MOOR_HEAD = 13   # fwt_sim.mooring.N_HEAD
 _MAX_LINES = 12   # fwt_sim.mooring.MAX_LINES: aux[_N_AUX + 6 + l] holds line l's fairlead tension
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline='always')
 def _eval(q, u, p, M, f, k):
     if q.shape[0] == 4:
         _eom4.evaluate(q, u, p, M, f, k)
@@ -180,7 +180,7 @@ def _okin(q, u, p, k):
         _eom9.output_kinematics(q, u, p, k)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline='always')
 def _solve(M, b, hy, ofree, locked, out):
     """Solve M out = b for the symmetric positive-definite M (LDLᵀ, the lower triangle of M is
     overwritten with L and D; b is overwritten).
@@ -314,7 +314,34 @@ def _tensions_at(x, hy, om, out, nb):
         out[nb + ln] = math.sqrt(r[6] * r[6] + r[7] * r[7])
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, fastmath={'reassoc'})
+def _strip_sums(fs, hy, ns):
+    """Σ_j dF_j and Σ_j z_j dF_j of the Morison strip forces fs = [fx, fy, fz] (N) at heights hy[:ns] (m).
+
+    The sums may be reassociated (``reassoc``): the compiler sums in vector lanes, in an order fixed by the
+    compiled code (the same for every call), at rounding level from the sequential order.
+    """
+    Fx = 0.0
+    Fy = 0.0
+    Fz = 0.0
+    Sx = 0.0
+    Sy = 0.0
+    Sz = 0.0
+    for j in range(ns):
+        z = hy[j]
+        fx = fs[j]
+        fy = fs[ns + j]
+        fz = fs[2 * ns + j]
+        Fx += fx
+        Fy += fy
+        Fz += fz
+        Sx += z * fx
+        Sy += z * fy
+        Sz += z * fz
+    return Fx, Fy, Fz, Sx, Sy, Sz
+
+
+@numba.njit(cache=True, inline='always')
 def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w0, w1, alpha, M, f, k, Q, aux, fs):
     """M, and the total generalized force Q = f + applied loads at state x (aux: see _N_AUX; fs: scratch
     of 3 n_strips floats).
@@ -383,24 +410,8 @@ def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w0, w1, alpha, M, f, k, 
         fs[j] = d * rx + c * hnx
         fs[ns + j] = d * ry + c * hny
         fs[2 * ns + j] = d * rz + c * hnz
-    # pass 2: the sums, in a fixed order
-    Fx = 0.0
-    Fy = 0.0
-    Fz = 0.0
-    Sx = 0.0
-    Sy = 0.0
-    Sz = 0.0
-    for j in range(ns):
-        z = hy[j]
-        fx = fs[j]
-        fy = fs[ns + j]
-        fz = fs[2 * ns + j]
-        Fx += fx
-        Fy += fy
-        Fz += fz
-        Sx += z * fx
-        Sy += z * fy
-        Sz += z * fz
+    # pass 2: the sums Σ dF and Σ z dF (vectorized: see _strip_sums)
+    Fx, Fy, Fz, Sx, Sy, Sz = _strip_sums(fs, hy, ns)
     # moment about O of the strip forces: a3 × Σ z dF
     Mx = a3y * Sz - a3z * Sy
     My = a3z * Sx - a3x * Sz
@@ -518,7 +529,7 @@ def _carve(work, n, ns):
     return f, k, Q, aux, fs, acc, buf
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, inline='always')
 def _rhs(x, p, ap, strips, v_wind, pitch, gen_torque, w0, w1, alpha, M, f, k, Q, aux, fs, acc, dx):
     """State derivative dx = [q̇, q̈] (eq. 7) into dx; M ... acc: scratch from _scratch (no allocation here)."""
     lay = strips[5]
@@ -570,23 +581,23 @@ def advance_in(x, p, ap, strips, dt, n_sub, v0, v1, pitch, gen_torque, w0, w1, M
     for i in range(ns):
         xs[i] = x[i]
     h = dt / n_sub
+    xin = buf[4 * ns:]
     for s in range(n_sub):
-        a0 = s / n_sub
-        am = (s + 0.5) / n_sub
-        a1 = (s + 1.0) / n_sub
-        va = v0 + (v1 - v0) * a0
-        vm = v0 + (v1 - v0) * am
-        vb = v0 + (v1 - v0) * a1
-        _rhs(xs, p, ap, strips, va, pitch, gen_torque, w0, w1, a0, M, f, k, Q, aux, fs, acc, buf[:ns])
-        for i in range(ns):
-            buf[4 * ns + i] = xs[i] + 0.5 * h * buf[i]
-        _rhs(buf[4 * ns:], p, ap, strips, vm, pitch, gen_torque, w0, w1, am, M, f, k, Q, aux, fs, acc, buf[ns:2 * ns])
-        for i in range(ns):
-            buf[4 * ns + i] = xs[i] + 0.5 * h * buf[ns + i]
-        _rhs(buf[4 * ns:], p, ap, strips, vm, pitch, gen_torque, w0, w1, am, M, f, k, Q, aux, fs, acc, buf[2 * ns:3 * ns])
-        for i in range(ns):
-            buf[4 * ns + i] = xs[i] + h * buf[2 * ns + i]
-        _rhs(buf[4 * ns:], p, ap, strips, vb, pitch, gen_torque, w0, w1, a1, M, f, k, Q, aux, fs, acc, buf[3 * ns:4 * ns])
+        # the four stages of classical RK4 with one call site of the (inlined) right-hand side: stage r is
+        # evaluated at xs + c_r h k_(r-1), c = (0, 1/2, 1/2, 1), into buf[r ns:(r + 1) ns]
+        for r in range(4):
+            if r == 0:
+                a = s / n_sub
+                for i in range(ns):
+                    xin[i] = xs[i]
+            else:
+                c = 1.0 if r == 3 else 0.5
+                a = (s + c) / n_sub
+                ch = c * h
+                for i in range(ns):
+                    xin[i] = xs[i] + ch * buf[(r - 1) * ns + i]
+            _rhs(xin, p, ap, strips, v0 + (v1 - v0) * a, pitch, gen_torque, w0, w1, a, M, f, k, Q, aux, fs, acc,
+                 buf[r * ns:(r + 1) * ns])
         for i in range(ns):
             xs[i] += h / 6.0 * (buf[i] + 2.0 * buf[ns + i] + 2.0 * buf[2 * ns + i] + buf[3 * ns + i])
 
