@@ -40,6 +40,15 @@ FLOOR = {'python -c pass': 'pass', 'import numpy': 'import numpy',
          'import numba': 'import fwt_config.jitcache, numba'}
 
 
+def _in(cmd, env) -> list:
+    """``cmd`` for the checkout of ``env``: one from before fwt_cli/__main__.py (the program's garbage-collector
+    pause) runs ``-m fwt_cli.main``."""
+    if cmd[1:3] == ['-m', 'fwt_cli'] and not os.path.exists(os.path.join(env['FWT_BENCH_ROOT'], 'fwt_cli',
+                                                                          '__main__.py')):
+        return [cmd[0], '-m', 'fwt_cli.main', *cmd[3:]]
+    return cmd
+
+
 def _run(cmd, env) -> tuple[float, float]:
     """(wall s, CPU s) of one child process (in the measured checkout: ``-m`` puts the working directory first)."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -111,7 +120,7 @@ def main() -> int:
     with tempfile.TemporaryDirectory() as tmp:
         if '--output' not in fwt_args and fwt_args[0] == 'simulate':
             fwt_args = [*fwt_args, '--output', os.path.join(tmp, 'run.csv')]
-        cmd = [sys.executable, '-m', 'fwt_cli.main', *fwt_args]
+        cmd = [sys.executable, '-m', 'fwt_cli', *fwt_args]         # the fwt program (the console script)
         settings = {}
         for i, root in enumerate(roots):
             base = dict(os.environ, PYTHONPATH=root + os.pathsep + os.environ.get('PYTHONPATH', ''),
@@ -126,13 +135,13 @@ def main() -> int:
             jobs.update({k: [sys.executable, '-c', c] for k, c in FLOOR.items()})
         for env in settings.values():
             for c in jobs.values():
-                _run(c, env)                    # warm-up: compiled kernels, result caches, byte code
+                _run(_in(c, env), env)          # warm-up: compiled kernels, result caches, byte code
         times = {(s, j): [] for s in settings for j in jobs}
         loads = []
         for _ in range(a.repeat):               # in turns: every setting sees the same load
             for s, env in settings.items():
                 for j, c in jobs.items():
-                    times[s, j].append(_run(c, env))
+                    times[s, j].append(_run(_in(c, env), env))
             loads.append(os.getloadavg()[0])
         load = os.getloadavg()
         print(f'fwt {" ".join(fwt_args)}  (PYTHONDONTWRITEBYTECODE={os.environ.get("PYTHONDONTWRITEBYTECODE", "unset")})')
@@ -141,7 +150,7 @@ def main() -> int:
         print(f'  load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f} on {os.cpu_count()} CPUs '
               f'(1-min average after each round: {" ".join(f"{x:.1f}" for x in loads)})')
         for s, env in settings.items():
-            print(f'[{s}] ' + importtime(cmd, env, a.top, a.importtime_runs))
+            print(f'[{s}] ' + importtime(_in(cmd, env), env, a.top, a.importtime_runs))
     return 0
 
 

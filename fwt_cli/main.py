@@ -142,6 +142,7 @@ def cmd_simulate(args) -> int:
     from fwt_config.files import check_output, partial_path
     from fwt_compose.scenario import load_scenario
     from fwt_compose.simulate import run, summary, write_result
+    from fwt_config import collector
     scn = load_scenario(args.scenario, _scenario_overrides(args), SCENARIO_OPTION_LABELS)
     where = '--output' if args.output is not None else f"{scn.source}: key 'output'"
     inputs = scn.input_files()
@@ -150,6 +151,7 @@ def cmd_simulate(args) -> int:
     if not args.no_plot:
         png = check_output(os.path.splitext(path)[0] + '.png', f'the plot beside {where}', inputs, others=[path])
     result = run(scn, progress=not args.quiet)
+    collector.resume()       # the start-up is over (fwt_config/collector.py): writing and plotting make garbage
     stopped = bool(result.stopped_early)
     if stopped:  # never replace a complete result with a partial one (fwt_config/files.py, rule 3)
         path = partial_path(path)
@@ -360,6 +362,9 @@ def main(argv=None) -> int:
     if not getattr(args, 'func', None):
         parser.print_help()
         return 2
+    if args.command != 'simulate':       # simulate resumes the collector after its run (fwt_config/collector.py)
+        from fwt_config import collector
+        collector.resume()
     try:
         return args.func(args)
     except OutputError as exc:

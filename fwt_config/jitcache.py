@@ -147,12 +147,16 @@ def _lean_cache_loading(caching) -> None:
         with self._guard_against_spurious_io_errors():
             data = self._load_overload(sig, target_context)
         if data is None:
+            from fwt_config import collector
+            collector.resume()                # a compilation follows: its garbage is collected (collector.py)
             entrypoints.init_all()
             target_context.refresh()
         return data
 
     def no_cache(self, sig, target_context):
+        from fwt_config import collector
         from numba.core import entrypoints
+        collector.resume()
         entrypoints.init_all()
 
     caching.Cache.load_overload = load_overload

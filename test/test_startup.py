@@ -21,12 +21,13 @@ from fwt_sim.quadrature import simpson
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 _PROBE = '''
-import sys
-from fwt_cli.main import main
+import gc, sys
+from fwt_cli.__main__ import main          # the fwt program (the console script)
 rc = main(sys.argv[1:])
 # a module registered for a lazy import (fwt_config/jitcache.py) but never used was not executed
 lazy = sorted(m for m, v in list(sys.modules.items()) if type(v).__name__ == '_LazyModule')
 print('MODULES', ' '.join(sorted(m for m in sys.modules if m not in lazy)))
+print('GC', gc.isenabled(), gc.get_freeze_count(), gc.get_stats()[2]['collections'])
 sys.exit(rc)
 '''
 
@@ -39,8 +40,8 @@ def _simulate(tmp_path, cache, *extra):
                         '--quiet', '--output', str(out), *extra], env=env, capture_output=True, text=True,
                        timeout=900)
     assert r.returncode == 0, r.stderr
-    mods = set(r.stdout.split('MODULES', 1)[1].split())
-    return mods, out.read_bytes()
+    mods, gc_line = r.stdout.split('MODULES', 1)[1].split('GC')
+    return set(mods.split()), out.read_bytes(), gc_line.split()
 
 
 def test_simulate_imports_no_scipy_matplotlib_rclpy(tmp_path):
@@ -48,9 +49,13 @@ def test_simulate_imports_no_scipy_matplotlib_rclpy(tmp_path):
     bit as the first, which computed everything (scipy.optimize for the steady state, scipy.interpolate
     for the coherence spline)."""
     cache = tmp_path / 'cache'
-    first_mods, first = _simulate(tmp_path, cache)
+    first_mods, first, _ = _simulate(tmp_path, cache)
     assert 'scipy.integrate' not in first_mods           # the numpy Simpson rule, even on a cold cache
-    mods, second = _simulate(tmp_path, cache)
+    mods, second, (enabled, frozen, full) = _simulate(tmp_path, cache)
+    # the collector paused for the start-up (fwt_config/collector.py): no collection of the whole heap, the
+    # start-up's objects frozen (tens of thousands: numba's types, the modules), the collector on again after it
+    # (the first run may compile a kernel the result cache then spares, and resume the collector before that)
+    assert (enabled, full) == ('True', '0') and int(frozen) > 20000, (enabled, frozen, full)
     # numba's own version check imports the bare scipy package (scipy/__init__.py, a few ms): allowed
     # nor the OpenFAST file libraries (weio and its pandas: only a .outb output imports them), nor Capytaine and
     # its xarray (fwt import-openfast's panel method, fwt_sim/potential_flow.py, imports them inside the call)
@@ -67,7 +72,7 @@ def test_simulate_imports_no_scipy_matplotlib_rclpy(tmp_path):
     assert {'fwt_compose.closed_loop', 'fwt_sim._eom4', 'orjson'} <= mods      # the probe sees what ran
     assert second == first
     # with the cache disabled the same numbers again (the cache holds exactly what is computed)
-    _, off = _simulate(tmp_path, 'off')
+    _, off, _ = _simulate(tmp_path, 'off')
     assert off == first
 
 
