@@ -249,6 +249,83 @@ def _lean_refresh(base) -> None:
     base.BaseContext.refresh = refresh_after_deferred
 
 
+def _lean_codegen(codegen) -> None:
+    """numba.core.codegen: a library loaded from the cache (its object code, and the LLVM bitcode numba keeps
+    beside it to link it into a later compilation) parsed that bitcode at once, only to list the symbols it
+    defines: about half of the loading of a cached kernel (5-15 ms each, 6 kernels in a run). The list is now
+    kept in a file of the cache directory named after the sha256 of the bitcode (_symbols_of: written by
+    the first process that parses it, so always the names numba's own parse gives), and the bitcode is parsed
+    when a compilation links the library (_get_module_for_linking), the only reader of the parsed module."""
+    import llvmlite.binding as ll
+    library = codegen.CPUCodeLibrary
+    unserialize = library._unserialize.__func__
+    for_linking = library._get_module_for_linking
+
+    def _unserialize(cls, codegen_, state):
+        name, kind, data = state
+        if kind != 'object':
+            return unserialize(cls, codegen_, state)
+        object_code, shared_bitcode = data          # numba's steps for 'object', with the parse put off
+        self = codegen_.create_library(name)
+        assert isinstance(self, cls)
+        self.enable_object_caching()
+        self._set_compiled_object(object_code)
+        names = _symbols_of(shared_bitcode)
+        if names is None:
+            self._shared_module = ll.parse_bitcode(shared_bitcode)
+            names = _symbols_of(shared_bitcode, self._shared_module)
+        else:
+            self._fwt_shared_bitcode = shared_bitcode
+        self._finalize_final_module()
+        codegen_._engine._defined_symbols |= names  # JitEngine._load_defined_symbols of the parsed module
+        return self
+
+    def _get_module_for_linking(self):
+        bitcode = self.__dict__.pop('_fwt_shared_bitcode', None)
+        if bitcode is not None:
+            self._shared_module = ll.parse_bitcode(bitcode)
+        return for_linking(self)
+
+    library._unserialize = classmethod(_unserialize)
+    library._get_module_for_linking = _get_module_for_linking
+
+
+def _symbols_of(bitcode: bytes, module=None) -> set | None:
+    """The names of the functions and global variables ``bitcode`` defines (numba's
+    JitEngine._load_defined_symbols): read from the cache directory, or (``module``: the parsed bitcode) listed
+    and written there; None when not known yet."""
+    import json
+    from numba.core import config
+    path = None
+    if config.CACHE_DIR:
+        path = os.path.join(config.CACHE_DIR, 'fwt-symbols', hashlib.sha256(bitcode).hexdigest()[:40] + '.json')
+    if module is None:
+        if path is None:
+            return None
+        try:
+            with open(path, 'rb') as fh:
+                names = json.loads(fh.read())
+        except (OSError, ValueError):
+            return None
+        return set(names) if isinstance(names, list) and all(isinstance(n, str) for n in names) else None
+    names = {gv.name for gsets in (module.functions, module.global_variables) for gv in gsets
+             if not gv.is_declaration}
+    if path is not None:
+        try:
+            os.makedirs(os.path.dirname(path), exist_ok=True)
+            tmp = f'{path}.{os.getpid()}.tmp'
+            try:
+                with open(tmp, 'w', encoding='utf-8') as fh:
+                    json.dump(sorted(names), fh)
+                os.replace(tmp, path)            # whole or not at all: processes of a sweep share the directory
+            finally:
+                if os.path.exists(tmp):
+                    os.unlink(tmp)
+        except OSError:
+            pass
+    return names
+
+
 #: numba modules imported with numba but only executed before a compilation (_lean_refresh):
 #: the jitclass overloads (22 ms of own import time; fwt has no jitclass)
 _DEFERRED = ('numba.experimental.jitclass.overloads',)
@@ -260,6 +337,7 @@ _LAZY_ENV_PREFIXES = ('fwt_', 'numba.')
 
 #: numba modules patched right after their import (numba NUMBA_VERSION only)
 _PATCHES = {'numba.core.caching': _lean_cache_loading, 'numba.core.dispatcher': _lean_dispatcher,
+            'numba.core.codegen': _lean_codegen,
             'numba.core.typing.typeof': _lean_typeof, 'numba.core.environment': _lean_environment,
             'numba.core.base': _lean_refresh, 'numba.core.typing.context': _lean_refresh}
 

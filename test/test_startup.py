@@ -116,3 +116,54 @@ def test_diskcache_key_hit_and_damage(tmp_path, monkeypatch):
     monkeypatch.setenv('FWT_CACHE_DIR', 'off')
     diskcache.cached(k, compute)
     assert len(calls) == 3
+
+
+_LINK = '''
+from fwt_config import jitcache                 # before numba: its loading shortcuts
+jitcache.configure()
+import numba
+import numpy as np
+from fwt_sim import _eom4
+from fwt_sim.model import build_model
+from fwt_sim.platform import load_platform
+from fwt_sim.turbine import load_turbine
+turbine = load_turbine('nrel5mw')
+model = build_model(turbine, load_platform('spar1', turbine))   # calls _eom4.evaluate: loaded from numba's cache
+(lib,) = [cres.library for cres in _eom4.evaluate.overloads.values()]
+lazy = '_fwt_shared_bitcode' in lib.__dict__
+evaluate = _eom4.evaluate
+
+@numba.njit
+def caller(q, u, p, M, f, k):         # a new compilation that links the loaded library in
+    evaluate(q, u, p, M, f, k)
+
+n = model.n_dof
+rng = np.random.default_rng(3)
+q, u = rng.normal(0, 0.1, n), rng.normal(0, 0.1, n)
+out = []
+for fn in (evaluate, caller):
+    M, f, k = np.zeros((n, n)), np.zeros(n), np.zeros(_eom4.N_KIN)
+    fn(q, u, model.p, M, f, k)
+    out.append((M, f, k))
+assert all(np.array_equal(a, b) for a, b in zip(*out))
+assert '_fwt_shared_bitcode' not in lib.__dict__          # parsed for the link
+print('LAZY' if lazy else 'PARSED')
+'''
+
+
+def test_compilation_links_a_kernel_loaded_lazily():
+    """A kernel loaded from numba's cache has its LLVM bitcode parsed only when a compilation links it in
+    (fwt_config/jitcache.py, _lean_codegen): a new function calling it compiles and gives the same numbers.
+    The first process after a change to the sources may compile the kernel, the next one parses the bitcode to
+    note its symbols: up to three processes until one loads it lazily."""
+    env = dict(os.environ, PYTHONPATH=ROOT)
+    env.pop('COVERAGE_PROCESS_START', None)
+    seen = []
+    for _ in range(3):
+        r = subprocess.run([sys.executable, '-c', _LINK], env=env, capture_output=True, text=True, timeout=900)
+        assert r.returncode == 0, r.stderr
+        seen.append(r.stdout.split()[-1])
+        if seen[-1] == 'LAZY':
+            break
+    assert seen[-1] == 'LAZY', seen
+
