@@ -110,7 +110,7 @@ def make_plant(scn: Scenario, model=None, controller=None, wind=None, sea=None, 
     x0, p0, t0 = initial
     from fwt_sim.stepsize import check_step
     check_step(model, x0, v0, p0, t0, scn.dt / scn.data['substeps'],
-               f"{scn.source}: keys 'controller.dt', 'substeps'")
+               f"{scn.source}: keys 'controller.dt', 'substeps'", disk_parts=(*_model_key(model), model.still_water))
     controller.reset(gen_speed=x0[model.n_dof + model.dof('rotor_azimuth')] * model.gearbox_ratio, pitch=p0,
                      gen_torque=t0)
     if waves is _BUILD:

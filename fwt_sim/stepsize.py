@@ -60,21 +60,47 @@ def max_stable_step(eigenvalues) -> tuple[float, complex | None]:
     return best, which
 
 
-def check_step(model, x0, wind: float, pitch: float, gen_torque: float, h: float, where: str) -> None:
-    """ConfigError (naming ``where``) if the RK4 step h is not stable for the model at x0."""
-    from fwt_config.schema import ConfigError
-    # the limit depends on the model and the state only: kept on the model, the runs of a study from one
-    # initial state (a batch, a sweep's gain grid) solve it once
-    key = ('max_stable_step', np.asarray(x0, dtype=float).tobytes(), float(wind), float(pitch), float(gen_torque))
+def stable_step(model, x0, wind: float, pitch: float, gen_torque: float, disk_parts=None) -> tuple:
+    """(largest stable RK4 step h_max in s, the limiting eigenvalue or None) for the model at x0.
+
+    Kept on the model: the runs of a study from one initial state (a batch, a sweep's gain grid) solve it once.
+    disk_parts: every number of the model its state derivative depends on (fwt_compose.simulate._model_key):
+    then the limit is also kept in fwt_config/diskcache.py, keyed by those numbers, the state and the sources of
+    fwt_sim, and a later process takes it from there (the Jacobian's 2n derivative evaluations load a compiled
+    kernel a run does not otherwise call: about 15 ms of a short ``fwt simulate``). A hit is the stored float64
+    and complex128: bit for bit what the computation gives.
+    """
+    x0 = np.asarray(x0, dtype=float)
+    key = ('max_stable_step', x0.tobytes(), float(wind), float(pitch), float(gen_torque))
     cache = getattr(model, '_cache', None)
     hit = cache.get(key) if cache is not None else None
     if hit is None:
-        hit = max_stable_step(np.linalg.eigvals(jacobian(model, x0, wind, pitch, gen_torque)))
+        name = None
+        if disk_parts is not None:
+            from fwt_config import diskcache
+            name = diskcache.key('max-stable-step', ('fwt_sim',), *disk_parts, x0, *key[2:])
+            stored = diskcache.load(name)
+            if stored is not None:
+                lam = complex(stored['eigenvalue'][0])
+                hit = float(stored['h_max'][0]), (None if np.isnan(lam.real) else lam)
+        if hit is None:
+            hit = max_stable_step(np.linalg.eigvals(jacobian(model, x0, wind, pitch, gen_torque)))
+            if name is not None:
+                diskcache.store(name, {'h_max': np.array([hit[0]]),
+                                       'eigenvalue': np.array([complex('nan') if hit[1] is None else hit[1]])})
         if cache is not None:
             if len(cache) > 64:           # a long study of many initial states: keep the memory bounded
                 cache.clear()
             cache[key] = hit
-    h_max, worst = hit
+    return hit
+
+
+def check_step(model, x0, wind: float, pitch: float, gen_torque: float, h: float, where: str,
+               disk_parts=None) -> None:
+    """ConfigError (naming ``where``) if the RK4 step h is not stable for the model at x0 (see
+    :func:`stable_step` for ``disk_parts``)."""
+    from fwt_config.schema import ConfigError
+    h_max, worst = stable_step(model, x0, wind, pitch, gen_torque, disk_parts)
     if h > h_max:
         raise ConfigError(f'{where}: the RK4 step controller.dt / substeps = {h:g} s is unstable for the '
                           f"model's fastest mode (|lambda| = {abs(worst):.3g} rad/s, period "

@@ -167,3 +167,32 @@ def test_compilation_links_a_kernel_loaded_lazily():
             break
     assert seen[-1] == 'LAZY', seen
 
+
+def test_stable_step_limit_from_the_result_cache(tmp_path, monkeypatch):
+    """The RK4 step limit of make_plant's check (fwt_sim/stepsize.py) is kept in fwt_config/diskcache.py: a later
+    process (here a fresh model object, which keeps no limit of its own) takes the stored float64 and complex128,
+    bit for bit the computed ones, without the Jacobian, and refuses a step above it all the same."""
+    from fwt_compose.simulate import _model_key
+    from fwt_config.schema import ConfigError
+    from fwt_sim import stepsize
+    from fwt_sim.model import build_model
+    from fwt_sim.platform import load_platform
+    from fwt_sim.turbine import load_turbine
+    monkeypatch.setenv('FWT_CACHE_DIR', str(tmp_path))
+
+    def fresh():
+        turbine = load_turbine('nrel5mw')
+        model = build_model(turbine, load_platform('spar1', turbine))
+        return model, (*_model_key(model), model.still_water)
+    model, parts = fresh()
+    x0 = np.zeros(model.n_state)
+    x0[model.n_dof + model.dof('rotor_azimuth')] = 1.2
+    computed = stepsize.stable_step(model, x0, 11.0, 0.1, 4e4, disk_parts=parts)
+    assert [n.startswith('max-stable-step') for n in os.listdir(tmp_path)] == [True]
+    model, parts = fresh()
+    monkeypatch.setattr(stepsize, 'jacobian', None)          # a hit computes nothing
+    hit = stepsize.stable_step(model, x0, 11.0, 0.1, 4e4, disk_parts=parts)
+    assert hit == computed and type(hit[0]) is float and type(hit[1]) is complex
+    stepsize.check_step(model, x0, 11.0, 0.1, 4e4, computed[0], 'x.yaml', disk_parts=parts)
+    with pytest.raises(ConfigError, match=r'^x\.yaml: the RK4 step .* is unstable'):
+        stepsize.check_step(model, x0, 11.0, 0.1, 4e4, 1.01 * computed[0], 'x.yaml', disk_parts=parts)
