@@ -290,6 +290,39 @@ def _lean_codegen(codegen) -> None:
     library._get_module_for_linking = _get_module_for_linking
 
 
+def _lean_nrt(nrt) -> None:
+    """numba.core.runtime.nrt: initialising the NRT (before the first kernel is loaded) compiled its LLVM
+    functions (reference counts, atomics, the abort of an unresolved call) with LLVM in every process: about
+    20 ms. Every compilation links them into the kernel it compiles (CPUContext.post_lowering), so a kernel
+    loaded from the cache carries its own copy: they are now compiled on the first request for them
+    (``rtsys.library``: a compilation, or numba's linker of unresolved recursive calls). The C functions of the
+    NRT are registered at once, as numba's initialize does."""
+    runtime = type(nrt.rtsys)                  # the module deletes the name _Runtime
+
+    @nrt.global_compiler_lock
+    def initialize(self, ctx):
+        if self._init:
+            return
+        if nrt.config.NRT_STATS:
+            nrt._nrt.memsys_enable_stats()
+        for py_name, c_address in nrt._nrt.c_helpers.items():
+            nrt.ll.add_symbol(py_name if py_name.startswith('_') else 'NRT_' + py_name, c_address)
+        self._fwt_context, self._library = ctx, None
+        self._init = True
+
+    def library(self):
+        """The Library object containing the various NRT functions (compiled now if not yet)."""
+        self._init_guard()
+        if self._library is None:
+            with nrt.global_compiler_lock:
+                if self._library is None:
+                    self._library = nrt.nrtdynmod.compile_nrt_functions(self._fwt_context)
+        return self._library
+
+    runtime.initialize = initialize
+    runtime.library = property(library)
+
+
 def _symbols_of(bitcode: bytes, module=None) -> set | None:
     """The names of the functions and global variables ``bitcode`` defines (numba's
     JitEngine._load_defined_symbols): read from the cache directory, or (``module``: the parsed bitcode) listed
@@ -337,7 +370,7 @@ _LAZY_ENV_PREFIXES = ('fwt_', 'numba.')
 
 #: numba modules patched right after their import (numba NUMBA_VERSION only)
 _PATCHES = {'numba.core.caching': _lean_cache_loading, 'numba.core.dispatcher': _lean_dispatcher,
-            'numba.core.codegen': _lean_codegen,
+            'numba.core.codegen': _lean_codegen, 'numba.core.runtime.nrt': _lean_nrt,
             'numba.core.typing.typeof': _lean_typeof, 'numba.core.environment': _lean_environment,
             'numba.core.base': _lean_refresh, 'numba.core.typing.context': _lean_refresh}
 
