@@ -258,16 +258,25 @@ def csv_rows(data: np.ndarray) -> bytes:
     data = np.ascontiguousarray(data, dtype=np.float64)
     if data.ndim != 2:
         raise ValueError(f'expected a 2-D array of rows, got shape {data.shape}')
-    if data.shape[0] == 0:
-        return b''
-    body = orjson.dumps(data, option=orjson.OPT_SERIALIZE_NUMPY)[2:-2].replace(b'],[', b'\n')
+    if data.shape[0] == 0 or data.shape[1] == 0:
+        return b'\n' * data.shape[0]
+    # the values as ONE flat list, then every m-th comma made the end of a row: the digits of the rows' own lists
+    # (orjson spells a float alike wherever it stands; a number has no comma), without a bytes.replace of
+    # '],[' over the text (5 MB for a 600 s run: as long as orjson's dumps, 13 ms)
+    m = data.shape[1]
+    text = bytearray(orjson.dumps(data.reshape(-1), option=orjson.OPT_SERIALIZE_NUMPY))
+    chars = np.frombuffer(text, dtype=np.uint8)
+    chars[np.flatnonzero(chars == ord(','))[m - 1::m]] = ord('\n')
+    text[-1] = ord('\n')                  # the closing bracket: the end of the last row
+    body = bytes(memoryview(text)[1:])
+    del chars                              # (a view of text)
     bad = np.flatnonzero(~np.isfinite(data).all(axis=1))
     if bad.size:
-        lines = body.split(b'\n')
+        lines = body[:-1].split(b'\n')
         for i in bad.tolist():
             lines[i] = ','.join(map(repr, data[i].tolist())).encode()
-        body = b'\n'.join(lines)
-    return body + b'\n'
+        body = b'\n'.join(lines) + b'\n'
+    return body
 
 
 def read_result(path: str) -> dict:
