@@ -43,7 +43,7 @@ setup(
     tests_require=['pytest'],
     entry_points={
         'console_scripts': [
-            'fwt = fwt_cli.__main__:main',   # fwt_cli.main.main with the start-up's garbage collector paused
+            'fwt = fwt_cli.__main__:run',    # fwt_cli.main.main, start-up's garbage collector paused, fast exit
             # ROS 2 nodes (thin adapters, fwt_ros/): `ros2 run fwt <name>`
             'environment = fwt_ros.environment_node:main',
             'plant = fwt_ros.plant_node:main',

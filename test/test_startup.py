@@ -196,3 +196,22 @@ def test_stable_step_limit_from_the_result_cache(tmp_path, monkeypatch):
     stepsize.check_step(model, x0, 11.0, 0.1, 4e4, computed[0], 'x.yaml', disk_parts=parts)
     with pytest.raises(ConfigError, match=r'^x\.yaml: the RK4 step .* is unstable'):
         stepsize.check_step(model, x0, 11.0, 0.1, 4e4, 1.01 * computed[0], 'x.yaml', disk_parts=parts)
+
+
+def test_program_leaves_without_teardown_but_with_its_exit_functions(tmp_path):
+    """The fwt program (fwt_cli/__main__.py run) ends the process without the interpreter's teardown of its
+    modules, after the atexit functions and with stdout flushed: the summary, an exit function's line after it,
+    the exit status and a complete result file all arrive. An error in the arguments exits as argparse does."""
+    env = dict(os.environ, PYTHONPATH=ROOT)
+    env.pop('COVERAGE_PROCESS_START', None)
+    out = tmp_path / 'run.csv'
+    code = ('import atexit, sys; atexit.register(lambda: print("EXIT FUNCTION RAN")); '
+            'from fwt_cli.__main__ import run; run()')
+    r = subprocess.run([sys.executable, '-c', code, 'simulate', 'turbulent', '--duration', '1', '--no-plot', '--quiet',
+                        '--output', str(out)], env=env, capture_output=True, text=True, timeout=900)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.endswith(f'output: {out}\nEXIT FUNCTION RAN\n'), r.stdout
+    assert len(out.read_text().splitlines()) == 1 + 21              # header, t = 0 .. 1 s at dt = 0.05 s
+    r = subprocess.run([sys.executable, '-c', code, 'simulate', '--duration', '-1'], env=env, capture_output=True,
+                       text=True, timeout=900)
+    assert r.returncode == 2 and 'EXIT FUNCTION RAN' in r.stdout, (r.returncode, r.stdout, r.stderr)
