@@ -97,6 +97,9 @@ class _LeanNumbaImport:
       imported lazily) runs before the first compilation instead of before the first call.
     * typing an array argument imported ``numpy.ma`` (10 ms) to rule out a masked array: while numpy.ma is not
       imported, no masked array exists.
+    * a loaded kernel's LLVM bitcode is parsed when a compilation links it, its symbols read from the cache
+      directory (:func:`_lean_codegen`); the NRT's LLVM functions are compiled when a compilation needs them
+      (:func:`_lean_nrt`).
     """
 
     _GUARDS = {'numba.misc.coverage_support': ('coverage',),
