@@ -124,7 +124,7 @@ def _prune(d: str) -> None:
     try:
         for n in os.listdir(d):
             p = os.path.join(d, n)
-            if n.endswith('.npz') and now - os.path.getmtime(p) > STALE_AFTER:
+            if n.endswith(('.npz', '.marshal')) and now - os.path.getmtime(p) > STALE_AFTER:   # .marshal: schema.py
                 os.unlink(p)
     except OSError:
         pass

@@ -97,6 +97,9 @@ class _LeanNumbaImport:
       imported lazily) runs before the first compilation instead of before the first call.
     * typing an array argument imported ``numpy.ma`` (10 ms) to rule out a masked array: while numpy.ma is not
       imported, no masked array exists.
+    * numba's configuration imports PyYAML (15-25 ms) to read a ``.numba_config.yaml`` in the working directory if
+      there is one: it is imported lazily (executed when that file is read, or when fwt parses a YAML text that
+      fwt_config/schema.py's parse cache does not hold).
     * a loaded kernel's LLVM bitcode is parsed when a compilation links it, its symbols read from the cache
       directory (:func:`_lean_codegen`); the NRT's LLVM functions are compiled when a compilation needs them
       (:func:`_lean_nrt`).
@@ -111,7 +114,8 @@ class _LeanNumbaImport:
             if name in refused and _initializing(mod):
                 raise ModuleNotFoundError(f'{name} (not imported by fwt for {mod})', name=name)
         patch = _PATCHES.get(name)
-        lazy = (name == 'importlib.metadata' and _initializing('numba.core.entrypoints')) or name in _DEFERRED
+        lazy = ((name == 'importlib.metadata' and _initializing('numba.core.entrypoints'))
+                or (name == 'yaml' and _initializing('numba.core.config')) or name in _DEFERRED)
         if patch is not None or lazy:
             numba = sys.modules.get('numba')
             if getattr(numba, '__version__', None) != NUMBA_VERSION:

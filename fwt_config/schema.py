@@ -20,8 +20,6 @@ import stat
 from dataclasses import dataclass
 from typing import Any, Mapping
 
-import yaml
-
 
 class ConfigError(ValueError):
     """A user error in a parameter file, scenario or command-line value."""
@@ -178,37 +176,114 @@ def validate(data: Any, spec: Mapping, source: str, prefix: str = '',
     return out
 
 
-class _UniqueKeyLoader(yaml.SafeLoader):
-    """yaml.SafeLoader that refuses a key given twice in one mapping (PyYAML silently keeps the last)."""
+def _yaml():
+    """PyYAML and fwt's two loaders (see :func:`_loaders`), imported on first use: a run whose shipped files all
+    come from the parse cache (:func:`_cached_parse`) never imports PyYAML (15-25 ms of the start-up)."""
+    global _LOADERS
+    if _LOADERS is None:
+        import yaml
+        _LOADERS = (yaml, *_loaders(yaml))
+    return _LOADERS
 
 
-def _construct_unique_mapping(loader, node, deep=False):
-    loader.flatten_mapping(node)
-    seen = {}
-    for key_node, _ in node.value:
-        key = loader.construct_object(key_node, deep=deep)
+_LOADERS = None
+
+
+def _loaders(yaml):
+    """(the unique-key loader, the same on libyaml's parser)."""
+
+    class _UniqueKeyLoader(yaml.SafeLoader):
+        """yaml.SafeLoader that refuses a key given twice in one mapping (PyYAML silently keeps the last)."""
+
+    def _construct_unique_mapping(loader, node, deep=False):
+        loader.flatten_mapping(node)
+        seen = {}
+        for key_node, _ in node.value:
+            key = loader.construct_object(key_node, deep=deep)
+            try:
+                first = seen.get(key)
+            except TypeError:
+                raise yaml.constructor.ConstructorError(None, None, f'unhashable key {key!r}',
+                                                        key_node.start_mark) from None
+            if first is not None:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f'key {key!r} appears twice in one mapping (first on line {first})',
+                    key_node.start_mark)
+            seen[key] = key_node.start_mark.line + 1
+        return yaml.SafeLoader.construct_mapping(loader, node, deep=deep)
+
+    _UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_unique_mapping)
+
+    class _FastUniqueKeyLoader(getattr(yaml, 'CSafeLoader', yaml.SafeLoader)):
+        """The same loader on libyaml's parser when PyYAML has it (ten times faster: 1 ms instead of 10 ms for the
+        files of a run). Errors are reported by parsing again with _UniqueKeyLoader: the same messages."""
+
+    _FastUniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_unique_mapping)
+    return _UniqueKeyLoader, _FastUniqueKeyLoader
+
+
+def __getattr__(name):              # the loaders as module attributes, as before their import was put off
+    if name in ('yaml', '_UniqueKeyLoader', '_FastUniqueKeyLoader'):
+        yaml, unique, fast = _yaml()
+        return {'yaml': yaml, '_UniqueKeyLoader': unique, '_FastUniqueKeyLoader': fast}[name]
+    raise AttributeError(f'module {__name__!r} has no attribute {name!r}')
+
+
+def _shipped(source: str) -> bool:
+    """Whether ``source`` is a file of fwt's config/ directory (the only files whose parse is cached)."""
+    try:
+        path = os.path.realpath(source)
+    except (OSError, ValueError):
+        return False
+    return any(path.startswith(os.path.realpath(d) + os.sep) for d in _config_dirs())
+
+
+def _yaml_stamp() -> tuple:
+    """Name, size and modification time of PyYAML's files (its Python parser and libyaml's extension): the
+    parser a cached parse came from, found without importing it."""
+    import importlib.machinery
+    spec = importlib.machinery.PathFinder.find_spec('yaml')   # not importlib.util's: it would execute a lazy yaml
+    d = os.path.dirname(spec.origin) if spec is not None and spec.origin else None
+    if d is None:
+        return ()
+    out = []
+    for n in sorted(os.listdir(d)):
+        if n.endswith(('.py', '.so', '.pyd')):
+            st = os.stat(os.path.join(d, n))
+            out.append((n, st.st_size, st.st_mtime_ns))
+    return tuple(out)
+
+
+def _cached_parse(text: str, source: str, data=None):
+    """The parse of a shipped file's ``text`` kept in fwt_config/diskcache.py's directory (marshal: every
+    float, int, string, bool and None as it was parsed, dict order kept), keyed by the sha256 of the text, of
+    fwt_config's sources and of PyYAML's files: the data (None on a miss), or with ``data`` store it (a type
+    marshal cannot hold, a YAML timestamp say, is not cached). Errors only cost the cache."""
+    import marshal
+    if not _shipped(source):
+        return None
+    from . import diskcache
+    d = diskcache.cache_dir()
+    if d is None:
+        return None
+    path = os.path.join(d, diskcache.key('yaml', ('fwt_config',), text, _yaml_stamp()) + '.marshal')
+    try:
+        if data is None:
+            with open(path, 'rb') as fh:
+                return marshal.loads(fh.read())
+        blob = marshal.dumps(data)
+        os.makedirs(d, exist_ok=True)
+        tmp = f'{path}.{os.getpid()}.tmp'
         try:
-            first = seen.get(key)
-        except TypeError:
-            raise yaml.constructor.ConstructorError(None, None, f'unhashable key {key!r}',
-                                                    key_node.start_mark) from None
-        if first is not None:
-            raise yaml.constructor.ConstructorError(
-                None, None, f'key {key!r} appears twice in one mapping (first on line {first})',
-                key_node.start_mark)
-        seen[key] = key_node.start_mark.line + 1
-    return yaml.SafeLoader.construct_mapping(loader, node, deep=deep)
-
-
-_UniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_unique_mapping)
-
-
-class _FastUniqueKeyLoader(getattr(yaml, 'CSafeLoader', yaml.SafeLoader)):
-    """The same loader on libyaml's parser when PyYAML has it (ten times faster: 1 ms instead of 10 ms for the
-    files of a run). Errors are reported by parsing again with :class:`_UniqueKeyLoader`: the same messages."""
-
-
-_FastUniqueKeyLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_unique_mapping)
+            with open(tmp, 'wb') as fh:
+                fh.write(blob)
+            os.replace(tmp, path)
+        finally:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+    except (OSError, ValueError, EOFError, TypeError):
+        return None
+    return None
 
 
 #: deepest nesting of mappings and lists a config file may have (fwt's files need 4-5)
@@ -238,6 +313,10 @@ def parse_yaml(text: str, source: str) -> Any:
     """YAML text to Python, as :func:`load_yaml` (duplicate keys refused, one-line errors)."""
     too_deep = (f'{source}: not a usable YAML file: nested more than {MAX_DEPTH} levels deep (no fwt file needs '
                 f'more than a few)')
+    hit = _cached_parse(text, source)
+    if hit is not None:
+        return hit
+    yaml, _UniqueKeyLoader, _FastUniqueKeyLoader = _yaml()
     try:
         try:
             data = yaml.load(text, Loader=_FastUniqueKeyLoader)  # noqa: S506 - a SafeLoader subclass
@@ -252,6 +331,8 @@ def parse_yaml(text: str, source: str) -> Any:
         raise ConfigError(f'{source}: not valid YAML{where}: {problem}') from None
     if _depth(data) > MAX_DEPTH:                        # parsed, but too deep for the validation's recursion
         raise ConfigError(too_deep)
+    if data is not None:
+        _cached_parse(text, source, data)
     return data
 
 
@@ -404,6 +485,15 @@ def config_path(*parts: str) -> str:
         if os.path.exists(path):
             return path
     return os.path.join(CONFIG_DIR, *parts)
+
+
+def _config_dirs() -> list:
+    """The directories :func:`config_path` looks in."""
+    dirs = [CONFIG_DIR]
+    for p in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep):
+        if p:
+            dirs.append(os.path.join(p, 'share', 'fwt', 'config'))
+    return dirs
 
 
 def check_named(values, subdir: str, kind: str, source: str, key: str) -> None:

@@ -59,8 +59,9 @@ def test_simulate_imports_no_scipy_matplotlib_rclpy(tmp_path):
     # numba's own version check imports the bare scipy package (scipy/__init__.py, a few ms): allowed
     # nor the OpenFAST file libraries (weio and its pandas: only a .outb output imports them), nor Capytaine and
     # its xarray (fwt import-openfast's panel method, fwt_sim/potential_flow.py, imports them inside the call)
+    # nor PyYAML (the shipped files' parses come from fwt_config/schema.py's cache; numba's import of it is lazy)
     heavy = sorted(m for m in mods if m.split('.')[0] in ('matplotlib', 'rclpy', 'coverage', 'weio', 'pandas',
-                                                           'openfast_io', 'pCrunch', 'capytaine', 'xarray')
+                                                           'openfast_io', 'pCrunch', 'capytaine', 'xarray', 'yaml')
                    or m.split('.')[:2] in (['scipy', s] for s in ('integrate', 'optimize', 'interpolate', 'linalg',
                                                                     'special', 'sparse')))
     assert heavy == [], heavy
@@ -188,7 +189,7 @@ def test_stable_step_limit_from_the_result_cache(tmp_path, monkeypatch):
     x0 = np.zeros(model.n_state)
     x0[model.n_dof + model.dof('rotor_azimuth')] = 1.2
     computed = stepsize.stable_step(model, x0, 11.0, 0.1, 4e4, disk_parts=parts)
-    assert [n.startswith('max-stable-step') for n in os.listdir(tmp_path)] == [True]
+    assert len([n for n in os.listdir(tmp_path) if n.startswith('max-stable-step')]) == 1
     model, parts = fresh()
     monkeypatch.setattr(stepsize, 'jacobian', None)          # a hit computes nothing
     hit = stepsize.stable_step(model, x0, 11.0, 0.1, 4e4, disk_parts=parts)
@@ -215,3 +216,31 @@ def test_program_leaves_without_teardown_but_with_its_exit_functions(tmp_path):
     r = subprocess.run([sys.executable, '-c', code, 'simulate', '--duration', '-1'], env=env, capture_output=True,
                        text=True, timeout=900)
     assert r.returncode == 2 and 'EXIT FUNCTION RAN' in r.stdout, (r.returncode, r.stdout, r.stderr)
+
+
+def test_parse_of_shipped_yaml_from_the_cache(tmp_path, monkeypatch):
+    """A shipped config file's parse is kept in the result cache (fwt_config/schema.py _cached_parse): the same
+    data as PyYAML's parse (floats bit for bit, key order), a damaged entry is parsed again, a file outside
+    config/ is never cached, nor a parse that fails."""
+    import marshal
+
+    import yaml
+
+    from fwt_config import schema
+    monkeypatch.setenv('FWT_CACHE_DIR', str(tmp_path))
+    path = schema.config_path('turbine', 'nrel5mw.yaml')
+    text = open(path, encoding='utf-8').read()
+    parsed = yaml.load(text, Loader=schema._UniqueKeyLoader)  # noqa: S506 - a SafeLoader subclass
+    assert schema.parse_yaml(text, path) == parsed
+    (entry,) = os.listdir(tmp_path)
+    assert entry.startswith('yaml-') and entry.endswith('.marshal')
+    assert marshal.dumps(schema.parse_yaml(text, path)) == marshal.dumps(parsed)      # the hit: same types, order
+    (tmp_path / entry).write_bytes(b'\x00damaged')
+    assert schema.parse_yaml(text, path) == parsed
+    assert marshal.loads((tmp_path / entry).read_bytes()) == parsed                     # rewritten
+    mine = tmp_path / 'mine.yaml'
+    mine.write_text(text)
+    assert schema.parse_yaml(text, str(mine)) == parsed and len(os.listdir(tmp_path)) == 2   # mine.yaml itself
+    with pytest.raises(schema.ConfigError, match='appears twice'):
+        schema.parse_yaml('a: 1\na: 2\n', path)
+    assert len(os.listdir(tmp_path)) == 2
