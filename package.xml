@@ -28,6 +28,7 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-jinja2</exec_depend>       <!-- fwt paper: the report -->
   <exec_depend>python3-numba</exec_depend>        <!-- every node: the plant model and the controller kernels -->
+  <exec_depend>python3-llvmlite</exec_depend>     <!-- numba's LLVM binding: fwt_config.jitcache loads cached kernels -->
   <exec_depend>python3-matplotlib</exec_depend>   <!-- fwt analyze / compare / studies: the plots -->
   <exec_depend>python3-sympy</exec_depend>        <!-- fwt_sim.derive: regenerating the equations of motion -->
   <!-- No rosdep key (pip install them, versions in requirements.txt):
