@@ -258,7 +258,10 @@ def _plant(rt) -> None:
             rt.wait_until(ready, max(left(), 0.0), f'no message on {T.RECORDER_READY} within {startup_timeout:g} s: '
                           f'the recorder is not running (or wait_for_recorder should be false)')
             rt.drop_subscription(sub_ready)
-            rt.sleep(0.2)  # let the writer side of the last matches settle
+            # let the writer side of the last matches settle: the recorder sees the controller's /fwt/command
+            # writer before that writer has matched the recorder's reader (volatile: what it sends before is
+            # lost to the bag); 0.2 s was short once the nodes loaded their kernels faster (2 of 61 commands)
+            rt.sleep(0.5)
     except (NodeError, Stop, ConfigError) as exc:
         # the run never started: still tell the other nodes (and the bag) why
         st, msg = (('stopped', f'stopped by {exc} at start-up') if isinstance(exc, Stop) else ('error', str(exc)))

@@ -298,12 +298,7 @@ def test_second_command_for_a_stamp_is_ignored(tmp_path):
     b = read_bag(str(tmp_path / 'bag'))
     pitch = np.asarray(b['blade_pitch'])[1:]                 # row 0: the initial state, before any command
     assert np.all(pitch == 0.2), np.unique(pitch)
-    # t = 0 ... 2.95 s: every command the integration used, once each. The one stamped 3 s (answered after the
-    # last step) can miss the recorder: the open defect of test_node_stopped_after_a_complete_run_is_a_warning
-    # (seen once in a whole suite at a load average of 4; 3 of 3 runs alone had it)
-    cmds = np.asarray(b.command['t'])
-    assert b.counts['/fwt/command'] in (60, 61) and np.all(np.asarray(b.command['pitch']) == 0.2)
-    assert np.allclose(cmds[:60], np.arange(60) * 0.05, rtol=0, atol=1e-9)   # 1 ns stamps: no stamp twice
+    assert b.counts['/fwt/command'] == 61 and np.all(np.asarray(b.command['pitch']) == 0.2)   # t = 0 ... 3 s
     with open(r.logs['plant'], encoding='utf-8') as fh:
         log = fh.read()
     assert log.count('a second, different command stamped') == 1, log
