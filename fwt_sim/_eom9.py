@@ -95,7 +95,7 @@ def derived_parameters(p):
 
 
 
-@numba.njit(cache=True, fastmath=False, error_model='numpy')
+@numba.njit(cache=True, fastmath={'contract'}, error_model='numpy')
 def evaluate(q, u, p, M, f, k):
     """Mass matrix M (its lower triangle; the strict upper one is left as it is), forcing f (M q̈ = f + Q) and kinematics k at (q, u); one pass, shared subexpressions."""
     q0 = q[0]
@@ -991,7 +991,7 @@ def evaluate(q, u, p, M, f, k):
 
 
 
-@numba.njit(cache=True, fastmath=False, error_model='numpy')
+@numba.njit(cache=True, fastmath={'contract'}, error_model='numpy')
 def solve(M, b, out):
     """out = M⁻¹ b for the symmetric positive-definite M (LDLᵀ, unrolled; structural zeros of M: [(5, 2), (8, 0), (8, 1), (8, 2)])."""
     d0 = M[0, 0]
@@ -1099,7 +1099,7 @@ def solve(M, b, out):
 
 
 
-@numba.njit(cache=True, fastmath=False, error_model='numpy')
+@numba.njit(cache=True, fastmath={'contract'}, error_model='numpy')
 def kinematics(q, u, p, k):
     """Kinematics k at (q, u) (no M, f)."""
     q0 = q[0]
@@ -1383,7 +1383,7 @@ def kinematics(q, u, p, k):
 
 
 
-@numba.njit(cache=True, fastmath=False, error_model='numpy')
+@numba.njit(cache=True, fastmath={'contract'}, error_model='numpy')
 def output_kinematics(q, u, p, k):
     """The entries enx, v_ax, x_top, y_top, xd_top, yd_top of the kinematics k at (q, u) (the others are left as they are): what the sensors and the output channels read."""
     q0 = q[0]
@@ -1510,7 +1510,7 @@ def output_kinematics(q, u, p, k):
 
 
 
-@numba.njit(cache=True, fastmath=False, error_model='numpy')
+@numba.njit(cache=True, fastmath={'contract'}, error_model='numpy')
 def potential(q, p):
     """Potential energy V (J) of gravity, springs, hydrostatics and mooring."""
     q0 = q[0]

@@ -390,7 +390,7 @@ def _emit(name, args, unpack, outputs, targets, doc, hoist, tc_line=('', ())):
     used = set().union(*(e.free_symbols for _, e in body), *(e.free_symbols for e in reduced))
     if tc in used:
         used |= set(tc_line[1])
-    lines = ['', '', '@numba.njit(cache=True, fastmath=False, error_model=\'numpy\')',
+    lines = ['', '', '@numba.njit(cache=True, fastmath={\'contract\'}, error_model=\'numpy\')',
              f'def {name}({", ".join(args)}):', f'    """{doc}"""']
     lines += [line for nm, line in unpack if nm is None or sp.Symbol(nm, real=True) in used]
     lines += [f'    {s} = p[{len(PARAM_NAMES) + i}]' for i, (s, _) in enumerate(hoist.items) if s in used]
@@ -416,7 +416,7 @@ def _solve_source(n: int, zeros) -> str:
     """
     z = {(max(i, j), min(i, j)) for i, j in zeros}
     lnz = {}                                # (i, j), i > j: L[i, j] not identically zero
-    lines = ['', '', "@numba.njit(cache=True, fastmath=False, error_model='numpy')", 'def solve(M, b, out):',
+    lines = ['', '', "@numba.njit(cache=True, fastmath={'contract'}, error_model='numpy')", 'def solve(M, b, out):',
              f'    """out = M⁻¹ b for the symmetric positive-definite M (LDLᵀ, unrolled; structural zeros of M: '
              f'{sorted(z) or "none"})."""']
     for j in range(n):

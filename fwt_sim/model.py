@@ -232,7 +232,7 @@ def _solve(M, b, hy, ofree, locked, out):
         out[i] = s
 
 
-@numba.njit(cache=True, inline='always')
+@numba.njit(cache=True, inline='always', fastmath={'contract'})
 def _hermite(hy, o, nx, nz, x0, rhx, z0, rhz, X, Z):
     """(H, V) of a mooring-line table at hy[o:] (fwt_sim.mooring.cell_coefficients: per cell the power-basis
     coefficients of the bicubic Hermite interpolant, 16 for H then 16 for V) at span X, height Z; X, Z clamped
@@ -264,7 +264,7 @@ def _hermite(hy, o, nx, nz, x0, rhx, z0, rhz, X, Z):
     return r0, r1
 
 
-@numba.njit(cache=True, inline='always')
+@numba.njit(cache=True, inline='always', fastmath={'contract'})
 def _line_force(hy, om, ln, nx, nz, x0, rhx, z0, rhz, ox, oy, oz, a1x, a1y, a1z, a2x, a2y, a2z, a3x, a3y, a3z):
     """Force (world axes, N) of catenary line ln (the mooring block at hy[om:], fwt_sim.mooring.pack) on its
     fairlead, the fairlead's lever from O (m) and the line's (H, V) there (N), for
@@ -314,7 +314,7 @@ def _tensions_at(x, hy, om, out, nb):
         out[nb + ln] = math.sqrt(r[6] * r[6] + r[7] * r[7])
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, fastmath={'contract'})
 def _loads(x, p, ap, strips, v_wind, pitch, gen_torque, w0, w1, alpha, M, f, k, Q, aux, fs):
     """M, and the total generalized force Q = f + applied loads at state x (aux: see _N_AUX; fs: scratch
     of 3 n_strips floats).
@@ -518,7 +518,7 @@ def _carve(work, n, ns):
     return f, k, Q, aux, fs, acc, buf
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, fastmath={'contract'})
 def _rhs(x, p, ap, strips, v_wind, pitch, gen_torque, w0, w1, alpha, M, f, k, Q, aux, fs, acc, dx):
     """State derivative dx = [q̇, q̈] (eq. 7) into dx; M ... acc: scratch from _scratch (no allocation here)."""
     lay = strips[5]
@@ -558,7 +558,7 @@ def advance(x, p, ap, strips, dt, n_sub, v0, v1, pitch, gen_torque, w0, w1):
     return xs
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, fastmath={'contract'})
 def advance_in(x, p, ap, strips, dt, n_sub, v0, v1, pitch, gen_torque, w0, w1, M, work, xs):
     """advance() into xs (the new state; must not be x), with the caller's work arrays: M (n × n) and work
     (work_size floats).  Called with borrowed views of every array (fwt_sim.borrowed): numba then counts no
