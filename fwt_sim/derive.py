@@ -39,6 +39,14 @@ the partial velocities and a_b, α_b the velocity-dependent ("local") accelerati
 enters through Kirchhoff's fluid force −(Ṗ + ω × P), −(L̇ + ω × L + v × P), and T_spin through
 Lagrange's equations.  Nothing is linearized: the sines and cosines stay exact.
 
+The generated code follows that form instead of expanding each entry: it computes small shared quantities
+once (symbols e<i>: R, ω_p and its partials and rate, the partial velocities B and accelerations a_b of the
+bodies in platform axes, ω and α of the tower, K δ, ...) and M, f and the kinematics as their sums of
+products.  Translational terms are taken in platform axes (R orthogonal: m J_Tᵀ J_T = m Bᵀ B), the tower with
+the RNA is one rigid body referred to its hinge (first moment and inertia about it are constants), the spin
+terms are Kane's (the spin momentum J_x φ̇_r e_s turning with the tower top) and ∂V/∂q goes by the chain
+rule.  The same equations as the entry-wise expansion, up to rounding, with about half the operations.
+
 Potential V: gravity of every body; the tower springs ½ k_t x_t² + ½ k_ts y_t²; hydrostatics, exact
 for a hull whose waterline lies in a straight cylindrical part (any heave and tilt until the
 waterline leaves it): with the body-fixed buoyancy F_b = ρgV₀ at the centre of buoyancy z_b of the
@@ -55,11 +63,12 @@ dampers, generator torque) are applied numerically in fwt_sim/model.py through t
 quantities generated here (KIN_LAYOUT).
 
 Run ``python -m fwt_sim.derive`` to regenerate ``fwt_sim/_eom4.py`` and ``fwt_sim/_eom9.py``
-(about a minute); the test suite checks that the generated files are up to date.
+(about 10 s); the test suite checks that the generated files are up to date.
 """
 from __future__ import annotations
 
 import os
+import random
 import sys
 import time
 
@@ -138,6 +147,20 @@ def _cross(a, b):
     return sp.Matrix([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
+def _vanishes(e, defs) -> bool:
+    """Whether e (in the symbols of defs) is identically zero: a numerical test at a random point, then sympy's
+    simplify of the expanded expression as the proof."""
+    for s, v in reversed(defs):
+        if s in e.free_symbols:
+            e = e.xreplace({s: v})
+    e = e.replace(lambda x: isinstance(x, TowerCos), lambda x: sp.sqrt(1 - x.args[0]**2 - x.args[1]**2))
+    rng = random.Random(1)
+    at = {x: sp.Float(rng.uniform(0.1, 0.3) if x.name.startswith('q') else rng.uniform(1, 2)) for x in e.free_symbols}
+    if abs(e.xreplace(at).evalf()) > 1e-9:
+        return False
+    return sp.simplify(sp.expand(e)) == 0
+
+
 def derive(model: str = '9dof'):
     """Sympy expressions of one model: M (n×n), f (n), kin (KIN layout), V, and the symbols."""
     active = MODELS[model]
@@ -169,7 +192,6 @@ def derive(model: str = '9dof'):
     O = sp.Matrix([X, Y, Z])
     vO = sp.Matrix([full_u['platform_surge'], full_u['platform_sway'], full_u['platform_heave']])
     w_p = sp.Matrix([phd - sth * psd, cph * thd + sph * cth * psd, -sph * thd + cph * cth * psd])  # body axes
-    w_world = R * w_p
 
     # --- tower: minimal rotation e_z -> e_t ----------------------------------------------------------
     L = P['L_t']
@@ -183,41 +205,109 @@ def derive(model: str = '9dof'):
     ad, bd = full_u['tower_top_fore_aft'] / L, full_u['tower_top_side_side'] / L
     wt = a * bd - b * ad
     w_rel = sp.Matrix([-bd / c + a * wt / (c * (1 + c)), ad / c + b * wt / (c * (1 + c)), wt / (1 + c)])
-    w_top = Rt.T * (w_p + w_rel)                # tower-frame components
-    RT = R * Rt
 
     r_tb = O + P['z_tb'] * a3
     r_pcm = O + P['zc_p'] * a3
     r_tcm = r_tb + P['d_t'] * (R * et)
     r_top = r_tb + L * (R * et)
-    r_ncm = r_top + RT * sp.Matrix([P['x_n'], 0, P['z_n']])
-    r_hub = r_top + RT * sp.Matrix([P['x_h'], 0, P['z_h']])
-    en = RT[:, 0]
-    es = sp.Matrix([P['cos_tilt'], 0, -P['sin_tilt']])
-
-    M = sp.zeros(n, n)
-    f = sp.zeros(n, 1)
+    r_ncm = r_top + R * Rt * sp.Matrix([P['x_n'], 0, P['z_n']])
+    es = sp.Matrix([P['cos_tilt'], 0, -P['sin_tilt']])    # shaft axis, tower-top frame
     uvec = sp.Matrix(u)
 
-    def add_rigid(m, r, w_b, I_b):
-        nonlocal M, f
-        JT = jac(r)
-        v = JT * uvec
-        acc = dot(v)                               # velocity-dependent part of the CM acceleration
-        JR = sp.Matrix([[sp.diff(e, ui) for ui in u] for e in w_b])
-        alpha = dot(w_b)                           # w_b is linear in u: dot() gives its bias
-        M += m * (JT.T * JT) + JR.T * I_b * JR
-        f -= m * (JT.T * acc) + JR.T * (I_b * alpha + _cross(w_b, I_b * w_b))
+    # The generated code computes small shared quantities once (the symbols e<i> of ``defs``: partial
+    # velocities, velocity-dependent accelerations, angular velocities, ...) and M, f and k as their sums of
+    # products, instead of cse of fully expanded entries: about half the operations.
+    defs = []
 
-    add_rigid(P['m_p'], r_pcm, w_p, sp.diag(P['I_p'], P['I_p'], P['I_pz']))
-    add_rigid(P['m_t'], r_tcm, w_top, sp.diag(P['I_t'], P['I_t'], P['I_tz']))
-    I_n = sp.Matrix([[P['I_nx'], 0, P['I_nxz']], [0, P['I_n'], 0], [P['I_nxz'], 0, P['I_nz']]])
-    add_rigid(P['m_n'], r_ncm, w_top, I_n)
+    def let(e):
+        """A symbol standing for the expression e (a number or a symbol stays itself)."""
+        e = sp.sympify(e)
+        if e.is_Number or e.is_Symbol:
+            return e
+        s = sp.Symbol(f'e{len(defs)}', real=True)
+        defs.append((s, e))
+        return s
 
-    # Added mass (Kirchhoff): ν = [Rᵀ v_O; ω_p] in body axes.
-    v_b = R.T * vO
-    nu = sp.Matrix([*v_b, *w_p])
-    Jn = sp.Matrix([[sp.diff(e, ui) for ui in u] for e in nu])
+    def lets(mat):
+        return mat.applyfunc(let)
+
+    def jac_u(vec):
+        """∂vec/∂u (vec linear in u)."""
+        return sp.Matrix([[sp.diff(e, ui) for ui in u] for e in vec])
+
+    # Everything in platform axes first: a point at s(q) in platform axes (from O) has the world velocity
+    # v = v_O + R (ω_p × s + ṡ), so ∂r/∂q_k = R B_k with B_k = ∂ω_p/∂u_k × s + ∂s/∂q_k (zero for the
+    # translations, whose partial velocity is the world axis), and the velocity-dependent acceleration R a_b,
+    # a_b = ω_p × (ω_p × s) + 2 ω_p × ṡ + α_p × s + s̈ (α_p, s̈: the velocity-dependent parts of the rates of
+    # ω_p and ṡ).  As R is orthogonal, m J_Tᵀ J_T and m J_Tᵀ a are m Bᵀ B and m Bᵀ a_b, and the rows of the
+    # translations read R Σ m B and R Σ m a_b.
+    axis = {i: COORDINATES.index(cn) for i, cn in enumerate(active) if COORDINATES.index(cn) < 3}  # -> world axis
+    M = sp.zeros(n, n)
+    f = sp.zeros(n, 1)
+    Rs = lets(R)
+    wps, JRp, alps = lets(w_p), lets(jac_u(w_p)), lets(dot(w_p))
+    m_tot = P['m_p'] + P['m_t'] + P['m_n']
+
+    # Tower and RNA: one rigid body (the tower frame), referred to its hinge H at s_H = z_tb e_z on the platform
+    # axis, with its mass m_c, first moment h = Σ m d and inertia I_H about H (tower axes, constants).  Its
+    # angular velocity is ω = ω_p + ω_rel (platform axes; tower axes: ω_top = R_tᵀ ω), with the velocity-
+    # dependent rate α = α_p + ω̇_rel + ω_p × ω_rel (Ṙ_t R_tᵀ = [ω_rel]×) and the partials Ω_k = ∂ω/∂u_k.  A
+    # point at d from H has B_k = T_k + Ω_k × R_t d and a_b = a_H + α × R_t d + ω × (ω × R_t d) (T, a_H: those
+    # of H), so Σ m Bᵀ B = m_c Tᵀ T + Tᵀ C + Cᵀ T + J_topᵀ I_H J_top with C_k = Ω_k × R_t h, and so on.  The
+    # m_c terms of H are those of a point mass on the platform axis: they go with the platform, referred to O
+    # (inertia about O, first moment μ e_z; O has no velocity-dependent acceleration).
+    m_c = P['m_t'] + P['m_n']
+    d_tb, d_nb = sp.Matrix([0, 0, P['d_t']]), sp.Matrix([P['x_n'], 0, L + P['z_n']])
+
+    def steiner(m, d):
+        return m * ((d.T * d)[0] * sp.eye(3) - d * d.T)
+
+    I_O = sp.diag(P['I_p'], P['I_p'], P['I_pz']) + steiner(P['m_p'], sp.Matrix([0, 0, P['zc_p']])) + steiner(
+        m_c, sp.Matrix([0, 0, P['z_tb']]))
+    mu = sp.Matrix([0, 0, P['m_p'] * P['zc_p'] + m_c * P['z_tb']])
+    M += JRp.T * I_O * JRp
+    f -= JRp.T * (I_O * alps + _cross(wps, I_O * wps))
+    SB = lets(sp.Matrix.hstack(*[_cross(JRp[:, k], mu) for k in range(n)]))     # Σ m B over the bodies
+    SA = _cross(alps, mu) + _cross(wps, _cross(wps, mu))                      # Σ m a_b over the bodies
+
+    h_H = P['m_t'] * d_tb + P['m_n'] * d_nb
+    I_H = (sp.diag(P['I_t'], P['I_t'], P['I_tz'])
+           + sp.Matrix([[P['I_nx'], 0, P['I_nxz']], [0, P['I_n'], 0], [P['I_nxz'], 0, P['I_nz']]])
+           + steiner(P['m_t'], d_tb) + steiner(P['m_n'], d_nb))
+    z_tb = sp.Matrix([0, 0, P['z_tb']])
+    RtT = lets(Rt.T)
+    # ω̇_rel (velocity-dependent part) by hand: along the motion ȧ, ḃ are constant, so is w_t = a ḃ − b ȧ, and
+    # ċ = −(a ȧ + b ḃ)/c; the derivatives of 1/c, 1/(1 + c) and 1/(c (1 + c)) follow.
+    cd = -(a * ad + b * bd) / c
+    g1, g2 = 1 / c, 1 / (1 + c)
+    g1d, g2d = -cd * g1**2, -cd * g2**2
+    g3, g3d = g1 * g2, g1d * g2 + g1 * g2d
+    dwr = lets(sp.Matrix([-bd * g1d + ad * wt * g3 + a * wt * g3d, ad * g1d + bd * wt * g3 + b * wt * g3d, wt * g2d]))
+    wrs, JRr = lets(w_rel), lets(jac_u(w_rel))
+    Om, Wp = lets(JRp + JRr), lets(wps + wrs)
+    Ap = lets(alps + dwr + _cross(wps, wrs))
+    wts, JRt, alt = lets(RtT * Wp), lets(RtT * Om), lets(RtT * Ap)
+    hp = lets(RtT.T * h_H)
+    T = lets(sp.Matrix.hstack(*[_cross(JRp[:, k], z_tb) for k in range(n)]))
+    aH = lets(_cross(alps, z_tb) + _cross(wps, _cross(wps, z_tb)))
+    C = lets(sp.Matrix.hstack(*[_cross(Om[:, k], hp) for k in range(n)]))
+    bt = lets(_cross(Ap, hp) + _cross(Wp, _cross(Wp, hp)))
+    IJ = lets(I_H * JRt)
+    M += T.T * C + C.T * T + JRt.T * IJ
+    f -= T.T * bt + Om.T * lets(_cross(hp, aH)) + JRt.T * (I_H * alt + _cross(wts, I_H * wts))
+    SB += C
+    SA += bt
+    SBs, SAs = lets(SB), lets(SA)
+    for i, ax in axis.items():
+        f[i] -= (Rs[ax, :] * SAs)[0]
+        for j in range(n):
+            if j in axis:
+                M[i, j] += m_tot if axis[j] == ax else 0
+            else:
+                M[i, j] += (Rs[ax, :] * SBs[:, j])[0]
+                M[j, i] += (Rs[ax, :] * SBs[:, j])[0]
+
+    # Added mass (Kirchhoff): ν = [Rᵀ v_O; ω_p] in body axes, whose velocity-dependent rate is [−ω_p × Rᵀ v_O; α_p].
     A = sp.zeros(6, 6)
     A[0, 0] = A[1, 1] = P['A11']
     A[2, 2] = P['A33']
@@ -225,30 +315,45 @@ def derive(model: str = '9dof'):
     A[5, 5] = P['A66']
     A[0, 4] = A[4, 0] = P['A15']
     A[1, 3] = A[3, 1] = -P['A15']
+    v_b = lets(Rs.T * vO)
+    Jn = sp.Matrix.vstack(sp.Matrix(3, n, lambda r_, k: Rs[axis[k], r_] if k in axis else 0), JRp)
+    nu = sp.Matrix([*v_b, *wps])
+    dnu = sp.Matrix([*lets(-_cross(wps, v_b)), *alps])
     mom = A * nu
     Pm, Lm = mom[:3, 0], mom[3:, 0]
     vb, wb = nu[:3, 0], nu[3:, 0]
     kirch = sp.Matrix([*_cross(wb, Pm), *(_cross(wb, Lm) + _cross(vb, Pm))])
-    M += Jn.T * A * Jn
-    f -= Jn.T * (A * dot(nu) + kirch)
+    MA = Jn.T * A * Jn
+    for i, ax in axis.items():                     # R diag(A11, A11, A33) Rᵀ = A11 I + (A33 − A11) a₃ a₃ᵀ
+        for j, bx in axis.items():
+            MA[i, j] = (P['A11'] if ax == bx else 0) + (P['A33'] - P['A11']) * Rs[ax, 2] * Rs[bx, 2]
+    M += MA
+    f -= Jn.T * (A * dnu + kirch)
 
-    # Spinning drivetrain: T = ½ J φ̇² + J_x φ̇ (ω_top·e_s), ω_top·e_s = h·u.
+    # Spinning drivetrain: T = ½ J φ̇² + J_x φ̇ (ω_top·e_s), ω_top·e_s = h·u; Lagrange's equations of it, in
+    # Kane's form: the spin angular momentum J_x φ̇ e_s (tower axes) turning with ω_top, and its rate e_s·α_top.
     if 'rotor_azimuth' in active:
         ia = active.index('rotor_azimuth')
-        we = (w_top.T * es)[0]
-        h = [sp.diff(we, ui) for ui in u]
+        h = list(es.T * JRt)
         M[ia, ia] += P['J_r']
+        gyro = lets(_cross(wts, es))
         for i in range(n):
             if i != ia:
                 M[i, ia] += P['J_x'] * h[i]
                 M[ia, i] += P['J_x'] * h[i]
-                f[i] -= P['J_x'] * azd * sum((sp.diff(h[i], q[j]) - sp.diff(h[j], q[i])) * u[j]
-                                             for j in range(n))
-        f[ia] -= P['J_x'] * sum(sp.diff(h[j], q[k]) * u[k] * u[j] for j in range(n) for k in range(n))
+                f[i] -= P['J_x'] * azd * (JRt[:, i].T * gyro)[0]
+        f[ia] -= P['J_x'] * (es.T * alt)[0]
         H = list(h)
         H[ia] = sp.S.One
     else:
         H = [sp.S.Zero] * n
+
+    # Entries of M that vanish identically (e.g. heave-yaw: R₃·(Σ m B_yaw) = 0) but not term by term: exact
+    # zeros, as the world-frame form has them (the straight-line solve leaves them out).
+    for i in range(n):
+        for j in range(i + 1, n):
+            if M[i, j] != 0 and _vanishes(M[i, j], defs):
+                M[i, j] = M[j, i] = sp.S.Zero
 
     # --- potential ----------------------------------------------------------------------------------
     a3z = a3[2]
@@ -258,28 +363,50 @@ def derive(model: str = '9dof'):
             Kmat[i, j] = Kmat[j, i] = P[f'K{i + 1}{j + 1}']
     rP = O + P['z_P'] * a3
     delta = sp.Matrix([rP[0], rP[1], rP[2] - P['z_P'], ph, th, ps])
+    springs = sp.Rational(1, 2) * (P['k_t'] * xt**2 + P['k_ts'] * yt**2)
+    zz, aa = sp.Symbol('zz', real=True), sp.Symbol('aa', real=True)
+    Vh = -P['F_b'] * (zz + P['z_b'] * aa) + (P['C33'] * zz**2 + P['C_wp'] * (1 - aa**2)) / (2 * aa)
+    at = {zz: Z, aa: a3z}
     V = (P['g'] * (P['m_p'] * r_pcm[2] + P['m_t'] * r_tcm[2] + P['m_n'] * r_ncm[2])
-         + sp.Rational(1, 2) * (P['k_t'] * xt**2 + P['k_ts'] * yt**2)
-         - P['F_b'] * (Z + P['z_b'] * a3z)
-         + (P['C33'] * Z**2 + P['C_wp'] * (1 - a3z**2)) / (2 * a3z)
+         + springs + Vh.subs(at)
          + sp.Rational(1, 2) * (delta.T * Kmat * delta)[0]
          + P['F_v'] * rP[2])
+    # −∂V/∂q by the chain rule through shared quantities: gravity through Σ m B (∂r/∂q_k = R B_k), the
+    # hydrostatics through (ζ, a₃z), the mooring through δ and K δ.
+    dVz, dVa = let(sp.diff(Vh, zz).subs(at)), let(sp.diff(Vh, aa).subs(at))
+    Kd = lets(Kmat * lets(delta))
     for i in range(n):
-        f[i] -= sp.diff(V, q[i])
+        grad = (dVz * sp.diff(Z, q[i]) + dVa * sp.diff(a3z, q[i])
+                + sum(sp.diff(delta[r_], q[i]) * Kd[r_] for r_ in range(6))
+                + P['F_v'] * sp.diff(rP[2], q[i]) + sp.diff(springs, q[i]))
+        if i in axis:
+            grad += P['g'] * m_tot if axis[i] == 2 else 0
+        else:
+            grad += P['g'] * (Rs[2, :] * SBs[:, i])[0]
+        f[i] -= grad
 
-    # --- kinematics for the applied loads and outputs ----------------------------------------------
+    # --- kinematics for the applied loads and outputs (platform axes first, then turned to the world) ---
+    s_top_b = z_tb + L * et
+    s_hub_b = s_top_b + Rt * sp.Matrix([P['x_h'], 0, P['z_h']])
+    s_top, s_hub = lets(s_top_b), lets(s_hub_b)
+    d_top, d_hub = lets(jac(s_top_b)), lets(jac(s_hub_b))
+    enb = RtT[0, :].T                               # rotor axis, platform axes
+    en = lets(Rs * enb)
+    w_world = lets(Rs * wps)
     JO = jac(O)
-    JW = sp.Matrix([[sp.diff(e, ui) for ui in u] for e in w_world])
-    v_top = jac(r_top) * uvec
-    JH = jac(r_hub)
-    v_hub = JH * uvec
-    G = list(JH.T * en)
-    kin = ([*R[:, 0], *R[:, 1], *R[:, 2]] + list(vO) + list(w_world) + list(en)
-           + [(v_hub.T * en)[0]] + list(r_top) + list(v_top) + list(r_hub) + list(v_hub)
+    JW = lets(Rs * JRp)
+    r_top = O + Rs * s_top
+    r_hub = O + Rs * s_hub
+    v_top = vO + Rs * lets(_cross(wps, s_top) + d_top * uvec)
+    v_hub = vO + Rs * lets(_cross(wps, s_hub) + d_hub * uvec)
+    sxe = lets(_cross(s_hub, enb))                  # en·R (ω_k × s_hub) = (s_hub × en_b)·ω_k
+    G = [en[axis[i]] if i in axis else (sxe.T * JRp[:, i] + enb.T * d_hub[:, i])[0] for i in range(n)]
+    kin = ([*Rs[:, 0], *Rs[:, 1], *Rs[:, 2]] + list(vO) + list(w_world) + list(en)
+           + [sum(gi * ui for gi, ui in zip(G, u))] + list(r_top) + list(v_top) + list(r_hub) + list(v_hub)
            + G + H + list(JO.row(0)) + list(JO.row(1)) + list(JO.row(2))
            + list(JW.row(0)) + list(JW.row(1)) + list(JW.row(2)))
     assert len(kin) == len(KIN_SCALARS) + len(KIN_BLOCKS) * n
-    return dict(q=q, u=u, P=P, M=M, f=f, kin=kin, V=V, n=n, active=active)
+    return dict(q=q, u=u, P=P, M=M, f=f, kin=kin, V=V, n=n, active=active, defs=defs)
 
 
 HEADER = '''"""Equations of motion of the {model} model, generated by ``python -m fwt_sim.derive``.
@@ -368,16 +495,51 @@ class _Hoisted:
         return e.func(*args)
 
 
-def _emit(name, args, unpack, outputs, targets, doc, hoist, tc_line=('', ())):
+def _topological(lines):
+    """The (symbol, expression) lines reordered so that each comes after the lines whose symbols it reads (a
+    stable depth-first order: a line's inputs are placed just before it)."""
+    index = {s: i for i, (s, _) in enumerate(lines)}
+    done, order = set(), []
+    for i0 in range(len(lines)):
+        stack = [(i0, False)]
+        while stack:
+            i, expanded = stack.pop()
+            if i in done:
+                continue
+            if expanded:
+                done.add(i)
+                order.append(lines[i])
+                continue
+            stack.append((i, True))
+            deps = sorted((index[x] for x in lines[i][1].free_symbols if x in index and index[x] not in done),
+                          reverse=True)
+            stack.extend((j, False) for j in deps)
+    return order
+
+
+def _emit(name, args, unpack, outputs, targets, doc, hoist, tc_line=('', ()), defs=()):
     """Python source of an njit function computing ``outputs`` into ``targets`` with common subexpressions.
 
+    ``defs``: (symbol, expression) pairs the outputs may read (computed before them, only the needed ones);
     ``unpack``: {symbol name: source line} of the inputs the code may read (only the used ones are emitted);
     ``hoist``: the model's _Hoisted, which takes the parameter-only subexpressions; ``tc_line``: (source line
     of the tower cosine tc, the symbols it reads).
     """
     tc = sp.Symbol('tc', real=True)
-    outputs = [sp.sympify(e).replace(lambda x: isinstance(x, TowerCos), lambda x: tc) for e in outputs]
+    nd = len(defs)
+    outputs = [sp.sympify(e).replace(lambda x: isinstance(x, TowerCos), lambda x: tc)
+               for e in [e for _, e in defs] + list(outputs)]
     repl, reduced = sp.cse(outputs, symbols=sp.numbered_symbols('c'), optimizations='basic')
+    if nd:
+        repl = _topological(list(repl) + [(s, e) for (s, _), e in zip(defs, reduced[:nd])])
+        reduced = reduced[nd:]
+        need = set().union(*(e.free_symbols for e in reduced))
+        keep = []
+        for sym, expr in reversed(repl):
+            if sym in need:
+                keep.append((sym, expr))
+                need |= expr.free_symbols
+        repl = keep[::-1]
     body = []
     sub = {}
     for sym, expr in repl:
@@ -459,15 +621,17 @@ def generate(model: str = '4dof') -> str:
                 m_entries + list(f) + kin, m_idx + [f'f[{i}]' for i in range(n)]
                 + [f'k[{i}]' for i in range(len(kin))],
                 'Mass matrix M (its lower triangle; the strict upper one is left as it is), forcing f '
-                '(M q̈ = f + Q) and kinematics k at (q, u); one pass, shared subexpressions.', hoist, tc_line)
+                '(M q̈ = f + Q) and kinematics k at (q, u); one pass, shared subexpressions.', hoist, tc_line,
+                d['defs'])
     funcs = [src, _solve_source(n, [(i, j) for i in range(n) for j in range(i + 1, n) if M[i, j] == 0])]
     funcs.append(_emit('kinematics', ['q', 'u', 'p', 'k'], unpack_q + unpack_u + unpack_p, kin,
-                       [f'k[{i}]' for i in range(len(kin))], 'Kinematics k at (q, u) (no M, f).', hoist, tc_line))
+                       [f'k[{i}]' for i in range(len(kin))], 'Kinematics k at (q, u) (no M, f).', hoist, tc_line,
+                       d['defs']))
     okin = [kin_index(nm, n) for nm in OUTPUT_KIN]
     funcs.append(_emit('output_kinematics', ['q', 'u', 'p', 'k'], unpack_q + unpack_u + unpack_p,
                        [kin[i] for i in okin], [f'k[{i}]' for i in okin],
                        f'The entries {", ".join(OUTPUT_KIN)} of the kinematics k at (q, u) (the others are left as they '
-                       'are): what the sensors and the output channels read.', hoist, tc_line))
+                       'are): what the sensors and the output channels read.', hoist, tc_line, d['defs']))
     funcs.append(_emit('potential', ['q', 'p'], unpack_q + unpack_p, [V], None,
                        'Potential energy V (J) of gravity, springs, hydrostatics and mooring.', hoist, tc_line))
     parts = [HEADER.format(model=model, coords=d['active'], n=n, params=PARAM_NAMES, nkin=len(kin),

@@ -13,7 +13,7 @@ from fwt_config.schema import config_path
 @pytest.mark.parametrize('model', ['4dof', '9dof'])
 def test_generated_equations_are_up_to_date(model):
     """fwt_sim/_eom4.py and _eom9.py are exactly what the one symbolic derivation produces today
-    (``python -m fwt_sim.derive`` regenerates them; the 9-DOF one takes about half a minute)."""
+    (``python -m fwt_sim.derive`` regenerates them; the 9-DOF one takes about 10 s)."""
     from fwt_sim import derive
     with open(derive.generated_path(model), encoding='utf-8') as fh:
         assert fh.read() == derive.generate(model)
