@@ -266,7 +266,7 @@ def derive(model: str = '9dof'):
         m_c, sp.Matrix([0, 0, P['z_tb']]))
     mu = sp.Matrix([0, 0, P['m_p'] * P['zc_p'] + m_c * P['z_tb']])
     M += JRp.T * I_O * JRp
-    f -= JRp.T * (I_O * alps + _cross(wps, I_O * wps))
+    Fp = I_O * alps + _cross(wps, I_O * wps)    # the velocity-dependent torques read by ∂ω_p/∂u (f −= JRpᵀ Fp)
     SB = lets(sp.Matrix.hstack(*[_cross(JRp[:, k], mu) for k in range(n)]))     # Σ m B over the bodies
     SA = _cross(alps, mu) + _cross(wps, _cross(wps, mu))                      # Σ m a_b over the bodies
 
@@ -294,12 +294,15 @@ def derive(model: str = '9dof'):
     bt = lets(_cross(Ap, hp) + _cross(Wp, _cross(Wp, hp)))
     IJ = lets(I_H * JRt)
     M += T.T * C + C.T * T + JRt.T * IJ
-    f -= T.T * bt + Om.T * lets(_cross(hp, aH)) + JRt.T * (I_H * alt + _cross(wts, I_H * wts))
+    # T_k·b = ∂ω_p/∂u_k·(z_tb e_z × b), Ω = ∂ω_p/∂u + ∂ω_rel/∂u; the spin momentum J_x φ̇_r e_s of the drivetrain
+    # turns with the tower top (Kane's form of Lagrange's gyroscopic terms of T_spin).
+    hxa = lets(_cross(hp, aH))
+    Fp += _cross(z_tb, bt) + hxa
+    f -= JRr.T * hxa + JRt.T * (I_H * alt + _cross(wts, I_H * wts + P['J_x'] * azd * es))
     SB += C
     SA += bt
-    SBs, SAs = lets(SB), lets(SA)
+    SBs = lets(SB)
     for i, ax in axis.items():
-        f[i] -= (Rs[ax, :] * SAs)[0]
         for j in range(n):
             if j in axis:
                 M[i, j] += m_tot if axis[j] == ax else 0
@@ -328,20 +331,24 @@ def derive(model: str = '9dof'):
         for j, bx in axis.items():
             MA[i, j] = (P['A11'] if ax == bx else 0) + (P['A33'] - P['A11']) * Rs[ax, 2] * Rs[bx, 2]
     M += MA
-    f -= Jn.T * (A * dnu + kirch)
+    Y = lets(A * dnu + kirch)
+    Fp += Y[3:, 0]
+    f -= JRp.T * lets(Fp)
+    SAs = lets(SA + Y[:3, 0])                     # Σ m a_b and the fluid's translational terms, platform axes
+    for i, ax in axis.items():
+        f[i] -= (Rs[ax, :] * SAs)[0]
 
     # Spinning drivetrain: T = ½ J φ̇² + J_x φ̇ (ω_top·e_s), ω_top·e_s = h·u; Lagrange's equations of it, in
-    # Kane's form: the spin angular momentum J_x φ̇ e_s (tower axes) turning with ω_top, and its rate e_s·α_top.
+    # Kane's form: the spin angular momentum J_x φ̇ e_s (tower axes) turning with ω_top (in the tower's f above),
+    # the mass coupling J_x h and the rate e_s·α_top.
     if 'rotor_azimuth' in active:
         ia = active.index('rotor_azimuth')
         h = list(es.T * JRt)
         M[ia, ia] += P['J_r']
-        gyro = lets(_cross(wts, es))
         for i in range(n):
             if i != ia:
                 M[i, ia] += P['J_x'] * h[i]
                 M[ia, i] += P['J_x'] * h[i]
-                f[i] -= P['J_x'] * azd * (JRt[:, i].T * gyro)[0]
         f[ia] -= P['J_x'] * (es.T * alt)[0]
         H = list(h)
         H[ia] = sp.S.One
