@@ -97,6 +97,12 @@ class _LeanNumbaImport:
       imported lazily) runs before the first compilation instead of before the first call.
     * typing an array argument imported ``numpy.ma`` (10 ms) to rule out a masked array: while numpy.ma is not
       imported, no masked array exists.
+    * numba's configuration imports PyYAML (15-25 ms) to read a ``.numba_config.yaml`` in the working directory if
+      there is one: it is imported lazily (executed when that file is read, or when fwt parses a YAML text that
+      fwt_config/schema.py's parse cache does not hold).
+    * a loaded kernel's LLVM bitcode is parsed when a compilation links it, its symbols read from the cache
+      directory (:func:`_lean_codegen`); the NRT's LLVM functions are compiled when a compilation needs them
+      (:func:`_lean_nrt`).
     """
 
     _GUARDS = {'numba.misc.coverage_support': ('coverage',),
@@ -108,7 +114,8 @@ class _LeanNumbaImport:
             if name in refused and _initializing(mod):
                 raise ModuleNotFoundError(f'{name} (not imported by fwt for {mod})', name=name)
         patch = _PATCHES.get(name)
-        lazy = (name == 'importlib.metadata' and _initializing('numba.core.entrypoints')) or name in _DEFERRED
+        lazy = ((name == 'importlib.metadata' and _initializing('numba.core.entrypoints'))
+                or (name == 'yaml' and _initializing('numba.core.config')) or name in _DEFERRED)
         if patch is not None or lazy:
             numba = sys.modules.get('numba')
             if getattr(numba, '__version__', None) != NUMBA_VERSION:
@@ -147,12 +154,16 @@ def _lean_cache_loading(caching) -> None:
         with self._guard_against_spurious_io_errors():
             data = self._load_overload(sig, target_context)
         if data is None:
+            from fwt_config import collector
+            collector.resume()                # a compilation follows: its garbage is collected (collector.py)
             entrypoints.init_all()
             target_context.refresh()
         return data
 
     def no_cache(self, sig, target_context):
+        from fwt_config import collector
         from numba.core import entrypoints
+        collector.resume()
         entrypoints.init_all()
 
     caching.Cache.load_overload = load_overload
@@ -245,6 +256,116 @@ def _lean_refresh(base) -> None:
     base.BaseContext.refresh = refresh_after_deferred
 
 
+def _lean_codegen(codegen) -> None:
+    """numba.core.codegen: a library loaded from the cache (its object code, and the LLVM bitcode numba keeps
+    beside it to link it into a later compilation) parsed that bitcode at once, only to list the symbols it
+    defines: about half of the loading of a cached kernel (5-15 ms each, 6 kernels in a run). The list is now
+    kept in a file of the cache directory named after the sha256 of the bitcode (_symbols_of: written by
+    the first process that parses it, so always the names numba's own parse gives), and the bitcode is parsed
+    when a compilation links the library (_get_module_for_linking), the only reader of the parsed module."""
+    import llvmlite.binding as ll
+    library = codegen.CPUCodeLibrary
+    unserialize = library._unserialize.__func__
+    for_linking = library._get_module_for_linking
+
+    def _unserialize(cls, codegen_, state):
+        name, kind, data = state
+        if kind != 'object':
+            return unserialize(cls, codegen_, state)
+        object_code, shared_bitcode = data          # numba's steps for 'object', with the parse put off
+        self = codegen_.create_library(name)
+        assert isinstance(self, cls)
+        self.enable_object_caching()
+        self._set_compiled_object(object_code)
+        names = _symbols_of(shared_bitcode)
+        if names is None:
+            self._shared_module = ll.parse_bitcode(shared_bitcode)
+            names = _symbols_of(shared_bitcode, self._shared_module)
+        else:
+            self._fwt_shared_bitcode = shared_bitcode
+        self._finalize_final_module()
+        codegen_._engine._defined_symbols |= names  # JitEngine._load_defined_symbols of the parsed module
+        return self
+
+    def _get_module_for_linking(self):
+        bitcode = self.__dict__.pop('_fwt_shared_bitcode', None)
+        if bitcode is not None:
+            self._shared_module = ll.parse_bitcode(bitcode)
+        return for_linking(self)
+
+    library._unserialize = classmethod(_unserialize)
+    library._get_module_for_linking = _get_module_for_linking
+
+
+def _lean_nrt(nrt) -> None:
+    """numba.core.runtime.nrt: initialising the NRT (before the first kernel is loaded) compiled its LLVM
+    functions (reference counts, atomics, the abort of an unresolved call) with LLVM in every process: about
+    20 ms. Every compilation links them into the kernel it compiles (CPUContext.post_lowering), so a kernel
+    loaded from the cache carries its own copy: they are now compiled on the first request for them
+    (``rtsys.library``: a compilation, or numba's linker of unresolved recursive calls). The C functions of the
+    NRT are registered at once, as numba's initialize does."""
+    runtime = type(nrt.rtsys)                  # the module deletes the name _Runtime
+
+    @nrt.global_compiler_lock
+    def initialize(self, ctx):
+        if self._init:
+            return
+        if nrt.config.NRT_STATS:
+            nrt._nrt.memsys_enable_stats()
+        for py_name, c_address in nrt._nrt.c_helpers.items():
+            nrt.ll.add_symbol(py_name if py_name.startswith('_') else 'NRT_' + py_name, c_address)
+        self._fwt_context, self._library = ctx, None
+        self._init = True
+
+    def library(self):
+        """The Library object containing the various NRT functions (compiled now if not yet)."""
+        self._init_guard()
+        if self._library is None:
+            with nrt.global_compiler_lock:
+                if self._library is None:
+                    self._library = nrt.nrtdynmod.compile_nrt_functions(self._fwt_context)
+        return self._library
+
+    runtime.initialize = initialize
+    runtime.library = property(library)
+
+
+def _symbols_of(bitcode: bytes, module=None) -> set | None:
+    """The names of the functions and global variables ``bitcode`` defines (numba's
+    JitEngine._load_defined_symbols): read from the cache directory, or (``module``: the parsed bitcode) listed
+    and written there; None when not known yet."""
+    import json
+    from numba.core import config
+    path = None
+    if config.CACHE_DIR:
+        path = os.path.join(config.CACHE_DIR, 'fwt-symbols', hashlib.sha256(bitcode).hexdigest()[:40] + '.json')
+    if module is None:
+        if path is None:
+            return None
+        try:
+            with open(path, 'rb') as fh:
+                names = json.loads(fh.read())
+        except (OSError, ValueError):
+            return None
+        return set(names) if isinstance(names, list) and all(isinstance(n, str) for n in names) else None
+    names = {gv.name for gsets in (module.functions, module.global_variables) for gv in gsets
+             if not gv.is_declaration}
+    if path is not None:
+        try:
+            os.makedirs(os.path.dirname(path), exist_ok=True)
+            tmp = f'{path}.{os.getpid()}.tmp'
+            try:
+                with open(tmp, 'w', encoding='utf-8') as fh:
+                    json.dump(sorted(names), fh)
+                os.replace(tmp, path)            # whole or not at all: processes of a sweep share the directory
+            finally:
+                if os.path.exists(tmp):
+                    os.unlink(tmp)
+        except OSError:
+            pass
+    return names
+
+
 #: numba modules imported with numba but only executed before a compilation (_lean_refresh):
 #: the jitclass overloads (22 ms of own import time; fwt has no jitclass)
 _DEFERRED = ('numba.experimental.jitclass.overloads',)
@@ -256,6 +377,7 @@ _LAZY_ENV_PREFIXES = ('fwt_', 'numba.')
 
 #: numba modules patched right after their import (numba NUMBA_VERSION only)
 _PATCHES = {'numba.core.caching': _lean_cache_loading, 'numba.core.dispatcher': _lean_dispatcher,
+            'numba.core.codegen': _lean_codegen, 'numba.core.runtime.nrt': _lean_nrt,
             'numba.core.typing.typeof': _lean_typeof, 'numba.core.environment': _lean_environment,
             'numba.core.base': _lean_refresh, 'numba.core.typing.context': _lean_refresh}
 
