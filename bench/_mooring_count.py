@@ -15,23 +15,9 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))   # this checkout's packages
 import fwt_sim.model as fm        # first: fwt_config.jitcache points numba's cache before numba is configured
-import numba
 import numpy as np
 
-from fwt_sim.borrowed import borrow as B
-
-
-@numba.njit(cache=True)
-def steps(m, x, p, ap, strips, w, pitch, torque, out, kin, M, work, xn):
-    xb, pb, apb, wb, ob, kb, Mb, workb, xnb = B(x), B(p), B(ap), B(w), B(out), B(kin), B(M), B(work), B(xn)
-    sb = (B(strips[0]), B(strips[1]), B(strips[2]), B(strips[3]), B(strips[4]), B(strips[5]))
-    s = 0.0
-    for k in range(m):
-        fm.nacelle_motion(xb, pb, kb)
-        fm.outputs_k(k * 0.05, xb, pb, apb, sb, 16.0, pitch, torque, wb[k], ob, kb)
-        fm.advance_in(xb, pb, apb, sb, 0.05, 2, 16.0, 16.0, pitch, torque, wb[k], wb[k + 1], Mb, workb, xnb)
-        s += ob[13] + xnb[0]
-    return s
+from _step_count import steps     # the same counted steps as bench_instructions.py (this directory is sys.path[0])
 
 
 def run(prepared: str, platform: str, m: int) -> float:

@@ -6,11 +6,14 @@ between two system calls that nothing else here makes (getppid, getpgrp): callgr
 --dump-before on them count it alone.
 
     python bench/_step_count.py REPO MODEL STEPS        (REPO: the checkout whose kernels are counted)
+
+bench/_mooring_count.py imports :func:`steps` (then the importer's sys.path picks the checkout).
 """
 import os
 import sys
 
-sys.path.insert(0, os.path.abspath(sys.argv[1]))    # that checkout's packages, before any installed copy
+if __name__ == '__main__':
+    sys.path.insert(0, os.path.abspath(sys.argv[1]))    # that checkout's packages, before any installed copy
 import fwt_sim.model as fm        # first: fwt_config.jitcache points numba's cache before numba is configured
 import numba
 import numpy as np

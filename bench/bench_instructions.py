@@ -35,28 +35,33 @@ def _env() -> dict:
                 NUMBA_CPU_FEATURES=ll.get_host_cpu_features().flatten(), PYTHONHASHSEED='0')
 
 
+def counted_ir(argv: list, env: dict) -> int:
+    """Instructions (callgrind's Ir) of the counted part of the process ``argv`` (a driver that brackets it with
+    getppid / getpgrp, as bench/_step_count.py does), main thread only."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out = os.path.join(tmp, 'cg')
+        r = subprocess.run(['valgrind', '--tool=callgrind', '--trace-children=yes', '--separate-threads=yes',
+                            f'--callgrind-out-file={out}.%p', '--zero-before=getppid', '--dump-before=getpgrp',
+                            *argv], cwd=ROOT, capture_output=True, text=True, env=env)
+        if r.returncode != 0:
+            raise RuntimeError(r.stderr[-3000:])
+        # the ROS wheels' bootstrap (a .pth of the venv) re-executes the interpreter with its library path: valgrind
+        # follows it (--trace-children). The main thread's dump of the counted part (part 1, thread 01) is what the
+        # steps cost: the process's other threads run work of their own meanwhile
+        dumps = [f for f in os.listdir(tmp) if f.endswith('.1-01')]
+        if len(dumps) != 1:
+            raise RuntimeError(f'callgrind: expected one dump of the counted part, found {dumps}')
+        with open(os.path.join(tmp, dumps[0])) as fh:
+            return int(re.search(r'^summary: (\d+)', fh.read(), re.M).group(1))
+
+
 def count(repo: str, model: str, steps: int) -> float:
-    """Instructions per control step of the kernels of checkout ``repo`` (callgrind's Ir, main thread)."""
+    """Instructions per control step of the kernels of checkout ``repo`` (a run of ``steps`` steps against one of
+    steps/2: start-up, imports and the cache load cancel)."""
     env = _env()
     # compile (or load) natively first: compiling under valgrind takes tens of minutes
     subprocess.run([sys.executable, DRIVER, repo, model, '2'], check=True, capture_output=True, env=env)
-    irs = {}
-    with tempfile.TemporaryDirectory() as tmp:
-        for m in (steps // 2, steps):
-            out = os.path.join(tmp, f'cg.{m}')
-            r = subprocess.run(['valgrind', '--tool=callgrind', '--trace-children=yes', '--separate-threads=yes',
-                                f'--callgrind-out-file={out}.%p', '--zero-before=getppid', '--dump-before=getpgrp',
-                                sys.executable, DRIVER, repo, model, str(m)], cwd=tmp, capture_output=True,
-                               text=True, env=env)
-            if r.returncode != 0:
-                raise RuntimeError(r.stderr[-3000:])
-            # the ROS wheels' bootstrap re-executes the interpreter (valgrind follows it): the main thread's dump of
-            # the counted part (part 1, thread 01) is the one
-            dumps = [f for f in os.listdir(tmp) if f.startswith(f'cg.{m}.') and f.endswith('.1-01')]
-            if len(dumps) != 1:
-                raise RuntimeError(f'callgrind: expected one dump of the counted part, found {dumps}')
-            with open(os.path.join(tmp, dumps[0])) as fh:
-                irs[m] = int(re.search(r'^summary: (\d+)', fh.read(), re.M).group(1))
+    irs = {m: counted_ir([sys.executable, DRIVER, repo, model, str(m)], env) for m in (steps // 2, steps)}
     return (irs[steps] - irs[steps // 2]) / (steps - steps // 2)
 
 

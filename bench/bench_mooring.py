@@ -20,7 +20,6 @@ cancel in the difference); --callgrind-only skips the timings.
 """
 import argparse
 import os
-import re
 import statistics
 import subprocess
 import sys
@@ -112,26 +111,10 @@ def callgrind(n: int) -> dict:
         env = dict(os.environ, NUMBA_CPU_NAME='generic', NUMBA_CPU_FEATURES='', PYTHONHASHSEED='0')
         for pf in PLATFORMS:
             subprocess.run([sys.executable, drv, prep, pf, '2'], cwd=ROOT, check=True, capture_output=True, env=env)
+        from bench_instructions import counted_ir
         res = {}
         for pf in PLATFORMS:
-            irs = {}
-            for m in (n // 2, n):
-                out = os.path.join(tmp, f'cg.{pf}.{m}')
-                r = subprocess.run(['valgrind', '--tool=callgrind', '--trace-children=yes', '--separate-threads=yes',
-                                    f'--callgrind-out-file={out}.%p', '--zero-before=getppid', '--dump-before=getpgrp',
-                                    sys.executable, drv, prep, pf, str(m)], cwd=ROOT, capture_output=True, text=True,
-                                   env=env)
-                if r.returncode != 0:
-                    raise RuntimeError(r.stderr[-3000:])
-                # the ROS wheels' bootstrap (a .pth of the venv) re-executes the interpreter with its library path:
-                # valgrind follows it (--trace-children). The main thread's dump of the counted part (part 1,
-                # thread 01) is what the steps cost: the process's other threads run work of their own meanwhile
-                # (1-2 x 10^7 instructions over the counted part, more with the catenary's imports)
-                dumps = [f for f in os.listdir(tmp) if f.startswith(f'cg.{pf}.{m}.') and f.endswith('.1-01')]
-                if len(dumps) != 1:
-                    raise RuntimeError(f'callgrind: expected one dump of the counted part, found {dumps}')
-                with open(os.path.join(tmp, dumps[0])) as fh:
-                    irs[m] = int(re.search(r'^summary: (\d+)', fh.read(), re.M).group(1))
+            irs = {m: counted_ir([sys.executable, drv, prep, pf, str(m)], env) for m in (n // 2, n)}
             res[pf] = (irs[n] - irs[n // 2]) / (n - n // 2)
     return res
 

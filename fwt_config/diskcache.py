@@ -100,23 +100,34 @@ def store(name: str, arrays: dict) -> None:
     d = cache_dir()
     if d is None:
         return
+    import io
+    buf = io.BytesIO()
+    np.savez(buf, **{k: np.asarray(v) for k, v in arrays.items()})
+    if write_atomic(os.path.join(d, name + '.npz'), buf.getvalue()):
+        _prune(d)
+
+
+def write_atomic(path: str, blob: bytes) -> bool:
+    """Write ``blob`` to ``path`` whole or not at all (a temporary file in its directory, then a rename: the
+    processes of a sweep share the cache directories); False on an OSError, which only costs the cache."""
     import tempfile
+    d = os.path.dirname(path)
     try:
         os.makedirs(d, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix='.tmp-', suffix='.npz', dir=d)
-        os.close(fd)
+        fd, tmp = tempfile.mkstemp(prefix='.tmp-', dir=d)
         try:
-            np.savez(tmp, **{k: np.asarray(v) for k, v in arrays.items()})
-            os.replace(tmp, os.path.join(d, name + '.npz'))
+            with os.fdopen(fd, 'wb') as fh:
+                fh.write(blob)
+            os.replace(tmp, path)
         except BaseException:
             try:
                 os.unlink(tmp)
             except OSError:
                 pass
             raise
-        _prune(d)
     except OSError:
-        pass
+        return False
+    return True
 
 
 def _prune(d: str) -> None:

@@ -351,18 +351,8 @@ def _symbols_of(bitcode: bytes, module=None) -> set | None:
     names = {gv.name for gsets in (module.functions, module.global_variables) for gv in gsets
              if not gv.is_declaration}
     if path is not None:
-        try:
-            os.makedirs(os.path.dirname(path), exist_ok=True)
-            tmp = f'{path}.{os.getpid()}.tmp'
-            try:
-                with open(tmp, 'w', encoding='utf-8') as fh:
-                    json.dump(sorted(names), fh)
-                os.replace(tmp, path)            # whole or not at all: processes of a sweep share the directory
-            finally:
-                if os.path.exists(tmp):
-                    os.unlink(tmp)
-        except OSError:
-            pass
+        from fwt_config.diskcache import write_atomic
+        write_atomic(path, json.dumps(sorted(names)).encode())
     return names
 
 

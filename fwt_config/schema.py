@@ -14,6 +14,7 @@ their specs.
 """
 from __future__ import annotations
 
+import functools
 import math
 import os
 import stat
@@ -238,9 +239,10 @@ def _shipped(source: str) -> bool:
     return any(path.startswith(os.path.realpath(d) + os.sep) for d in _config_dirs())
 
 
+@functools.lru_cache(maxsize=1)
 def _yaml_stamp() -> tuple:
     """Name, size and modification time of PyYAML's files (its Python parser and libyaml's extension): the
-    parser a cached parse came from, found without importing it."""
+    parser a cached parse came from, found without importing it (read once per process, not per file)."""
     import importlib.machinery
     spec = importlib.machinery.PathFinder.find_spec('yaml')   # not importlib.util's: it would execute a lazy yaml
     d = os.path.dirname(spec.origin) if spec is not None and spec.origin else None
@@ -271,16 +273,7 @@ def _cached_parse(text: str, source: str, data=None):
         if data is None:
             with open(path, 'rb') as fh:
                 return marshal.loads(fh.read())
-        blob = marshal.dumps(data)
-        os.makedirs(d, exist_ok=True)
-        tmp = f'{path}.{os.getpid()}.tmp'
-        try:
-            with open(tmp, 'wb') as fh:
-                fh.write(blob)
-            os.replace(tmp, path)
-        finally:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
+        diskcache.write_atomic(path, marshal.dumps(data))
     except (OSError, ValueError, EOFError, TypeError):
         return None
     return None

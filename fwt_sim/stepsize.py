@@ -75,19 +75,16 @@ def stable_step(model, x0, wind: float, pitch: float, gen_torque: float, disk_pa
     cache = getattr(model, '_cache', None)
     hit = cache.get(key) if cache is not None else None
     if hit is None:
-        name = None
+        def solve():
+            h_max, worst = max_stable_step(np.linalg.eigvals(jacobian(model, x0, wind, pitch, gen_torque)))
+            return {'h_max': np.array([h_max]), 'eigenvalue': np.array([complex('nan') if worst is None else worst])}
         if disk_parts is not None:
             from fwt_config import diskcache
-            name = diskcache.key('max-stable-step', ('fwt_sim',), *disk_parts, x0, *key[2:])
-            stored = diskcache.load(name)
-            if stored is not None:
-                lam = complex(stored['eigenvalue'][0])
-                hit = float(stored['h_max'][0]), (None if np.isnan(lam.real) else lam)
-        if hit is None:
-            hit = max_stable_step(np.linalg.eigvals(jacobian(model, x0, wind, pitch, gen_torque)))
-            if name is not None:
-                diskcache.store(name, {'h_max': np.array([hit[0]]),
-                                       'eigenvalue': np.array([complex('nan') if hit[1] is None else hit[1]])})
+            got = diskcache.cached(diskcache.key('max-stable-step', ('fwt_sim',), *disk_parts, x0, *key[2:]), solve)
+        else:
+            got = solve()
+        lam = complex(got['eigenvalue'][0])
+        hit = float(got['h_max'][0]), (None if np.isnan(lam.real) else lam)
         if cache is not None:
             if len(cache) > 64:           # a long study of many initial states: keep the memory bounded
                 cache.clear()
